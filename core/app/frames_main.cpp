@@ -1,0 +1,140 @@
+// `frames`: look at footage the way every granudrop tool will read it — count, size, depth,
+// rate, per-frame statistics — and convert between containers (video, TIFF stack, PNG folder).
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+#include "core/calibration.hpp"
+#include "core/cli.hpp"
+#include "core/csv_writer.hpp"
+#include "core/error.hpp"
+#include "core/frame_sink.hpp"
+#include "core/frame_source.hpp"
+#include "core/h5_file.hpp"
+#include "core/json_writer.hpp"
+#include "core/progress.hpp"
+
+namespace {
+
+struct FrameStats {
+  std::vector<double> index, time, mean, stddev, min, max;
+};
+
+std::string lower_ext(const std::filesystem::path& p) {
+  std::string e = p.extension().string();
+  for (auto& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+void write_stats(const std::filesystem::path& out, const FrameStats& s,
+                 const nlohmann::json& summary, const gd::Provenance& prov) {
+  const std::string ext = lower_ext(out);
+  if (ext == ".json") {
+    gd::write_json(out, summary, prov);
+  } else if (ext == ".csv") {
+    gd::CsvWriter csv(out, prov,
+                      {"frame", "t_s", "mean_counts", "std_counts", "min_counts", "max_counts"});
+    for (std::size_t i = 0; i < s.index.size(); ++i)
+      csv.row({s.index[i], s.time[i], s.mean[i], s.stddev[i], s.min[i], s.max[i]});
+    csv.commit();
+  } else if (ext == ".h5" || ext == ".hdf5") {
+    gd::H5Writer h5(out, prov);
+    h5.write("frame", s.index, "1");
+    h5.write("t", s.time, "s");
+    h5.write("mean", s.mean, "counts");
+    h5.write("std", s.stddev, "counts");
+    h5.write("min", s.min, "counts");
+    h5.write("max", s.max, "counts");
+    h5.attribute("/", "summary", summary.dump());
+    h5.commit();
+  } else {
+    throw gd::Error(out.string(), "unknown output format (use .json, .csv or .h5)");
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"frames: inspect footage as granudrop reads it, or convert it"};
+  gd::CommonOptions common;
+  gd::add_common_options(
+      app, common,
+      "frames clip.avi --scale 0.39 --fps 50 -o stats.csv\n"
+      "  frames frames/ --convert clip.avi   (PNG folder -> lossless FFV1 video)");
+  gd::CalibrationOptions calib;
+  calib.add_to(app);
+  std::vector<std::string> inputs;
+  std::vector<std::string> outputs;
+  std::string convert, codec;
+  long first = 0, count = -1, stride = 1;
+  app.add_option("input", inputs, "video, image folder, pattern (%05d), glob, TIFF stack or images")
+      ->required();
+  app.add_option("-o,--output", outputs,
+                 "per-frame statistics: .json (summary), .csv, .h5; repeatable");
+  app.add_option("--convert", convert,
+                 "write the frames to a video (.avi/.mkv/.mp4), .tif stack or PNG folder");
+  app.add_option("--codec", codec, "video codec for --convert: ffv1 (lossless), mjpg, mp4v");
+  app.add_option("--first", first, "first frame index")->check(CLI::NonNegativeNumber);
+  app.add_option("--count", count, "number of frames (default: all)");
+  app.add_option("--stride", stride, "take every n-th frame")->check(CLI::PositiveNumber);
+
+  return gd::run_cli("frames", app, argc, argv, [&] {
+    gd::Provenance prov = gd::Provenance::for_tool("frames", argc, argv);
+    prov.calibration = calib.resolve();
+    for (const auto& o : outputs)
+      if (const auto e = lower_ext(o); e != ".json" && e != ".csv" && e != ".h5" && e != ".hdf5")
+        throw gd::Error(o, "unknown output format (use .json, .csv or .h5)");
+    auto src = gd::open_frames(inputs, {prov.calibration.fps});
+    if (!prov.calibration.has_fps() && src->fps() > 0) prov.calibration.fps = src->fps();
+
+    std::unique_ptr<gd::FrameSink> sink;
+    if (!convert.empty())
+      sink = gd::create_frame_sink(convert, {src->fps() > 0 ? src->fps() : 50.0, codec});
+
+    FrameStats s;
+    const long total =
+        src->size() < 0 ? -1 : std::max(0L, (src->size() - first + stride - 1) / stride);
+    gd::Progress progress("frames", count >= 0 && total >= 0 ? std::min(count, total) : total,
+                          common.quiet);
+    long taken = 0;
+    while (auto f = src->next()) {
+      if (f->index < first || (f->index - first) % stride != 0) continue;
+      if (count >= 0 && taken >= count) break;
+      cv::Scalar mean, sd;
+      double mn = 0, mx = 0;
+      cv::meanStdDev(f->image, mean, sd);
+      cv::minMaxLoc(f->image, &mn, &mx);
+      s.index.push_back(static_cast<double>(f->index));
+      s.time.push_back(prov.calibration.time_s(f->index));
+      s.mean.push_back(mean[0]);
+      s.stddev.push_back(sd[0]);
+      s.min.push_back(mn);
+      s.max.push_back(mx);
+      if (sink) sink->write(f->image);
+      ++taken;
+      progress.advance();
+    }
+    progress.finish();
+    if (taken == 0) throw gd::Error(src->name(), "no frames selected");
+
+    nlohmann::json summary;
+    summary["input"] = src->name();
+    summary["frames_in_source"] = src->size();
+    summary["frames_read"] = taken;
+    summary["width_px"] = src->frame_size().width;
+    summary["height_px"] = src->frame_size().height;
+    summary["bit_depth"] = src->depth() == CV_16U ? 16 : 8;
+    summary["random_access"] = src->random_access();
+    summary["source_fps"] = src->fps();
+    summary["calibration"] = prov.calibration.to_json();
+    if (prov.calibration.has_scale())
+      summary["field_of_view_mm"] = {prov.calibration.length_mm(src->frame_size().width),
+                                     prov.calibration.length_mm(src->frame_size().height)};
+    for (const auto& o : outputs) write_stats(o, s, summary, prov);
+    if (sink) sink->commit();
+    if (outputs.empty()) std::cout << summary.dump(2) << "\n";
+  });
+}

@@ -1,0 +1,143 @@
+#include "core/calibration.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include <toml++/toml.h>
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "core/error.hpp"
+
+namespace gd {
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+cv::Point2d parse_point(const std::string& text, const std::string& where) {
+  std::istringstream in(text);
+  double x = 0, y = 0;
+  char comma = 0;
+  if (!(in >> x >> comma >> y) || comma != ',' || !(in >> std::ws).eof())
+    throw Error::at_key("", where, "expected 'x,y', got '" + text + "'");
+  return {x, y};
+}
+}  // namespace
+
+cv::Point2d Calibration::to_mm(cv::Point2d px) const {
+  if (!has_scale()) return {kNaN, kNaN};
+  const double dy = y_up ? origin_px.y - px.y : px.y - origin_px.y;
+  return {(px.x - origin_px.x) * mm_per_px, dy * mm_per_px};
+}
+
+cv::Point2d Calibration::velocity_mm_s(cv::Point2d d) const {
+  if (!has_scale() || !has_fps()) return {kNaN, kNaN};
+  const double k = mm_per_px * fps;
+  return {d.x * k, (y_up ? -d.y : d.y) * k};
+}
+
+double Calibration::length_mm(double px) const {
+  return has_scale() ? px * mm_per_px : kNaN;
+}
+
+double Calibration::time_s(long frame) const {
+  return has_fps() ? static_cast<double>(frame) / fps : kNaN;
+}
+
+nlohmann::json Calibration::to_json() const {
+  nlohmann::json j;
+  j["mm_per_px"] = has_scale() ? nlohmann::json(mm_per_px) : nlohmann::json(nullptr);
+  j["fps"] = has_fps() ? nlohmann::json(fps) : nlohmann::json(nullptr);
+  j["origin_px"] = {origin_px.x, origin_px.y};
+  j["y_direction"] = y_up ? "up" : "down";
+  return j;
+}
+
+std::string Calibration::summary() const {
+  std::ostringstream s;
+  s << "mm_per_px=" << (has_scale() ? std::to_string(mm_per_px) : "unknown")
+    << " fps=" << (has_fps() ? std::to_string(fps) : "unknown") << " origin_px=" << origin_px.x
+    << "," << origin_px.y << " y_direction=" << (y_up ? "up" : "down");
+  return s.str();
+}
+
+void Calibration::validate(const std::string& where) const {
+  if (!(mm_per_px >= 0.0) || !std::isfinite(mm_per_px))
+    throw Error::at_key(where, "mm_per_px", "must be a positive number");
+  if (!(fps >= 0.0) || !std::isfinite(fps))
+    throw Error::at_key(where, "fps", "must be a positive number");
+  if (!std::isfinite(origin_px.x) || !std::isfinite(origin_px.y))
+    throw Error::at_key(where, "origin_px", "must be finite");
+}
+
+Calibration Calibration::from_toml(const std::string& path) {
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream what;
+    what << "line " << e.source().begin.line << ": " << e.description();
+    throw Error(path, what.str());
+  }
+  const toml::table* t = &root;
+  if (auto* sub = root["calibration"].as_table()) t = sub;
+  Calibration c;
+  for (const auto& [key, node] : *t) {
+    const std::string k(key.str());
+    auto number = [&]() {
+      if (auto v = node.value<double>()) return *v;
+      throw Error::at_key(path, k, "must be a number");
+    };
+    if (k == "mm_per_px" || k == "scale") {
+      c.mm_per_px = number();
+      if (c.mm_per_px <= 0) throw Error::at_key(path, k, "must be > 0");
+    } else if (k == "fps") {
+      c.fps = number();
+      if (c.fps <= 0) throw Error::at_key(path, k, "must be > 0");
+    } else if (k == "origin_px") {
+      const auto* arr = node.as_array();
+      if (!arr || arr->size() != 2 || !arr->get(0)->value<double>() ||
+          !arr->get(1)->value<double>())
+        throw Error::at_key(path, k, "must be [x, y]");
+      c.origin_px = {*arr->get(0)->value<double>(), *arr->get(1)->value<double>()};
+    } else if (k == "y_direction") {
+      auto v = node.value<std::string>();
+      if (!v || (*v != "up" && *v != "down"))
+        throw Error::at_key(path, k, "must be \"up\" or \"down\"");
+      c.y_up = *v == "up";
+    } else {
+      throw Error::at_key(path, k, "unknown key");
+    }
+  }
+  c.validate(path);
+  return c;
+}
+
+void CalibrationOptions::add_to(CLI::App& app) {
+  app.add_option("--scale", scale_, "calibration: millimetres per pixel")
+      ->check(CLI::PositiveNumber)
+      ->group("Calibration");
+  app.add_option("--fps", fps_, "calibration: frames per second")
+      ->check(CLI::PositiveNumber)
+      ->group("Calibration");
+  app.add_option("--origin", origin_, "calibration: image pixel 'x,y' that becomes (0,0) mm")
+      ->group("Calibration");
+  app.add_flag("--y-up", y_up_, "calibrated y grows upwards (bed convention)")
+      ->group("Calibration");
+  app.add_option("--calibration", file_, "calibration TOML file (flags override it)")
+      ->check(CLI::ExistingFile)
+      ->group("Calibration");
+}
+
+Calibration CalibrationOptions::resolve() const {
+  Calibration c = file_.empty() ? Calibration{} : Calibration::from_toml(file_);
+  if (scale_) c.mm_per_px = *scale_;
+  if (fps_) c.fps = *fps_;
+  if (origin_) c.origin_px = parse_point(*origin_, "--origin");
+  if (y_up_) c.y_up = true;
+  c.validate(file_.empty() ? "calibration" : file_);
+  return c;
+}
+
+}  // namespace gd

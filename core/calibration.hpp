@@ -1,0 +1,54 @@
+#pragma once
+// Image calibration: the one place where image pixels become millimetres and frames become
+// seconds (DESIGN.md, Conventions: image coordinates top-left/y down, bed coordinates y up).
+#include <optional>
+#include <string>
+
+#include <nlohmann/json_fwd.hpp>
+#include <opencv2/core/types.hpp>
+
+namespace CLI {
+class App;
+}
+
+namespace gd {
+
+struct Calibration {
+  double mm_per_px = 0.0;           // 0: unknown, calibrated columns come out NaN
+  double fps = 0.0;                 // 0: unknown, times come out NaN
+  cv::Point2d origin_px{0.0, 0.0};  // image pixel that becomes (0, 0) mm
+  bool y_up = false;                // true: calibrated y grows upwards (bed convention)
+
+  bool has_scale() const { return mm_per_px > 0.0; }
+  bool has_fps() const { return fps > 0.0; }
+
+  cv::Point2d to_mm(cv::Point2d px) const;  // position
+  cv::Point2d velocity_mm_s(cv::Point2d px_per_frame) const;
+  double length_mm(double px) const;  // a distance, sign-free
+  double time_s(long frame) const;
+
+  nlohmann::json to_json() const;
+  std::string summary() const;  // one line, for CSV headers and logs
+
+  // Reads `mm_per_px`, `fps`, `origin_px = [x, y]`, `y_direction = "down"|"up"` from a TOML
+  // file (top level or a [calibration] table). Unknown keys are errors naming the key.
+  static Calibration from_toml(const std::string& path);
+  void validate(const std::string& where) const;
+};
+
+// The calibration flags every CLI shares: --scale, --fps, --origin, --y-up, --calibration FILE.
+// Flags given on the command line override the file's values.
+class CalibrationOptions {
+ public:
+  void add_to(CLI::App& app);
+  Calibration resolve() const;
+
+ private:
+  std::optional<double> scale_;
+  std::optional<double> fps_;
+  std::optional<std::string> origin_;
+  bool y_up_ = false;
+  std::string file_;
+};
+
+}  // namespace gd

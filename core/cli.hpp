@@ -1,0 +1,37 @@
+#pragma once
+// What every granudrop CLI shares: --quiet, --version, --config FILE (TOML, CLI11's format),
+// an example in --help, and the error contract of DESIGN.md: `tool: error: <where>: <reason>`,
+// exit 1 for runtime errors, exit 2 for usage errors.
+#include <functional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "core/provenance.hpp"
+
+namespace gd {
+
+struct CommonOptions {
+  bool quiet = false;
+};
+
+// `example` is shown at the end of --help, one command per line.
+void add_common_options(CLI::App& app, CommonOptions& common, const std::string& example);
+
+// Parses argv and runs `body`; maps exceptions to messages and exit codes. Outputs begun by
+// `body` are atomic, so unwinding removes them.
+int run_cli(const std::string& tool, CLI::App& app, int argc, char** argv,
+            const std::function<void()>& body);
+
+// Exit codes.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitRuntime = 1;
+inline constexpr int kExitUsage = 2;
+
+// A usage problem found after parsing (e.g. two options that conflict): exit 2.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace gd

@@ -1,0 +1,26 @@
+#pragma once
+// The project's one exception type: every failure says what went wrong and where (file, frame,
+// key), so each CLI can print `tool: error: <where>: <reason>` (DESIGN.md, Conventions).
+#include <stdexcept>
+#include <string>
+
+namespace gd {
+
+class Error : public std::runtime_error {
+ public:
+  Error(std::string where, std::string reason);
+
+  // `file: frame N` — for failures tied to one frame of a clip.
+  static Error at_frame(const std::string& file, long frame, std::string reason);
+  // `file: key` — for configuration and scenario keys.
+  static Error at_key(const std::string& file, const std::string& key, std::string reason);
+
+  const std::string& where() const noexcept { return where_; }
+  const std::string& reason() const noexcept { return reason_; }
+
+ private:
+  std::string where_;
+  std::string reason_;
+};
+
+}  // namespace gd

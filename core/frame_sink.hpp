@@ -1,0 +1,33 @@
+#pragma once
+// Writes footage: a PNG sequence (a folder), a multi-page TIFF, or a video container. Like
+// every output it is atomic: nothing appears under the final name before commit().
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <opencv2/core/mat.hpp>
+
+namespace gd {
+
+struct FrameSinkOptions {
+  double fps = 50.0;
+  // Video codec: "ffv1" (lossless, .avi/.mkv), "mjpg", "mp4v"; empty = lossless FFV1 for
+  // .avi/.mkv, mp4v for .mp4/.mov.
+  std::string codec;
+  int mjpg_quality = 95;
+};
+
+class FrameSink {
+ public:
+  virtual ~FrameSink() = default;
+  virtual void write(const cv::Mat& grey) = 0;  // CV_8UC1 (video, all) or CV_16UC1 (PNG, TIFF)
+  virtual void commit() = 0;
+  virtual long written() const = 0;
+};
+
+// Chooses the kind from the path: no extension or a trailing '/' = PNG sequence folder
+// (frame_00000.png ...), .tif/.tiff = TIFF stack, anything else = video.
+std::unique_ptr<FrameSink> create_frame_sink(const std::filesystem::path& path,
+                                             const FrameSinkOptions& = {});
+
+}  // namespace gd

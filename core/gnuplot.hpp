@@ -1,0 +1,30 @@
+#pragma once
+// Plots through gnuplot (DESIGN.md names it): a script with inline data blocks, rendered to
+// PNG with the pngcairo terminal, atomically.
+#include <filesystem>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace gd {
+
+class GnuplotFigure {
+ public:
+  GnuplotFigure(int width_px = 900, int height_px = 600);
+  // An inline data block `$name` with equal-length columns; NaN rows become gaps.
+  void data(const std::string& name, const std::vector<std::span<const double>>& columns);
+  // A gnuplot command line (set ..., plot ...). Data blocks are referred to as $name.
+  GnuplotFigure& operator<<(const std::string& command);
+  // Runs gnuplot; errors name the output file and carry gnuplot's message.
+  void render_png(const std::filesystem::path& png) const;
+  std::string script(const std::filesystem::path& output) const;
+
+ private:
+  int width_, height_;
+  std::string data_, commands_;
+};
+
+// Quotes a string for use inside a gnuplot script (titles, labels, file names).
+std::string gnuplot_quote(const std::string& s);
+
+}  // namespace gd

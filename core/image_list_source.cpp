@@ -1,0 +1,62 @@
+// An image sequence: one file per frame (folder, printf pattern, glob or explicit list).
+#include <opencv2/imgcodecs.hpp>
+
+#include "core/error.hpp"
+#include "core/frame_source.hpp"
+
+namespace gd {
+
+namespace {
+
+class ImageListSource final : public FrameSource {
+ public:
+  ImageListSource(std::vector<std::string> files, std::string name, const FrameSourceOptions& opt)
+      : FrameSource(std::move(name), opt.fps), files_(std::move(files)) {
+    if (files_.empty()) throw Error(name_, "empty sequence");
+    first_ = load(0);  // fixes the sequence's size and depth, fails early on a bad first file
+  }
+
+  std::optional<Frame> next() override {
+    if (next_ >= size()) return std::nullopt;
+    if (next_ == 0 && first_) {
+      ++next_;
+      return std::exchange(first_, std::nullopt);
+    }
+    return load(next_++);
+  }
+
+  Frame at(long index) override {
+    if (index < 0 || index >= size())
+      throw Error::at_frame(name_, index,
+                            "out of range (sequence has " + std::to_string(size()) + " frames)");
+    return load(index);
+  }
+
+  long size() const override { return static_cast<long>(files_.size()); }
+  bool random_access() const override { return true; }
+
+ private:
+  Frame load(long i) {
+    const std::string& file = files_[static_cast<std::size_t>(i)];
+    cv::Mat m;
+    try {
+      m = cv::imread(file, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
+    } catch (const cv::Exception& e) {
+      throw Error::at_frame(file, i, "cannot decode: " + e.msg);
+    }
+    return make_frame(m, i, file);
+  }
+
+  std::vector<std::string> files_;
+  std::optional<Frame> first_;
+  long next_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<FrameSource> open_image_list(std::vector<std::string> files, std::string name,
+                                             const FrameSourceOptions& opt) {
+  return std::make_unique<ImageListSource>(std::move(files), std::move(name), opt);
+}
+
+}  // namespace gd

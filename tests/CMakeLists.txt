@@ -1,0 +1,19 @@
+# Tests mirror the modules: tests/<module>/ holds that module's tests and its own CMakeLists.
+add_library(gd_test_support STATIC support/test_support.cpp)
+target_link_libraries(gd_test_support PUBLIC gd_core GTest::gtest)
+target_compile_definitions(gd_test_support PUBLIC
+  GD_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GD_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+
+# gd_add_test_suite(<name> <sources>...): one executable per module, each test a CTest entry.
+function(gd_add_test_suite name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE gd_test_support GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 DISCOVERY_MODE PRE_TEST
+                       PROPERTIES TIMEOUT 900)
+endfunction()
+
+foreach(module core sim piv tracking validate e2e)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()

@@ -1,0 +1,101 @@
+// No partial outputs: an unfinished or interrupted writer leaves nothing under the final name.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <thread>
+
+#include "core/atomic_path.hpp"
+#include "core/csv_writer.hpp"
+#include "core/h5_file.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using gd::test::TempDir;
+
+TEST(AtomicPath, CommitRenamesAndUnwindRemoves) {
+  TempDir tmp;
+  {
+    gd::AtomicPath p(tmp / "a.txt");
+    EXPECT_EQ(p.partial(), tmp / "a.txt.partial");
+    std::ofstream(p.partial()) << "x";
+    p.commit();
+  }
+  EXPECT_TRUE(fs::exists(tmp / "a.txt"));
+  {
+    gd::AtomicPath p(tmp / "b.txt");
+    std::ofstream(p.partial()) << "x";
+  }  // not committed
+  EXPECT_FALSE(fs::exists(tmp / "b.txt"));
+  EXPECT_EQ(gd::test::list_files(tmp.path()), std::vector<std::string>{"a.txt"});
+}
+
+TEST(AtomicPath, VideoPartialKeepsTheExtension) {
+  TempDir tmp;
+  gd::AtomicPath p(tmp / "clip.avi", gd::AtomicPath::Kind::File, true);
+  EXPECT_EQ(p.partial().filename(), "clip.partial.avi");
+}
+
+TEST(AtomicPath, DirectoryReplacesOldOutputOnlyOnCommit) {
+  TempDir tmp;
+  fs::create_directory(tmp / "out");
+  std::ofstream(tmp / "out/old.csv") << "old";
+  {
+    gd::AtomicPath d(tmp / "out/", gd::AtomicPath::Kind::Directory);
+    std::ofstream(d.partial() / "new.csv") << "new";
+    EXPECT_TRUE(fs::exists(tmp / "out/old.csv"));  // still the old result while working
+  }
+  EXPECT_TRUE(fs::exists(tmp / "out/old.csv"));  // failed run: old result untouched
+  {
+    gd::AtomicPath d(tmp / "out", gd::AtomicPath::Kind::Directory);
+    std::ofstream(d.partial() / "new.csv") << "new";
+    d.commit();
+  }
+  EXPECT_EQ(gd::test::list_files(tmp / "out"), std::vector<std::string>{"new.csv"});
+}
+
+TEST(AtomicPath, MissingOutputFolderIsAnError) {
+  TempDir tmp;
+  EXPECT_THROW(gd::AtomicPath(tmp / "no/such/dir/x.h5"), std::exception);
+}
+
+// A writer process killed (SIGKILL, no unwinding) halfway leaves no file under the final name.
+TEST(AtomicPath, KilledWriterLeavesNoFinalFile) {
+  TempDir tmp;
+  const fs::path ready = tmp / "ready";
+  for (const char* name : {"field.h5", "table.csv"}) {
+    const fs::path out = tmp / name;
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      gd::Provenance prov;
+      prov.tool = "test";
+      if (std::string(name).ends_with(".h5")) {
+        gd::H5Writer w(out, prov);
+        std::vector<double> v(1000, 1.0);
+        w.write("a", v, "m");
+        std::ofstream(ready) << 1;
+        ::pause();
+      } else {
+        gd::CsvWriter w(out, prov, {"a_m"});
+        w.row({1.0});
+        std::ofstream(ready) << 1;
+        ::pause();
+      }
+      ::_exit(0);
+    }
+    for (int i = 0; i < 500 && !fs::exists(ready); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    ASSERT_TRUE(fs::exists(ready));
+    ::kill(pid, SIGKILL);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    EXPECT_FALSE(fs::exists(out)) << name;
+    fs::remove(ready);
+  }
+}
+
+}  // namespace

@@ -1,0 +1,76 @@
+#include "core/calibration.hpp"
+
+#include <fstream>
+
+#include <CLI/CLI.hpp>
+
+#include "core/error.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace {
+
+using gd::test::TempDir;
+
+TEST(Calibration, ImageToMillimetresBothYDirections) {
+  gd::Calibration c;
+  c.mm_per_px = 0.5;
+  c.fps = 50;
+  c.origin_px = {10, 100};
+  EXPECT_EQ(c.to_mm({30, 60}), cv::Point2d(10, -20));
+  c.y_up = true;
+  EXPECT_EQ(c.to_mm({30, 60}), cv::Point2d(10, 20));
+  // 2 px/frame down in the image at 50 Hz and 0.5 mm/px = 50 mm/s downwards, i.e. -50 with y up.
+  EXPECT_EQ(c.velocity_mm_s({1, 2}), cv::Point2d(25, -50));
+  EXPECT_DOUBLE_EQ(c.time_s(25), 0.5);
+}
+
+TEST(Calibration, UnknownScaleGivesNaN) {
+  gd::Calibration c;
+  EXPECT_TRUE(std::isnan(c.to_mm({1, 1}).x));
+  EXPECT_TRUE(std::isnan(c.time_s(3)));
+}
+
+TEST(Calibration, TomlFileAndFlagOverrides) {
+  TempDir tmp;
+  std::ofstream(tmp / "cal.toml")
+      << "[calibration]\nmm_per_px = 0.39\nfps = 50\norigin_px = [0, 1024]\n"
+         "y_direction = \"up\"\n";
+  const auto c = gd::Calibration::from_toml((tmp / "cal.toml").string());
+  EXPECT_DOUBLE_EQ(c.mm_per_px, 0.39);
+  EXPECT_TRUE(c.y_up);
+  EXPECT_EQ(c.origin_px, cv::Point2d(0, 1024));
+
+  CLI::App app;
+  gd::CalibrationOptions opt;
+  opt.add_to(app);
+  const std::string file = (tmp / "cal.toml").string();
+  std::vector<std::string> args{"--fps", "130", "--calibration", file};
+  std::reverse(args.begin(), args.end());
+  app.parse(args);
+  const auto r = opt.resolve();
+  EXPECT_DOUBLE_EQ(r.fps, 130);
+  EXPECT_DOUBLE_EQ(r.mm_per_px, 0.39);
+}
+
+TEST(Calibration, BadFilesNameTheKey) {
+  TempDir tmp;
+  std::ofstream(tmp / "a.toml") << "mm_per_px = 0.3\nframerate = 50\n";
+  try {
+    gd::Calibration::from_toml((tmp / "a.toml").string());
+    FAIL();
+  } catch (const gd::Error& e) {
+    EXPECT_NE(e.where().find("framerate"), std::string::npos);
+    EXPECT_NE(e.reason().find("unknown key"), std::string::npos);
+  }
+  std::ofstream(tmp / "b.toml") << "mm_per_px = -1\n";
+  EXPECT_THROW(gd::Calibration::from_toml((tmp / "b.toml").string()), gd::Error);
+  std::ofstream(tmp / "c.toml") << "mm_per_px = = 3\n";
+  try {
+    gd::Calibration::from_toml((tmp / "c.toml").string());
+    FAIL();
+  } catch (const gd::Error& e) {
+    EXPECT_NE(e.reason().find("line 1"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace

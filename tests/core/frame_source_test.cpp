@@ -1,0 +1,172 @@
+// Every FrameSource kind reads a generated clip back frame-identical (lossless containers) or
+// within a stated tolerance (MJPG).
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "core/frame_sink.hpp"
+#include "core/frame_source.hpp"
+#include "core/synthetic_particles.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace {
+
+using gd::test::TempDir;
+
+std::vector<cv::Mat> clip(int depth, int n = 6, cv::Size size = {96, 64}) {
+  gd::ParticleImageParams p;
+  p.size = size;
+  p.depth = depth;
+  p.seed = 7;
+  return gd::make_particle_clip(
+      p, [](cv::Point2d) { return cv::Point2d(1.3, -0.7); }, n);
+}
+
+void write_all(const std::filesystem::path& out, const std::vector<cv::Mat>& frames,
+               gd::FrameSinkOptions opt = {}) {
+  auto sink = gd::create_frame_sink(out, opt);
+  for (const auto& f : frames) sink->write(f);
+  sink->commit();
+}
+
+double max_abs_diff(const cv::Mat& a, const cv::Mat& b) {
+  double m = 0;
+  cv::minMaxLoc(cv::abs(a - b), nullptr, &m);
+  cv::Mat d;
+  cv::absdiff(a, b, d);
+  cv::minMaxLoc(d, nullptr, &m);
+  return m;
+}
+
+void expect_identical(gd::FrameSource& src, const std::vector<cv::Mat>& frames) {
+  long n = 0;
+  while (auto f = src.next()) {
+    ASSERT_LT(n, static_cast<long>(frames.size()));
+    EXPECT_EQ(f->index, n);
+    EXPECT_EQ(f->image.type(), frames[n].type());
+    EXPECT_EQ(max_abs_diff(f->image, frames[n]), 0.0) << "frame " << n;
+    ++n;
+  }
+  EXPECT_EQ(n, static_cast<long>(frames.size()));
+}
+
+TEST(FrameSource, PngSequenceFolderIsIdentical8And16Bit) {
+  for (int depth : {CV_8U, CV_16U}) {
+    TempDir tmp;
+    const auto frames = clip(depth);
+    write_all(tmp / "seq", frames);
+    auto src = gd::open_frames((tmp / "seq").string(), {25.0});
+    EXPECT_EQ(src->size(), 6);
+    EXPECT_EQ(src->depth(), depth);
+    EXPECT_EQ(src->frame_size(), cv::Size(96, 64));
+    expect_identical(*src, frames);
+  }
+}
+
+TEST(FrameSource, PrintfPatternAndGlobSelectTheSameSequence) {
+  TempDir tmp;
+  const auto frames = clip(CV_8U);
+  write_all(tmp / "seq", frames);
+  auto a = gd::open_frames((tmp / "seq/frame_%05d.png").string());
+  auto b = gd::open_frames((tmp / "seq/frame_*.png").string());
+  expect_identical(*a, frames);
+  expect_identical(*b, frames);
+}
+
+TEST(FrameSource, NaturalSortOrdersNumbersByValue) {
+  TempDir tmp;
+  const auto frames = clip(CV_8U, 12);
+  // Unpadded names: lexical order would put img10 before img2.
+  for (int i = 0; i < 12; ++i)
+    cv::imwrite((tmp / ("img" + std::to_string(i) + ".png")).string(), frames[i]);
+  auto src = gd::open_frames(tmp.path().string());
+  expect_identical(*src, frames);
+  EXPECT_TRUE(gd::natural_less("a2.png", "a10.png"));
+  EXPECT_FALSE(gd::natural_less("a10.png", "a2.png"));
+  EXPECT_TRUE(gd::natural_less("run1_f9", "run2_f1"));
+}
+
+TEST(FrameSource, TiffStackIsIdentical8And16Bit) {
+  for (int depth : {CV_8U, CV_16U}) {
+    TempDir tmp;
+    const auto frames = clip(depth);
+    write_all(tmp / "stack.tif", frames);
+    auto src = gd::open_frames((tmp / "stack.tif").string());
+    EXPECT_EQ(src->size(), 6);
+    EXPECT_TRUE(src->random_access());
+    expect_identical(*src, frames);
+    EXPECT_EQ(max_abs_diff(src->at(4).image, frames[4]), 0.0);
+  }
+}
+
+TEST(FrameSource, Ffv1VideoIsIdenticalWithTimesAndRandomAccess) {
+  TempDir tmp;
+  const auto frames = clip(CV_8U, 8);
+  write_all(tmp / "clip.avi", frames, {50.0, "ffv1"});
+  auto src = gd::open_frames((tmp / "clip.avi").string());
+  EXPECT_EQ(src->size(), 8);
+  EXPECT_DOUBLE_EQ(src->fps(), 50.0);
+  expect_identical(*src, frames);
+  ASSERT_TRUE(src->random_access());
+  const gd::Frame f5 = src->at(5);
+  EXPECT_EQ(f5.index, 5);
+  EXPECT_NEAR(f5.time_s, 0.1, 1e-12);
+  EXPECT_EQ(max_abs_diff(f5.image, frames[5]), 0.0);
+  EXPECT_EQ(max_abs_diff(src->at(2).image, frames[2]), 0.0);  // seeking backwards
+}
+
+TEST(FrameSource, MjpgVideoWithinStatedTolerance) {
+  // MJPG is lossy: at quality 95, a mean absolute error under 1.5 counts and a 99th-percentile
+  // error under 12 counts on sharp 2.5 px particles (measured ~0.7 and ~6).
+  TempDir tmp;
+  const auto frames = clip(CV_8U, 5, {128, 96});
+  write_all(tmp / "clip.avi", frames, {50.0, "mjpg", 95});
+  auto src = gd::open_frames((tmp / "clip.avi").string());
+  long n = 0;
+  while (auto f = src->next()) {
+    cv::Mat d;
+    cv::absdiff(f->image, frames[n], d);
+    EXPECT_LT(cv::mean(d)[0], 1.5) << "frame " << n;
+    std::vector<uchar> v(d.begin<uchar>(), d.end<uchar>());
+    std::nth_element(v.begin(), v.begin() + v.size() * 99 / 100, v.end());
+    EXPECT_LE(v[v.size() * 99 / 100], 12) << "frame " << n;
+    ++n;
+  }
+  EXPECT_EQ(n, 5);
+}
+
+TEST(FrameSource, ColourImagesBecomeGrey) {
+  TempDir tmp;
+  cv::Mat bgr(20, 30, CV_8UC3, cv::Scalar(10, 100, 200));
+  cv::imwrite((tmp / "c.png").string(), bgr);
+  auto src = gd::open_frames((tmp / "c.png").string());
+  const auto f = src->next();
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->image.type(), CV_8UC1);
+  // ITU-R 601 luma: 0.299 R + 0.587 G + 0.114 B.
+  EXPECT_NEAR(f->image.at<uchar>(3, 3), 0.299 * 200 + 0.587 * 100 + 0.114 * 10, 1.0);
+}
+
+TEST(FrameSource, ExplicitListReadsAsOneSequence) {
+  TempDir tmp;
+  const auto frames = clip(CV_8U, 2);
+  cv::imwrite((tmp / "B.png").string(), frames[1]);
+  cv::imwrite((tmp / "A.png").string(), frames[0]);
+  auto src =
+      gd::open_frames(std::vector<std::string>{(tmp / "A.png").string(), (tmp / "B.png").string()});
+  expect_identical(*src, frames);  // given order, not sorted
+}
+
+TEST(FrameSource, RandomAccessMatchesSequentialForEveryKind) {
+  TempDir tmp;
+  const auto frames = clip(CV_8U, 7);
+  write_all(tmp / "seq", frames);
+  write_all(tmp / "s.tif", frames);
+  write_all(tmp / "v.mkv", frames, {30.0, "ffv1"});
+  for (const char* name : {"seq", "s.tif", "v.mkv"}) {
+    auto src = gd::open_frames((tmp / name).string());
+    for (long i : {6L, 0L, 3L})
+      EXPECT_EQ(max_abs_diff(src->at(i).image, frames[i]), 0.0) << name << " " << i;
+  }
+}
+
+}  // namespace

@@ -1,0 +1,81 @@
+#include "tests/support/test_support.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+namespace gd::test {
+
+namespace fs = std::filesystem;
+
+fs::path source_dir() {
+  return GD_SOURCE_DIR;
+}
+
+fs::path shared_dir() {
+  if (const char* env = std::getenv("GD_SHARED_DIR"); env && *env) return env;
+  return fs::weakly_canonical(source_dir() / ".." / "shared");
+}
+
+fs::path real_data(const std::string& relative) {
+  const fs::path p = shared_dir() / "real" / relative;
+  return fs::exists(p) ? p : fs::path();
+}
+
+fs::path tool(const std::string& name) {
+  return fs::path(GD_BIN_DIR) / name;
+}
+
+TempDir::TempDir() {
+  std::random_device rd;
+  const fs::path base = fs::temp_directory_path();
+  for (int i = 0; i < 100; ++i) {
+    fs::path p = base / ("gd-test-" + std::to_string(::getpid()) + "-" + std::to_string(rd()));
+    if (fs::create_directory(p)) {
+      path_ = p;
+      return;
+    }
+  }
+  throw std::runtime_error("cannot create a temporary folder");
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  fs::remove_all(path_, ec);
+}
+
+namespace {
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+}  // namespace
+
+RunResult run(const std::string& command_line) {
+  TempDir tmp;
+  const std::string cmd =
+      "(" + command_line + ") >" + (tmp / "out").string() + " 2>" + (tmp / "err").string();
+  const int status = std::system(cmd.c_str());
+  RunResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = slurp(tmp / "out");
+  r.err = slurp(tmp / "err");
+  return r;
+}
+
+std::vector<std::string> list_files(const fs::path& dir) {
+  std::vector<std::string> v;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    v.push_back(fs::relative(e.path(), dir).string());
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+}  // namespace gd::test

@@ -1,0 +1,51 @@
+#pragma once
+// Shared helpers for the test suites: where the sources and ../shared live, temporary
+// folders, and running the CLIs as a user would.
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace gd::test {
+
+std::filesystem::path source_dir();
+// ../shared next to the checkout, or $GD_SHARED_DIR.
+std::filesystem::path shared_dir();
+// A path under ../shared/real; empty when the folder is absent.
+std::filesystem::path real_data(const std::string& relative);
+// A built program under build/bin.
+std::filesystem::path tool(const std::string& name);
+
+// A fresh folder, removed with everything in it when the object goes.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+// Runs a shell command line, capturing stdout and stderr separately.
+RunResult run(const std::string& command_line);
+
+// Lists every file under `dir` (for "nothing partial left behind" checks).
+std::vector<std::string> list_files(const std::filesystem::path& dir);
+
+}  // namespace gd::test
+
+// Skips the current test with a clear message when a ../shared/real dataset is absent.
+#define GD_REQUIRE_REAL(var, relative)                               \
+  const std::filesystem::path var = ::gd::test::real_data(relative); \
+  if (var.empty())                                                   \
+  GTEST_SKIP() << "real data absent: ../shared/real/" << (relative)  \
+               << " (set GD_SHARED_DIR to the shared folder to run this test)"
