@@ -1,6 +1,12 @@
-# particle image velocimetry (MATPIV multipass)
-add_library(gd_piv INTERFACE)
-target_link_libraries(gd_piv INTERFACE gd_core)
+# Particle image velocimetry: MATPIV 1.6.1 'multin' multipass on FFTW3, with window
+# deformation, filters, masks, sequences and their outputs (DESIGN.md, PIV).
+pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
+
+add_library(gd_piv
+  correlation_peak.cpp fft_correlator.cpp field_average.cpp field_output.cpp field_render.cpp
+  field_resample.cpp image_deform.cpp multipass.cpp nan_fill.cpp pair_stream.cpp piv_job.cpp
+  piv_mask.cpp vector_field.cpp vector_filters.cpp window_grid.cpp)
+target_link_libraries(gd_piv PUBLIC gd_core PRIVATE PkgConfig::FFTW3F)
 
 add_executable(piv app/piv_main.cpp)
 target_link_libraries(piv PRIVATE gd_piv)

@@ -1,11 +1,182 @@
-// `piv`: particle image velocimetry (MATPIV multipass)
+// `piv`: particle image velocimetry on an image pair or on footage — MATPIV 1.6.1 'multin'
+// multipass by default (DESIGN.md, PIV), window deformation on request.
+#include <iostream>
+#include <sstream>
+
+#include "core/calibration.hpp"
 #include "core/cli.hpp"
 #include "core/error.hpp"
+#include "piv/piv_job.hpp"
+
+namespace {
+
+std::vector<int> parse_windows(const std::string& text) {
+  std::vector<int> w;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    std::size_t used = 0;
+    int v = 0;
+    try {
+      v = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size())
+      throw gd::UsageError("--windows: expected window sizes like 64,64,32,32, got '" + text + "'");
+    if (v < 8) throw gd::UsageError("--windows: windows must be at least 8 px, got " + item);
+    w.push_back(v);
+  }
+  if (w.empty()) throw gd::UsageError("--windows: give at least one window size");
+  return w;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"piv: particle image velocimetry (MATPIV multipass)"};
+  CLI::App app{
+      "piv: particle image velocimetry. MATPIV 1.6.1 'multin' multipass by default (windows "
+      "64,64,32,32 px, 50 % overlap, integer window offset, 3-point Gaussian subpixel peak); "
+      "--deform for symmetric window deformation."};
   gd::CommonOptions common;
-  gd::add_common_options(app, common, "piv A.png B.png -o field.h5");
-  return gd::run_cli("piv", app, argc, argv,
-                     [] { throw gd::Error("piv", "not implemented yet in this build"); });
+  gd::add_common_options(
+      app, common,
+      "piv A.png B.png -o field.h5\n"
+      "  piv video.avi --stride 5 --average 3 --scale 0.39 --fps 50 -o out.h5 --plot out.png\n"
+      "  piv frames/ --windows 128,64,64 --deform --mask mask.png --csv field.csv");
+  gd::CalibrationOptions calib;
+  calib.add_to(app);
+  gd::piv::PivJob job;
+  std::string windows = "64,64,32,32", correlation = "linear", subpixel = "gaussian",
+              interp = "bspline", csv;
+  bool no_replace = false, matpiv_peak = false;
+  app.add_option("input", job.inputs,
+                 "two images (A B), or one video, image folder, pattern, glob or TIFF stack")
+      ->required();
+  app.add_option("-o,--output", job.outputs, "vector fields: .h5 (HDF5) or .csv; repeatable");
+  app.add_option("--csv", csv, "also write the vectors as CSV");
+  app.add_option("--plot", job.plot, "PNG: speed colour-coded with arrows over the frame");
+  app.add_option("--plot-field", job.plot_field, "which output field the PNG shows (0 = first)")
+      ->capture_default_str();
+  app.add_option("--overlay", job.overlay, "overlay video of every field (.avi FFV1, .mp4)");
+  app.add_option("--speed-max", job.speed_max,
+                 "top of the colour scale for --plot/--overlay (default: automatic)");
+  auto* g_piv = "Correlation";
+  app.add_option("--windows", windows, "window size per pass [px]; one number = one pass")
+      ->capture_default_str()
+      ->group(g_piv);
+  app.add_option("--overlap", job.settings.overlap, "window overlap, 0 <= overlap < 1")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            double v = -1;
+            try {
+              v = std::stod(text);
+            } catch (const std::exception&) {
+            }
+            return v >= 0.0 && v < 1.0 ? std::string()
+                                       : "must be at least 0 and below 1, got " + text;
+          },
+          "0..<1"))
+      ->capture_default_str()
+      ->group(g_piv);
+  app.add_flag("--deform", job.settings.deform,
+               "symmetric window deformation between passes instead of MATPIV's integer offset")
+      ->group(g_piv);
+  app.add_option("--deform-interp", interp, "image interpolation for --deform")
+      ->check(CLI::IsMember({"bspline", "bilinear"}))
+      ->capture_default_str()
+      ->group(g_piv);
+  app.add_option("--correlation", correlation, "zero-padded linear, or circular")
+      ->check(CLI::IsMember({"linear", "circular"}))
+      ->capture_default_str()
+      ->group(g_piv);
+  app.add_option("--subpixel", subpixel, "3-point peak fit in x and y")
+      ->check(CLI::IsMember({"gaussian", "parabolic", "centroid"}))
+      ->capture_default_str()
+      ->group(g_piv);
+  app.add_flag("--no-weight-correction", matpiv_peak,
+               "fit the subpixel peak on the raw zero-padded correlation, exactly as MATPIV "
+               "(biased towards zero by ~2σ²/N)")
+      ->group(g_piv);
+  auto* g_filt = "Validation (0 switches a test off)";
+  auto& post = job.settings.post;
+  app.add_option("--snr", post.snr, "reject SNR below (MATPIV snrfilt)")
+      ->capture_default_str()
+      ->group(g_filt);
+  app.add_option("--peak", post.peak, "reject correlation peaks below (MATPIV peakfilt)")
+      ->capture_default_str()
+      ->group(g_filt);
+  app.add_option("--global", post.global, "reject outside mean ± k·σ (MATPIV globfilt)")
+      ->capture_default_str()
+      ->group(g_filt);
+  app.add_option("--local-median", post.local_median,
+                 "reject beyond the 3x3 median ± k·σ (MATPIV localfilt)")
+      ->capture_default_str()
+      ->group(g_filt);
+  app.add_option("--norm-median", post.normalized_median,
+                 "normalised median test threshold (Westerweel & Scarano 2005)")
+      ->capture_default_str()
+      ->group(g_filt);
+  app.add_option("--norm-median-eps", post.nm_epsilon, "its noise level ε [px]")
+      ->capture_default_str()
+      ->group(g_filt);
+  app.add_flag("--no-replace", no_replace,
+               "leave rejected vectors as failed (NaN) instead of interpolating them")
+      ->group(g_filt);
+  auto* g_where = "Masks";
+  app.add_option("--mask", job.mask_file, "mask image, frame-sized: non-zero pixels excluded")
+      ->group(g_where);
+  app.add_option("--mask-polygon", job.mask_polygons,
+                 "polygon 'x1,y1;x2,y2;...' [px] whose inside is excluded; repeatable")
+      ->group(g_where);
+  app.add_option("--roi", job.roi, "analyse only x,y,w,h [px]")->group(g_where);
+  auto* g_seq = "Sequences";
+  app.add_option("--gap", job.selection.gap, "pair each taken frame with the one N taken later")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str()
+      ->group(g_seq);
+  app.add_option("--stride", job.selection.stride,
+                 "take every N-th frame (phase-lock with the vibration)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str()
+      ->group(g_seq);
+  app.add_option("--average", job.average, "average N consecutive fields into one")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str()
+      ->group(g_seq);
+  app.add_option("--first", job.selection.first, "first frame index")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str()
+      ->group(g_seq);
+  app.add_option("--pairs", job.selection.max_pairs, "stop after N pairs")
+      ->check(CLI::PositiveNumber)
+      ->group(g_seq);
+  app.add_option("--threads", job.settings.threads, "worker threads (default: all cores)")
+      ->check(CLI::PositiveNumber)
+      ->group(g_piv);
+
+  return gd::run_cli("piv", app, argc, argv, [&] {
+    job.settings.windows = parse_windows(windows);
+    job.settings.correlation = correlation == "circular" ? gd::piv::CorrelationMode::Circular
+                                                         : gd::piv::CorrelationMode::Linear;
+    job.settings.subpixel = subpixel == "parabolic"  ? gd::piv::SubpixelMethod::Parabolic
+                            : subpixel == "centroid" ? gd::piv::SubpixelMethod::Centroid
+                                                     : gd::piv::SubpixelMethod::Gaussian;
+    job.settings.deform_interpolation = interp == "bilinear" ? gd::piv::ImageInterpolation::Bilinear
+                                                             : gd::piv::ImageInterpolation::BSpline;
+    job.settings.overlap_weight_correction = !matpiv_peak;
+    job.settings.post.replace = !no_replace;
+    if (!csv.empty()) job.outputs.push_back(csv);
+    job.quiet = common.quiet;
+    job.calibration = calib.resolve();
+    const auto sum = gd::piv::run_piv_job(job, gd::Provenance::for_tool("piv", argc, argv));
+    if (!common.quiet) {
+      const double n = static_cast<double>(sum.valid + sum.replaced + sum.masked + sum.failed);
+      std::cerr << "piv: " << sum.fields << " field(s) of " << sum.nx << "x" << sum.ny
+                << " vectors from " << sum.pairs << " pair(s) in " << sum.seconds << " s; valid "
+                << 100.0 * sum.valid / n << " %, replaced " << 100.0 * sum.replaced / n
+                << " %, masked " << 100.0 * sum.masked / n << " %, failed "
+                << 100.0 * sum.failed / n << " %\n";
+    }
+  });
 }

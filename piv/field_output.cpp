@@ -1,0 +1,130 @@
+#include "piv/field_output.hpp"
+
+#include <cstdint>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/csv_writer.hpp"
+#include "core/error.hpp"
+#include "core/h5_file.hpp"
+
+namespace gd::piv {
+
+namespace {
+
+std::vector<double> calibrated_velocity(const VectorField& f, bool x_component) {
+  std::vector<double> out(f.size());
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    const cv::Point2d w = f.calibration.velocity_mm_s({f.u[k], f.v[k]});
+    out[k] = x_component ? w.x : w.y;
+  }
+  return out;
+}
+
+}  // namespace
+
+struct FieldH5Output::Impl {
+  H5Writer h5;
+  std::vector<double> x, y;
+  H5Appender frame_a, frame_b, t, u, v, u_mm, v_mm, snr, peak, flag;
+  Impl(const std::filesystem::path& path, const Provenance& prov, const VectorField& f)
+      : h5(path, prov),
+        x(f.x),
+        y(f.y),
+        frame_a(h5.appender<std::int64_t>("frame_a", {}, "frame")),
+        frame_b(h5.appender<std::int64_t>("frame_b", {}, "frame")),
+        t(h5.appender<double>("t", {}, "s")),
+        u(h5.appender<double>("u", grid(f), "px/frame")),
+        v(h5.appender<double>("v", grid(f), "px/frame")),
+        u_mm(h5.appender<double>("u_mm_s", grid(f), "mm/s")),
+        v_mm(h5.appender<double>("v_mm_s", grid(f), "mm/s")),
+        snr(h5.appender<double>("snr", grid(f), "1")),
+        peak(h5.appender<double>("peak", grid(f), "1")),
+        flag(h5.appender<std::uint8_t>("flag", grid(f), "1")) {}
+  static H5Dims grid(const VectorField& f) {
+    return {static_cast<unsigned long long>(f.ny()), static_cast<unsigned long long>(f.nx())};
+  }
+};
+
+FieldH5Output::FieldH5Output(const std::filesystem::path& path, const Provenance& prov,
+                             const VectorField& first, const nlohmann::json& settings)
+    : impl_(std::make_unique<Impl>(path, prov, first)) {
+  auto& h5 = impl_->h5;
+  h5.write("x", first.x, "px");
+  h5.write("y", first.y, "px");
+  std::vector<double> xmm(first.x.size()), ymm(first.y.size());
+  for (std::size_t i = 0; i < xmm.size(); ++i)
+    xmm[i] = first.calibration.to_mm({first.x[i], first.y.empty() ? 0.0 : first.y[0]}).x;
+  for (std::size_t j = 0; j < ymm.size(); ++j)
+    ymm[j] = first.calibration.to_mm({first.x.empty() ? 0.0 : first.x[0], first.y[j]}).y;
+  h5.write("x_mm", xmm, "mm");
+  h5.write("y_mm", ymm, "mm");
+  h5.attribute("/", "piv_settings", settings.dump());
+  h5.attribute("/", "frame_separation", first.frame_separation);
+  h5.attribute("/", "coordinates",
+               "x, y: image pixels, origin top-left, x right, y down, pixel centres at integer "
+               "coordinates; u, v: displacement per source frame (+v downwards)");
+  h5.attribute("flag", "legend", flag_legend());
+}
+
+FieldH5Output::~FieldH5Output() = default;
+
+void FieldH5Output::append(const VectorField& f) {
+  auto& m = *impl_;
+  if (f.x != m.x || f.y != m.y) throw Error(m.h5.path().string(), "field grid changed");
+  const std::int64_t fa = f.frame_a, fb = f.frame_b;
+  const double t = f.time_s();
+  m.frame_a.append(std::span<const std::int64_t>(&fa, 1));
+  m.frame_b.append(std::span<const std::int64_t>(&fb, 1));
+  m.t.append(std::span<const double>(&t, 1));
+  m.u.append(std::span<const double>(f.u));
+  m.v.append(std::span<const double>(f.v));
+  const auto umm = calibrated_velocity(f, true), vmm = calibrated_velocity(f, false);
+  m.u_mm.append(std::span<const double>(umm));
+  m.v_mm.append(std::span<const double>(vmm));
+  m.snr.append(std::span<const double>(f.snr));
+  m.peak.append(std::span<const double>(f.peak));
+  std::vector<std::uint8_t> fl(f.size());
+  for (std::size_t k = 0; k < f.size(); ++k) fl[k] = static_cast<std::uint8_t>(f.flag[k]);
+  m.flag.append(std::span<const std::uint8_t>(fl));
+  ++fields_;
+}
+
+void FieldH5Output::commit() {
+  if (fields_ == 0) throw Error(impl_->h5.path().string(), "no vector field to write");
+  impl_->h5.commit();
+}
+
+struct FieldCsvOutput::Impl {
+  CsvWriter csv;
+  long rows = 0;
+  Impl(const std::filesystem::path& path, const Provenance& prov)
+      : csv(path, prov,
+            {"frame", "t_s", "x_px", "y_px", "u_px", "v_px", "x_mm", "y_mm", "u_mm_s", "v_mm_s",
+             "snr", "peak", "flag"}) {}
+};
+
+FieldCsvOutput::FieldCsvOutput(const std::filesystem::path& path, const Provenance& prov)
+    : impl_(std::make_unique<Impl>(path, prov)) {}
+FieldCsvOutput::~FieldCsvOutput() = default;
+
+void FieldCsvOutput::append(const VectorField& f) {
+  const double t = f.time_s();
+  for (int j = 0; j < f.ny(); ++j)
+    for (int i = 0; i < f.nx(); ++i) {
+      const std::size_t k = f.index(i, j);
+      const cv::Point2d mm = f.calibration.to_mm({f.x[i], f.y[j]});
+      const cv::Point2d w = f.calibration.velocity_mm_s({f.u[k], f.v[k]});
+      impl_->csv.row({static_cast<double>(f.frame_a), t, f.x[i], f.y[j], f.u[k], f.v[k], mm.x, mm.y,
+                      w.x, w.y, f.snr[k], f.peak[k], static_cast<double>(f.flag[k])});
+      ++impl_->rows;
+    }
+}
+
+void FieldCsvOutput::commit() {
+  if (impl_->rows == 0) throw Error("csv", "no vectors to write");
+  impl_->csv.commit();
+}
+
+}  // namespace gd::piv

@@ -1,0 +1,47 @@
+#pragma once
+// Writers for a stream of vector fields, one field appended at a time (a video's fields are
+// never all held). Layouts are documented in the README's `piv` section.
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "core/provenance.hpp"
+#include "piv/vector_field.hpp"
+
+namespace gd::piv {
+
+// HDF5: /x (nx) and /y (ny) [px], /x_mm, /y_mm [mm]; per field /frame_a, /frame_b, /t [s];
+// per field and vector (nt, ny, nx): /u, /v [px/frame], /u_mm_s, /v_mm_s [mm/s], /snr, /peak,
+// /flag (uint8). Root attributes: provenance, piv_settings (JSON), frame_separation.
+class FieldH5Output {
+ public:
+  FieldH5Output(const std::filesystem::path& path, const Provenance& provenance,
+                const VectorField& first, const nlohmann::json& settings);
+  ~FieldH5Output();
+  void append(const VectorField& f);
+  void commit();
+  long fields() const { return fields_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  long fields_ = 0;
+};
+
+// CSV: one row per vector and field: frame, t_s, x_px, y_px, u_px, v_px, x_mm, y_mm, u_mm_s,
+// v_mm_s, snr, peak, flag (u_px, v_px in px per frame).
+class FieldCsvOutput {
+ public:
+  FieldCsvOutput(const std::filesystem::path& path, const Provenance& provenance);
+  ~FieldCsvOutput();
+  void append(const VectorField& f);
+  void commit();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace gd::piv

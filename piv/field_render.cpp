@@ -1,0 +1,251 @@
+#include "piv/field_render.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <sstream>
+
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "core/atomic_path.hpp"
+#include "core/error.hpp"
+#include "core/gnuplot.hpp"
+
+namespace gd::piv {
+
+namespace {
+
+// Viridis, 5 stops: the same map in the pictures and in gnuplot's colour bar.
+constexpr std::array<std::array<double, 3>, 5> kStops{
+    {{68, 1, 84}, {59, 82, 139}, {33, 144, 141}, {93, 201, 99}, {253, 231, 37}}};
+
+cv::Vec3d colour_rgb(double t) {
+  t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0) * (kStops.size() - 1);
+  const int i = std::min(static_cast<int>(t), static_cast<int>(kStops.size()) - 2);
+  const double w = t - i;
+  cv::Vec3d c;
+  for (int q = 0; q < 3; ++q) c[q] = (1 - w) * kStops[i][q] + w * kStops[i + 1][q];
+  return c;
+}
+
+cv::Mat grey8(const cv::Mat& frame) {
+  if (frame.depth() == CV_8U) return frame;
+  cv::Mat g;
+  frame.convertTo(g, CV_8U, 1.0 / 257.0);
+  return g;
+}
+
+// Bilinear speed between vector centres; NaN where a corner has no value.
+double speed_at(const VectorField& f, const std::vector<double>& s, double x, double y) {
+  const int nx = f.nx(), ny = f.ny();
+  if (nx < 1 || ny < 1) return std::nan("");
+  const double sx = nx > 1 ? (f.x[nx - 1] - f.x[0]) / (nx - 1) : 1.0;
+  const double sy = ny > 1 ? (f.y[ny - 1] - f.y[0]) / (ny - 1) : 1.0;
+  const double fx = (x - f.x[0]) / sx, fy = (y - f.y[0]) / sy;
+  if (fx < -0.5 || fy < -0.5 || fx > nx - 0.5 || fy > ny - 0.5) return std::nan("");
+  const double cx = std::clamp(fx, 0.0, nx - 1.0), cy = std::clamp(fy, 0.0, ny - 1.0);
+  const int i0 = std::min(static_cast<int>(cx), std::max(0, nx - 2));
+  const int j0 = std::min(static_cast<int>(cy), std::max(0, ny - 2));
+  const double wx = nx > 1 ? cx - i0 : 0.0, wy = ny > 1 ? cy - j0 : 0.0;
+  double acc = 0, wsum = 0;
+  for (int b = 0; b < 2; ++b)
+    for (int a = 0; a < 2; ++a) {
+      const int i = std::min(i0 + a, nx - 1), j = std::min(j0 + b, ny - 1);
+      const double w = (a ? wx : 1 - wx) * (b ? wy : 1 - wy);
+      const double v = s[f.index(i, j)];
+      if (w <= 0) continue;
+      if (std::isnan(v)) return std::nan("");
+      acc += w * v;
+      wsum += w;
+    }
+  return wsum > 0 ? acc / wsum : std::nan("");
+}
+
+std::vector<double> speeds(const VectorField& f) {
+  std::vector<double> s(f.size());
+  for (std::size_t k = 0; k < f.size(); ++k) s[k] = display_speed(f, k);
+  return s;
+}
+
+}  // namespace
+
+double display_speed(const VectorField& f, std::size_t k) {
+  if (!has_value(f.flag[k])) return std::nan("");
+  if (f.calibration.has_scale() && f.calibration.has_fps()) {
+    const cv::Point2d w = f.calibration.velocity_mm_s({f.u[k], f.v[k]});
+    return std::hypot(w.x, w.y);
+  }
+  return std::hypot(f.u[k], f.v[k]);
+}
+
+const char* display_speed_unit(const VectorField& f) {
+  return f.calibration.has_scale() && f.calibration.has_fps() ? "mm/s" : "px/frame";
+}
+
+double max_display_speed(const VectorField& f) {
+  double m = 0;
+  for (std::size_t k = 0; k < f.size(); ++k)
+    if (const double s = display_speed(f, k); std::isfinite(s)) m = std::max(m, s);
+  return m;
+}
+
+cv::Mat render_overlay(const cv::Mat& frame, const VectorField& f, double vmax, bool arrows) {
+  const cv::Mat g = grey8(frame);
+  cv::Mat out(g.size(), CV_8UC3);
+  const std::vector<double> s = speeds(f);
+  const double scale = vmax > 0 ? 1.0 / vmax : 0.0;
+  constexpr double alpha = 0.55;
+  for (int y = 0; y < g.rows; ++y) {
+    const std::uint8_t* src = g.ptr<std::uint8_t>(y);
+    cv::Vec3b* dst = out.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < g.cols; ++x) {
+      const double sp = speed_at(f, s, x, y);
+      const double grey = src[x];
+      if (std::isnan(sp)) {
+        dst[x] = cv::Vec3b(src[x], src[x], src[x]);
+        continue;
+      }
+      const cv::Vec3d c = colour_rgb(sp * scale);
+      // BGR order for OpenCV.
+      for (int q = 0; q < 3; ++q)
+        dst[x][2 - q] = cv::saturate_cast<std::uint8_t>((1 - alpha) * grey + alpha * c[q]);
+    }
+  }
+  if (arrows && f.nx() > 1) {
+    // Longest arrow about 1.5 grid steps.
+    const double step = f.x[1] - f.x[0];
+    double umax = 0;
+    for (std::size_t k = 0; k < f.size(); ++k)
+      if (has_value(f.flag[k])) umax = std::max(umax, std::hypot(f.u[k], f.v[k]));
+    const double k_len = umax > 0 ? 1.5 * step / umax : 0.0;
+    const int thick = std::max(1, static_cast<int>(std::lround(g.cols / 800.0)));
+    for (int j = 0; j < f.ny(); ++j)
+      for (int i = 0; i < f.nx(); ++i) {
+        const std::size_t k = f.index(i, j);
+        if (!has_value(f.flag[k])) continue;
+        const cv::Point2d p0(f.x[i], f.y[j]), d(f.u[k] * k_len, f.v[k] * k_len);
+        const cv::Scalar col =
+            f.flag[k] == VectorFlag::Valid ? cv::Scalar(255, 255, 255) : cv::Scalar(0, 0, 255);
+        cv::arrowedLine(out, p0, p0 + d, col, thick, cv::LINE_AA, 0, 0.3);
+      }
+  }
+  return out;
+}
+
+void plot_field_png(const std::filesystem::path& png, const cv::Mat& frame, const VectorField& f,
+                    double vmax_in) {
+  const double vmax = vmax_in > 0 ? vmax_in : std::max(max_display_speed(f), 1e-12);
+  const cv::Mat full = render_overlay(frame, f, vmax, false);
+  // gnuplot reads the picture as text: keep it near 600 px on its long side.
+  const double k = std::min(1.0, 600.0 / std::max(full.cols, full.rows));
+  cv::Mat small;
+  cv::resize(full, small, cv::Size(), k, k, cv::INTER_AREA);
+  std::vector<double> ix, iy, r, gch, b;
+  for (int y = 0; y < small.rows; ++y)
+    for (int x = 0; x < small.cols; ++x) {
+      const cv::Vec3b c = small.at<cv::Vec3b>(y, x);
+      ix.push_back((x + 0.5) / k - 0.5);
+      iy.push_back((y + 0.5) / k - 0.5);
+      r.push_back(c[2]);
+      gch.push_back(c[1]);
+      b.push_back(c[0]);
+    }
+  std::vector<double> ax, ay, adx, ady, av, rx, ry, rdx, rdy;
+  const double step = f.nx() > 1 ? f.x[1] - f.x[0] : 16.0;
+  double umax = 0;
+  for (std::size_t q = 0; q < f.size(); ++q)
+    if (has_value(f.flag[q])) umax = std::max(umax, std::hypot(f.u[q], f.v[q]));
+  const double klen = umax > 0 ? 1.5 * step / umax : 0.0;
+  for (int j = 0; j < f.ny(); ++j)
+    for (int i = 0; i < f.nx(); ++i) {
+      const std::size_t q = f.index(i, j);
+      if (!has_value(f.flag[q])) continue;
+      auto& X = f.flag[q] == VectorFlag::Valid ? ax : rx;
+      auto& Y = f.flag[q] == VectorFlag::Valid ? ay : ry;
+      auto& DX = f.flag[q] == VectorFlag::Valid ? adx : rdx;
+      auto& DY = f.flag[q] == VectorFlag::Valid ? ady : rdy;
+      X.push_back(f.x[i]);
+      Y.push_back(f.y[j]);
+      DX.push_back(f.u[q] * klen);
+      DY.push_back(f.v[q] * klen);
+    }
+  const double W = frame.cols, H = frame.rows;
+  const int width = 900, height = std::clamp(static_cast<int>(900 * H / W) + 60, 300, 1400);
+  GnuplotFigure fig(width, height);
+  fig.data("img", {ix, iy, r, gch, b});
+  if (!ax.empty()) fig.data("vec", {ax, ay, adx, ady});
+  if (!rx.empty()) fig.data("rep", {rx, ry, rdx, rdy});
+  const std::vector<double> cbx{-1e9}, cby{-1e9}, cbz{0.0};
+  fig.data("cb", {cbx, cby, cbz});
+  std::ostringstream pal;
+  pal << "set palette defined (";
+  for (std::size_t q = 0; q < kStops.size(); ++q) {
+    char hex[16];
+    std::snprintf(hex, sizeof hex, "'#%02x%02x%02x'", static_cast<int>(kStops[q][0]),
+                  static_cast<int>(kStops[q][1]), static_cast<int>(kStops[q][2]));
+    pal << (q ? ", " : "") << static_cast<double>(q) / (kStops.size() - 1) << " " << hex;
+  }
+  pal << ")";
+  std::ostringstream title;
+  title << "speed [" << display_speed_unit(f) << "], frames " << f.frame_a << "-" << f.frame_b;
+  if (f.averaged > 1) title << " (" << f.averaged << " fields averaged)";
+  fig << pal.str() << "set cbrange [0:" + std::to_string(vmax) + "]"
+      << "set cblabel " + gnuplot_quote(std::string("speed [") + display_speed_unit(f) + "]")
+      << "set title " + gnuplot_quote(title.str())
+      << "set xrange [-0.5:" + std::to_string(W - 0.5) + "]"
+      << "set yrange [" + std::to_string(H - 0.5) + ":-0.5]"
+      << "set size ratio -1"
+      << "set xlabel 'x [px]'"
+      << "set ylabel 'y [px] (down)'"
+      << "set key off";
+  std::string plot =
+      "plot $img using 1:2:3:4:5 with rgbimage, $cb using 1:2:3 with points "
+      "lc palette pt 7 ps 0";
+  if (!ax.empty()) plot += ", $vec using 1:2:3:4 with vectors lc rgb 'white' lw 1.2";
+  if (!rx.empty()) plot += ", $rep using 1:2:3:4 with vectors lc rgb 'red' lw 1.2";
+  fig << plot;
+  fig.render_png(png);
+}
+
+struct OverlayVideo::Impl {
+  AtomicPath path;
+  double fps, vmax;
+  cv::VideoWriter writer;
+  cv::Size size;
+  long n = 0;
+  Impl(const std::filesystem::path& p, double rate, double v)
+      : path(p, AtomicPath::Kind::File, true), fps(rate), vmax(v) {}
+};
+
+OverlayVideo::OverlayVideo(const std::filesystem::path& path, double fps, double vmax)
+    : impl_(std::make_unique<Impl>(path, fps > 0 ? fps : 10.0, vmax)) {}
+OverlayVideo::~OverlayVideo() = default;
+
+void OverlayVideo::write(const cv::Mat& frame, const VectorField& f) {
+  auto& m = *impl_;
+  if (!(m.vmax > 0)) m.vmax = std::max(max_display_speed(f), 1e-12);
+  const cv::Mat img = render_overlay(frame, f, m.vmax);
+  if (!m.writer.isOpened()) {
+    std::string ext = m.path.final_path().extension().string();
+    for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const int fourcc = (ext == ".mp4" || ext == ".mov")
+                           ? cv::VideoWriter::fourcc('m', 'p', '4', 'v')
+                           : cv::VideoWriter::fourcc('F', 'F', 'V', '1');
+    m.writer.open(m.path.partial().string(), cv::CAP_FFMPEG, fourcc, m.fps, img.size(), true);
+    if (!m.writer.isOpened())
+      throw Error(m.path.final_path().string(), "cannot open the overlay video for writing");
+    m.size = img.size();
+  }
+  m.writer.write(img);
+  ++m.n;
+}
+
+void OverlayVideo::commit() {
+  auto& m = *impl_;
+  if (m.n == 0) throw Error(m.path.final_path().string(), "no frames to write");
+  m.writer.release();
+  m.path.commit();
+}
+
+}  // namespace gd::piv

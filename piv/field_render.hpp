@@ -1,0 +1,43 @@
+#pragma once
+// Pictures of a vector field like the seed's Fig. 1b: the frame in grey, the speed magnitude
+// colour-coded over it, arrows on top — as a PNG plot through gnuplot, or as overlay video
+// frames drawn with OpenCV.
+#include <filesystem>
+#include <memory>
+
+#include <opencv2/core/mat.hpp>
+
+#include "piv/vector_field.hpp"
+
+namespace gd::piv {
+
+// Speed in the plot's unit: mm/s when the calibration has scale and fps, else px/frame.
+double display_speed(const VectorField& f, std::size_t k);
+const char* display_speed_unit(const VectorField& f);
+// Largest displayed speed over the vectors with a value (0 if none).
+double max_display_speed(const VectorField& f);
+
+// The frame (8/16-bit grey) as BGR with the speed (bilinear between vector centres, colour
+// map over [0, vmax]) blended in where vectors have values, and arrows drawn on top.
+cv::Mat render_overlay(const cv::Mat& frame, const VectorField& f, double vmax, bool arrows = true);
+
+// PNG of one field over its frame, with axes and a speed colour bar (gnuplot, atomic).
+// vmax <= 0: the field's largest speed.
+void plot_field_png(const std::filesystem::path& png, const cv::Mat& frame, const VectorField& f,
+                    double vmax = 0.0);
+
+// Overlay video: one frame per field (FFV1 in .avi/.mkv, mp4v in .mp4), atomic.
+class OverlayVideo {
+ public:
+  // vmax <= 0: the largest speed of the first field, kept for the whole video.
+  OverlayVideo(const std::filesystem::path& path, double fps, double vmax = 0.0);
+  ~OverlayVideo();
+  void write(const cv::Mat& frame, const VectorField& f);
+  void commit();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace gd::piv

@@ -1,0 +1,155 @@
+#include "piv/piv_job.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.hpp"
+#include "core/frame_source.hpp"
+#include "core/progress.hpp"
+#include "piv/field_average.hpp"
+#include "piv/field_output.hpp"
+#include "piv/field_render.hpp"
+#include "piv/piv_mask.hpp"
+
+namespace gd::piv {
+
+namespace {
+
+std::string lower_ext(const std::string& p) {
+  std::string e = std::filesystem::path(p).extension().string();
+  for (auto& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+bool is_h5(const std::string& p) {
+  const auto e = lower_ext(p);
+  return e == ".h5" || e == ".hdf5";
+}
+
+}  // namespace
+
+void check_job(const PivJob& job) {
+  if (job.inputs.empty()) throw Error("input", "give two images or one video / sequence");
+  if (job.outputs.empty() && job.plot.empty() && job.overlay.empty())
+    throw Error("-o", "no output: give -o FILE.h5|FILE.csv, --csv, --plot or --overlay");
+  for (const auto& o : job.outputs)
+    if (!is_h5(o) && lower_ext(o) != ".csv")
+      throw Error(o, "unknown output format (use .h5 or .csv)");
+  if (!job.plot.empty() && lower_ext(job.plot) != ".png")
+    throw Error(job.plot, "the plot is written as PNG: name it .png");
+  if (job.average < 1) throw Error("--average", "must be >= 1");
+  if (job.plot_field < 0) throw Error("--plot-field", "must be >= 0");
+  validate(job.settings);
+  job.calibration.validate("calibration");
+}
+
+PivJobSummary run_piv_job(const PivJob& job, Provenance prov) {
+  const auto t0 = std::chrono::steady_clock::now();
+  check_job(job);
+  Calibration cal = job.calibration;
+  auto src = open_frames(job.inputs, {cal.fps});
+  if (!cal.has_fps() && src->fps() > 0) cal.fps = src->fps();
+  prov.calibration = cal;
+  const cv::Size size = src->frame_size();
+
+  cv::Mat mask;
+  if (!job.mask_file.empty()) mask = read_mask(job.mask_file, size);
+  for (const auto& poly : job.mask_polygons)
+    add_polygon(mask, size, parse_polygon(poly, "--mask-polygon"));
+  const cv::Rect roi = job.roi.empty() ? cv::Rect() : parse_roi(job.roi, size, "--roi");
+  const PivEngine engine(size, job.settings, mask, roi);
+  nlohmann::json settings = engine.describe();
+  settings["gap"] = job.selection.gap;
+  settings["stride"] = job.selection.stride;
+  settings["first"] = job.selection.first;
+  settings["average"] = job.average;
+  settings["mask"] = job.mask_file;
+  settings["mask_polygons"] = job.mask_polygons;
+  settings["threads"] = engine.threads();
+
+  PairStream pairs(*src, job.selection);
+  long expected = pairs.expected_pairs();
+  if (expected == 0)
+    throw Error(src->name(), "not enough frames for one pair (gap " +
+                                 std::to_string(job.selection.gap) + ", stride " +
+                                 std::to_string(job.selection.stride) + ")");
+  Progress progress("piv", expected, job.quiet, "pairs");
+
+  std::vector<std::unique_ptr<FieldH5Output>> h5;
+  std::vector<std::unique_ptr<FieldCsvOutput>> csv;
+  std::unique_ptr<OverlayVideo> video;
+  std::optional<VectorField> plot_field;
+  cv::Mat plot_frame;
+  PivJobSummary sum;
+  std::vector<VectorField> block;
+  cv::Mat block_frame;
+  const double sep = static_cast<double>(job.selection.separation());
+
+  auto emit = [&](VectorField f, const cv::Mat& frame) {
+    if (sum.fields == 0) {
+      for (const auto& o : job.outputs) {
+        if (is_h5(o))
+          h5.push_back(std::make_unique<FieldH5Output>(o, prov, f, settings));
+        else
+          csv.push_back(std::make_unique<FieldCsvOutput>(o, prov));
+      }
+      if (!job.overlay.empty())
+        video = std::make_unique<OverlayVideo>(job.overlay, cal.has_fps() ? cal.fps / sep : 10.0,
+                                               job.speed_max);
+      sum.nx = f.nx();
+      sum.ny = f.ny();
+    }
+    for (auto& w : h5) w->append(f);
+    for (auto& w : csv) w->append(f);
+    if (video) video->write(frame, f);
+    sum.valid += f.count(VectorFlag::Valid);
+    sum.replaced += f.count(VectorFlag::Replaced);
+    sum.masked += f.count(VectorFlag::Masked);
+    sum.failed += f.count(VectorFlag::Failed);
+    if (!job.plot.empty() && sum.fields == job.plot_field) {
+      plot_field = std::move(f);
+      plot_frame = frame;
+    }
+    ++sum.fields;
+  };
+
+  while (auto pair = pairs.next()) {
+    VectorField f = engine.process(pair->a.image, pair->b.image);
+    f.calibration = cal;
+    f.frame_a = pair->a.index;
+    f.frame_b = pair->b.index;
+    f.frame_separation = sep;
+    if (sep != 1.0)
+      for (std::size_t k = 0; k < f.size(); ++k) {
+        f.u[k] /= sep;
+        f.v[k] /= sep;
+      }
+    if (block.empty()) block_frame = pair->a.image;
+    block.push_back(std::move(f));
+    if (static_cast<int>(block.size()) == job.average) {
+      emit(job.average == 1 ? std::move(block.front()) : average_fields(block), block_frame);
+      block.clear();
+    }
+    ++sum.pairs;
+    progress.advance();
+  }
+  progress.finish();
+  if (sum.fields == 0)
+    throw Error(src->name(), "only " + std::to_string(sum.pairs) +
+                                 " pair(s), fewer than --average " + std::to_string(job.average));
+  if (!job.plot.empty()) {
+    if (!plot_field)
+      throw Error("--plot-field", "there are only " + std::to_string(sum.fields) + " fields");
+    plot_field_png(job.plot, plot_frame, *plot_field, job.speed_max);
+  }
+  for (auto& w : h5) w->commit();
+  for (auto& w : csv) w->commit();
+  if (video) video->commit();
+  sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return sum;
+}
+
+}  // namespace gd::piv

@@ -1,0 +1,44 @@
+#pragma once
+// One `piv` run from footage to files: frame pairs streamed from any gd::FrameSource, the
+// multipass on each pair, N-field averaging, then HDF5 / CSV / PNG / overlay video. Outputs are
+// created only once the first field exists and committed only when everything succeeded, so a
+// failure leaves nothing under the output names.
+#include <string>
+#include <vector>
+
+#include "core/calibration.hpp"
+#include "core/provenance.hpp"
+#include "piv/multipass.hpp"
+#include "piv/pair_stream.hpp"
+
+namespace gd::piv {
+
+struct PivJob {
+  std::vector<std::string> inputs;  // two images, or one video / sequence spec
+  PivSettings settings;
+  PairSelection selection;
+  int average = 1;                         // fields averaged per output field
+  std::string mask_file;                   // non-zero pixels masked
+  std::vector<std::string> mask_polygons;  // "x,y;x,y;..." interiors masked
+  std::string roi;                         // "x,y,w,h"
+  Calibration calibration;                 // fps 0: taken from the footage when it says
+  std::vector<std::string> outputs;        // .h5/.hdf5 or .csv each
+  std::string plot;                        // PNG of one field
+  int plot_field = 0;                      // which output field goes into the PNG
+  std::string overlay;                     // overlay video
+  double speed_max = 0.0;                  // colour scale of PNG and video (0: automatic)
+  bool quiet = false;
+};
+
+struct PivJobSummary {
+  long pairs = 0, fields = 0;
+  int nx = 0, ny = 0;
+  std::size_t valid = 0, replaced = 0, masked = 0, failed = 0;  // over all output fields
+  double seconds = 0;
+};
+
+// Checks what can be checked before reading any frame (output names, options); gd::Error.
+void check_job(const PivJob& job);
+PivJobSummary run_piv_job(const PivJob& job, Provenance provenance);
+
+}  // namespace gd::piv

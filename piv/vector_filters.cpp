@@ -1,0 +1,116 @@
+#include "piv/vector_filters.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gd::piv {
+
+namespace {
+
+double median_of(std::vector<double>& a) {
+  const std::size_t n = a.size(), h = n / 2;
+  std::nth_element(a.begin(), a.begin() + h, a.end());
+  if (n % 2) return a[h];
+  const double hi = a[h];
+  return 0.5 * (hi + *std::max_element(a.begin(), a.begin() + h));
+}
+
+// The present neighbours (8-neighbourhood, clipped at the grid edge) of vector (i, j).
+void neighbours(int nx, int ny, int i, int j, const std::vector<double>& u,
+                const std::vector<double>& v, std::vector<double>& nu, std::vector<double>& nv) {
+  nu.clear();
+  nv.clear();
+  for (int dj = -1; dj <= 1; ++dj)
+    for (int di = -1; di <= 1; ++di) {
+      if (!di && !dj) continue;
+      const int a = i + di, b = j + dj;
+      if (a < 0 || b < 0 || a >= nx || b >= ny) continue;
+      const std::size_t k = static_cast<std::size_t>(b) * nx + a;
+      if (std::isnan(u[k]) || std::isnan(v[k])) continue;
+      nu.push_back(u[k]);
+      nv.push_back(v[k]);
+    }
+}
+
+}  // namespace
+
+Rejects global_outliers(const std::vector<double>& u, const std::vector<double>& v, double k) {
+  Rejects r(u.size(), 0);
+  double su = 0, sv = 0, su2 = 0, sv2 = 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < u.size(); ++i) {
+    if (std::isnan(u[i]) || std::isnan(v[i])) continue;
+    su += u[i];
+    sv += v[i];
+    su2 += u[i] * u[i];
+    sv2 += v[i] * v[i];
+    ++n;
+  }
+  if (n < 2) return r;
+  const double mu = su / n, mv = sv / n;
+  const double sdu = std::sqrt(std::max(0.0, (su2 - su * mu) / (n - 1.0)));
+  const double sdv = std::sqrt(std::max(0.0, (sv2 - sv * mv) / (n - 1.0)));
+  for (std::size_t i = 0; i < u.size(); ++i) {
+    if (std::isnan(u[i]) || std::isnan(v[i])) continue;
+    r[i] = std::abs(u[i] - mu) > k * sdu || std::abs(v[i] - mv) > k * sdv;
+  }
+  return r;
+}
+
+Rejects local_median_outliers(int nx, int ny, const std::vector<double>& u,
+                              const std::vector<double>& v, double k) {
+  Rejects r(u.size(), 0);
+  std::vector<double> nu, nv;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const std::size_t c = static_cast<std::size_t>(j) * nx + i;
+      if (std::isnan(u[c]) || std::isnan(v[c])) continue;
+      neighbours(nx, ny, i, j, u, v, nu, nv);
+      const std::size_t n = nu.size();
+      if (n < 2) continue;
+      double mu = 0, mv = 0;
+      for (std::size_t q = 0; q < n; ++q) mu += nu[q], mv += nv[q];
+      mu /= n;
+      mv /= n;
+      double var = 0;
+      for (std::size_t q = 0; q < n; ++q)
+        var += (nu[q] - mu) * (nu[q] - mu) + (nv[q] - mv) * (nv[q] - mv);
+      const double sigma = std::sqrt(var / (n - 1.0));
+      const double medu = median_of(nu), medv = median_of(nv);
+      r[c] = std::abs(u[c] - medu) > k * sigma || std::abs(v[c] - medv) > k * sigma;
+    }
+  return r;
+}
+
+Rejects normalized_median_outliers(int nx, int ny, const std::vector<double>& u,
+                                   const std::vector<double>& v, double threshold, double epsilon) {
+  Rejects r(u.size(), 0);
+  std::vector<double> nu, nv;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const std::size_t c = static_cast<std::size_t>(j) * nx + i;
+      if (std::isnan(u[c]) || std::isnan(v[c])) continue;
+      neighbours(nx, ny, i, j, u, v, nu, nv);
+      if (nu.size() < 2) continue;
+      auto test = [&](std::vector<double>& a, double x0) {
+        const double m = median_of(a);
+        for (double& x : a) x = std::abs(x - m);
+        const double rm = median_of(a);
+        return std::abs(x0 - m) / (rm + epsilon) > threshold;
+      };
+      r[c] = test(nu, u[c]) || test(nv, v[c]);
+    }
+  return r;
+}
+
+std::size_t remove(const Rejects& r, std::vector<double>& u, std::vector<double>& v) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < r.size(); ++i)
+    if (r[i] && !std::isnan(u[i])) {
+      u[i] = v[i] = std::nan("");
+      ++n;
+    }
+  return n;
+}
+
+}  // namespace gd::piv

@@ -1,0 +1,231 @@
+// The `piv` command as users and scripts run it: outputs and their layout, sequences, and the
+// error contract (clear message, exit code, nothing left under an output's name).
+#include <cmath>
+#include <fstream>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "core/h5_file.hpp"
+#include "tests/piv/csv_table.hpp"
+#include "tests/piv/piv_test_helpers.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace gd::piv::test {
+namespace {
+
+using gd::test::list_files;
+using gd::test::run;
+using gd::test::TempDir;
+
+std::string piv() {
+  return gd::test::tool("piv").string();
+}
+
+void write_pair(const TempDir& dir, cv::Point2d shift, cv::Size size = {256, 192}) {
+  const DisplacementField f = [shift](cv::Point2d) { return shift; };
+  const Pair p = make_pair_images(default_particles(size, 5), f);
+  cv::imwrite((dir / "a.png").string(), p.a);
+  cv::imwrite((dir / "b.png").string(), p.b);
+}
+
+// Shell-quoted path. (Appending, not `"'" + s + "'"`: GCC 12 warns falsely on that.)
+std::string q(const std::filesystem::path& p) {
+  std::string s(1, '\'');
+  s.append(p.string());
+  s.push_back('\'');
+  return s;
+}
+
+TEST(PivCli, PairToHdf5CsvAndPlot) {
+  TempDir d;
+  write_pair(d, {2.5, -1.25});
+  const auto r =
+      run(piv() + " " + q(d / "a.png") + " " + q(d / "b.png") + " -o " + q(d / "f.h5") + " --csv " +
+          q(d / "f.csv") + " --plot " + q(d / "f.png") + " --scale 0.2 --fps 100 --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;  // --quiet
+  H5Reader h5(d / "f.h5");
+  EXPECT_EQ(h5.string_attribute("/", kAttrTool), "piv");
+  EXPECT_NE(h5.string_attribute("/", "piv_settings").find("\"windows_px\":[64,64,32,32]"),
+            std::string::npos);
+  EXPECT_DOUBLE_EQ(h5.number_attribute("/", kAttrMmPerPx), 0.2);
+  // 256x192 with 32 px windows at 16 px steps: 15 x 11 vectors, one field.
+  EXPECT_EQ(h5.dims("x"), (H5Dims{15}));
+  EXPECT_EQ(h5.dims("y"), (H5Dims{11}));
+  for (const char* name : {"u", "v", "u_mm_s", "v_mm_s", "snr", "peak", "flag"})
+    EXPECT_EQ(h5.dims(name), (H5Dims{1, 11, 15})) << name;
+  EXPECT_EQ(h5.dims("frame_a"), (H5Dims{1}));
+  EXPECT_EQ(h5.string_attribute("u", "units"), "px/frame");
+  EXPECT_EQ(h5.string_attribute("u_mm_s", "units"), "mm/s");
+  EXPECT_TRUE(h5.has_attribute("flag", "legend"));
+  const auto x = h5.read<double>("x"), u = h5.read<double>("u"), umm = h5.read<double>("u_mm_s");
+  const auto flag = h5.read<int>("flag");
+  EXPECT_DOUBLE_EQ(x[0], 15.5);
+  std::vector<double> uv;
+  for (std::size_t k = 0; k < u.size(); ++k)
+    if (flag[k] == 0) {
+      uv.push_back(u[k]);
+      EXPECT_NEAR(umm[k], u[k] * 0.2 * 100, 1e-9);
+    }
+  EXPECT_GT(uv.size(), 0.9 * u.size());
+  EXPECT_NEAR(median(uv), 2.5, 0.02);
+
+  const Table csv = read_csv((d / "f.csv").string());
+  EXPECT_EQ(csv.names,
+            (std::vector<std::string>{"frame", "t_s", "x_px", "y_px", "u_px", "v_px", "x_mm",
+                                      "y_mm", "u_mm_s", "v_mm_s", "snr", "peak", "flag"}));
+  ASSERT_EQ(csv.rows.size(), 165u);
+  EXPECT_DOUBLE_EQ(csv.rows[0][csv.col("x_mm")], 15.5 * 0.2);
+  EXPECT_DOUBLE_EQ(csv.rows[0][csv.col("t_s")], 0.5 / 100);  // middle of frames 0 and 1
+  EXPECT_GT(std::filesystem::file_size(d / "f.png"), 10000u);
+}
+
+TEST(PivCli, VideoWithStrideGapAndAverage) {
+  TempDir d;
+  const auto clip = d / "clip.avi";
+  const auto made =
+      run(gd::test::tool("synthclip").string() +
+          " --field uniform --shift 1.5,0.5 --size 256,256 --frames 12 -q -o " + q(clip));
+  ASSERT_EQ(made.exit_code, 0) << made.err;
+  const auto r = run(piv() + " " + q(clip) + " --stride 2 --average 2 --scale 0.5 --fps 50 -q -o " +
+                     q(d / "out.h5"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  H5Reader h5(d / "out.h5");
+  // Taken frames 0, 2, ..., 10 give 5 pairs of 2 frames; averaged in twos: 2 fields (the fifth
+  // pair has no partner and is dropped).
+  EXPECT_EQ(h5.read<long>("frame_a"), (std::vector<long>{0, 4}));
+  EXPECT_EQ(h5.read<long>("frame_b"), (std::vector<long>{4, 8}));
+  EXPECT_DOUBLE_EQ(h5.number_attribute("/", "frame_separation"), 2.0);
+  const auto t = h5.read<double>("t");
+  EXPECT_DOUBLE_EQ(t[1], 6.0 / 50);
+  const auto u = h5.read<double>("u"), v = h5.read<double>("v"), umm = h5.read<double>("u_mm_s");
+  const auto flag = h5.read<int>("flag");
+  std::vector<double> uu, vv, mm;
+  for (std::size_t k = 0; k < u.size(); ++k)
+    if (flag[k] == 0) uu.push_back(u[k]), vv.push_back(v[k]), mm.push_back(umm[k]);
+  // 3 px over 2 frames = 1.5 px/frame; 1.5 px/frame · 0.5 mm/px · 50 /s = 37.5 mm/s.
+  EXPECT_NEAR(median(uu), 1.5, 0.02);
+  EXPECT_NEAR(median(vv), 0.5, 0.02);
+  EXPECT_NEAR(median(mm), 37.5, 0.5);
+}
+
+TEST(PivCli, ThreadCountGivesIdenticalFiles) {
+  TempDir d;
+  write_pair(d, {3.3, 1.7});
+  for (int th : {1, 2}) {
+    std::string name = "t";
+    name += std::to_string(th);
+    name += ".csv";
+    const auto r = run(piv() + " " + q(d / "a.png") + " " + q(d / "b.png") + " --deform -q -o " +
+                       q(d / name) + " --threads " + std::to_string(th));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  auto body = [](const std::filesystem::path& p) {
+    std::ifstream in(p);
+    std::string line, all;
+    while (std::getline(in, line))
+      if (line.rfind("#", 0) != 0) all += line + "\n";
+    return all;
+  };
+  EXPECT_EQ(body(d / "t1.csv"), body(d / "t2.csv"));
+}
+
+TEST(PivCli, BlankFramesGiveFailedVectorsAndNoNaNInValidOnes) {
+  TempDir d;
+  for (int level : {0, 128}) {
+    const cv::Mat flat(160, 160, CV_8U, cv::Scalar(level));
+    cv::imwrite((d / "a.png").string(), flat);
+    cv::imwrite((d / "b.png").string(), flat);
+    const auto r =
+        run(piv() + " " + q(d / "a.png") + " " + q(d / "b.png") + " -q -o " + q(d / "f.csv"));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const Table t = read_csv((d / "f.csv").string());
+    ASSERT_FALSE(t.rows.empty());
+    for (const auto& row : t.rows) {
+      EXPECT_EQ(row[t.col("flag")], 3.0);
+      EXPECT_TRUE(std::isnan(row[t.col("u_px")]));
+    }
+  }
+  // Half textured, half black: the black side fails or is interpolated, never a NaN that
+  // claims to be a value.
+  const Pair p = make_pair_images(default_particles({256, 160}, 8),
+                                  [](cv::Point2d) { return cv::Point2d(1.5, 0.5); });
+  cv::Mat a = p.a.clone(), b = p.b.clone();
+  a(cv::Rect(128, 0, 128, 160)).setTo(0);
+  b(cv::Rect(128, 0, 128, 160)).setTo(0);
+  cv::imwrite((d / "a.png").string(), a);
+  cv::imwrite((d / "b.png").string(), b);
+  for (const char* extra : {"", " --no-replace"}) {
+    const auto r = run(piv() + " " + q(d / "a.png") + " " + q(d / "b.png") + extra + " -q -o " +
+                       q(d / "h.csv"));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const Table t = read_csv((d / "h.csv").string());
+    int failed = 0, valid = 0;
+    for (const auto& row : t.rows) {
+      const int fl = static_cast<int>(row[t.col("flag")]);
+      const bool finite = std::isfinite(row[t.col("u_px")]) && std::isfinite(row[t.col("v_px")]);
+      EXPECT_EQ(finite, fl == 0 || fl == 1);
+      failed += fl == 3;
+      valid += fl == 0;
+    }
+    EXPECT_GT(valid, 0);
+    if (std::string(extra).empty()) continue;
+    EXPECT_GT(failed, 0);
+  }
+}
+
+struct BadCase {
+  std::string args;
+  int exit_code;
+  std::string message;
+};
+
+TEST(PivCli, BadInputFailsClearlyAndWritesNothing) {
+  TempDir d;
+  write_pair(d, {1, 1}, {256, 192});
+  const Pair other =
+      make_pair_images(default_particles({200, 192}, 9), [](cv::Point2d) { return cv::Point2d(); });
+  cv::imwrite((d / "narrow.png").string(), other.a);
+  cv::imwrite((d / "mask_small.png").string(), cv::Mat(100, 100, CV_8U, cv::Scalar(0)));
+  const std::string ab = q(d / "a.png") + " " + q(d / "b.png");
+  const std::string out = " -o " + q(d / "out.h5") + " --csv " + q(d / "out.csv");
+  const std::vector<BadCase> cases{
+      {q(d / "a.png") + " " + q(d / "narrow.png") + out, 1, "differs from the first frame"},
+      {ab + " --windows 512" + out, 1, "larger than"},
+      {ab + " --windows 64,16,4" + out, 2, "at least 8"},
+      {ab + " --windows 64,x" + out, 2, "--windows"},
+      {ab + " --overlap 1" + out, 2, "--overlap"},
+      {ab + " --overlap 1.5" + out, 2, "--overlap"},
+      {ab + " --mask " + q(d / "mask_small.png") + out, 1, "mask_small.png: mask is 100x100"},
+      {ab + " --mask " + q(d / "missing.png") + out, 1, "missing.png"},
+      {ab + " --roi 0,0,300,100" + out, 1, "--roi"},
+      {ab + " -o " + q(d / "out.txt"), 1, "unknown output format"},
+      {ab, 1, "no output"},
+      {q(d / "a.png") + out, 1, "not enough frames"},
+      {q(d / "nothing.png") + " " + q(d / "b.png") + out, 1, "nothing.png"},
+      {ab + " --gap 0" + out, 2, "--gap"},
+      {ab + " --threads 0" + out, 2, "--threads"},
+      {ab + " --average 3" + out, 1, "fewer than --average"},
+  };
+  const auto before = list_files(d.path());
+  for (const auto& c : cases) {
+    const auto r = run(piv() + " " + c.args);
+    EXPECT_EQ(r.exit_code, c.exit_code) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find("piv: error: "), std::string::npos) << r.err;
+    EXPECT_EQ(list_files(d.path()), before) << c.args;
+  }
+}
+
+TEST(PivCli, HelpAndVersion) {
+  const auto h = run(piv() + " --help");
+  EXPECT_EQ(h.exit_code, 0);
+  EXPECT_NE(h.out.find("piv A.png B.png -o field.h5"), std::string::npos);
+  EXPECT_NE(h.out.find("--deform"), std::string::npos);
+  const auto v = run(piv() + " --version");
+  EXPECT_EQ(v.exit_code, 0);
+  EXPECT_NE(v.out.find("granudrop"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace gd::piv::test

@@ -1,0 +1,98 @@
+// PIV on real recordings against published reference results (see each SOURCE.md).
+#include <cmath>
+#include <cstdio>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "core/frame_source.hpp"
+#include "piv/multipass.hpp"
+#include "tests/piv/csv_table.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace gd::piv::test {
+namespace {
+
+cv::Mat read_grey(const std::filesystem::path& p) {
+  auto src = open_frames(p.string());
+  return src->next()->image;
+}
+
+// openpiv-exp1: OpenPIV's tutorial result (32 px windows, extended search) converted to image
+// pixels as SOURCE.md says: u_px = 96.52 u, v_px = −96.52 v.
+TEST(PivRealData, OpenPivExp1MedianMatchesReference) {
+  GD_REQUIRE_REAL(dir, "piv/openpiv-exp1");
+  const cv::Mat a = read_grey(dir / "exp1_001_a.bmp"), b = read_grey(dir / "exp1_001_b.bmp");
+  PivEngine e(a.size(), PivSettings{});
+  const VectorField f = e.process(a, b);
+  std::vector<double> u, v;
+  for (std::size_t k = 0; k < f.size(); ++k)
+    if (f.flag[k] == VectorFlag::Valid) u.push_back(f.u[k]), v.push_back(f.v[k]);
+  std::vector<double> ru, rv;
+  for (const auto& r : read_numbers((dir / "test_data.vec").string())) {
+    ru.push_back(96.52 * r[2]);
+    rv.push_back(-96.52 * r[3]);
+  }
+  ASSERT_EQ(ru.size(), 70u);
+  const double mu = median(u), mv = median(v), rmu = median(ru), rmv = median(rv);
+  std::printf("openpiv-exp1: ours median (%.3f, %.3f) px over %zu valid, reference (%.3f, %.3f)\n",
+              mu, mv, u.size(), rmu, rmv);
+  EXPECT_NEAR(mu, rmu, 0.15);
+  EXPECT_NEAR(mv, rmv, 0.15);
+  EXPECT_GT(u.size(), 0.9 * f.size());
+}
+
+// matpiv-demo/Demo1: MATPIV's own saved result for im00 -> im04 at 64 px, 50 % overlap.
+TEST(PivRealData, MatpivDemo1AgreesWithMatpiv) {
+  GD_REQUIRE_REAL(dir, "piv/matpiv-demo/Demo1");
+  const cv::Mat a = read_grey(dir / "im00.bmp"), b = read_grey(dir / "im04.bmp");
+  for (std::vector<int> windows : {std::vector<int>{64}, std::vector<int>{64, 64}}) {
+    PivSettings s;
+    s.windows = windows;
+    PivEngine e(a.size(), s);
+    const VectorField f = e.process(a, b);
+    const Table ref = read_csv((dir / "velocityfield_px.csv").string());
+    ASSERT_EQ(ref.rows.size(), 182u);
+    std::vector<double> ours, theirs;
+    double d2 = 0;
+    int n = 0, missing = 0;
+    for (const auto& r : ref.rows) {
+      // MATPIV's centres are 1-based ii + M/2 − 1; ours are the window's geometric centre,
+      // 0.5 px further: the same window.
+      const int i = static_cast<int>(std::lround((r[0] - 1 + 0.5 - f.x[0]) / (f.x[1] - f.x[0])));
+      const int j = static_cast<int>(std::lround((r[1] - 1 + 0.5 - f.y[0]) / (f.y[1] - f.y[0])));
+      ASSERT_TRUE(i >= 0 && j >= 0 && i < f.nx() && j < f.ny());
+      const std::size_t k = f.index(i, j);
+      if (!has_value(f.flag[k])) {
+        ++missing;
+        continue;
+      }
+      ours.push_back(f.u[k]);
+      ours.push_back(f.v[k]);
+      theirs.push_back(r[2]);
+      theirs.push_back(r[3]);
+      d2 += (f.u[k] - r[2]) * (f.u[k] - r[2]) + (f.v[k] - r[3]) * (f.v[k] - r[3]);
+      ++n;
+    }
+    double ma = 0, mb = 0;
+    for (std::size_t q = 0; q < ours.size(); ++q) ma += ours[q], mb += theirs[q];
+    ma /= ours.size();
+    mb /= ours.size();
+    double sab = 0, saa = 0, sbb = 0;
+    for (std::size_t q = 0; q < ours.size(); ++q) {
+      sab += (ours[q] - ma) * (theirs[q] - mb);
+      saa += (ours[q] - ma) * (ours[q] - ma);
+      sbb += (theirs[q] - mb) * (theirs[q] - mb);
+    }
+    const double corr = sab / std::sqrt(saa * sbb), rms = std::sqrt(d2 / n);
+    std::printf(
+        "Demo1 windows %zu pass(es): correlation %.4f, RMS |difference| %.3f px over %d "
+        "vectors (%d without value)\n",
+        windows.size(), corr, rms, n, missing);
+    EXPECT_GE(corr, 0.98);
+    EXPECT_LE(rms, 0.3);
+    EXPECT_EQ(missing, 0);
+  }
+}
+
+}  // namespace
+}  // namespace gd::piv::test
