@@ -113,12 +113,12 @@ cv::Mat render_overlay(const cv::Mat& frame, const VectorField& f, double vmax, 
     }
   }
   if (arrows && f.nx() > 1) {
-    // Longest arrow about 1.5 grid steps.
+    // Longest arrow about one grid step.
     const double step = f.x[1] - f.x[0];
     double umax = 0;
     for (std::size_t k = 0; k < f.size(); ++k)
       if (has_value(f.flag[k])) umax = std::max(umax, std::hypot(f.u[k], f.v[k]));
-    const double k_len = umax > 0 ? 1.5 * step / umax : 0.0;
+    const double k_len = umax > 0 ? step / umax : 0.0;
     const int thick = std::max(1, static_cast<int>(std::lround(g.cols / 800.0)));
     for (int j = 0; j < f.ny(); ++j)
       for (int i = 0; i < f.nx(); ++i) {
@@ -156,7 +156,7 @@ void plot_field_png(const std::filesystem::path& png, const cv::Mat& frame, cons
   double umax = 0;
   for (std::size_t q = 0; q < f.size(); ++q)
     if (has_value(f.flag[q])) umax = std::max(umax, std::hypot(f.u[q], f.v[q]));
-  const double klen = umax > 0 ? 1.5 * step / umax : 0.0;
+  const double klen = umax > 0 ? step / umax : 0.0;
   for (int j = 0; j < f.ny(); ++j)
     for (int i = 0; i < f.nx(); ++i) {
       const std::size_t q = f.index(i, j);

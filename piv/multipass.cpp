@@ -153,7 +153,9 @@ void PivEngine::run_pass(int pass, const cv::Mat& a, const cv::Mat& b,
 #pragma omp parallel num_threads(threads_)
   {
     FftCorrelator::Workspace ws = corr.workspace();
-#pragma omp for schedule(static)
+    // Dynamic chunks: on a shared machine a descheduled thread does not hold back the pass.
+    // Each vector is computed alone, so the schedule cannot change a result.
+#pragma omp for schedule(dynamic, 16)
     for (long k = 0; k < count; ++k) {
       if (masked[k]) {
         out.flag[k] = VectorFlag::Masked;

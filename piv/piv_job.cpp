@@ -97,8 +97,12 @@ PivJobSummary run_piv_job(const PivJob& job, Provenance prov) {
           csv.push_back(std::make_unique<FieldCsvOutput>(o, prov));
       }
       if (!job.overlay.empty())
-        video = std::make_unique<OverlayVideo>(job.overlay, cal.has_fps() ? cal.fps / sep : 10.0,
-                                               job.speed_max);
+        // Output fields start every `average` pairs, i.e. every stride·average source frames.
+        video = std::make_unique<OverlayVideo>(
+            job.overlay,
+            cal.has_fps() ? cal.fps / static_cast<double>(job.selection.stride * job.average)
+                          : 10.0,
+            job.speed_max);
       sum.nx = f.nx();
       sum.ny = f.ny();
     }

@@ -37,7 +37,8 @@ int main(int argc, char** argv) {
   CLI::App app{
       "piv: particle image velocimetry. MATPIV 1.6.1 'multin' multipass by default (windows "
       "64,64,32,32 px, 50 % overlap, integer window offset, 3-point Gaussian subpixel peak); "
-      "--deform for symmetric window deformation."};
+      "--deform for symmetric window deformation.",
+      "piv"};
   gd::CommonOptions common;
   gd::add_common_options(
       app, common,

@@ -5,6 +5,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "core/frame_source.hpp"
 #include "core/h5_file.hpp"
 #include "tests/piv/csv_table.hpp"
 #include "tests/piv/piv_test_helpers.hpp"
@@ -107,6 +108,38 @@ TEST(PivCli, VideoWithStrideGapAndAverage) {
   EXPECT_NEAR(median(uu), 1.5, 0.02);
   EXPECT_NEAR(median(vv), 0.5, 0.02);
   EXPECT_NEAR(median(mm), 37.5, 0.5);
+}
+
+TEST(PivCli, RoiPolygonMaskAndOverlayVideo) {
+  TempDir d;
+  write_pair(d, {1.0, 2.0});
+  const auto r = run(piv() + " " + q(d / "a.png") + " " + q(d / "b.png") +
+                     " --roi 32,16,192,160 --mask-polygon '30,14;130,14;130,100;30,100' -q -o " +
+                     q(d / "f.h5") + " --overlay " + q(d / "o.avi"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  H5Reader h5(d / "f.h5");
+  const auto x = h5.read<double>("x"), y = h5.read<double>("y");
+  ASSERT_EQ(x.size(), 11u);  // (192 − 32) / 16 + 1
+  ASSERT_EQ(y.size(), 9u);   // (160 − 32) / 16 + 1
+  EXPECT_DOUBLE_EQ(x[0], 32 + 15.5);
+  EXPECT_DOUBLE_EQ(y[0], 16 + 15.5);
+  const auto flag = h5.read<int>("flag");
+  const auto u = h5.read<double>("u");
+  int masked = 0;
+  for (std::size_t k = 0; k < flag.size(); ++k) {
+    // MATPIV's rule: masked when the window's centre pixel (x0 + 16, y0 + 16) is inside.
+    const double cx = x[k % x.size()] + 0.5, cy = y[k / x.size()] + 0.5;
+    const bool inside = cx > 30 && cx < 130 && cy > 14 && cy < 100;
+    EXPECT_EQ(flag[k] == 2, inside) << cx << "," << cy;
+    masked += flag[k] == 2;
+    if (flag[k] == 2) {
+      EXPECT_TRUE(std::isnan(u[k]));
+    }
+  }
+  EXPECT_GT(masked, 10);
+  auto video = open_frames((d / "o.avi").string());
+  EXPECT_EQ(video->frame_size(), cv::Size(256, 192));
+  EXPECT_TRUE(video->next().has_value());
 }
 
 TEST(PivCli, ThreadCountGivesIdenticalFiles) {

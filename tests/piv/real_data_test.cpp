@@ -45,9 +45,12 @@ TEST(PivRealData, OpenPivExp1MedianMatchesReference) {
 TEST(PivRealData, MatpivDemo1AgreesWithMatpiv) {
   GD_REQUIRE_REAL(dir, "piv/matpiv-demo/Demo1");
   const cv::Mat a = read_grey(dir / "im00.bmp"), b = read_grey(dir / "im04.bmp");
-  for (std::vector<int> windows : {std::vector<int>{64}, std::vector<int>{64, 64}}) {
+  for (int variant = 0; variant < 3; ++variant) {
+    const std::vector<int> windows = variant == 1 ? std::vector<int>{64, 64} : std::vector<int>{64};
     PivSettings s;
     s.windows = windows;
+    // Variant 2: MATPIV's peak fit exactly (no overlap-weight correction).
+    s.overlap_weight_correction = variant != 2;
     PivEngine e(a.size(), s);
     const VectorField f = e.process(a, b);
     const Table ref = read_csv((dir / "velocityfield_px.csv").string());
@@ -84,10 +87,20 @@ TEST(PivRealData, MatpivDemo1AgreesWithMatpiv) {
       sbb += (theirs[q] - mb) * (theirs[q] - mb);
     }
     const double corr = sab / std::sqrt(saa * sbb), rms = std::sqrt(d2 / n);
+    // SOURCE.md: the reference's Dt is nominal (a fit gave 0.0407 s, not 0.04 s), so a ~2 %
+    // scale difference is expected; report the best-fit scale and the RMS left after it.
+    double so = 0, st = 0;
+    for (std::size_t q = 0; q < ours.size(); ++q)
+      so += ours[q] * ours[q], st += ours[q] * theirs[q];
+    const double scale = st / so;
+    double r2 = 0;
+    for (std::size_t q = 0; q < ours.size(); ++q) r2 += std::pow(scale * ours[q] - theirs[q], 2);
+    std::printf("  best-fit scale reference/ours %.4f, RMS |difference| after it %.3f px\n", scale,
+                std::sqrt(r2 / n));
     std::printf(
-        "Demo1 windows %zu pass(es): correlation %.4f, RMS |difference| %.3f px over %d "
-        "vectors (%d without value)\n",
-        windows.size(), corr, rms, n, missing);
+        "Demo1 windows %zu pass(es)%s: correlation %.4f, RMS |difference| %.3f px over "
+        "%d vectors (%d without value)\n",
+        windows.size(), variant == 2 ? ", MATPIV peak fit" : "", corr, rms, n, missing);
     EXPECT_GE(corr, 0.98);
     EXPECT_LE(rms, 0.3);
     EXPECT_EQ(missing, 0);
