@@ -17,6 +17,7 @@ option(GD_BUILD_BENCH "Build benchmark programs under bench/" ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+# Only core/video (the plugin) links videoio; everything else uses opencv_core, _imgproc, _imgcodecs.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(OpenMP REQUIRED COMPONENTS CXX)

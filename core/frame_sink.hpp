@@ -20,7 +20,9 @@ struct FrameSinkOptions {
 class FrameSink {
  public:
   virtual ~FrameSink() = default;
-  virtual void write(const cv::Mat& grey) = 0;  // CV_8UC1 (video, all) or CV_16UC1 (PNG, TIFF)
+  // CV_8UC1 or CV_8UC3 (BGR, e.g. overlays) everywhere; CV_16UC1 for PNG and TIFF. All
+  // frames of one output share the first frame's size and type (video).
+  virtual void write(const cv::Mat& frame) = 0;
   virtual void commit() = 0;
   virtual long written() const = 0;
 };

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
-#include <regex>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -15,36 +14,6 @@
 namespace gd {
 
 namespace fs = std::filesystem;
-
-Frame FrameSource::make_frame(cv::Mat m, long index, const std::string& file) {
-  if (m.empty())
-    throw Error::at_frame(file, index, "cannot decode: unreadable, corrupt or truncated");
-  if (m.depth() != CV_8U && m.depth() != CV_16U)
-    throw Error::at_frame(file, index, "unsupported pixel depth (need 8- or 16-bit)");
-  if (m.channels() == 3) {
-    cv::cvtColor(m, m, cv::COLOR_BGR2GRAY);
-  } else if (m.channels() == 4) {
-    cv::cvtColor(m, m, cv::COLOR_BGRA2GRAY);
-  } else if (m.channels() != 1) {
-    throw Error::at_frame(file, index, "unsupported channel count " + std::to_string(m.channels()));
-  }
-  if (depth_ < 0) {
-    depth_ = m.depth();
-    size_ = m.size();
-  } else if (m.size() != size_) {
-    throw Error::at_frame(file, index,
-                          "frame size " + std::to_string(m.cols) + "x" + std::to_string(m.rows) +
-                              " differs from the first frame's " + std::to_string(size_.width) +
-                              "x" + std::to_string(size_.height));
-  } else if (m.depth() != depth_) {
-    throw Error::at_frame(file, index, "bit depth differs from the first frame's");
-  }
-  Frame f;
-  f.image = m;
-  f.index = index;
-  if (fps_ > 0) f.time_s = static_cast<double>(index) / fps_;
-  return f;
-}
 
 bool natural_less(const std::string& a, const std::string& b) {
   std::size_t i = 0, j = 0;
@@ -119,30 +88,35 @@ std::vector<std::string> expand_glob(const std::string& pattern) {
 
 // printf patterns (frame_%05d.png): every file in the pattern's folder whose name matches,
 // with the digits read as the frame number, in numeric order — whatever the first number is
-// (camera sequences often start at a large index).
+// (camera sequences often start at a large index). %d takes any number of digits, %0Nd exactly N.
 std::vector<std::string> expand_printf(const std::string& pattern) {
   const fs::path pat(pattern);
   const std::string name = pat.filename().string();
-  static const std::regex conversion(R"(%(0?)(\d*)[dilu])");
-  std::smatch m;
-  if (!std::regex_search(name, m, conversion) || m.suffix().str().find('%') != std::string::npos ||
-      m.prefix().str().find('%') != std::string::npos)
+  const auto pct = name.find('%');
+  auto conv = pct == std::string::npos ? pct : pct + 1;
+  std::size_t width = 0;
+  const bool zero_padded = conv < name.size() && name[conv] == '0';
+  while (conv < name.size() && std::isdigit(static_cast<unsigned char>(name[conv])))
+    width = width * 10 + static_cast<std::size_t>(name[conv++] - '0');
+  if (pct == std::string::npos || conv >= name.size() ||
+      std::string("diu").find(name[conv]) == std::string::npos ||
+      name.find('%', conv) != std::string::npos)
     throw Error(pattern, "a sequence pattern takes exactly one integer conversion such as %05d");
-  auto escape = [](const std::string& t) {
-    static const std::regex special(R"([.^$|()\[\]{}*+?\\])");
-    return std::regex_replace(t, special, R"(\$&)");
-  };
-  const std::string digits =
-      m[1].length() && m[2].length() ? "(\\d{" + m[2].str() + "})" : "(\\d+)";
-  const std::regex file_re(escape(m.prefix().str()) + digits + escape(m.suffix().str()));
+  const std::string prefix = name.substr(0, pct), suffix = name.substr(conv + 1);
   const fs::path dir = pat.has_parent_path() ? pat.parent_path() : fs::path(".");
   std::vector<std::pair<long long, std::string>> found;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
-    const std::string fname = e.path().filename().string();
-    std::smatch fm;
-    if (e.is_regular_file() && std::regex_match(fname, fm, file_re))
-      found.emplace_back(std::stoll(fm[1].str()), e.path().string());
+    const std::string f = e.path().filename().string();
+    if (!e.is_regular_file() || f.size() <= prefix.size() + suffix.size() ||
+        !f.starts_with(prefix) || !f.ends_with(suffix))
+      continue;
+    const std::string digits = f.substr(prefix.size(), f.size() - prefix.size() - suffix.size());
+    if (!std::all_of(digits.begin(), digits.end(),
+                     [](unsigned char c) { return std::isdigit(c); }) ||
+        (zero_padded && digits.size() != width) || digits.size() > 18)
+      continue;
+    found.emplace_back(std::stoll(digits), e.path().string());
   }
   if (found.empty()) throw Error(pattern, "empty sequence: no file matches the pattern");
   std::sort(found.begin(), found.end());

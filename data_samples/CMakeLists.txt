@@ -1,3 +1,7 @@
-# `synthclip`: writes synthetic particle footage with a known displacement field (CI, demo, bench).
-add_executable(synthclip synthclip_main.cpp displacement_fields.cpp)
-target_link_libraries(synthclip PRIVATE gd_core)
+# Named displacement fields for synthetic clips (used by synthclip and the PIV tests), and
+# `synthclip`, which writes synthetic particle footage with a known field (CI, demo, bench).
+add_library(gd_samples displacement_fields.cpp)
+target_link_libraries(gd_samples PUBLIC gd_core)
+
+add_executable(synthclip synthclip_main.cpp)
+target_link_libraries(synthclip PRIVATE gd_samples)

@@ -23,7 +23,8 @@ cv::Point2d parse_pair(const std::string& s, const char* key) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"synthclip: synthetic particle footage with a known displacement field"};
+  CLI::App app{"synthclip: synthetic particle footage with a known displacement field",
+               "synthclip"};
   gd::CommonOptions common;
   gd::add_common_options(app, common,
                          "synthclip --field vortex --frames 20 -o clip.avi --truth truth.csv");

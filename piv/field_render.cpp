@@ -6,10 +6,9 @@
 #include <sstream>
 
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 
-#include "core/atomic_path.hpp"
 #include "core/error.hpp"
+#include "core/frame_sink.hpp"
 #include "core/gnuplot.hpp"
 
 namespace gd::piv {
@@ -209,43 +208,24 @@ void plot_field_png(const std::filesystem::path& png, const cv::Mat& frame, cons
 }
 
 struct OverlayVideo::Impl {
-  AtomicPath path;
-  double fps, vmax;
-  cv::VideoWriter writer;
-  cv::Size size;
-  long n = 0;
-  Impl(const std::filesystem::path& p, double rate, double v)
-      : path(p, AtomicPath::Kind::File, true), fps(rate), vmax(v) {}
+  std::unique_ptr<FrameSink> sink;
+  double vmax;
 };
 
 OverlayVideo::OverlayVideo(const std::filesystem::path& path, double fps, double vmax)
-    : impl_(std::make_unique<Impl>(path, fps > 0 ? fps : 10.0, vmax)) {}
+    : impl_(
+          std::make_unique<Impl>(Impl{create_frame_sink(path, {fps > 0 ? fps : 10.0, ""}), vmax})) {
+}
 OverlayVideo::~OverlayVideo() = default;
 
 void OverlayVideo::write(const cv::Mat& frame, const VectorField& f) {
   auto& m = *impl_;
   if (!(m.vmax > 0)) m.vmax = std::max(max_display_speed(f), 1e-12);
-  const cv::Mat img = render_overlay(frame, f, m.vmax);
-  if (!m.writer.isOpened()) {
-    std::string ext = m.path.final_path().extension().string();
-    for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    const int fourcc = (ext == ".mp4" || ext == ".mov")
-                           ? cv::VideoWriter::fourcc('m', 'p', '4', 'v')
-                           : cv::VideoWriter::fourcc('F', 'F', 'V', '1');
-    m.writer.open(m.path.partial().string(), cv::CAP_FFMPEG, fourcc, m.fps, img.size(), true);
-    if (!m.writer.isOpened())
-      throw Error(m.path.final_path().string(), "cannot open the overlay video for writing");
-    m.size = img.size();
-  }
-  m.writer.write(img);
-  ++m.n;
+  m.sink->write(render_overlay(frame, f, m.vmax));
 }
 
 void OverlayVideo::commit() {
-  auto& m = *impl_;
-  if (m.n == 0) throw Error(m.path.final_path().string(), "no frames to write");
-  m.writer.release();
-  m.path.commit();
+  impl_->sink->commit();
 }
 
 }  // namespace gd::piv

@@ -58,7 +58,7 @@ void write_stats(const std::filesystem::path& out, const FrameStats& s,
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"frames: inspect footage as granudrop reads it, or convert it"};
+  CLI::App app{"frames: inspect footage as granudrop reads it, or convert it", "frames"};
   gd::CommonOptions common;
   gd::add_common_options(
       app, common,

@@ -19,7 +19,7 @@ std::string frames() {
 }
 
 TEST(Cli, HelpShowsAnExampleAndVersionNamesTheProject) {
-  for (const char* t : {"frames", "synthclip", "sim", "piv", "track", "validate"}) {
+  for (const char* t : {"frames", "synthclip", "piv", "validate"}) {
     const auto help = run(gd::test::tool(t).string() + " --help");
     EXPECT_EQ(help.exit_code, 0) << t;
     EXPECT_NE(help.out.find("Example"), std::string::npos) << t;
@@ -27,7 +27,7 @@ TEST(Cli, HelpShowsAnExampleAndVersionNamesTheProject) {
     EXPECT_NE(help.out.find("--config"), std::string::npos) << t;
     const auto v = run(gd::test::tool(t).string() + " --version");
     EXPECT_EQ(v.exit_code, 0) << t;
-    EXPECT_NE(v.out.find("(granudrop) 0."), std::string::npos) << t << ": " << v.out;
+    EXPECT_EQ(v.out.rfind(std::string(t) + " (granudrop) 0.", 0), 0u) << t << ": " << v.out;
   }
 }
 

@@ -2,6 +2,9 @@
 // within a stated tolerance (MJPG).
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/error.hpp"
 
 #include "core/frame_sink.hpp"
 #include "core/frame_source.hpp"
@@ -166,6 +169,33 @@ TEST(FrameSource, RandomAccessMatchesSequentialForEveryKind) {
     auto src = gd::open_frames((tmp / name).string());
     for (long i : {6L, 0L, 3L})
       EXPECT_EQ(max_abs_diff(src->at(i).image, frames[i]), 0.0) << name << " " << i;
+  }
+}
+
+}  // namespace
+
+namespace {
+
+TEST(FrameSink, ColourOverlaysGoToVideoAndPng) {
+  gd::test::TempDir tmp;
+  cv::Mat bgr(48, 64, CV_8UC3);
+  cv::randu(bgr, cv::Scalar::all(0), cv::Scalar::all(255));
+  for (const char* name : {"c.avi", "cseq"}) {
+    auto sink = gd::create_frame_sink(tmp / name, {25.0, ""});
+    sink->write(bgr);
+    sink->write(bgr);
+    EXPECT_THROW(sink->write(cv::Mat(48, 64, CV_8UC1, cv::Scalar(0))), gd::Error) << name;
+    sink->commit();
+    auto src = gd::open_frames((tmp / name).string());
+    const auto f = src->next();
+    ASSERT_TRUE(f);
+    cv::Mat grey;
+    cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+    cv::Mat d;
+    cv::absdiff(f->image, grey, d);
+    double mx = 0;
+    cv::minMaxLoc(d, nullptr, &mx);
+    EXPECT_LE(mx, 1.0) << name;  // lossless colour, read back as grey (rounding only)
   }
 }
 

@@ -3,7 +3,7 @@
 #include "core/error.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"validate: compare simulated and real footage, metric by metric"};
+  CLI::App app{"validate: compare simulated and real footage, metric by metric", "validate"};
   gd::CommonOptions common;
   gd::add_common_options(app, common, "validate sim_out/ real_out/ -o report/");
   return gd::run_cli("validate", app, argc, argv,

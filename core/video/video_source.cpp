@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "core/frame_source.hpp"
+#include "core/video/video_plugin.hpp"
 
 namespace gd {
 
@@ -92,8 +93,11 @@ class VideoSource final : public FrameSource {
 
 }  // namespace
 
-std::unique_ptr<FrameSource> open_video(const std::string& file, const FrameSourceOptions& opt) {
+namespace video {
+std::unique_ptr<FrameSource> open_video_source(const std::string& file,
+                                               const FrameSourceOptions& opt) {
   return std::make_unique<VideoSource>(file, opt);
 }
+}  // namespace video
 
 }  // namespace gd
