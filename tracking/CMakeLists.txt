@@ -1,6 +1,9 @@
-# leading-edge tracker and splitting-angle fit
-add_library(gd_tracking INTERFACE)
-target_link_libraries(gd_tracking INTERFACE gd_core)
+# Leading-edge tracker and splitting-angle fit (DESIGN.md, Tracker).
+add_library(gd_tracking
+  components.cpp edge_velocity.cpp exp_fit.cpp fragment_tracker.cpp leading_edges.cpp
+  light_particles.cpp overlay.cpp repetition_average.cpp segmentation.cpp settings.cpp
+  splitting_angle.cpp track_outputs.cpp track_report.cpp tracker.cpp)
+target_link_libraries(gd_tracking PUBLIC gd_core)
 
 add_executable(track app/track_main.cpp)
 target_link_libraries(track PRIVATE gd_tracking)

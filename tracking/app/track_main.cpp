@@ -1,11 +1,289 @@
-// `track`: leading-edge tracker and splitting-angle fit
+// `track`: leading-edge tracker and splitting-angle fit (Metzger et al., II.A, Figs. 6-7, SM S1).
+// Each input is one repetition of an experiment; several are averaged on a common y_h grid.
+#include <sys/resource.h>
+
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/atomic_path.hpp"
+#include "core/calibration.hpp"
 #include "core/cli.hpp"
 #include "core/error.hpp"
+#include "core/frame_sink.hpp"
+#include "core/frame_source.hpp"
+#include "core/json_writer.hpp"
+#include "tracking/leading_edges.hpp"
+#include "tracking/track_outputs.hpp"
+#include "tracking/track_report.hpp"
+#include "tracking/tracker.hpp"
+
+namespace fs = std::filesystem;
+using namespace gd::tracking;
+
+namespace {
+
+// Exit status when the footage was tracked and written but α(y_h) could not be fitted.
+constexpr int kExitNoFit = 3;
+
+cv::Mat read_mask(const std::string& file, bool excludes) {
+  cv::Mat m = cv::imread(file, cv::IMREAD_UNCHANGED);
+  if (m.empty()) throw gd::Error(file, "cannot read the mask image");
+  if (m.channels() > 1)
+    cv::cvtColor(m, m, m.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
+  cv::Mat roi = excludes ? (m == 0) : (m != 0);
+  if (cv::countNonZero(roi) == 0) throw gd::Error(file, "the mask leaves no pixel to analyse");
+  return roi;
+}
+
+cv::Mat read_background(const std::string& file) {
+  auto src = gd::open_frames(file);
+  auto f = src->next();
+  if (!f) throw gd::Error(file, "the background holds no frame");
+  return f->image;
+}
+
+double peak_rss_mb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;  // Linux: kB
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"track: leading-edge tracker and splitting-angle fit"};
+  CLI::App app{
+      "track: leading edges of a sinking granular droplet and its daughters, the splitting "
+      "angle alpha(y_h) = k1*exp(-k2*y_h) + alpha_asym, split events and edge velocities.\n"
+      "Each INPUT is one repetition; several are averaged on a common y_h grid and the mean is "
+      "fitted.\nExit status: 0 done, 1 error (nothing written), 2 usage, 3 tracked and written "
+      "but alpha(y_h) could not be fitted (no alpha_asym)."};
   gd::CommonOptions common;
-  gd::add_common_options(app, common, "track video.avi --scale 0.39 --fps 50 -o out/");
-  return gd::run_cli("track", app, argc, argv,
-                     [] { throw gd::Error("track", "not implemented yet in this build"); });
+  gd::add_common_options(app, common,
+                         "track video.avi --scale 0.39 --fps 50 -o out/\n"
+                         "  track run1.avi run2.avi run3.avi --scale 0.39 -o out/   (repetitions)\n"
+                         "  track 'frames/%05d.png' --scale 0.39 --fps 50 -o out/ --overlay");
+  gd::CalibrationOptions calib;
+  calib.add_to(app);
+  TrackerSettings s;
+  std::vector<std::string> inputs;
+  std::string output, white = "otsu", fraction = "otsu", lighting = "front",
+                      origin = "bottom-centre";
+  std::string mask_file, background_file, slice_grid = "anchored";
+  bool mask_excludes = false, overlay = false, fit_without_split = false;
+  std::vector<double> fit_range;
+  gd::tracking::RunOptions ropt;
+
+  app.add_option("input", inputs,
+                 "footage: video, image folder, pattern (%05d), glob or TIFF stack; "
+                 "one per repetition")
+      ->required();
+  app.add_option("-o,--output", output,
+                 "output folder (edges.csv, summary.json, alpha.png, "
+                 "trajectories.png, masks.h5)")
+      ->required();
+  auto* g = "Segmentation";
+  app.add_option("--droplet-particle-mm", s.segmentation.droplet_particle_mm,
+                 "droplet particle diameter [mm]")
+      ->group(g)
+      ->capture_default_str();
+  app.add_option("--bulk-particle-mm", s.segmentation.bulk_particle_mm,
+                 "bulk (and tracer) particle diameter [mm]")
+      ->group(g)
+      ->capture_default_str();
+  app.add_option("--window", s.segmentation.window_diameters,
+                 "white-fraction box side, in bulk particle diameters")
+      ->group(g)
+      ->capture_default_str();
+  app.add_option("--white-threshold", white, "intensity of a white pixel: 'otsu' or counts")
+      ->group(g)
+      ->capture_default_str();
+  app.add_option("--fraction-threshold", fraction,
+                 "local white fraction of droplet pixels: 'otsu' (kept within 0.25..0.75) or 0..1")
+      ->group(g)
+      ->capture_default_str();
+  app.add_option("--morphology", s.segmentation.morphology_diameters,
+                 "opening/closing disc, in bulk particle diameters")
+      ->group(g)
+      ->capture_default_str();
+  app.add_option("--min-area", s.segmentation.min_area_mm2, "smallest droplet fragment [mm^2]")
+      ->group(g)
+      ->capture_default_str();
+  app.add_flag("!--keep-tracers", s.segmentation.remove_tracers,
+               "do not erase isolated tracers before the white fraction")
+      ->group(g);
+  app.add_option("--lighting", lighting,
+                 "front (white particles on the black bulk) or back "
+                 "(transparent particles against a light background)")
+      ->group(g)
+      ->capture_default_str();
+  app.add_option("--mask", mask_file, "ROI mask image: non-zero pixels are analysed")
+      ->check(CLI::ExistingFile)
+      ->group(g);
+  app.add_flag("--mask-excludes", mask_excludes, "the mask's non-zero pixels are excluded instead")
+      ->group(g);
+  app.add_option("--background", background_file, "background frame subtracted from every frame")
+      ->check(CLI::ExistingPath)
+      ->group(g);
+  auto* e = "Leading edges";
+  app.add_option("--slice", s.edges.slice_px, "slice width [px] (SM S1: 5)")
+      ->group(e)
+      ->capture_default_str();
+  app.add_option("--slice-grid", slice_grid,
+                 "anchored (slices start at the outermost droplet column) or fixed (a grid from "
+                 "the image's left border, as the paper divides the bed)")
+      ->group(e)
+      ->capture_default_str();
+  app.add_option("--inset", s.edges.inset_slices,
+                 "edges taken this many droplet slices inward from the outermost")
+      ->group(e)
+      ->capture_default_str();
+  app.add_option("--max-jump-mm", s.edges.max_jump_mm, "largest credible edge move per frame [mm]")
+      ->group(e)
+      ->capture_default_str();
+  app.add_option(
+         "--origin-mode", origin,
+         "origin of alpha: bottom-centre (midway between the initial edges, alpha starts at "
+         "180 deg) or centre (centroid of the initial droplet)")
+      ->group(e)
+      ->capture_default_str();
+  app.add_option("--split-persist", s.split_persist_frames,
+                 "frames the pieces must stay apart before a split counts")
+      ->group(e)
+      ->capture_default_str();
+  app.add_option("--first", ropt.first_frame, "first frame to track")
+      ->group(e)
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--last", ropt.last_frame, "last frame to track")->group(e);
+  auto* f = "Fit and velocities";
+  app.add_option("--fit-min-points", s.fit.min_points, "fewest points for the alpha(y_h) fit")
+      ->group(f)
+      ->capture_default_str();
+  app.add_option("--fit-range", fit_range, "y_h range to fit 'MIN,MAX' [mm]")
+      ->delimiter(',')
+      ->expected(2)
+      ->group(f);
+  app.add_option("--fit-min-decays", s.fit.min_decay_lengths,
+                 "decay lengths k2*range the data must span for alpha_asym to count")
+      ->group(f)
+      ->capture_default_str();
+  app.add_flag("--fit-without-split", fit_without_split, "fit alpha(y_h) even when nothing split")
+      ->group(f);
+  app.add_option("--grid-step-mm", s.fit.grid_step_mm, "common y_h grid step for repetitions [mm]")
+      ->group(f)
+      ->capture_default_str();
+  app.add_option("--min-velocity-frames", s.min_velocity_frames,
+                 "fewest frames in the velocity window")
+      ->group(f)
+      ->capture_default_str();
+  auto* o = "Outputs";
+  app.add_option("--mask-stride", s.mask_stride, "masks.h5 keeps every n-th frame")
+      ->group(o)
+      ->capture_default_str();
+  app.add_option("--mask-subsample", s.mask_subsample, "masks.h5 subsampling per direction")
+      ->group(o)
+      ->capture_default_str();
+  app.add_flag("--overlay", overlay,
+               "also write overlay.avi (MJPG: outline, edges, origin and tracers drawn in)")
+      ->group(o);
+
+  bool fit_failed = false;
+  std::string fit_status;
+  const int rc = gd::run_cli("track", app, argc, argv, [&] {
+    gd::Provenance prov = gd::Provenance::for_tool("track", argc, argv);
+    gd::Calibration cal = calib.resolve();
+    s.segmentation.white = Threshold::parse(white, "--white-threshold");
+    s.segmentation.fraction = Threshold::parse(fraction, "--fraction-threshold");
+    s.segmentation.lighting = lighting_from_string(lighting);
+    s.origin = origin_from_string(origin);
+    s.edges.anchored_slices = slice_grid_from_string(slice_grid) == SliceGrid::Anchored;
+    s.fit.require_split = !fit_without_split;
+    if (fit_range.size() == 2) {
+      s.fit.y_min_mm = fit_range[0];
+      s.fit.y_max_mm = fit_range[1];
+    }
+    s.validate();
+    if (!cal.has_scale())
+      throw gd::UsageError("--scale (mm per px) is required: particle sizes are in mm");
+    ropt.quiet = common.quiet;
+    std::vector<std::unique_ptr<gd::FrameSource>> sources;
+    for (const auto& in : inputs) sources.push_back(gd::open_frames(in, {cal.fps}));
+    if (!cal.has_fps()) {
+      if (sources.front()->fps() > 0)
+        cal.fps = sources.front()->fps();
+      else
+        throw gd::UsageError("--fps is required: " + inputs.front() + " carries no frame rate");
+    }
+    prov.calibration = cal;
+    const cv::Mat roi = mask_file.empty() ? cv::Mat() : read_mask(mask_file, mask_excludes);
+    const cv::Mat background =
+        background_file.empty() ? cv::Mat() : read_background(background_file);
+    const Tracker tracker(s, cal, roi, background);
+
+    gd::AtomicPath out(output, gd::AtomicPath::Kind::Directory);
+    const fs::path dir = out.partial();
+    MaskWriter masks(dir / "masks.h5", prov, s.mask_subsample, s.mask_stride);
+    std::vector<RunResult> runs;
+    for (std::size_t i = 0; i < sources.size(); ++i) {
+      masks.begin_run(static_cast<int>(i), sources[i]->frame_size());
+      std::unique_ptr<gd::FrameSink> sink;
+      if (overlay) {
+        gd::FrameSinkOptions so;
+        so.fps = cal.fps;
+        so.codec = "mjpg";  // a picture to look at: lossy is fine and ~10x smaller than FFV1
+        sink = gd::create_frame_sink(
+            dir / (sources.size() > 1 ? "overlay_run" + std::to_string(i) + ".avi" : "overlay.avi"),
+            so);
+      }
+      RunSinks sinks;
+      sinks.mask = [&](long frame, const cv::Mat& m) { masks.add(frame, m); };
+      sinks.overlay = sink.get();
+      runs.push_back(tracker.run(*sources[i], sinks, ropt));
+      if (sink) sink->commit();
+      if (!runs.back().stop_reason.empty() && !common.quiet)
+        std::cerr << "track: warning: " << inputs[i] << ": " << runs.back().stop_reason << "\n";
+      sources[i].reset();  // close the footage before the next run
+    }
+    const TrackReport report = make_report(std::move(runs), s, cal);
+    nlohmann::json summary = summary_json(report, s, cal);
+    summary["inputs"] = inputs;
+    summary["resources"] = {{"peak_rss_mb", peak_rss_mb()}};
+    write_edges_csv(dir / "edges.csv", report, prov);
+    if (report.runs.size() > 1) write_alpha_mean_csv(dir / "alpha_mean.csv", report, prov);
+    plot_alpha(dir / "alpha.png", report);
+    plot_trajectories(dir / "trajectories.png", report, cal);
+    masks.commit();
+    gd::write_json(dir / "summary.json", summary, prov);
+    out.commit();
+
+    const FitResult& fit = report.fit;
+    if (fit.converged) {
+      std::cout << "alpha_asym = " << fit.alpha_asym_deg << " +- " << fit.alpha_asym_se
+                << " deg, k1 = " << fit.k1_deg << " deg, k2 = " << fit.k2_per_mm
+                << " /mm, R^2 = " << fit.r2 << "\n";
+    } else if (report.no_split && s.fit.require_split) {
+      std::cout << "no split detected: no splitting angle fitted\n";
+    } else {
+      fit_failed = true;
+      fit_status = fit.status;
+    }
+    const VelocitySummary& v = report.velocities;
+    if (v.valid)
+      std::cout << "v_vert = " << v.v_vert_mm_s << " mm/s, v_hor = " << v.v_hor_mm_s
+                << " mm/s, alpha from velocities = " << v.alpha_velocity_deg << " deg\n";
+    std::cout << "splits: ";
+    std::size_t n = 0;
+    for (const auto& r : report.runs) n += r.splits.size();
+    std::cout << n << "; results in " << output << "\n";
+  });
+  if (rc == gd::kExitOk && fit_failed) {
+    std::cerr << "track: error: " << output << ": alpha(y_h) fit: " << fit_status
+              << " (edges, plots and masks written; no alpha_asym)\n";
+    return kExitNoFit;
+  }
+  return rc;
 }

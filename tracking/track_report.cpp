@@ -1,0 +1,70 @@
+#include "tracking/track_report.hpp"
+
+#include <cmath>
+
+#include "tracking/exp_fit.hpp"
+
+namespace gd::tracking {
+
+namespace {
+
+void mean_sd(const std::vector<double>& v, double& mean, double& sd) {
+  mean = sd = kNaN;
+  if (v.empty()) return;
+  double m = 0;
+  for (double x : v) m += x;
+  m /= static_cast<double>(v.size());
+  mean = m;
+  if (v.size() < 2) return;
+  double s = 0;
+  for (double x : v) s += (x - m) * (x - m);
+  sd = std::sqrt(s / static_cast<double>(v.size() - 1));
+}
+
+}  // namespace
+
+TrackReport make_report(std::vector<RunResult> runs, const TrackerSettings& s,
+                        const Calibration& cal) {
+  TrackReport rep;
+  for (auto& r : runs) analyse_run(r, s, cal);
+  rep.runs = std::move(runs);
+  rep.no_split = true;
+  for (const auto& r : rep.runs) rep.no_split = rep.no_split && r.no_split;
+  if (rep.runs.size() == 1) {
+    rep.fit = rep.runs.front().fit;
+    const Velocities& v = rep.runs.front().velocities;
+    rep.velocities = {v.valid,     v.status,   v.v_vert_mm_s, v.v_hor_mm_s,   v.alpha_velocity_deg,
+                      v.v_vert_se, v.v_hor_se, kNaN,          v.valid ? 1 : 0};
+    return rep;
+  }
+  std::vector<AlphaSeries> series;
+  for (const auto& r : rep.runs) series.push_back(r.alpha);
+  rep.mean = average_on_grid(series, s.fit.grid_step_mm);
+  bool any_split = false;
+  for (const auto& r : rep.runs) any_split = any_split || !r.no_split;
+  if (!any_split && s.fit.require_split) {
+    rep.fit.status = "no split detected in any run: alpha is no splitting angle";
+  } else if (rep.mean.y_mm.empty()) {
+    rep.fit.status = "the runs share no common y_h range to average over";
+  } else {
+    rep.fit = fit_splitting_angle(rep.mean.y_mm, rep.mean.mean_deg, s.fit);
+  }
+  std::vector<double> vv, vh, av;
+  for (const auto& r : rep.runs) {
+    if (!r.velocities.valid) continue;
+    vv.push_back(r.velocities.v_vert_mm_s);
+    vh.push_back(r.velocities.v_hor_mm_s);
+    if (std::isfinite(r.velocities.alpha_velocity_deg))
+      av.push_back(r.velocities.alpha_velocity_deg);
+  }
+  auto& v = rep.velocities;
+  v.runs = static_cast<int>(vv.size());
+  v.valid = !vv.empty();
+  v.status = v.valid ? "mean over " + std::to_string(vv.size()) + " runs" : "no run has velocities";
+  mean_sd(vv, v.v_vert_mm_s, v.v_vert_sd);
+  mean_sd(vh, v.v_hor_mm_s, v.v_hor_sd);
+  mean_sd(av, v.alpha_velocity_deg, v.alpha_velocity_sd);
+  return rep;
+}
+
+}  // namespace gd::tracking
