@@ -168,6 +168,18 @@ FitResult fit_splitting_angle(std::span<const double> y_in, std::span<const doub
     out.status = "ill-conditioned: non-finite standard errors";
     return out;
   }
+  if (!(p[0] > 0.0)) {
+    out.status = "alpha does not fall with y_h (k1 <= 0): not a splitting droplet's angle";
+    return out;
+  }
+  if (!(p[0] > 3.0 * out.k1_se)) {
+    std::ostringstream m;
+    m.precision(3);
+    m << "no decay resolved: k1 = " << p[0] << " +- " << out.k1_se
+      << " deg is not distinguishable from 0 (alpha is constant over these data)";
+    out.status = m.str();
+    return out;
+  }
   const double decays = p[1] * range;
   if (decays < s.min_decay_lengths) {
     std::ostringstream m;

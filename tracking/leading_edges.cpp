@@ -72,10 +72,15 @@ EdgePair leading_edges(const BottomProfile& p, int w, int inset, SliceGrid grid)
       if (const int b = p.bottom(x1 - w + 1, x1); b >= 0) from_right.push_back({x1 - w + 1, x1, b});
   }
   const int n = static_cast<int>(std::min(from_left.size(), from_right.size()));
-  int use = std::max(0, inset);
+  const int use = std::max(0, inset);
   if (2 * use + 1 > n) {
-    use = std::max(0, (n - 1) / 2);
+    // Too narrow for the inset from both sides: both edges are the middle slice.
     out.narrow = true;
+    const int mid = (first + last) / 2, x0 = mid - (w - 1) / 2, x1 = x0 + w - 1;
+    int b = p.bottom(x0, x1);
+    if (b < 0) b = p.column_bottom[static_cast<std::size_t>(first)];
+    out.left = out.right = {{0.5 * (x0 + x1), static_cast<double>(b)}, std::max(0, x0) / w};
+    return out;
   }
   const Slice& l = from_left[static_cast<std::size_t>(use)];
   const Slice& r = from_right[static_cast<std::size_t>(use)];

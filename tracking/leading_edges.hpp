@@ -32,7 +32,7 @@ BottomProfile bottom_profile(const cv::Mat& label_image, const std::vector<int>&
 
 struct EdgePair {
   EdgePoint left, right;
-  bool narrow = false;  // fewer than 2·inset + 1 droplet slices: the inset was reduced
+  bool narrow = false;  // fewer than 2·inset + 1 droplet slices: both edges are the middle one
 };
 
 // Each edge is the `inset`-th slice holding droplet pixels counted inward from the outermost

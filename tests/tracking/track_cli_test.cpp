@@ -204,6 +204,40 @@ TEST(TrackCli, BadInputGetsAClearMessageAndNoOutput) {
   }
 }
 
+TEST(TrackCli, NoSplitIsAResultAndTheOriginCanBeTheCentre) {
+  gd::test::TempDir tmp;
+  DropletClipParams p;
+  p.mode = DropletClipParams::Mode::Straight;
+  gd::test::write_clip(SyntheticDropletClip(p), (tmp / "small.avi").string(), 20);
+  const fs::path out = tmp / "out";
+  const auto r = gd::test::run(
+      track_cmd((tmp / "small.avi").string() + " --scale 0.39 --origin centre -o " + out.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("no split detected"), std::string::npos) << r.out;
+  const auto j = gd::read_json(out / "summary.json");
+  EXPECT_TRUE(j["no_split"].get<bool>());
+  EXPECT_TRUE(j["alpha_asym_deg"].is_null());
+  EXPECT_TRUE(j["splits"].empty());
+  EXPECT_EQ(j["settings"]["origin"], "centre");
+  const auto& run = j["runs"][0];
+  EXPECT_EQ(run["origin_px"], run["initial_centroid_px"]);
+  // Seen from the droplet's centre the initial edges subtend less than 180°.
+  std::ifstream f(out / "edges.csv");
+  std::string line;
+  while (std::getline(f, line) && line[0] == '#') {
+  }
+  std::getline(f, line);  // frame 0
+  std::vector<std::string> v;
+  std::stringstream ss(line);
+  for (std::string c; std::getline(ss, c, ',');) v.push_back(c);
+  const auto cols = csv_columns(out / "edges.csv");
+  const auto k =
+      static_cast<std::size_t>(std::find(cols.begin(), cols.end(), "alpha_deg") - cols.begin());
+  ASSERT_LT(k, v.size());
+  EXPECT_LT(std::stod(v[k]), 170.0);
+  EXPECT_GT(std::stod(v[k]), 0.0);
+}
+
 TEST(TrackCli, MemoryDoesNotGrowWithTheVideosLength) {
   gd::test::TempDir tmp;
   DropletClipParams p;
