@@ -36,7 +36,17 @@ double median_of(std::vector<double> v) {
 }
 
 // The rim test of the header at centre c of the lightly smoothed image s.
-RimTest rim_test(const cv::Mat& s, cv::Point2d c, const LightParticleParams& p, double dark) {
+// Unit vectors of the rays.
+std::vector<cv::Point2d> ray_directions(int rays) {
+  std::vector<cv::Point2d> d(static_cast<std::size_t>(rays));
+  for (int k = 0; k < rays; ++k)
+    d[static_cast<std::size_t>(k)] = {std::cos(2.0 * M_PI * k / rays),
+                                      std::sin(2.0 * M_PI * k / rays)};
+  return d;
+}
+
+RimTest rim_test(const cv::Mat& s, cv::Point2d c, const LightParticleParams& p, double dark,
+                 const std::vector<cv::Point2d>& dirs) {
   RimTest out;
   double ic = 0.0;
   if (!sample(s, c.x, c.y, ic)) return out;
@@ -50,9 +60,11 @@ RimTest rim_test(const cv::Mat& s, cv::Point2d c, const LightParticleParams& p, 
   std::vector<double> radii;
   std::vector<cv::Point2d> edge;
   double depth_sum = 0.0;
-  int valleys = 0;
+  int valleys = 0, missed = 0;
+  const int max_missed = p.rays - static_cast<int>(std::ceil(p.min_ray_fraction * p.rays));
   for (int k = 0; k < p.rays; ++k) {
-    const double th = 2.0 * M_PI * k / p.rays, cx = std::cos(th), cy = std::sin(th);
+    if (missed > max_missed) return out;  // cannot reach the ray fraction any more
+    const double cx = dirs[static_cast<std::size_t>(k)].x, cy = dirs[static_cast<std::size_t>(k)].y;
     double prev = ic, r_prev = 0.0, crossing = -1.0, rim_min = ic, after = -1.0;
     bool inside = true;
     for (double r = step; r <= (back ? r_out : r_max) + 1e-9; r += step) {
@@ -74,7 +86,10 @@ RimTest rim_test(const cv::Mat& s, cv::Point2d c, const LightParticleParams& p, 
       prev = v;
       r_prev = r;
     }
-    if (!inside || crossing < r_in) continue;
+    if (!inside || crossing < r_in) {
+      ++missed;
+      continue;
+    }
     radii.push_back(crossing);
     edge.emplace_back(c.x + crossing * cx, c.y + crossing * cy);
     depth_sum += std::clamp((ic - rim_min) / span, 0.0, 1.0);
@@ -87,20 +102,32 @@ RimTest rim_test(const cv::Mat& s, cv::Point2d c, const LightParticleParams& p, 
   std::vector<double> dev(radii.size());
   for (std::size_t i = 0; i < radii.size(); ++i) dev[i] = std::abs(radii[i] - median);
   if (median_of(dev) > p.max_rim_spread * d) return out;
-  // Kasa circle fit of the rim points, x² + y² + a x + b y + e = 0, to centre the particle.
-  cv::Mat A(static_cast<int>(edge.size()), 3, CV_64F), B(A.rows, 1, CV_64F);
-  for (int i = 0; i < A.rows; ++i) {
-    const double x = edge[i].x - c.x, y = edge[i].y - c.y;
-    A.at<double>(i, 0) = x;
-    A.at<double>(i, 1) = y;
-    A.at<double>(i, 2) = 1.0;
-    B.at<double>(i, 0) = -(x * x + y * y);
+  // Kasa circle fit of the rim points, x² + y² + a x + b y + e = 0, to centre the particle:
+  // the 3×3 normal equations, solved by Cramer's rule.
+  double sxx = 0, sxy = 0, syy = 0, sx = 0, sy = 0, sxz = 0, syz = 0, sz = 0;
+  for (const auto& q : edge) {
+    const double x = q.x - c.x, y = q.y - c.y, z = -(x * x + y * y);
+    sxx += x * x;
+    sxy += x * y;
+    syy += y * y;
+    sx += x;
+    sy += y;
+    sxz += x * z;
+    syz += y * z;
+    sz += z;
   }
-  cv::Mat sol;
-  out.fitted_centre =
-      cv::solve(A, B, sol, cv::DECOMP_SVD)
-          ? cv::Point2d(c.x - sol.at<double>(0) / 2.0, c.y - sol.at<double>(1) / 2.0)
-          : c;
+  const double n = static_cast<double>(edge.size());
+  const auto det3 = [](double a1, double b1, double c1, double a2, double b2, double c2, double a3,
+                       double b3, double c3) {
+    return a1 * (b2 * c3 - b3 * c2) - b1 * (a2 * c3 - a3 * c2) + c1 * (a2 * b3 - a3 * b2);
+  };
+  const double det = det3(sxx, sxy, sx, sxy, syy, sy, sx, sy, n);
+  out.fitted_centre = c;
+  if (std::abs(det) > 1e-12) {
+    const double a = det3(sxz, sxy, sx, syz, syy, sy, sz, sy, n) / det;
+    const double b = det3(sxx, sxz, sx, sxy, syz, sy, sx, sz, n) / det;
+    out.fitted_centre = {c.x - a / 2.0, c.y - b / 2.0};
+  }
   out.pass = true;
   out.rim_radius = median;
   out.score = fraction * depth_sum / static_cast<double>(radii.size());
@@ -146,7 +173,8 @@ std::vector<LightParticle> detect_light_particles(const cv::Mat& grey, const Lig
 
 std::vector<LightParticle> detect_light_particles(const cv::Mat& grey, const LightParticleParams& p,
                                                   const LightLevels& levels, const cv::Mat& roi,
-                                                  LightParticleWorkspace& ws) {
+                                                  LightParticleWorkspace& ws,
+                                                  const cv::Mat& candidates) {
   const double d = p.diameter_px;
   if (!(d >= 2.0)) throw Error("light particles", "particle diameter must be at least 2 px");
   if (p.rays < 8) throw Error("light particles", "at least 8 rays are needed");
@@ -166,6 +194,7 @@ std::vector<LightParticle> detect_light_particles(const cv::Mat& grey, const Lig
   const int k = std::max(3, static_cast<int>(std::lround(d / 2.0)) | 1);
   cv::dilate(c, dil, cv::getStructuringElement(cv::MORPH_RECT, {k, k}));
 
+  const std::vector<cv::Point2d> dirs = ray_directions(p.rays);
   std::vector<LightParticle> found;
   for (int y = 0; y < c.rows; ++y) {
     const float* cr = c.ptr<float>(y);
@@ -173,6 +202,7 @@ std::vector<LightParticle> detect_light_particles(const cv::Mat& grey, const Lig
     const uchar* rr = roi.empty() ? nullptr : roi.ptr<uchar>(y);
     for (int x = 0; x < c.cols; ++x) {
       if (cr[x] < dr[x] || cr[x] < levels.light || (rr && !rr[x])) continue;
+      if (!candidates.empty() && !candidates.at<uchar>(y, x)) continue;
       // Sub-pixel peak (a parabola through the maximum and its neighbours in x and y): the rim
       // test is sensitive to a half-pixel offset on particles a few pixels across.
       cv::Point2d centre(x, y);
@@ -185,13 +215,13 @@ std::vector<LightParticle> detect_light_particles(const cv::Mat& grey, const Lig
         const double den = a - 2 * b + e;
         if (den < 0) centre.y += std::clamp(0.5 * (a - e) / den, -0.5, 0.5);
       }
-      RimTest t = rim_test(s, centre, p, levels.dark);
+      RimTest t = rim_test(s, centre, p, levels.dark, dirs);
       if (!t.pass) continue;
       // Move to the centre of the rim circle while it stays inside the particle and passes.
       for (int it = 0; it < 2; ++it) {
         const cv::Point2d moved = t.fitted_centre;
         if (cv::norm(moved - centre) > 0.25 * d) break;
-        const RimTest t2 = rim_test(s, moved, p, levels.dark);
+        const RimTest t2 = rim_test(s, moved, p, levels.dark, dirs);
         if (!t2.pass) break;
         centre = moved;
         t = t2;
@@ -224,9 +254,10 @@ std::vector<LightParticle> detect_light_particles(const cv::Mat& grey, const Lig
     const int y1 = std::min(f.rows - 1, static_cast<int>(std::ceil(q.centre.y + r1)));
     for (int y = y0; y <= y1; ++y) {
       const float* fr = f.ptr<float>(y);
+      const double dy2 = (y - q.centre.y) * (y - q.centre.y);
       for (int x = x0; x <= x1; ++x) {
-        const double rr = std::hypot(x - q.centre.x, y - q.centre.y);
-        if (rr < r0 || rr > r1) continue;
+        const double rr2 = (x - q.centre.x) * (x - q.centre.x) + dy2;
+        if (rr2 < r0 * r0 || rr2 > r1 * r1) continue;
         ++total;
         if (fr[x] > levels.light) ++light;
       }

@@ -74,9 +74,12 @@ std::vector<LightParticle> detect_light_particles(const cv::Mat& grey,
                                                   const LightParticleParams& params,
                                                   const LightLevels& levels,
                                                   const cv::Mat& roi = {});
+// `candidates` (optional CV_8U): only centres where it is non-zero are tested, so a caller that
+// knows where particles cannot be (the inside of the droplet) saves the work there.
 std::vector<LightParticle> detect_light_particles(const cv::Mat& grey,
                                                   const LightParticleParams& params,
                                                   const LightLevels& levels, const cv::Mat& roi,
-                                                  LightParticleWorkspace& workspace);
+                                                  LightParticleWorkspace& workspace,
+                                                  const cv::Mat& candidates = {});
 
 }  // namespace gd::tracking

@@ -59,12 +59,17 @@ Segmentation DropletSegmenter::segment(const cv::Mat& frame) {
   Segmentation out;
   cv::compare(f, white_, white_px_, cv::CMP_GT);
   if (!not_roi_.empty()) white_px_.setTo(0, not_roi_);
-  // Isolated tracers: light discs of the bulk-particle size with dark surroundings.
+  // Isolated tracers: light discs of the bulk-particle size with dark surroundings. Where more
+  // than half of a box two particles wide is white no particle can be isolated: the detector
+  // skips those centres (the droplet's inside).
   if (g.remove_tracers && px_.bulk_px >= 2.0) {
     LightParticleParams lp;
     lp.diameter_px = px_.bulk_px;
     lp.lighting = g.lighting;
-    const auto found = detect_light_particles(f, lp, {dark_, white_}, roi_, light_ws_);
+    const int k = std::max(3, static_cast<int>(std::lround(2.0 * px_.bulk_px)) | 1);
+    cv::boxFilter(white_px_, dense_, CV_8U, {k, k});  // mean of 0/255: 128 = half white
+    cv::compare(dense_, 128, dense_, cv::CMP_LT);
+    const auto found = detect_light_particles(f, lp, {dark_, white_}, roi_, light_ws_, dense_);
     for (const auto& q : found) {
       if (!q.isolated) continue;
       out.tracers.push_back(q);

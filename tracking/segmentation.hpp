@@ -44,7 +44,7 @@ class DropletSegmenter {
   PixelSettings px_;
   cv::Mat roi_, not_roi_, background_, zone_, inv_roi_box_, disc_;
   // Per-frame buffers, reused: a video's frames all have one size.
-  cv::Mat f_, white_px_, white_f_, frac_, mask_;
+  cv::Mat f_, white_px_, white_f_, frac_, mask_, dense_;
   LightParticleWorkspace light_ws_;
   bool calibrated_ = false;
   double white_ = 0.0, fraction_ = 0.0, dark_ = 0.0;

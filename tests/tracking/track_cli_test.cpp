@@ -1,5 +1,6 @@
 // The `track` CLI as a user runs it: the output folder's files and their content, several
 // repetitions, bad input with its messages and exit codes, and streaming memory.
+#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -135,9 +136,12 @@ TEST(TrackCli, RepetitionsAreAveragedOnACommonGrid) {
   double y = 0, mean = 0, sd = 0;
   char comma = 0;
   ss >> y >> comma >> mean >> comma >> sd;
+  // The runs follow α_i(y) = a_i + (180 − a_i)·e^(−k2·y), a_i = 58, 60, 62: their mean is the
+  // 60° law and their standard deviation 2·(1 − e^(−k2·y)).
+  const double e = std::exp(-0.08 * y);
   EXPECT_GT(y, 40.0);
-  EXPECT_NEAR(mean, 60.0, 1.5);
-  EXPECT_NEAR(sd, 2.0, 1.0);
+  EXPECT_NEAR(mean, 60.0 + 120.0 * e, 1.0);
+  EXPECT_NEAR(sd, 2.0 * (1.0 - e), 0.7);
   EXPECT_NEAR(j["v_vert_mm_s"].get<double>(), 25.0, 1.0);
   EXPECT_GT(j["v_hor_sd_mm_s"].get<double>(), 0.0);
 }
