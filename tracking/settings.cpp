@@ -57,6 +57,7 @@ void TrackerSettings::validate() const {
   positive(g.droplet_particle_mm, "--droplet-particle-mm");
   positive(g.bulk_particle_mm, "--bulk-particle-mm");
   positive(g.window_diameters, "--window");
+  if (g.window_mm) positive(*g.window_mm, "--window-mm");
   positive(g.morphology_diameters, "--morphology");
   if (g.min_area_mm2 < 0.0) throw Error("--min-area", "must not be negative");
   if (!g.fraction.otsu && !(g.fraction.value > 0.0 && g.fraction.value < 1.0))
@@ -81,6 +82,7 @@ nlohmann::json TrackerSettings::to_json() const {
   j["segmentation"] = {{"droplet_particle_mm", g.droplet_particle_mm},
                        {"bulk_particle_mm", g.bulk_particle_mm},
                        {"window_bulk_diameters", g.window_diameters},
+                       {"window_mm", g.window_mm ? nlohmann::json(*g.window_mm) : nlohmann::json()},
                        {"white_threshold", g.white.describe()},
                        {"fraction_threshold", g.fraction.describe()},
                        {"fraction_otsu_bounds", {g.fraction_min, g.fraction_max}},
@@ -116,7 +118,8 @@ PixelSettings pixels(const TrackerSettings& s, double mm_per_px) {
   PixelSettings p{};
   p.bulk_px = g.bulk_particle_mm / mm_per_px;
   p.droplet_px = g.droplet_particle_mm / mm_per_px;
-  p.window_px = std::max(3, odd(g.window_diameters * p.bulk_px));
+  p.window_px =
+      std::max(3, odd(g.window_mm ? *g.window_mm / mm_per_px : g.window_diameters * p.bulk_px));
   p.morphology_px = odd(g.morphology_diameters * p.bulk_px);
   p.min_area_px = g.min_area_mm2 / (mm_per_px * mm_per_px);
   p.max_jump_px = s.edges.max_jump_mm / mm_per_px;

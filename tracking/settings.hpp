@@ -34,8 +34,9 @@ struct SegmentationSettings {
   // particle diameters: large enough that a few tracers never fill it, small enough to keep
   // the droplet's outline.
   double window_diameters = 3.0;
-  Threshold white;     // intensity above which a pixel is white (counts)
-  Threshold fraction;  // local white fraction above which a pixel is droplet
+  std::optional<double> window_mm;  // the same in mm, when given (overrides the diameters)
+  Threshold white;                  // intensity above which a pixel is white (counts)
+  Threshold fraction;               // local white fraction above which a pixel is droplet
   // Otsu's fraction threshold is kept within these bounds: a droplet is a region where at
   // least a quarter of the area is white, and never needs more than three quarters.
   double fraction_min = 0.25, fraction_max = 0.75;

@@ -191,4 +191,61 @@ TEST(SyntheticTracking, SecondSplitsFormTheNextGenerationAndEndTheFit) {
   EXPECT_EQ(r.fragments.size(), 7u);
 }
 
+TEST(SyntheticTracking, ReachingTheBorderEndsTheRunThere) {
+  DropletClipParams p;
+  p.mode = DropletClipParams::Mode::Straight;
+  p.frames = 70;
+  p.y_h_mm_per_frame = 2.0;  // reaches the bottom of the view after ~50 frames
+  auto clip = std::make_shared<SyntheticDropletClip>(p);
+  const TrackReport rep = track(clip);
+  const RunResult& r = rep.runs.front();
+  EXPECT_LT(r.records.size(), static_cast<std::size_t>(p.frames));
+  EXPECT_GT(r.records.size(), 40u);
+  EXPECT_NE(r.stop_reason.find("border"), std::string::npos) << r.stop_reason;
+  EXPECT_EQ(r.records.back().flag, EdgeFlag::Border);
+  EXPECT_FALSE(r.records.back().usable());
+}
+
+TEST(SyntheticTracking, SixteenBitFootageTracksLikeEightBit) {
+  DropletClipParams p;
+  p.frames = 56;  // past the split at 44
+  auto clip = std::make_shared<SyntheticDropletClip>(p);
+  const TrackReport a = track(clip);
+  // The same frames scaled to 16 bit, as a camera with a deeper sensor would give them.
+  class Deep : public gd::FrameSource {
+   public:
+    explicit Deep(std::shared_ptr<const SyntheticDropletClip> c)
+        : FrameSource("deep", 50.0), c_(std::move(c)) {}
+    std::optional<gd::Frame> next() override {
+      if (i_ >= c_->params().frames) return std::nullopt;
+      return at(i_++);
+    }
+    gd::Frame at(long i) override {
+      cv::Mat m;
+      c_->render(static_cast<int>(i)).convertTo(m, CV_16U, 257.0);
+      return make_frame(m, i, name_);
+    }
+    long size() const override { return c_->params().frames; }
+    bool random_access() const override { return true; }
+
+   private:
+    std::shared_ptr<const SyntheticDropletClip> c_;
+    long i_ = 0;
+  };
+  const gd::Calibration cal = calibration(p);
+  const TrackerSettings s;
+  Deep src(clip);
+  RunOptions opt;
+  opt.quiet = true;
+  const RunResult b = Tracker(s, cal).run(src, {}, opt);
+  ASSERT_EQ(b.records.size(), a.runs[0].records.size());
+  ASSERT_EQ(b.splits.size(), 1u);
+  EXPECT_EQ(b.splits[0].frame, a.runs[0].splits[0].frame);
+  for (std::size_t i = 0; i < b.records.size(); ++i) {
+    EXPECT_NEAR(b.records[i].left.px.x, a.runs[0].records[i].left.px.x, 5.0) << i;
+    EXPECT_NEAR(b.records[i].right.px.y, a.runs[0].records[i].right.px.y, 3.0) << i;
+  }
+  EXPECT_NEAR(b.white_threshold / 257.0, a.runs[0].white_threshold, 2.0);
+}
+
 }  // namespace

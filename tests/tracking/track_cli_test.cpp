@@ -243,6 +243,10 @@ TEST(TrackCli, NoSplitIsAResultAndTheOriginCanBeTheCentre) {
 }
 
 TEST(TrackCli, MemoryDoesNotGrowWithTheVideosLength) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer quarantines freed memory, so peak RSS grows with the number "
+                  "of allocations: measured in the optimised build only";
+#endif
   gd::test::TempDir tmp;
   DropletClipParams p;
   p.mode = DropletClipParams::Mode::Straight;

@@ -115,6 +115,9 @@ int main(int argc, char** argv) {
                  "white-fraction box side, in bulk particle diameters")
       ->group(g)
       ->capture_default_str();
+  app.add_option("--window-mm", s.segmentation.window_mm,
+                 "white-fraction box side in mm (instead of --window)")
+      ->group(g);
   app.add_option("--white-threshold", white, "intensity of a white pixel: 'otsu' or counts")
       ->group(g)
       ->capture_default_str();
