@@ -60,17 +60,19 @@ RimTest rim_test(const cv::Mat& s, cv::Point2d c, const LightParticleParams& p, 
   std::vector<double> radii;
   std::vector<cv::Point2d> edge;
   double depth_sum = 0.0;
-  int valleys = 0, missed = 0;
+  // Rays that leave the image before finding the rim say nothing either way: the fractions are
+  // of the rays that stay inside, and at least half of them must.
+  int valleys = 0, missed = 0, outside = 0;
   const int max_missed = p.rays - static_cast<int>(std::ceil(p.min_ray_fraction * p.rays));
   for (int k = 0; k < p.rays; ++k) {
-    if (missed > max_missed) return out;  // cannot reach the ray fraction any more
+    if (missed > max_missed || 2 * outside > p.rays) return out;  // cannot pass any more
     const double cx = dirs[static_cast<std::size_t>(k)].x, cy = dirs[static_cast<std::size_t>(k)].y;
     double prev = ic, r_prev = 0.0, crossing = -1.0, rim_min = ic, after = -1.0;
     bool inside = true;
     for (double r = step; r <= (back ? r_out : r_max) + 1e-9; r += step) {
       double v = 0.0;
       if (!sample(s, c.x + r * cx, c.y + r * cy, v)) {
-        inside = r > r_max;  // leaving the image after the rim window is harmless
+        inside = false;
         break;
       }
       if (crossing < 0.0 && r <= r_max && v < level)
@@ -86,7 +88,11 @@ RimTest rim_test(const cv::Mat& s, cv::Point2d c, const LightParticleParams& p, 
       prev = v;
       r_prev = r;
     }
-    if (!inside || crossing < r_in) {
+    if (!inside && crossing < 0.0 && r_prev < r_max) {  // left before the rim window's end
+      ++outside;
+      continue;
+    }
+    if (crossing < r_in) {
       ++missed;
       continue;
     }
@@ -95,9 +101,10 @@ RimTest rim_test(const cv::Mat& s, cv::Point2d c, const LightParticleParams& p, 
     depth_sum += std::clamp((ic - rim_min) / span, 0.0, 1.0);
     if (after - rim_min >= p.valley_rise * span) ++valleys;
   }
-  const double fraction = static_cast<double>(radii.size()) / p.rays;
+  const int seen = p.rays - outside;
+  const double fraction = static_cast<double>(radii.size()) / seen;
   if (fraction < p.min_ray_fraction) return out;
-  if (back && valleys < p.min_valley_fraction * p.rays) return out;
+  if (back && valleys < p.min_valley_fraction * seen) return out;
   const double median = median_of(radii);
   std::vector<double> dev(radii.size());
   for (std::size_t i = 0; i < radii.size(); ++i) dev[i] = std::abs(radii[i] - median);
