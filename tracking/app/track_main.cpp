@@ -167,7 +167,7 @@ int main(int argc, char** argv) {
   app.add_option(
          "--origin-mode", origin,
          "origin of alpha: bottom-centre (midway between the initial edges, alpha starts at "
-         "180 deg) or centre (centroid of the initial droplet)")
+         "180 deg) or centre (centroid of the initial droplet); also as --origin centre")
       ->group(e)
       ->capture_default_str();
   app.add_option("--split-persist", s.split_persist_frames,
@@ -266,7 +266,7 @@ int main(int argc, char** argv) {
       sinks.overlay = sink.get();
       runs.push_back(tracker.run(*sources[i], sinks, ropt));
       if (sink) sink->commit();
-      if (!runs.back().stop_reason.empty() && !common.quiet)
+      if (!runs.back().stop_reason.empty())  // a warning, not progress: --quiet keeps it
         std::cerr << "track: warning: " << inputs[i] << ": " << runs.back().stop_reason << "\n";
       sources[i].reset();  // close the footage before the next run
     }
