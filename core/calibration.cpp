@@ -121,7 +121,7 @@ void CalibrationOptions::add_to(CLI::App& app) {
   app.add_option("--fps", fps_, "calibration: frames per second")
       ->check(CLI::PositiveNumber)
       ->group("Calibration");
-  app.add_option("--origin", origin_, "calibration: image pixel 'x,y' that becomes (0,0) mm")
+  app.add_option("--origin-px", origin_, "calibration: image pixel 'x,y' that becomes (0,0) mm")
       ->group("Calibration");
   app.add_flag("--y-up", y_up_, "calibrated y grows upwards (bed convention)")
       ->group("Calibration");
@@ -134,7 +134,7 @@ Calibration CalibrationOptions::resolve() const {
   Calibration c = file_.empty() ? Calibration{} : Calibration::from_toml(file_);
   if (scale_) c.mm_per_px = *scale_;
   if (fps_) c.fps = *fps_;
-  if (origin_) c.origin_px = parse_point(*origin_, "--origin");
+  if (origin_) c.origin_px = parse_point(*origin_, "--origin-px");
   if (y_up_) c.y_up = true;
   c.validate(file_.empty() ? "calibration" : file_);
   return c;

@@ -36,7 +36,7 @@ struct Calibration {
   void validate(const std::string& where) const;
 };
 
-// The calibration flags every CLI shares: --scale, --fps, --origin, --y-up, --calibration FILE.
+// The calibration flags every CLI shares: --scale, --fps, --origin-px, --y-up, --calibration FILE.
 // Flags given on the command line override the file's values.
 class CalibrationOptions {
  public:

@@ -203,6 +203,10 @@ H5Appender H5Writer::make_appender(const std::string& name, const H5Dims& row_di
       maxdims.push_back(d);
       chunk.push_back(std::max<unsigned long long>(1, d));
     }
+    // Small rows (scalars per frame) are chunked many rows together, about 64 KiB per chunk;
+    // a chunk per row would make long series slow and large.
+    const std::size_t row_bytes = std::max<std::size_t>(1, product(row_dims)) * pred(tag).getSize();
+    chunk[0] = std::max<hsize_t>(1, (64u << 10) / row_bytes);
     H5::DataSpace space(static_cast<int>(dims.size()), dims.data(), maxdims.data());
     H5::DSetCreatPropList props;
     props.setChunk(static_cast<int>(chunk.size()), chunk.data());

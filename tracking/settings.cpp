@@ -27,7 +27,7 @@ OriginMode origin_from_string(const std::string& s) {
   if (s == "bottom-centre" || s == "bottom-center" || s == "bottom")
     return OriginMode::BottomCentre;
   if (s == "centre" || s == "center") return OriginMode::Centre;
-  throw Error("--origin-mode", "must be 'bottom-centre' or 'centre', not '" + s + "'");
+  throw Error("--origin", "must be 'bottom-centre' or 'centre', not '" + s + "'");
 }
 
 Threshold Threshold::parse(const std::string& text, const std::string& option) {

@@ -47,22 +47,6 @@ cv::Mat read_background(const std::string& file) {
   return f->image;
 }
 
-// `--origin` is the calibration's pixel origin (X,Y) in every tool; `track --origin centre` (or
-// bottom-centre) names the origin of alpha instead, as the tracker's documentation writes it.
-std::vector<std::string> route_origin_words(int argc, char** argv) {
-  auto is_mode = [](const std::string& v) {
-    return v == "centre" || v == "center" || v == "bottom-centre" || v == "bottom-center";
-  };
-  std::vector<std::string> args(argv, argv + argc);
-  for (std::size_t i = 1; i < args.size(); ++i) {
-    if (args[i] == "--origin" && i + 1 < args.size() && is_mode(args[i + 1]))
-      args[i] = "--origin-mode";
-    else if (args[i].rfind("--origin=", 0) == 0 && is_mode(args[i].substr(9)))
-      args[i] = "--origin-mode=" + args[i].substr(9);
-  }
-  return args;
-}
-
 double peak_rss_mb() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
@@ -165,9 +149,9 @@ int main(int argc, char** argv) {
       ->group(e)
       ->capture_default_str();
   app.add_option(
-         "--origin-mode", origin,
+         "--origin", origin,
          "origin of alpha: bottom-centre (midway between the initial edges, alpha starts at "
-         "180 deg) or centre (centroid of the initial droplet); also as --origin centre")
+         "180 deg) or centre (centroid of the initial droplet)")
       ->group(e)
       ->capture_default_str();
   app.add_option("--split-persist", s.split_persist_frames,
@@ -212,10 +196,7 @@ int main(int argc, char** argv) {
 
   bool fit_failed = false;
   std::string fit_status;
-  std::vector<std::string> routed = route_origin_words(argc, argv);
-  std::vector<char*> routed_argv;
-  for (auto& a : routed) routed_argv.push_back(a.data());
-  const int rc = gd::run_cli("track", app, argc, routed_argv.data(), [&] {
+  const int rc = gd::run_cli("track", app, argc, argv, [&] {
     gd::Provenance prov = gd::Provenance::for_tool("track", argc, argv);
     gd::Calibration cal = calib.resolve();
     s.segmentation.white = Threshold::parse(white, "--white-threshold");
