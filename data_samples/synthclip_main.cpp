@@ -10,6 +10,7 @@
 #include "core/progress.hpp"
 #include "core/synthetic_particles.hpp"
 #include "data_samples/displacement_fields.hpp"
+#include "data_samples/synthetic_droplet.hpp"
 
 namespace {
 cv::Point2d parse_pair(const std::string& s, const char* key) {
@@ -20,6 +21,41 @@ cv::Point2d parse_pair(const std::string& s, const char* key) {
     throw gd::Error::at_key("", key, "expected 'a,b', got '" + s + "'");
   return {a, b};
 }
+// The droplet clip and its truth: the leading edges and α(y_h) the tracker should find.
+void write_droplet_clip(const std::string& mode, gd::samples::DropletClipParams dp,
+                        const std::string& size, int frames, double fps, std::uint64_t seed,
+                        const std::string& out, const std::string& truth, gd::Provenance prov,
+                        bool quiet) {
+  using Mode = gd::samples::DropletClipParams::Mode;
+  dp.mode = mode == "straight" ? Mode::Straight : Mode::Split;
+  const cv::Point2d wh = parse_pair(size, "--size");
+  dp.size = cv::Size(static_cast<int>(wh.x), static_cast<int>(wh.y));
+  dp.origin_px = {dp.size.width / 2.0, dp.size.height * 0.26};
+  dp.frames = frames;
+  dp.fps = fps;
+  dp.seed = seed;
+  prov.calibration.mm_per_px = dp.mm_per_px;
+  const gd::samples::SyntheticDropletClip clip(dp);
+  auto sink = gd::create_frame_sink(out, {fps, ""});
+  gd::Progress progress("synthclip", frames, quiet);
+  for (int k = 0; k < frames; ++k) {
+    sink->write(clip.render(k));
+    progress.advance();
+  }
+  if (!truth.empty()) {
+    gd::CsvWriter csv(truth, prov,
+                      {"frame", "t_s", "y_h_mm", "alpha_deg", "left_x_px", "left_y_px",
+                       "right_x_px", "right_y_px"});
+    for (int k = 0; k < frames; ++k) {
+      const auto l = clip.left_edge_px(k), r = clip.right_edge_px(k);
+      csv.row({double(k), k / fps, clip.y_h_mm(k), clip.alpha_deg(k), l.x, l.y, r.x, r.y});
+    }
+    csv.commit();
+  }
+  sink->commit();
+  progress.finish();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -56,10 +92,33 @@ int main(int argc, char** argv) {
   app.add_option("--seed", p.seed, "random seed")->capture_default_str();
   app.add_option("--fps", fps, "frame rate written into the video")->capture_default_str();
   app.add_option("--grid", grid, "ground-truth grid spacing [px]")->capture_default_str();
+  std::string droplet;
+  gd::samples::DropletClipParams dp;
+  auto* d = "Granular droplet footage (instead of particle images)";
+  app.add_option("--droplet", droplet,
+                 "split: a droplet splitting along known paths; straight: a small one sinking")
+      ->check(CLI::IsMember({"split", "straight"}))
+      ->group(d);
+  app.add_option("--alpha-asym", dp.alpha_asym_deg, "asymptotic splitting angle [deg]")
+      ->group(d)
+      ->capture_default_str();
+  app.add_option("--k2", dp.k2_per_mm, "decay rate of alpha(y_h) [1/mm]")
+      ->group(d)
+      ->capture_default_str();
+  app.add_option("--split-frame", dp.split_frame, "first frame the daughters are apart")
+      ->group(d)
+      ->capture_default_str();
+  app.add_option("--mm-per-px", dp.mm_per_px, "scale of the droplet footage")
+      ->group(d)
+      ->capture_default_str();
 
   return gd::run_cli("synthclip", app, argc, argv, [&] {
     gd::Provenance prov = gd::Provenance::for_tool("synthclip", argc, argv);
     prov.calibration.fps = fps;
+    if (!droplet.empty()) {
+      write_droplet_clip(droplet, dp, size, frames, fps, p.seed, out, truth, prov, common.quiet);
+      return;
+    }
     field.shift = parse_pair(shift, "--shift");
     const cv::Point2d wh = parse_pair(size, "--size");
     p.size = cv::Size(static_cast<int>(wh.x), static_cast<int>(wh.y));

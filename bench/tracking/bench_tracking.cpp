@@ -7,7 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/frame_source.hpp"
-#include "tests/tracking/synthetic_droplet.hpp"
+#include "data_samples/synthetic_droplet.hpp"
 #include "tracking/exp_fit.hpp"
 #include "tracking/light_particles.hpp"
 #include "tracking/segmentation.hpp"
@@ -17,8 +17,8 @@ namespace {
 
 using namespace gd::tracking;
 
-gd::test::DropletClipParams params(double scale) {
-  gd::test::DropletClipParams p;
+gd::samples::DropletClipParams params(double scale) {
+  gd::samples::DropletClipParams p;
   p.size = {static_cast<int>(512 * scale), static_cast<int>(384 * scale)};
   p.mm_per_px = 0.39 / scale;
   p.origin_px = {256.0 * scale, 100.0 * scale};
@@ -50,7 +50,7 @@ class Frames : public gd::FrameSource {
 void BM_TrackClip(benchmark::State& st) {
   const double scale = static_cast<double>(st.range(0)) / 100.0;
   const auto p = params(scale);
-  const gd::test::SyntheticDropletClip clip(p);
+  const gd::samples::SyntheticDropletClip clip(p);
   std::vector<cv::Mat> frames;
   for (int i = 0; i < p.frames; ++i) frames.push_back(clip.render(i));
   Frames src(frames);
@@ -74,7 +74,7 @@ BENCHMARK(BM_TrackClip)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond)->MinT
 
 void BM_SegmentFrame(benchmark::State& st) {
   const auto p = params(1.0);
-  const gd::test::SyntheticDropletClip clip(p);
+  const gd::samples::SyntheticDropletClip clip(p);
   const cv::Mat f = clip.render(30);
   TrackerSettings s;
   s.segmentation.remove_tracers = st.range(0) != 0;

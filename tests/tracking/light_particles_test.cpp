@@ -11,7 +11,7 @@
 
 #include "core/frame_source.hpp"
 #include "tests/support/test_support.hpp"
-#include "tests/tracking/synthetic_droplet.hpp"
+#include "data_samples/synthetic_droplet.hpp"
 #include "tracking/light_particles.hpp"
 
 namespace {
@@ -135,10 +135,10 @@ TEST(LightParticles, OpenLightAreasAndGapsAreNoParticles) {
 
 TEST(LightParticles, FindsIsolatedTracersInTheBlackBulk) {
   // Front light, the paper's set-up: 1.7 mm tracers at 0.39 mm/px (4.4 px) among black beads.
-  gd::test::DropletClipParams cp;
-  cp.mode = gd::test::DropletClipParams::Mode::Straight;
+  gd::samples::DropletClipParams cp;
+  cp.mode = gd::samples::DropletClipParams::Mode::Straight;
   cp.origin_px = {420.0, 60.0};  // the small droplet in a corner
-  const gd::test::SyntheticDropletClip clip(cp);
+  const gd::samples::SyntheticDropletClip clip(cp);
   LightParticleParams p;
   p.diameter_px = cp.bulk_mm / cp.mm_per_px;
   Score isolated_score;

@@ -7,14 +7,14 @@
 #include <opencv2/core.hpp>
 
 #include "tests/support/test_support.hpp"
-#include "tests/tracking/synthetic_droplet.hpp"
+#include "data_samples/synthetic_droplet.hpp"
 #include "tracking/track_report.hpp"
 #include "tracking/tracker.hpp"
 
 namespace {
 
-using gd::test::DropletClipParams;
-using gd::test::SyntheticDropletClip;
+using gd::samples::DropletClipParams;
+using gd::samples::SyntheticDropletClip;
 using namespace gd::tracking;
 
 gd::Calibration calibration(const DropletClipParams& p) {
@@ -28,7 +28,7 @@ TrackReport track(const std::shared_ptr<const SyntheticDropletClip>& clip,
                   const TrackerSettings& s = {}) {
   const gd::Calibration cal = calibration(clip->params());
   const Tracker tracker(s, cal);
-  auto src = gd::test::droplet_source(clip);
+  auto src = gd::samples::droplet_source(clip);
   RunOptions opt;
   opt.quiet = true;
   std::vector<RunResult> runs;

@@ -10,13 +10,13 @@
 #include "core/h5_file.hpp"
 #include "core/json_writer.hpp"
 #include "tests/support/test_support.hpp"
-#include "tests/tracking/synthetic_droplet.hpp"
+#include "data_samples/synthetic_droplet.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
-using gd::test::DropletClipParams;
-using gd::test::SyntheticDropletClip;
+using gd::samples::DropletClipParams;
+using gd::samples::SyntheticDropletClip;
 
 std::string track_cmd(const std::string& args) {
   return gd::test::tool("track").string() + " -q " + args;
@@ -47,7 +47,7 @@ TEST(TrackCli, WritesTheOutputFolder) {
   DropletClipParams p;
   p.frames = 130;
   const SyntheticDropletClip clip(p);
-  gd::test::write_clip(clip, (tmp / "clip.avi").string());
+  gd::samples::write_clip(clip, (tmp / "clip.avi").string());
   const fs::path out = tmp / "out";
   // No --fps: the video carries 50 Hz.
   const auto r = gd::test::run(track_cmd((tmp / "clip.avi").string() + " --scale 0.39 -o " +
@@ -110,7 +110,7 @@ TEST(TrackCli, RepetitionsAreAveragedOnACommonGrid) {
     p.seed = 20 + static_cast<std::uint64_t>(i);
     p.alpha_asym_deg = 58.0 + 2.0 * i;  // repetitions scatter: 58, 60, 62
     const std::string f = (tmp / ("run" + std::to_string(i) + ".avi")).string();
-    gd::test::write_clip(SyntheticDropletClip(p), f);
+    gd::samples::write_clip(SyntheticDropletClip(p), f);
     inputs += f + " ";
   }
   const fs::path out = tmp / "out";
@@ -165,24 +165,24 @@ TEST(TrackCli, BadInputGetsAClearMessageAndNoOutput) {
   {  // No droplet: bulk and tracers only.
     DropletClipParams p;
     p.mode = DropletClipParams::Mode::Empty;
-    gd::test::write_clip(SyntheticDropletClip(p), (tmp / "empty.avi").string(), 12);
+    gd::samples::write_clip(SyntheticDropletClip(p), (tmp / "empty.avi").string(), 12);
     expect_failure((tmp / "empty.avi").string(), "", 1, "no droplet found");
   }
   {  // The droplet cut by the image's left border.
     DropletClipParams p;
     p.mode = DropletClipParams::Mode::Straight;
     p.origin_px = {8.0, 100.0};
-    gd::test::write_clip(SyntheticDropletClip(p), (tmp / "border.avi").string(), 12);
+    gd::samples::write_clip(SyntheticDropletClip(p), (tmp / "border.avi").string(), 12);
     expect_failure((tmp / "border.avi").string(), "", 1, "touches the image border");
   }
   {  // Shorter than the fit needs.
     DropletClipParams p;
-    gd::test::write_clip(SyntheticDropletClip(p), (tmp / "short.avi").string(), 6);
+    gd::samples::write_clip(SyntheticDropletClip(p), (tmp / "short.avi").string(), 6);
     expect_failure((tmp / "short.avi").string(), "", 1, "needs at least 10");
   }
   {  // Usage: no scale, a bad threshold.
     DropletClipParams p;
-    gd::test::write_clip(SyntheticDropletClip(p), (tmp / "ok.avi").string(), 12);
+    gd::samples::write_clip(SyntheticDropletClip(p), (tmp / "ok.avi").string(), 12);
     const auto r =
         gd::test::run(track_cmd((tmp / "ok.avi").string() + " --fps 50 -o " + out.string()));
     EXPECT_EQ(r.exit_code, 2) << r.err;
@@ -194,7 +194,7 @@ TEST(TrackCli, BadInputGetsAClearMessageAndNoOutput) {
      // everything else is written.
     DropletClipParams p;
     p.frames = 80;  // y_h up to 40 mm = 3.2 decay lengths
-    gd::test::write_clip(SyntheticDropletClip(p), (tmp / "early.avi").string());
+    gd::samples::write_clip(SyntheticDropletClip(p), (tmp / "early.avi").string());
     expect_failure((tmp / "early.avi").string(), "--fit-min-decays 4", 3, "asymptote not reached");
     ASSERT_TRUE(fs::exists(out / "summary.json"));
     const auto j = gd::read_json(out / "summary.json");
@@ -212,7 +212,7 @@ TEST(TrackCli, NoSplitIsAResultAndTheOriginCanBeTheCentre) {
   gd::test::TempDir tmp;
   DropletClipParams p;
   p.mode = DropletClipParams::Mode::Straight;
-  gd::test::write_clip(SyntheticDropletClip(p), (tmp / "small.avi").string(), 20);
+  gd::samples::write_clip(SyntheticDropletClip(p), (tmp / "small.avi").string(), 20);
   const fs::path out = tmp / "out";
   const auto r = gd::test::run(
       track_cmd((tmp / "small.avi").string() + " --scale 0.39 --origin centre -o " + out.string()));
@@ -258,7 +258,7 @@ TEST(TrackCli, MemoryDoesNotGrowWithTheVideosLength) {
   auto peak = [&](int frames) {
     const std::string n = std::to_string(frames);
     const std::string f = (tmp / ("c" + n)).string() + ".avi";
-    gd::test::write_clip(clip, f, frames);
+    gd::samples::write_clip(clip, f, frames);
     const fs::path out = tmp / ("o" + n);
     const auto r = gd::test::run(track_cmd(f + " --scale 0.39 -o " + out.string()));
     EXPECT_EQ(r.exit_code, 0) << r.err;

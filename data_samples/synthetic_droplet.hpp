@@ -1,7 +1,7 @@
 #pragma once
-// Synthetic footage of a granular droplet for the tracker's tests: white droplet particles
-// packed inside a known shape, a black bulk with small specular highlights and 10 % white
-// tracers (Metzger et al., II.A; DESIGN.md, Renderer), sensor noise.
+// Synthetic footage of a granular droplet with known leading edges (tracker tests, demo): white
+// droplet particles packed inside a known shape, a black bulk with small specular highlights and 10
+// % white tracers (Metzger et al., II.A; DESIGN.md, Renderer), sensor noise.
 //
 // Split mode: two daughter discs whose S1 leading-edge points E_L, E_R follow the splitting
 // angle law exactly, α(y_h) = k1·e^(−k2·y_h) + α_asym with α(0) = 180°: with the origin O
@@ -18,7 +18,7 @@
 
 #include "core/frame_source.hpp"
 
-namespace gd::test {
+namespace gd::samples {
 
 struct DropletClipParams {
   enum class Mode { Split, Straight, Empty };  // Empty: bulk and tracers only
@@ -88,4 +88,4 @@ std::unique_ptr<gd::FrameSource> droplet_source(std::shared_ptr<const SyntheticD
 // Writes the clip to a lossless video (FFV1 .avi) or PNG folder.
 void write_clip(const SyntheticDropletClip& clip, const std::string& path, int frames = -1);
 
-}  // namespace gd::test
+}  // namespace gd::samples

@@ -1,4 +1,4 @@
-#include "tests/tracking/synthetic_droplet.hpp"
+#include "data_samples/synthetic_droplet.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +10,7 @@
 #include "core/frame_sink.hpp"
 #include "core/synthetic_particles.hpp"
 
-namespace gd::test {
+namespace gd::samples {
 
 namespace {
 
@@ -261,4 +261,4 @@ void write_clip(const SyntheticDropletClip& clip, const std::string& path, int f
   sink->commit();
 }
 
-}  // namespace gd::test
+}  // namespace gd::samples
