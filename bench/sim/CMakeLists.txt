@@ -1,0 +1,2 @@
+add_executable(bench_sim_dem dem_bench.cpp)
+target_link_libraries(bench_sim_dem PRIVATE gd_sim)

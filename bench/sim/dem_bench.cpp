@@ -1,0 +1,137 @@
+// DEM throughput: the thin-bed case of ../shared/peers/liggghts_thin_bed.in (jittered simple
+// cubic lattice of d = 1.7 mm spheres with TABLE I bulk properties, settled under gravity in a
+// walled box, then timed), and the paper-size bed for cost per simulated second and memory.
+// Prints `granudrop particle_steps_per_s=<n> threads=<t>` per thread count (median of the
+// repeats) for bench/sim/run.
+#include <omp.h>
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <sstream>
+
+#include <CLI/CLI.hpp>
+
+#include "sim/dem/simulation.hpp"
+#include "sim/scene/lattice.hpp"
+
+namespace {
+
+using namespace gd::sim;
+
+ParticleType bulk() {
+  return {"bulk", 1.7e-3, 2500, 5e6, 0.2, 0.88, 0.47};
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double peak_rss_bytes() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) * 1024.0;
+}
+
+// LIGGGHTS' thin bed, with its z up mapped to our y up: box NX·2.2 mm wide, 10 mm thick, lattice
+// points at multiples of 2.2 mm inside [1.1 mm, L − 1.1 mm] × [1.1, NZ·2.2] × [1.1, 8.9] mm,
+// each displaced by ±0.22 mm.
+Simulation thin_bed(int nx, int nz, std::uint64_t seed) {
+  const double L = nx * 2.2e-3;
+  Random rng(seed);
+  LatticeSpec spec;
+  spec.lo = {1.1e-3, 1.1e-3, 1.1e-3};
+  spec.hi = {L - 1.1e-3, nz * 2.2e-3, 8.9e-3};
+  spec.spacing = 2.2e-3;
+  spec.jitter = 0.22e-3;
+  spec.origin_aligned = true;
+  System s;
+  for (const Vec3& p : jittered_lattice(spec, rng)) s.add(p, 0.85e-3, 2500, 0);
+  Box box{L, nz * 2.2e-3 * 1.2, 10e-3};
+  DemSettings d;
+  d.dt = 1e-5;
+  d.skin = 0.34e-3;  // `neighbor 0.00034 bin`
+  return Simulation(std::move(s), Materials({bulk()}, 0, Mixing::Min, {}), WallSet::box(box, false),
+                    d);
+}
+
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// Wall-clock seconds; `cpu` gets the process CPU seconds (all threads) of the same steps.
+double time_steps(Simulation& sim, long steps, double* cpu = nullptr) {
+  const double c0 = cpu_seconds();
+  const auto t0 = std::chrono::steady_clock::now();
+  sim.run(steps);
+  if (cpu) *cpu = cpu_seconds() - c0;
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double contacts_per_particle(Simulation& sim) {
+  const System& s = sim.system();
+  const NeighborList& nl = sim.neighbors();
+  long c = 0;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    for (auto k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
+      const auto j = static_cast<std::size_t>(nl.partner[static_cast<std::size_t>(k)]);
+      if (norm(s.x[i] - s.x[j]) < s.radius[i] + s.radius[j]) ++c;
+    }
+  return 2.0 * static_cast<double>(c) / static_cast<double>(s.size());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"bench_sim_dem: DEM particle-steps per second (thin bed) and the paper-size bed"};
+  int nx = 40, nz = 80, repeat = 3;
+  long settle = 40000, steps = 5000;
+  std::vector<int> threads{1, 2};
+  std::uint64_t seed = 15485863;
+  app.add_option("--nx", nx, "lattice columns (LIGGGHTS NX)");
+  app.add_option("--nz", nz, "lattice layers (LIGGGHTS NZ)");
+  app.add_option("--settle", settle, "settling steps before timing");
+  app.add_option("--steps", steps, "timed steps per run");
+  app.add_option("--repeat", repeat, "timed runs per thread count (median reported)");
+  app.add_option("--threads", threads, "thread counts to time")->delimiter(',');
+  app.add_option("--seed", seed, "lattice jitter seed");
+  CLI11_PARSE(app, argc, argv);
+
+  Simulation sim = thin_bed(nx, nz, seed);
+  const long n = static_cast<long>(sim.system().size());
+  omp_set_num_threads(*std::max_element(threads.begin(), threads.end()));
+  const double t_settle = time_steps(sim, settle);
+  std::printf(
+      "# thin bed: %ld particles, settled %ld steps in %.1f s; %.2f contacts/particle, "
+      "%.2f half-list neighbours/particle, %ld list builds\n",
+      n, settle, t_settle, contacts_per_particle(sim),
+      static_cast<double>(sim.neighbors().pair_count()) / static_cast<double>(n),
+      sim.neighbors().builds);
+  for (int t : threads) {
+    omp_set_num_threads(t);
+    std::vector<double> rates;
+    for (int r = 0; r < repeat; ++r) {
+      sim.reset_phase_times();
+      const long builds0 = sim.neighbors().builds;
+      double cpu = 0;
+      const double sec = time_steps(sim, steps, &cpu);
+      const double ps = static_cast<double>(n) * static_cast<double>(steps);
+      rates.push_back(ps / sec);
+      const PhaseTimes& pt = sim.phase_times();
+      std::printf(
+          "# run %d threads=%d: %.4g particle-steps/s, %.4g per CPU-second (ns/particle-step: "
+          "integrate %.1f, neighbors %.1f, contacts %.1f, body %.1f; %ld builds)\n",
+          r, t, rates.back(), ps / cpu, 1e9 * pt.integrate / ps, 1e9 * pt.neighbors / ps,
+          1e9 * pt.contacts / ps, 1e9 * pt.body / ps, sim.neighbors().builds - builds0);
+    }
+    std::printf("granudrop particle_steps_per_s=%.4g threads=%d\n", median(rates), t);
+  }
+  std::printf("# peak RSS %.1f MiB\n", peak_rss_bytes() / 1048576.0);
+  return 0;
+}

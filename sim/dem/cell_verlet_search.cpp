@@ -1,0 +1,194 @@
+#include "sim/dem/cell_verlet_search.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace gd::sim {
+
+namespace {
+
+struct Grid {
+  Vec3 lo;
+  double inv_size = 1;
+  int nx = 1, ny = 1, nz = 1;
+  // Thin axis (z) fastest, then x, vertical (y) slowest.
+  int index(int ix, int iy, int iz) const { return iz + nz * (ix + nx * iy); }
+  int clamp_axis(double u, int n) const {
+    const int i = static_cast<int>(std::floor(u * inv_size));
+    return std::clamp(i, 0, n - 1);
+  }
+  void coords(Vec3 p, int& ix, int& iy, int& iz) const {
+    ix = clamp_axis(p.x - lo.x, nx);
+    iy = clamp_axis(p.y - lo.y, ny);
+    iz = clamp_axis(p.z - lo.z, nz);
+  }
+};
+
+Grid fit_grid(const System& s, double cell) {
+  Vec3 lo = s.x[0], hi = s.x[0];
+  for (const auto& p : s.x) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+  }
+  // A stray particle far away must not blow up the cell count: coarsen until the grid has at
+  // most a few cells per particle.
+  const double limit = 4.0 * static_cast<double>(s.size()) + 1000.0;
+  Grid g;
+  g.lo = lo;
+  for (;;) {
+    const auto cells = [&](double a, double b) {
+      return std::max(1.0, std::floor((b - a) / cell) + 1.0);
+    };
+    const double cx = cells(lo.x, hi.x), cy = cells(lo.y, hi.y), cz = cells(lo.z, hi.z);
+    if (cx * cy * cz <= limit) {
+      g.nx = static_cast<int>(cx);
+      g.ny = static_cast<int>(cy);
+      g.nz = static_cast<int>(cz);
+      break;
+    }
+    cell *= 1.26;
+  }
+  g.inv_size = 1.0 / cell;
+  return g;
+}
+
+// The 13 forward neighbor cells of the half stencil (higher linear index), as (dx, dy, dz).
+std::array<std::array<int, 3>, 13> half_stencil() {
+  std::array<std::array<int, 3>, 13> st{};
+  int k = 0;
+  for (int dy = 0; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dz = -1; dz <= 1; ++dz) {
+        const bool forward = dy > 0 || (dy == 0 && dx > 0) || (dy == 0 && dx == 0 && dz > 0);
+        if (forward) st[static_cast<std::size_t>(k++)] = {dx, dy, dz};
+      }
+  return st;
+}
+
+}  // namespace
+
+bool CellVerletSearch::needs_rebuild(const System& s, const NeighborList& nl) const {
+  if (!nl.built_for(s)) return true;
+  const double limit = 0.25 * skin_ * skin_;
+  const auto n = static_cast<long>(s.size());
+  double worst = 0;
+#pragma omp parallel for schedule(static) reduction(max : worst)
+  for (long i = 0; i < n; ++i) worst = std::max(worst, norm2(s.x[i] - nl.x_ref[i]));
+  return worst > limit;
+}
+
+void CellVerletSearch::build(System& s, const WallSet& walls, const ContactHistory& history,
+                             NeighborList& nl) {
+  const std::size_t n = s.size();
+  nl.skin = skin_;
+  ++nl.builds;
+  if (n == 0) {
+    nl.offset.assign(1, 0);
+    nl.wall_offset.assign(1, 0);
+    nl.partner.clear();
+    nl.history.clear();
+    nl.wall_index.clear();
+    nl.wall_history.clear();
+    nl.x_ref.clear();
+    nl.build_transposed(0);
+    return;
+  }
+  const double r_max = *std::max_element(s.radius.begin(), s.radius.end());
+  const Grid g = fit_grid(s, 2 * r_max + skin_);
+  const int n_cells = g.nx * g.ny * g.nz;
+
+  // Bin and sort by cell (stable counting sort).
+  cell_.resize(n);
+  cell_start_.assign(static_cast<std::size_t>(n_cells) + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    int ix, iy, iz;
+    g.coords(s.x[i], ix, iy, iz);
+    cell_[i] = g.index(ix, iy, iz);
+    ++cell_start_[static_cast<std::size_t>(cell_[i]) + 1];
+  }
+  for (int c = 0; c < n_cells; ++c)
+    cell_start_[static_cast<std::size_t>(c) + 1] += cell_start_[static_cast<std::size_t>(c)];
+  order_.resize(n);
+  {
+    std::vector<std::int32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      order_[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_[i])]++)] =
+          static_cast<std::int32_t>(i);
+  }
+  s.permute(order_);
+  for (std::size_t c = 0; c < static_cast<std::size_t>(n_cells); ++c)
+    for (auto p = cell_start_[c]; p < cell_start_[c + 1]; ++p)
+      cell_[static_cast<std::size_t>(p)] = static_cast<std::int32_t>(c);
+  nl.x_ref = s.x;
+
+  const auto stencil = half_stencil();
+  // Visits the candidates of owner i in a fixed order: own cell (j > i), then the stencil.
+  const auto for_candidates = [&](std::size_t i, auto&& emit) {
+    const int c = cell_[i];
+    const int iz = c % g.nz, ix = (c / g.nz) % g.nx, iy = c / (g.nz * g.nx);
+    const Vec3 xi = s.x[i];
+    const double ri = s.radius[i] + skin_;
+    const auto test = [&](std::int32_t j) {
+      const double cut = ri + s.radius[static_cast<std::size_t>(j)];
+      if (norm2(xi - s.x[static_cast<std::size_t>(j)]) < cut * cut) emit(j);
+    };
+    for (auto j = static_cast<std::int32_t>(i) + 1;
+         j < cell_start_[static_cast<std::size_t>(c) + 1]; ++j)
+      test(j);
+    for (const auto& d : stencil) {
+      const int jx = ix + d[0], jy = iy + d[1], jz = iz + d[2];
+      if (jx < 0 || jx >= g.nx || jy < 0 || jy >= g.ny || jz < 0 || jz >= g.nz) continue;
+      const auto cj = static_cast<std::size_t>(g.index(jx, jy, jz));
+      for (auto j = cell_start_[cj]; j < cell_start_[cj + 1]; ++j) test(j);
+    }
+  };
+
+  const auto ln = static_cast<long>(n);
+  nl.offset.assign(n + 1, 0);
+  nl.wall_offset.assign(n + 1, 0);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (long i = 0; i < ln; ++i) {
+    int count = 0;
+    for_candidates(static_cast<std::size_t>(i), [&](std::int32_t) { ++count; });
+    nl.offset[static_cast<std::size_t>(i) + 1] = count;
+    int wc = 0;
+    for (const auto& w : walls.walls())
+      if (w.distance(s.x[static_cast<std::size_t>(i)]) <
+          s.radius[static_cast<std::size_t>(i)] + skin_)
+        ++wc;
+    nl.wall_offset[static_cast<std::size_t>(i) + 1] = wc;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    nl.offset[i + 1] += nl.offset[i];
+    nl.wall_offset[i + 1] += nl.wall_offset[i];
+  }
+  nl.partner.resize(static_cast<std::size_t>(nl.offset[n]));
+  nl.history.resize(nl.partner.size());
+  nl.wall_index.resize(static_cast<std::size_t>(nl.wall_offset[n]));
+  nl.wall_history.resize(nl.wall_index.size());
+
+  const HistoryLookup lookup(history, n);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (long li = 0; li < ln; ++li) {
+    const auto i = static_cast<std::size_t>(li);
+    auto k = static_cast<std::size_t>(nl.offset[i]);
+    for_candidates(i, [&](std::int32_t j) {
+      nl.partner[k] = j;
+      nl.history[k] =
+          history.empty() ? Vec3{} : lookup.pair(s.id[i], s.id[static_cast<std::size_t>(j)]);
+      ++k;
+    });
+    auto kw = static_cast<std::size_t>(nl.wall_offset[i]);
+    for (std::size_t w = 0; w < walls.size(); ++w)
+      if (walls[w].distance(s.x[i]) < s.radius[i] + skin_) {
+        nl.wall_index[kw] = static_cast<std::int32_t>(w);
+        nl.wall_history[kw] =
+            history.empty() ? Vec3{} : lookup.wall(s.id[i], static_cast<std::int32_t>(w));
+        ++kw;
+      }
+  }
+  nl.build_transposed(n);
+}
+
+}  // namespace gd::sim

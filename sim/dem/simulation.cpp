@@ -1,0 +1,127 @@
+#include "sim/dem/simulation.hpp"
+
+#include <chrono>
+
+#include "sim/dem/cell_verlet_search.hpp"
+#include "sim/dem/hertz_mindlin.hpp"
+#include "sim/dem/integrator.hpp"
+#include "sim/gas/no_gas.hpp"
+
+namespace gd::sim {
+
+namespace {
+
+class Stopwatch {
+ public:
+  explicit Stopwatch(double& acc) : acc_(acc), t0_(std::chrono::steady_clock::now()) {}
+  ~Stopwatch() {
+    acc_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  }
+  Stopwatch(const Stopwatch&) = delete;
+  Stopwatch& operator=(const Stopwatch&) = delete;
+
+ private:
+  double& acc_;
+  std::chrono::steady_clock::time_point t0_;
+};
+
+// F_i += m_i g_eff + F_fp,i: the body and fluid terms of eq. (1).
+void add_body_forces(System& s, Vec3 g) {
+  const auto n = static_cast<long>(s.size());
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) s.f[i] = (s.f[i] + s.mass[i] * g) + s.f_fluid[i];
+}
+
+}  // namespace
+
+Simulation::Simulation(System s, Materials materials, WallSet walls, DemSettings settings,
+                       std::unique_ptr<GasCoupling> gas, ContactHistory history)
+    : sys_(std::move(s)),
+      materials_(std::move(materials)),
+      walls_(std::move(walls)),
+      settings_(settings),
+      search_(std::make_unique<CellVerletSearch>(settings.skin)),
+      contacts_(std::make_unique<HertzMindlinHistory>()),
+      gas_(gas ? std::move(gas) : std::make_unique<NoGas>()),
+      pending_history_(std::move(history)) {}
+
+Simulation::~Simulation() = default;
+
+Vec3 Simulation::effective_gravity(double t) const {
+  return settings_.vibration.effective_gravity(settings_.gravity, t);
+}
+
+void Simulation::rebuild() {
+  const ContactHistory h = nl_.built_for(sys_) ? nl_.export_history(sys_) : pending_history_;
+  search_->build(sys_, walls_, h, nl_);
+  pending_history_ = {};
+}
+
+void Simulation::forces(double history_dt, ContactStats* stats) {
+  {
+    Stopwatch w(times_.contacts);
+    contacts_->compute(sys_, nl_, walls_, materials_, history_dt, stats);  // F_c,i
+  }
+  Stopwatch w(times_.body);
+  add_body_forces(sys_, effective_gravity(time()));  // + m_i g + F_fp,i
+}
+
+void Simulation::setup(ContactStats* stats) {
+  rebuild();
+  gas_->couple(sys_, time());
+  forces(0.0, stats);
+  ready_ = true;
+}
+
+void Simulation::step(ContactStats* stats) {
+  if (!ready_) setup();
+  const double dt = settings_.dt;
+  {
+    Stopwatch w(times_.integrate);
+    VelocityVerlet::initial(sys_, dt);
+  }
+  ++step_;
+  {
+    Stopwatch w(times_.neighbors);
+    if (search_->needs_rebuild(sys_, nl_)) rebuild();
+  }
+  if (step_ % gas_->interval() == 0) {
+    Stopwatch w(times_.gas);
+    gas_->couple(sys_, time());
+  }
+  forces(dt, stats);
+  Stopwatch w(times_.integrate);
+  VelocityVerlet::final(sys_, dt);
+}
+
+void Simulation::run(long steps) {
+  for (long k = 0; k < steps; ++k) step();
+}
+
+void Simulation::restore(System s, NeighborList nl, long step) {
+  sys_ = std::move(s);
+  nl_ = std::move(nl);
+  nl_.build_transposed(sys_.size());
+  step_ = step;
+  pending_history_ = {};
+  ready_ = true;
+}
+
+void Simulation::reset_particles(System s, ContactHistory history) {
+  sys_ = std::move(s);
+  nl_ = {};
+  pending_history_ = std::move(history);
+  ready_ = false;
+}
+
+std::size_t Simulation::bytes() const {
+  const auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  std::size_t b = cap(sys_.x) + cap(sys_.v) + cap(sys_.omega) + cap(sys_.f) + cap(sys_.torque) +
+                  cap(sys_.f_fluid) + cap(sys_.radius) + cap(sys_.mass) + cap(sys_.inv_mass) +
+                  cap(sys_.inv_inertia) + cap(sys_.type) + cap(sys_.id);
+  b += nl_.bytes();
+  if (const auto* hm = dynamic_cast<const HertzMindlinHistory*>(contacts_.get())) b += hm->bytes();
+  return b;
+}
+
+}  // namespace gd::sim

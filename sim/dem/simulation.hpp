@@ -1,0 +1,89 @@
+#pragma once
+// The DEM main loop: Newton's second law for every particle, eq. (1) of the paper,
+//   m_i ẍ_i = F_c,i + F_fp,i + m_i g,
+// integrated by velocity Verlet (dt 1e-5 s), in the vibrating container's frame (g → g_eff(t),
+// sim/dem/vibration.hpp). Each part is a small interface: neighbor search, contact law, walls,
+// gas coupling.
+#include <memory>
+
+#include "sim/dem/contact_model.hpp"
+#include "sim/dem/materials.hpp"
+#include "sim/dem/neighbor_list.hpp"
+#include "sim/dem/neighbor_search.hpp"
+#include "sim/dem/system.hpp"
+#include "sim/dem/vibration.hpp"
+#include "sim/dem/walls.hpp"
+#include "sim/gas/gas_coupling.hpp"
+
+namespace gd::sim {
+
+// Wall-clock seconds spent in each part of the step (for the benchmark's breakdown).
+struct PhaseTimes {
+  double integrate = 0, neighbors = 0, gas = 0, contacts = 0, body = 0;
+  double total() const { return integrate + neighbors + gas + contacts + body; }
+};
+
+struct DemSettings {
+  double dt = 1e-5;           // [s]
+  Vec3 gravity{0, -9.81, 0};  // lab gravity [m/s²], y up
+  Vibration vibration;        // of the container
+  double skin = 0.34e-3;      // Verlet skin [m]
+};
+
+class Simulation {
+ public:
+  // `history`: tangential histories (by id) the particles start with, e.g. from a packing.
+  Simulation(System s, Materials materials, WallSet walls, DemSettings settings,
+             std::unique_ptr<GasCoupling> gas = nullptr, ContactHistory history = {});
+  ~Simulation();
+
+  // Builds the neighbor list and the forces of the initial state (histories not advanced),
+  // as LIGGGHTS' setup does (with `stats`, their contact figures). Called by the first step()
+  // if not called before.
+  void setup(ContactStats* stats = nullptr);
+  // One DEM step; with `stats`, also the per-contact figures of the new state.
+  void step(ContactStats* stats = nullptr);
+  void run(long steps);
+
+  long step_count() const { return step_; }
+  double time() const { return static_cast<double>(step_) * settings_.dt; }
+  const DemSettings& settings() const { return settings_; }
+  DemSettings& settings() { return settings_; }
+  const System& system() const { return sys_; }
+  System& system() { return sys_; }
+  const NeighborList& neighbors() const { return nl_; }
+  const Materials& materials() const { return materials_; }
+  const WallSet& walls() const { return walls_; }
+  GasCoupling& gas() { return *gas_; }
+  // Gravity in the container frame at time t.
+  Vec3 effective_gravity(double t) const;
+
+  // Restores a checkpointed state exactly: particles in their stored order, the neighbor list
+  // with its histories, forces, and the step count.
+  void restore(System s, NeighborList nl, long step);
+  // Replaces the particles (packing preparation); forgets the neighbor list.
+  void reset_particles(System s, ContactHistory history = {});
+  ContactHistory history() const { return nl_.export_history(sys_); }
+  std::size_t bytes() const;
+  const PhaseTimes& phase_times() const { return times_; }
+  void reset_phase_times() { times_ = {}; }
+
+ private:
+  void rebuild();
+  void forces(double history_dt, ContactStats* stats);
+
+  System sys_;
+  Materials materials_;
+  WallSet walls_;
+  DemSettings settings_;
+  std::unique_ptr<NeighborSearch> search_;
+  std::unique_ptr<ContactModel> contacts_;
+  std::unique_ptr<GasCoupling> gas_;
+  NeighborList nl_;
+  ContactHistory pending_history_;
+  long step_ = 0;
+  bool ready_ = false;
+  PhaseTimes times_;
+};
+
+}  // namespace gd::sim

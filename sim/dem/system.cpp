@@ -1,0 +1,108 @@
+#include "sim/dem/system.hpp"
+
+#include <numbers>
+
+namespace gd::sim {
+
+namespace {
+
+template <class T>
+void apply_order(std::vector<T>& a, const std::vector<std::int32_t>& order, std::vector<T>& tmp) {
+  tmp.resize(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) tmp[k] = a[static_cast<std::size_t>(order[k])];
+  a.swap(tmp);
+}
+
+template <class T>
+void apply_order(std::vector<T>& a, const std::vector<std::int32_t>& order) {
+  std::vector<T> tmp;
+  apply_order(a, order, tmp);
+}
+
+template <class T>
+void compact(std::vector<T>& a, const std::vector<char>& keep) {
+  std::size_t o = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (keep[i]) a[o++] = a[i];
+  a.resize(o);
+}
+
+}  // namespace
+
+void System::clear() {
+  x.clear();
+  v.clear();
+  omega.clear();
+  f.clear();
+  torque.clear();
+  f_fluid.clear();
+  radius.clear();
+  mass.clear();
+  inv_mass.clear();
+  inv_inertia.clear();
+  type.clear();
+  id.clear();
+}
+
+void System::reserve(std::size_t n) {
+  for (auto* a : {&x, &v, &omega, &f, &torque, &f_fluid}) a->reserve(n);
+  for (auto* a : {&radius, &mass, &inv_mass, &inv_inertia}) a->reserve(n);
+  type.reserve(n);
+  id.reserve(n);
+}
+
+void System::add(Vec3 pos, double r, double density, std::int32_t type_index) {
+  x.push_back(pos);
+  v.push_back({});
+  omega.push_back({});
+  f.push_back({});
+  torque.push_back({});
+  f_fluid.push_back({});
+  radius.push_back(r);
+  mass.push_back(0);
+  inv_mass.push_back(0);
+  inv_inertia.push_back(0);
+  type.push_back(type_index);
+  id.push_back(static_cast<std::int32_t>(id.size()));
+  set_mass_from_density(size() - 1, density);
+}
+
+void System::set_mass_from_density(std::size_t i, double density) {
+  const double r = radius[i];
+  mass[i] = density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  inv_mass[i] = 1.0 / mass[i];
+  inv_inertia[i] = 1.0 / (0.4 * mass[i] * r * r);
+}
+
+void System::permute(const std::vector<std::int32_t>& order) {
+  std::vector<Vec3> t3;
+  for (auto* a : {&x, &v, &omega, &f, &torque, &f_fluid}) apply_order(*a, order, t3);
+  std::vector<double> t1;
+  for (auto* a : {&radius, &mass, &inv_mass, &inv_inertia}) apply_order(*a, order, t1);
+  apply_order(type, order);
+  apply_order(id, order);
+}
+
+void System::remove_if_not(const std::vector<char>& keep) {
+  for (auto* a : {&x, &v, &omega, &f, &torque, &f_fluid}) compact(*a, keep);
+  for (auto* a : {&radius, &mass, &inv_mass, &inv_inertia}) compact(*a, keep);
+  compact(type, keep);
+  id.resize(x.size());
+  for (std::size_t i = 0; i < id.size(); ++i) id[i] = static_cast<std::int32_t>(i);
+}
+
+void System::freeze(std::size_t i) {
+  inv_mass[i] = 0;
+  inv_inertia[i] = 0;
+  v[i] = {};
+  omega[i] = {};
+}
+
+void System::unfreeze_all() {
+  for (std::size_t i = 0; i < size(); ++i) {
+    inv_mass[i] = 1.0 / mass[i];
+    inv_inertia[i] = 1.0 / (0.4 * mass[i] * radius[i] * radius[i]);
+  }
+}
+
+}  // namespace gd::sim

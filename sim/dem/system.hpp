@@ -1,0 +1,42 @@
+#pragma once
+// The particles: one struct of arrays (ExaMiniMD's `System`), every per-particle quantity in
+// its own contiguous array, all in the same (cell-sorted) order. The neighbor search permutes
+// them together; `id` keeps each particle's identity (dense, 0..N-1) across those sorts.
+#include <cstdint>
+#include <vector>
+
+#include "sim/dem/vec3.hpp"
+
+namespace gd::sim {
+
+struct System {
+  std::vector<Vec3> x;              // position [m], box frame
+  std::vector<Vec3> v;              // velocity [m/s]
+  std::vector<Vec3> omega;          // angular velocity [rad/s]
+  std::vector<Vec3> f;              // total force [N] (contacts + body + fluid)
+  std::vector<Vec3> torque;         // [N m]
+  std::vector<Vec3> f_fluid;        // fluid-particle force F_fp (eq. 1) set by the gas coupling [N]
+  std::vector<double> radius;       // [m]
+  std::vector<double> mass;         // [kg]
+  std::vector<double> inv_mass;     // 1/m; 0 freezes the particle (packing preparation)
+  std::vector<double> inv_inertia;  // 1/I, I = 2/5 m r² (solid sphere); 0 when frozen
+  std::vector<std::int32_t> type;
+  std::vector<std::int32_t> id;
+
+  std::size_t size() const { return x.size(); }
+  void clear();
+  void reserve(std::size_t n);
+  // Appends an at-rest particle of the given density; its id is its index.
+  void add(Vec3 pos, double r, double density, std::int32_t type_index);
+  // Reorders every array: new index k takes old index order[k].
+  void permute(const std::vector<std::int32_t>& order);
+  // Keeps only particles with keep[i] != 0 and renumbers ids densely in the current order.
+  void remove_if_not(const std::vector<char>& keep);
+  // Frozen particles keep their mass for the contact law but are not moved by the integrator.
+  void freeze(std::size_t i);
+  void unfreeze_all();
+  // Re-derives mass, inverse mass and inertia from radius and the per-type density.
+  void set_mass_from_density(std::size_t i, double density);
+};
+
+}  // namespace gd::sim

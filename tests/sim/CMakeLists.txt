@@ -1,0 +1,3 @@
+gd_add_test_suite(test_sim contact_law_test.cpp)
+target_link_libraries(test_sim PRIVATE gd_sim)
+add_dependencies(test_sim sim)
