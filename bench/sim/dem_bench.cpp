@@ -10,12 +10,15 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <memory>
 #include <sstream>
 
 #include <CLI/CLI.hpp>
 
 #include "sim/dem/simulation.hpp"
 #include "sim/scene/lattice.hpp"
+#include "sim/scene/packing.hpp"
+#include "sim/scene/scenario.hpp"
 
 namespace {
 
@@ -101,14 +104,27 @@ int main(int argc, char** argv) {
   app.add_option("--repeat", repeat, "timed runs per thread count (median reported)");
   app.add_option("--threads", threads, "thread counts to time")->delimiter(',');
   app.add_option("--seed", seed, "lattice jitter seed");
+  std::string scenario, cache_dir;
+  app.add_option("--scenario", scenario, "time this scenario (from its packing) instead");
+  app.add_option("--cache-dir", cache_dir, "packing cache for --scenario");
   CLI11_PARSE(app, argc, argv);
 
-  Simulation sim = thin_bed(nx, nz, seed);
+  std::unique_ptr<Simulation> owned;
+  if (!scenario.empty()) {
+    const Scenario sc = load_scenario(scenario);
+    const Packing p = prepare_packing(sc, {cache_dir, false});
+    owned = std::make_unique<Simulation>(system_from_packing(p, sc), sc.materials(), sc.walls(),
+                                         sc.dem_settings(), nullptr, p.history);
+  } else {
+    owned = std::make_unique<Simulation>(thin_bed(nx, nz, seed));
+  }
+  Simulation& sim = *owned;
   const long n = static_cast<long>(sim.system().size());
   omp_set_num_threads(*std::max_element(threads.begin(), threads.end()));
+  sim.setup();
   const double t_settle = time_steps(sim, settle);
   std::printf(
-      "# thin bed: %ld particles, settled %ld steps in %.1f s; %.2f contacts/particle, "
+      "# %ld particles, settled %ld steps in %.1f s; %.2f contacts/particle, "
       "%.2f half-list neighbours/particle, %ld list builds\n",
       n, settle, t_settle, contacts_per_particle(sim),
       static_cast<double>(sim.neighbors().pair_count()) / static_cast<double>(n),
@@ -119,6 +135,11 @@ int main(int argc, char** argv) {
     for (int r = 0; r < repeat; ++r) {
       sim.reset_phase_times();
       const long builds0 = sim.neighbors().builds;
+      if (r == 0)
+        std::printf("# %.2f pair slots, %.2f wall slots per particle\n",
+                    static_cast<double>(sim.neighbors().pair_count()) / static_cast<double>(n),
+                    static_cast<double>(sim.neighbors().wall_index.size()) /
+                        static_cast<double>(n));
       double cpu = 0;
       const double sec = time_steps(sim, steps, &cpu);
       const double ps = static_cast<double>(n) * static_cast<double>(steps);

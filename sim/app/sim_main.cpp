@@ -1,11 +1,185 @@
-// `sim`: CFD-DEM simulator of the vibro-fluidized bed
+// `sim`: the simulator of the vibro-fluidized bed (DEM core; the gas solver comes with its own
+// issue). Subcommands: run (a scenario to a run file, or --resume an interrupted one),
+// prepare (only the packing), check (validate a scenario and show what it resolves to).
+#include <omp.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
 #include "core/cli.hpp"
 #include "core/error.hpp"
+#include "sim/dem/materials.hpp"
+#include "sim/io/runner.hpp"
+#include "sim/scene/packing.hpp"
+#include "sim/scene/scenario.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path default_cache_dir() {
+  if (const char* d = std::getenv("GD_CACHE_DIR"); d && *d) return d;
+  if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x)
+    return fs::path(x) / "granudrop" / "packings";
+  if (const char* h = std::getenv("HOME"); h && *h)
+    return fs::path(h) / ".cache" / "granudrop" / "packings";
+  return {};
+}
+
+fs::path cache_dir(const gd::sim::Scenario& sc, const std::string& cli_dir, bool no_cache) {
+  if (no_cache || !sc.packing.cache) return {};
+  if (!cli_dir.empty()) return cli_dir;
+  if (!sc.packing.cache_dir.empty()) {
+    fs::path p = sc.packing.cache_dir;
+    if (p.is_relative()) p = fs::path(sc.file).parent_path() / p;
+    return p;
+  }
+  return default_cache_dir();
+}
+
+void check_h5_name(const std::string& out) {
+  const std::string ext = fs::path(out).extension().string();
+  if (ext != ".h5" && ext != ".hdf5")
+    throw gd::UsageError(out + ": the output must be an HDF5 file (.h5)");
+}
+
+nlohmann::json summary(const gd::sim::Scenario& sc) {
+  using namespace gd::sim;
+  nlohmann::json j;
+  j["file"] = sc.file;
+  j["box_m"] = {sc.box.width, sc.box.height, sc.box.thickness};
+  j["dt_s"] = sc.dt;
+  j["duration_s"] = sc.duration;
+  j["steps"] = sc.steps;
+  j["snapshot_every_steps"] = sc.output.snapshot_every;
+  j["checkpoint_every_steps"] = sc.output.checkpoint_every;
+  j["vibration"] = {{"amplitude_m", sc.vibration.amplitude},
+                    {"frequency_hz", sc.vibration.frequency},
+                    {"gamma", sc.g > 0 ? sc.vibration.gamma(sc.g) : 0.0}};
+  const Materials m = sc.materials();
+  for (int i = 0; i < m.count(); ++i) {
+    const ParticleType& t = m.type(i);
+    j["types"][t.name] = {{"diameter_m", t.diameter},
+                          {"density", t.density},
+                          {"youngs_modulus_pa", t.youngs_modulus},
+                          {"poisson_ratio", t.poisson_ratio},
+                          {"restitution", t.restitution},
+                          {"friction", t.friction},
+                          {"rayleigh_time_s", rayleigh_time(t)}};
+    for (int k = 0; k < m.count(); ++k)
+      j["pairs"][t.name + "-" + m.type(k).name] = {{"restitution", m.pair(i, k).restitution},
+                                                   {"friction", m.pair(i, k).mu}};
+  }
+  j["walls_type"] = m.type(sc.wall_type).name;
+  j["skin_m"] = sc.skin;
+  j["packing_height_m"] = sc.packing.height;
+  j["droplet"] = {{"enabled", sc.droplet.enabled},
+                  {"size_m", sc.droplet.size},
+                  {"bottom_m", sc.packing.height - sc.droplet.depth},
+                  {"center_x_m", sc.droplet.center_x}};
+  return j;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"sim: CFD-DEM simulator of the vibro-fluidized bed"};
+  CLI::App app{"sim: simulator of the vibro-fluidized bed (DEM: Hertz–Mindlin as LIGGGHTS)"};
+  app.require_subcommand(1);
+  app.fallthrough();
   gd::CommonOptions common;
-  gd::add_common_options(app, common, "sim run scenario.toml -o run.h5");
-  return gd::run_cli("sim", app, argc, argv,
-                     [] { throw gd::Error("sim", "not implemented yet in this build"); });
+  gd::add_common_options(app, common,
+                         "sim run sim/scene/presets/paper_bed.toml -o run.h5 --set run.duration=2\n"
+                         "  sim run --resume run.h5          (after a crash, SIGINT or SIGTERM)\n"
+                         "  sim check scenario.toml          (validate, print the resolved setup)");
+  int threads = 0;
+  app.add_option("--threads", threads,
+                 "OpenMP threads (default: all cores); results do not depend on it")
+      ->check(CLI::NonNegativeNumber);
+
+  std::string scenario_path, output, resume, cli_cache;
+  std::vector<std::string> sets;
+  bool no_cache = false;
+
+  CLI::App* run = app.add_subcommand("run", "run a scenario, or resume an interrupted run");
+  run->add_option("scenario", scenario_path, "scenario TOML file");
+  run->add_option("-o,--output", output,
+                  "run file to write (.h5; an .xdmf sidecar goes beside it)");
+  run->add_option("--resume", resume, "continue the interrupted run that writes this file");
+  run->add_option("--set", sets, "override a scenario key: --set run.duration=2 (repeatable)");
+  run->add_option("--cache-dir", cli_cache,
+                  "folder of prepared packings (default: ~/.cache/granudrop/packings)");
+  run->add_flag("--no-cache", no_cache, "prepare the packing afresh and do not store it");
+
+  CLI::App* prep =
+      app.add_subcommand("prepare", "prepare a scenario's packing (II.B.2) and write it");
+  prep->add_option("scenario", scenario_path, "scenario TOML file")->required();
+  prep->add_option("-o,--output", output, "packing file to write (.h5)")->required();
+  prep->add_option("--set", sets, "override a scenario key (repeatable)");
+  prep->add_option("--cache-dir", cli_cache, "folder of prepared packings");
+  prep->add_flag("--no-cache", no_cache, "do not read or store the packing cache");
+
+  CLI::App* check =
+      app.add_subcommand("check", "validate a scenario and print what it resolves to (JSON)");
+  check->add_option("scenario", scenario_path, "scenario TOML file")->required();
+  check->add_option("--set", sets, "override a scenario key (repeatable)");
+
+  int exit_code = 0;
+  const int rc = gd::run_cli("sim", app, argc, argv, [&] {
+    if (threads > 0) omp_set_num_threads(threads);
+    gd::Provenance prov = gd::Provenance::for_tool("sim", argc, argv);
+    if (*check) {
+      std::cout << summary(gd::sim::load_scenario(scenario_path, sets)).dump(2) << "\n";
+      return;
+    }
+    if (*prep) {
+      check_h5_name(output);
+      const auto sc = gd::sim::load_scenario(scenario_path, sets);
+      const auto p =
+          gd::sim::prepare_packing(sc, {cache_dir(sc, cli_cache, no_cache), common.quiet});
+      prov.extra["scenario"] = sc.text;
+      prov.extra["scenario_overrides"] = sc.overrides_text();
+      gd::sim::write_packing(output, p, sc, prov);
+      if (!common.quiet)
+        std::cerr << "sim: " << output << ": " << p.particles.size() << " particles, surface at "
+                  << p.surface << " m" << (p.from_cache ? " (from the cache)" : "") << "\n";
+      return;
+    }
+    gd::sim::RunOptions opt;
+    opt.quiet = common.quiet;
+    opt.provenance = prov;
+    gd::sim::RunReport rep;
+    if (!resume.empty()) {
+      if (!scenario_path.empty() || !sets.empty() || !output.empty())
+        throw gd::UsageError(
+            "--resume continues a run exactly as it was started: give no scenario, -o or --set");
+      check_h5_name(resume);
+      opt.output = resume;
+      rep = gd::sim::resume_run(opt);
+    } else {
+      if (scenario_path.empty()) throw gd::UsageError("run: give a scenario file (or --resume)");
+      if (output.empty()) throw gd::UsageError("run: give the output file with -o run.h5");
+      check_h5_name(output);
+      const auto sc = gd::sim::load_scenario(scenario_path, sets);
+      opt.output = output;
+      opt.cache_dir = cache_dir(sc, cli_cache, no_cache);
+      rep = gd::sim::run_scenario(sc, opt);
+    }
+    if (!rep.completed) {
+      std::cerr << "sim: stopped by signal " << rep.signal << " at step " << rep.step
+                << " (t = " << rep.time
+                << " s); checkpoint written. Continue with: sim run --resume "
+                << opt.output.string() << "\n";
+      exit_code = 128 + rep.signal;
+      return;
+    }
+    if (!common.quiet)
+      std::cerr << "sim: " << opt.output.string() << ": " << rep.particles << " particles, "
+                << rep.step << " steps (t = " << rep.time << " s), " << rep.snapshots
+                << " snapshots, " << rep.particle_steps_per_s << " particle-steps/s"
+                << (rep.packing_from_cache ? ", packing from the cache" : "") << "\n";
+  });
+  return rc != 0 ? rc : exit_code;
 }

@@ -68,18 +68,18 @@ std::array<std::array<int, 3>, 13> half_stencil() {
 
 }  // namespace
 
-bool CellVerletSearch::needs_rebuild(const System& s, const NeighborList& nl) const {
+bool CellVerletSearch::needs_rebuild(const System& s, const NeighborList& nl, int threads) const {
   if (!nl.built_for(s)) return true;
   const double limit = 0.25 * skin_ * skin_;
   const auto n = static_cast<long>(s.size());
   double worst = 0;
-#pragma omp parallel for schedule(static) reduction(max : worst)
+#pragma omp parallel for schedule(static) reduction(max : worst) num_threads(threads) if (threads > 1)
   for (long i = 0; i < n; ++i) worst = std::max(worst, norm2(s.x[i] - nl.x_ref[i]));
   return worst > limit;
 }
 
 void CellVerletSearch::build(System& s, const WallSet& walls, const ContactHistory& history,
-                             NeighborList& nl) {
+                             NeighborList& nl, int threads) {
   const std::size_t n = s.size();
   nl.skin = skin_;
   ++nl.builds;
@@ -147,7 +147,7 @@ void CellVerletSearch::build(System& s, const WallSet& walls, const ContactHisto
   const auto ln = static_cast<long>(n);
   nl.offset.assign(n + 1, 0);
   nl.wall_offset.assign(n + 1, 0);
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) num_threads(threads) if (threads > 1)
   for (long i = 0; i < ln; ++i) {
     int count = 0;
     for_candidates(static_cast<std::size_t>(i), [&](std::int32_t) { ++count; });
@@ -169,7 +169,7 @@ void CellVerletSearch::build(System& s, const WallSet& walls, const ContactHisto
   nl.wall_history.resize(nl.wall_index.size());
 
   const HistoryLookup lookup(history, n);
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) num_threads(threads) if (threads > 1)
   for (long li = 0; li < ln; ++li) {
     const auto i = static_cast<std::size_t>(li);
     auto k = static_cast<std::size_t>(nl.offset[i]);

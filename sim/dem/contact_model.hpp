@@ -27,7 +27,8 @@ class ContactModel {
   // Overwrites s.f and s.torque with the contact forces and torques and advances the
   // tangential histories in `nl` by one step of length dt.
   virtual void compute(System& s, NeighborList& nl, const WallSet& walls,
-                       const Materials& materials, double dt, ContactStats* stats) = 0;
+                       const Materials& materials, double dt, ContactStats* stats,
+                       int threads = 1) = 0;
 };
 
 }  // namespace gd::sim

@@ -291,7 +291,8 @@ void HertzMindlinHistory::compute_serial(System& s, NeighborList& nl, const Wall
 
 template <bool kStats>
 void HertzMindlinHistory::compute_threaded(System& s, NeighborList& nl, const WallSet& walls,
-                                           const Materials& m, double dt, ContactStats* stats) {
+                                           const Materials& m, double dt, ContactStats* stats,
+                                           int threads) {
   const auto n = static_cast<long>(s.size());
   const std::size_t pairs = nl.pair_count();
   const int nt = m.count();
@@ -302,8 +303,8 @@ void HertzMindlinHistory::compute_threaded(System& s, NeighborList& nl, const Wa
   pair_tj_.resize(pairs);
   wall_f_.resize(nl.wall_index.size());
   wall_t_.resize(nl.wall_index.size());
-  while (batches_.size() < static_cast<std::size_t>(omp_get_max_threads())) batches_.emplace_back();
-#pragma omp parallel
+  while (batches_.size() < static_cast<std::size_t>(threads)) batches_.emplace_back();
+#pragma omp parallel num_threads(threads)
   {
     // Each thread: a contiguous block of slots; every slot's force is stored (zero if apart).
     const auto nth = static_cast<std::size_t>(omp_get_num_threads());
@@ -385,13 +386,13 @@ void HertzMindlinHistory::compute_threaded(System& s, NeighborList& nl, const Wa
 }
 
 void HertzMindlinHistory::compute(System& s, NeighborList& nl, const WallSet& walls,
-                                  const Materials& m, double dt, ContactStats* stats) {
+                                  const Materials& m, double dt, ContactStats* stats, int threads) {
   if (stats) prepare_stats(stats, s, nl);
-  if (omp_get_max_threads() > 1) {
+  if (threads > 1) {
     if (stats)
-      compute_threaded<true>(s, nl, walls, m, dt, stats);
+      compute_threaded<true>(s, nl, walls, m, dt, stats, threads);
     else
-      compute_threaded<false>(s, nl, walls, m, dt, stats);
+      compute_threaded<false>(s, nl, walls, m, dt, stats, threads);
   } else {
     if (stats)
       compute_serial<true>(s, nl, walls, m, dt, stats);

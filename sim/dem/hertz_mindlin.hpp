@@ -26,7 +26,7 @@ class HertzMindlinHistory : public ContactModel {
   HertzMindlinHistory();
   ~HertzMindlinHistory() override;
   void compute(System& s, NeighborList& nl, const WallSet& walls, const Materials& materials,
-               double dt, ContactStats* stats) override;
+               double dt, ContactStats* stats, int threads = 1) override;
   std::size_t bytes() const;
 
  private:
@@ -35,7 +35,7 @@ class HertzMindlinHistory : public ContactModel {
                       double dt, ContactStats* stats);
   template <bool kStats>
   void compute_threaded(System& s, NeighborList& nl, const WallSet& walls, const Materials& m,
-                        double dt, ContactStats* stats);
+                        double dt, ContactStats* stats, int threads);
   std::vector<std::int32_t> list_;     // touching slots of this step
   std::vector<ContactBatch> batches_;  // one per thread
   // Threaded path: each slot's force on the owner and its two torque terms cr·(n × F_t), and

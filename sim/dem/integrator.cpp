@@ -2,10 +2,10 @@
 
 namespace gd::sim {
 
-void VelocityVerlet::initial(System& s, double dt) {
+void VelocityVerlet::initial(System& s, double dt, int threads) {
   const auto n = static_cast<long>(s.size());
   const double half = 0.5 * dt;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (long i = 0; i < n; ++i) {
     const double hm = half * s.inv_mass[i];
     s.v[i] += hm * s.f[i];
@@ -14,10 +14,10 @@ void VelocityVerlet::initial(System& s, double dt) {
   }
 }
 
-void VelocityVerlet::final(System& s, double dt) {
+void VelocityVerlet::final(System& s, double dt, int threads) {
   const auto n = static_cast<long>(s.size());
   const double half = 0.5 * dt;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (long i = 0; i < n; ++i) {
     s.v[i] += (half * s.inv_mass[i]) * s.f[i];
     s.omega[i] += (half * s.inv_inertia[i]) * s.torque[i];

@@ -8,9 +8,9 @@ namespace gd::sim {
 class VelocityVerlet {
  public:
   // v += ½dt F/m, x += dt v, ω += ½dt τ/I
-  static void initial(System& s, double dt);
+  static void initial(System& s, double dt, int threads);
   // v += ½dt F/m, ω += ½dt τ/I
-  static void final(System& s, double dt);
+  static void final(System& s, double dt, int threads);
 };
 
 }  // namespace gd::sim

@@ -13,10 +13,10 @@ class NeighborSearch {
   virtual ~NeighborSearch() = default;
   // True when some particle moved more than half the skin since the last build, i.e. a pair
   // not in the list might now touch.
-  virtual bool needs_rebuild(const System& s, const NeighborList& nl) const = 0;
+  virtual bool needs_rebuild(const System& s, const NeighborList& nl, int threads) const = 0;
   // Builds `nl` for `s`, may reorder `s` (and then carries `history`, keyed by id, over).
   virtual void build(System& s, const WallSet& walls, const ContactHistory& history,
-                     NeighborList& nl) = 0;
+                     NeighborList& nl, int threads = 1) = 0;
 };
 
 }  // namespace gd::sim

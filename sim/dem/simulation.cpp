@@ -1,5 +1,8 @@
 #include "sim/dem/simulation.hpp"
 
+#include <omp.h>
+
+#include <algorithm>
 #include <chrono>
 
 #include "sim/dem/cell_verlet_search.hpp"
@@ -26,9 +29,9 @@ class Stopwatch {
 };
 
 // F_i += m_i g_eff + F_fp,i: the body and fluid terms of eq. (1).
-void add_body_forces(System& s, Vec3 g) {
+void add_body_forces(System& s, Vec3 g, int threads) {
   const auto n = static_cast<long>(s.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (long i = 0; i < n; ++i) s.f[i] = (s.f[i] + s.mass[i] * g) + s.f_fluid[i];
 }
 
@@ -46,24 +49,32 @@ Simulation::Simulation(System s, Materials materials, WallSet walls, DemSettings
       pending_history_(std::move(history)) {}
 
 Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
 
 Vec3 Simulation::effective_gravity(double t) const {
   return settings_.vibration.effective_gravity(settings_.gravity, t);
 }
 
+int Simulation::threads() const {
+  const long per = std::max(1L, settings_.min_particles_per_thread);
+  const long want = static_cast<long>(sys_.size()) / per;
+  return static_cast<int>(std::clamp(want, 1L, static_cast<long>(omp_get_max_threads())));
+}
+
 void Simulation::rebuild() {
   const ContactHistory h = nl_.built_for(sys_) ? nl_.export_history(sys_) : pending_history_;
-  search_->build(sys_, walls_, h, nl_);
+  search_->build(sys_, walls_, h, nl_, threads());
   pending_history_ = {};
 }
 
 void Simulation::forces(double history_dt, ContactStats* stats) {
   {
     Stopwatch w(times_.contacts);
-    contacts_->compute(sys_, nl_, walls_, materials_, history_dt, stats);  // F_c,i
+    contacts_->compute(sys_, nl_, walls_, materials_, history_dt, stats, threads());  // F_c,i
   }
   Stopwatch w(times_.body);
-  add_body_forces(sys_, effective_gravity(time()));  // + m_i g + F_fp,i
+  add_body_forces(sys_, effective_gravity(time()), threads());  // + m_i g + F_fp,i
 }
 
 void Simulation::setup(ContactStats* stats) {
@@ -78,12 +89,12 @@ void Simulation::step(ContactStats* stats) {
   const double dt = settings_.dt;
   {
     Stopwatch w(times_.integrate);
-    VelocityVerlet::initial(sys_, dt);
+    VelocityVerlet::initial(sys_, dt, threads());
   }
   ++step_;
   {
     Stopwatch w(times_.neighbors);
-    if (search_->needs_rebuild(sys_, nl_)) rebuild();
+    if (search_->needs_rebuild(sys_, nl_, threads())) rebuild();
   }
   if (step_ % gas_->interval() == 0) {
     Stopwatch w(times_.gas);
@@ -91,7 +102,7 @@ void Simulation::step(ContactStats* stats) {
   }
   forces(dt, stats);
   Stopwatch w(times_.integrate);
-  VelocityVerlet::final(sys_, dt);
+  VelocityVerlet::final(sys_, dt, threads());
 }
 
 void Simulation::run(long steps) {

@@ -28,6 +28,9 @@ struct DemSettings {
   Vec3 gravity{0, -9.81, 0};  // lab gravity [m/s²], y up
   Vibration vibration;        // of the container
   double skin = 0.34e-3;      // Verlet skin [m]
+  // Threads are used only with at least this many particles each (smaller systems run faster
+  // on one); results are the same either way.
+  long min_particles_per_thread = 2000;
 };
 
 class Simulation {
@@ -36,6 +39,8 @@ class Simulation {
   Simulation(System s, Materials materials, WallSet walls, DemSettings settings,
              std::unique_ptr<GasCoupling> gas = nullptr, ContactHistory history = {});
   ~Simulation();
+  Simulation(Simulation&&) noexcept;
+  Simulation& operator=(Simulation&&) noexcept;
 
   // Builds the neighbor list and the forces of the initial state (histories not advanced),
   // as LIGGGHTS' setup does (with `stats`, their contact figures). Called by the first step()
@@ -55,6 +60,7 @@ class Simulation {
   const Materials& materials() const { return materials_; }
   const WallSet& walls() const { return walls_; }
   GasCoupling& gas() { return *gas_; }
+  const GasCoupling& gas() const { return *gas_; }
   // Gravity in the container frame at time t.
   Vec3 effective_gravity(double t) const;
 
@@ -70,6 +76,7 @@ class Simulation {
 
  private:
   void rebuild();
+  int threads() const;
   void forces(double history_dt, ContactStats* stats);
 
   System sys_;

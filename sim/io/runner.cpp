@@ -1,0 +1,121 @@
+#include "sim/io/runner.hpp"
+
+#include <chrono>
+#include <csignal>
+
+#include "core/error.hpp"
+#include "core/progress.hpp"
+#include "sim/io/run_store.hpp"
+#include "sim/io/snapshot.hpp"
+#include "sim/io/stop_signal.hpp"
+#include "sim/scene/packing.hpp"
+
+namespace gd::sim {
+
+namespace {
+
+SnapshotOptions snapshot_options(const Scenario& sc) {
+  return {sc.output.contacts, sc.output.double_precision};
+}
+
+Simulation make_simulation(const Scenario& sc, System s, ContactHistory h) {
+  return Simulation(std::move(s), sc.materials(), sc.walls(), sc.dem_settings(), nullptr,
+                    std::move(h));
+}
+
+// The time loop. A failure (an exception) removes the parts: nothing is left to resume.
+RunReport advance(const Scenario& sc, Simulation& sim, RunStore& store, long snapshots,
+                  const RunOptions& opt) {
+  struct Guard {
+    RunStore& store;
+    bool armed = true;
+    ~Guard() {
+      if (armed) store.discard();
+    }
+  } guard{store};
+  install_stop_handlers();
+  const SnapshotOptions so = snapshot_options(sc);
+  const long every = sc.output.snapshot_every, ck = sc.output.checkpoint_every;
+  RunReport rep;
+  rep.particles = sim.system().size();
+  Progress progress("sim", sc.steps - sim.step_count(), opt.quiet, "steps");
+  const auto t0 = std::chrono::steady_clock::now();
+  const long first = sim.step_count();
+  while (sim.step_count() < sc.steps) {
+    const long next = sim.step_count() + 1;
+    const bool snap = next % every == 0 || next == sc.steps;
+    if (snap) {
+      ContactStats st;
+      sim.step(&st);
+      write_snapshot(store.segment(), snapshots++, sim, st, so);
+    } else {
+      sim.step();
+    }
+    progress.advance();
+    int sig = stop_requested();
+    if (opt.stop_after >= 0 && next - first >= opt.stop_after) sig = SIGTERM;
+    if (sig && next < sc.steps) {
+      store.checkpoint(sim, snapshots);
+      guard.armed = false;
+      rep.signal = sig;
+      break;
+    }
+    if (ck > 0 && next % ck == 0 && next < sc.steps) store.checkpoint(sim, snapshots);
+  }
+  rep.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const long done = sim.step_count() - first;
+  rep.particle_steps_per_s =
+      rep.wall_seconds > 0
+          ? static_cast<double>(done) * static_cast<double>(rep.particles) / rep.wall_seconds
+          : 0;
+  rep.step = sim.step_count();
+  rep.time = sim.time();
+  rep.snapshots = snapshots;
+  if (rep.signal) return rep;
+  progress.finish();
+  store.finish(sim, snapshots, so);
+  guard.armed = false;
+  rep.completed = true;
+  return rep;
+}
+
+}  // namespace
+
+RunReport run_scenario(const Scenario& sc, const RunOptions& opt) {
+  Provenance prov = opt.provenance;
+  prov.extra["scenario"] = sc.text;
+  prov.extra["scenario_overrides"] = sc.overrides_text();
+  // Refuse to clobber an interrupted run before spending time on the packing.
+  if (std::filesystem::exists(RunStore::parts_dir(opt.output)))
+    RunStore::create(opt.output, sc, prov);
+  const Packing packing = prepare_packing(sc, {opt.cache_dir, opt.quiet});
+  RunStore store = RunStore::create(opt.output, sc, prov);
+  Simulation sim = make_simulation(sc, system_from_packing(packing, sc), packing.history);
+  long snapshots = 0;
+  try {
+    ContactStats st;
+    sim.setup(&st);
+    H5Writer& seg = store.segment();
+    write_particle_constants(seg, sim.system());
+    write_snapshot(seg, snapshots++, sim, st, snapshot_options(sc));
+    store.checkpoint(sim, snapshots);  // step 0: a run can always be resumed
+  } catch (...) {
+    store.discard();
+    throw;
+  }
+  RunReport rep = advance(sc, sim, store, snapshots, opt);
+  rep.packing_from_cache = packing.from_cache;
+  return rep;
+}
+
+RunReport resume_run(const RunOptions& opt) {
+  RunStore store = RunStore::open(opt.output, opt.provenance);
+  const std::string where = RunStore::parts_dir(opt.output).string() + "/checkpoint.h5 (scenario)";
+  const Scenario sc =
+      parse_scenario(store.info().scenario, where, split_overrides(store.info().overrides));
+  Simulation sim = make_simulation(sc, System{}, {});
+  store.restore(sim);
+  return advance(sc, sim, store, store.info().snapshots, opt);
+}
+
+}  // namespace gd::sim

@@ -1,0 +1,37 @@
+#pragma once
+// `sim run`: a scenario from its packing to the assembled run file, with snapshots every
+// output.snapshot_interval, checkpoints every output.checkpoint_interval and on SIGINT/SIGTERM,
+// and resumption of an interrupted run (sim/io/run_store.hpp).
+#include <filesystem>
+
+#include "core/provenance.hpp"
+#include "sim/scene/scenario.hpp"
+
+namespace gd::sim {
+
+struct RunOptions {
+  std::filesystem::path output;     // run.h5
+  std::filesystem::path cache_dir;  // prepared packings ("" = no cache)
+  bool quiet = false;
+  Provenance provenance;
+  // Test hook: stop (as on SIGTERM) after this many steps of this invocation; <0: never.
+  long stop_after = -1;
+};
+
+struct RunReport {
+  bool completed = false;
+  int signal = 0;  // the signal that interrupted the run
+  long step = 0;
+  double time = 0;
+  long snapshots = 0;
+  std::size_t particles = 0;
+  double wall_seconds = 0;  // stepping only
+  double particle_steps_per_s = 0;
+  bool packing_from_cache = false;
+};
+
+RunReport run_scenario(const Scenario& sc, const RunOptions& opt);
+// Continues the interrupted run whose output is opt.output.
+RunReport resume_run(const RunOptions& opt);
+
+}  // namespace gd::sim

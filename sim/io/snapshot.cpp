@@ -1,0 +1,130 @@
+#include "sim/io/snapshot.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "core/error.hpp"
+#include "sim/scene/scenario.hpp"
+
+namespace gd::sim {
+
+namespace {
+
+template <class T>
+void write_vec3(H5Writer& w, const std::string& name, const std::vector<Vec3>& v,
+                const std::vector<std::int32_t>& id, const std::string& units) {
+  std::vector<T> out(3 * v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const auto r = 3 * static_cast<std::size_t>(id[i]);
+    out[r] = static_cast<T>(v[i].x);
+    out[r + 1] = static_cast<T>(v[i].y);
+    out[r + 2] = static_cast<T>(v[i].z);
+  }
+  w.write<T>(name, out, {v.size(), 3}, units);
+}
+
+template <class T>
+void write_scalar(H5Writer& w, const std::string& name, const std::vector<double>& v,
+                  const std::vector<std::int32_t>& id, const std::string& units) {
+  std::vector<T> out(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i)
+    out[static_cast<std::size_t>(id[i])] = static_cast<T>(v[i]);
+  w.write<T>(name, out, {v.size()}, units);
+}
+
+template <class T>
+void write_all(H5Writer& w, const std::string& g, const Simulation& sim, const ContactStats& st,
+               const SnapshotOptions& opt) {
+  const System& s = sim.system();
+  write_vec3<T>(w, g + "/x", s.x, s.id, "m");
+  write_vec3<T>(w, g + "/v", s.v, s.id, "m/s");
+  write_vec3<T>(w, g + "/omega", s.omega, s.id, "rad/s");
+  std::vector<std::int32_t> coord(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i)
+    coord[static_cast<std::size_t>(s.id[i])] = st.coordination[i];
+  w.write(g + "/coordination", coord, "1");
+  write_scalar<T>(w, g + "/fn", st.fn_sum, s.id, "N");
+  if (!opt.contacts) return;
+  const NeighborList& nl = sim.neighbors();
+  std::vector<std::int32_t> pairs;
+  std::vector<T> fn;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    for (auto k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      if (!st.pair_touch[uk]) continue;
+      pairs.push_back(s.id[i]);
+      pairs.push_back(s.id[static_cast<std::size_t>(nl.partner[uk])]);
+      fn.push_back(static_cast<T>(st.pair_fn[uk]));
+    }
+    for (auto k = nl.wall_offset[i]; k < nl.wall_offset[i + 1]; ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      const auto& w_ = sim.walls()[static_cast<std::size_t>(nl.wall_index[uk])];
+      if (w_.distance(s.x[i]) >= s.radius[i]) continue;
+      pairs.push_back(s.id[i]);
+      pairs.push_back(-1 - nl.wall_index[uk]);
+      fn.push_back(static_cast<T>(st.wall_fn[uk]));
+    }
+  }
+  w.write<std::int32_t>(g + "/contacts/pairs", pairs, {fn.size(), 2}, "1");
+  w.write<T>(g + "/contacts/fn", fn, {fn.size()}, "N");
+}
+
+}  // namespace
+
+std::string snapshot_group(long index) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "snapshots/%06ld", index);
+  return buf;
+}
+
+void write_particle_constants(H5Writer& w, const System& s) {
+  std::vector<double> r(s.size());
+  std::vector<std::int32_t> t(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    r[static_cast<std::size_t>(s.id[i])] = s.radius[i];
+    t[static_cast<std::size_t>(s.id[i])] = s.type[i];
+  }
+  w.write("particles/radius", r, "m");
+  w.write("particles/type", t, "1");
+}
+
+void write_snapshot(H5Writer& w, long index, const Simulation& sim, const ContactStats& st,
+                    const SnapshotOptions& opt) {
+  const std::string g = snapshot_group(index);
+  if (opt.double_precision)
+    write_all<double>(w, g, sim, st, opt);
+  else
+    write_all<float>(w, g, sim, st, opt);
+  const double t = sim.time();
+  w.attribute(g, "time", t);
+  w.attribute(g, "step", static_cast<double>(sim.step_count()));
+  w.attribute(g, "container_displacement", sim.settings().vibration.displacement(t));
+}
+
+RunReader::RunReader(const std::filesystem::path& path) : r_(path) {
+  if (!r_.has("snapshots/time"))
+    throw Error(path.string(), "not a granudrop run file (no /snapshots/time)");
+  time_ = r_.read<double>("snapshots/time");
+  const auto st = r_.read<std::int64_t>("snapshots/step");
+  step_.assign(st.begin(), st.end());
+  radius_ = r_.read<double>("particles/radius");
+  type_ = r_.read<std::int32_t>("particles/type");
+}
+
+std::vector<double> RunReader::array(std::size_t k, const std::string& name) const {
+  return r_.read<double>(snapshot_group(static_cast<long>(k)) + "/" + name);
+}
+
+std::vector<std::int32_t> RunReader::coordination(std::size_t k) const {
+  return r_.read<std::int32_t>(snapshot_group(static_cast<long>(k)) + "/coordination");
+}
+
+std::string RunReader::scenario() const {
+  return r_.string_attribute("/", "scenario");
+}
+
+std::vector<std::string> RunReader::scenario_overrides() const {
+  return split_overrides(r_.string_attribute("/", "scenario_overrides"));
+}
+
+}  // namespace gd::sim

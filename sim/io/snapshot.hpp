@@ -1,0 +1,55 @@
+#pragma once
+// Snapshots in a run file (DESIGN.md, Data currencies: Snapshot). Per snapshot k:
+//   /snapshots/<k:06d>/x, v, omega      (N, 3) [m, m/s, rad/s], container frame
+//   /snapshots/<k:06d>/coordination     (N) int32   particle–particle contacts
+//   /snapshots/<k:06d>/fn               (N) [N]     Σ |F_n| over the particle's contacts
+//   /snapshots/<k:06d>/contacts/pairs   (M, 2) int32 ids (b = −1 − wall index for walls)
+//   /snapshots/<k:06d>/contacts/fn      (M) [N]     normal force of each contact (optional)
+//   attributes: time [s], step, container_displacement [m] (δ(t); lab frame y = y + δ)
+// Arrays are in id order (row i is particle i in every snapshot); float32 unless
+// output.double_precision. The per-run constants are in /particles/{radius, type}.
+#include <string>
+#include <vector>
+
+#include "core/h5_file.hpp"
+#include "sim/dem/contact_model.hpp"
+#include "sim/dem/simulation.hpp"
+
+namespace gd::sim {
+
+struct SnapshotOptions {
+  bool contacts = false;
+  bool double_precision = false;
+};
+
+std::string snapshot_group(long index);
+void write_particle_constants(H5Writer& w, const System& s);
+void write_snapshot(H5Writer& w, long index, const Simulation& sim, const ContactStats& stats,
+                    const SnapshotOptions& opt);
+
+// Reading a run file (tests, `sim render`).
+class RunReader {
+ public:
+  explicit RunReader(const std::filesystem::path& path);
+  std::size_t snapshots() const { return time_.size(); }
+  std::size_t particles() const { return radius_.size(); }
+  double time(std::size_t k) const { return time_[k]; }
+  long step(std::size_t k) const { return step_[k]; }
+  const std::vector<double>& radius() const { return radius_; }
+  const std::vector<std::int32_t>& type() const { return type_; }
+  // (N × 3) flattened, converted to double.
+  std::vector<double> array(std::size_t k, const std::string& name) const;
+  std::vector<std::int32_t> coordination(std::size_t k) const;
+  bool has(const std::string& name) const { return r_.has(name); }
+  std::string scenario() const;
+  std::vector<std::string> scenario_overrides() const;
+  const H5Reader& h5() const { return r_; }
+
+ private:
+  H5Reader r_;
+  std::vector<double> time_, radius_;
+  std::vector<long> step_;
+  std::vector<std::int32_t> type_;
+};
+
+}  // namespace gd::sim

@@ -1,0 +1,52 @@
+#include "sim/io/xdmf.hpp"
+
+#include <fstream>
+
+#include "core/atomic_path.hpp"
+#include "core/error.hpp"
+#include "sim/io/snapshot.hpp"
+
+namespace gd::sim {
+
+void write_xdmf(const std::filesystem::path& path, const std::string& h5, std::size_t n,
+                const std::vector<XdmfSnapshot>& snaps, bool dbl) {
+  AtomicPath out(path);
+  std::ofstream f(out.partial());
+  if (!f) throw Error(path.string(), "cannot write");
+  const std::string prec = dbl ? "8" : "4";
+  const auto item = [&](const std::string& dims, const std::string& type, const std::string& p,
+                        const std::string& ds) {
+    return "<DataItem Dimensions=\"" + dims + "\" NumberType=\"" + type + "\" Precision=\"" + p +
+           "\" Format=\"HDF\">" + h5 + ":/" + ds + "</DataItem>";
+  };
+  const std::string N = std::to_string(n);
+  f << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+    << "<Xdmf Version=\"3.0\">\n<Domain>\n"
+    << "<Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (const auto& s : snaps) {
+    const std::string g = snapshot_group(s.index);
+    f << " <Grid Name=\"" << g << "\" GridType=\"Uniform\">\n"
+      << "  <Time Value=\"" << s.time << "\"/>\n"
+      << "  <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << N << "\"/>\n"
+      << "  <Geometry GeometryType=\"XYZ\">" << item(N + " 3", "Float", prec, g + "/x")
+      << "</Geometry>\n";
+    const auto attr = [&](const char* name, const char* kind, const std::string& dims,
+                          const std::string& type, const std::string& p, const std::string& ds) {
+      f << "  <Attribute Name=\"" << name << "\" AttributeType=\"" << kind << "\" Center=\"Node\">"
+        << item(dims, type, p, ds) << "</Attribute>\n";
+    };
+    attr("velocity", "Vector", N + " 3", "Float", prec, g + "/v");
+    attr("angular_velocity", "Vector", N + " 3", "Float", prec, g + "/omega");
+    attr("radius", "Scalar", N, "Float", "8", "particles/radius");
+    attr("type", "Scalar", N, "Int", "4", "particles/type");
+    attr("coordination", "Scalar", N, "Int", "4", g + "/coordination");
+    attr("normal_force", "Scalar", N, "Float", prec, g + "/fn");
+    f << " </Grid>\n";
+  }
+  f << "</Grid>\n</Domain>\n</Xdmf>\n";
+  f.close();
+  if (!f) throw Error(path.string(), "write failed");
+  out.commit();
+}
+
+}  // namespace gd::sim

@@ -1,0 +1,354 @@
+#include "sim/scene/scenario.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numeric>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "sim/scene/toml_reader.hpp"
+
+namespace gd::sim {
+
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(4);
+  s << v;
+  return s.str();
+}
+
+// TABLE I, simulation column: used when the scenario declares no types.
+std::vector<ParticleType> table_one() {
+  return {{"bulk", 1.7e-3, 2500, 5e6, 0.2, 0.88, 0.47},
+          {"droplet", 1.1e-3, 6000, 5e6, 0.3, 0.7, 0.38}};
+}
+
+ParticleType read_type(TomlReader& r, const std::string& name, const ParticleType& base) {
+  const std::string p = "types." + name + ".";
+  ParticleType t = base;
+  t.name = name;
+  t.diameter = r.number(p + "diameter", base.diameter);
+  t.density = r.number(p + "density", base.density);
+  t.youngs_modulus = r.number(p + "youngs_modulus", base.youngs_modulus);
+  t.poisson_ratio = r.number(p + "poisson_ratio", base.poisson_ratio);
+  t.restitution = r.number(p + "restitution", base.restitution);
+  t.friction = r.number(p + "friction", base.friction);
+  if (!(t.diameter > 0)) r.fail(p + "diameter", "must be > 0 (got " + fmt(t.diameter) + " m)");
+  if (!(t.density > 0)) r.fail(p + "density", "must be > 0");
+  if (!(t.youngs_modulus > 0)) r.fail(p + "youngs_modulus", "must be > 0");
+  if (!(t.poisson_ratio >= 0 && t.poisson_ratio < 0.5))
+    r.fail(p + "poisson_ratio", "must be in [0, 0.5)");
+  if (!(t.restitution > 0 && t.restitution <= 1)) r.fail(p + "restitution", "must be in (0, 1]");
+  if (!(t.friction >= 0)) r.fail(p + "friction", "must be >= 0");
+  return t;
+}
+
+int type_index(const TomlReader& r, const std::vector<ParticleType>& types, const std::string& key,
+               const std::string& name) {
+  for (std::size_t i = 0; i < types.size(); ++i)
+    if (types[i].name == name) return static_cast<int>(i);
+  std::string known;
+  for (const auto& t : types) known += (known.empty() ? "" : ", ") + t.name;
+  r.fail(key, "no particle type '" + name + "' (types: " + known + ")");
+}
+
+long to_steps(TomlReader& r, const std::string& key, double seconds, double dt) {
+  if (!(seconds > 0)) r.fail(key, "must be > 0");
+  const double n = std::round(seconds / dt);
+  if (n < 1) r.fail(key, fmt(seconds) + " s is shorter than one time step (" + fmt(dt) + " s)");
+  return static_cast<long>(n);
+}
+
+void check_explicit_overlaps(const TomlReader& r, const Scenario& sc) {
+  const auto& p = sc.particles;
+  std::vector<std::size_t> order(p.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(),
+            [&](auto a, auto b) { return p[a].position[0] < p[b].position[0]; });
+  double d_max = 0;
+  for (const auto& q : p) d_max = std::max(d_max, q.diameter);
+  for (std::size_t a = 0; a < order.size(); ++a) {
+    const auto& pa = p[order[a]];
+    for (std::size_t b = a + 1; b < order.size(); ++b) {
+      const auto& pb = p[order[b]];
+      if (pb.position[0] - pa.position[0] >= d_max) break;
+      const double dx = pa.position[0] - pb.position[0], dy = pa.position[1] - pb.position[1],
+                   dz = pa.position[2] - pb.position[2];
+      const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const double overlap = 0.5 * (pa.diameter + pb.diameter) - dist;
+      // Touching is fine; a real overlap would start the run with a spurious explosion.
+      if (overlap > 1e-9 * (pa.diameter + pb.diameter)) {
+        const auto i = std::max(order[a], order[b]), j = std::min(order[a], order[b]);
+        r.fail("particles[" + std::to_string(i) + "]",
+               "overlaps particles[" + std::to_string(j) + "] by " + fmt(overlap * 1e3) + " mm");
+      }
+    }
+  }
+}
+
+Scenario read(TomlReader& r, const std::string& name, std::string text) {
+  Scenario sc;
+  sc.file = name;
+  sc.text = std::move(text);
+
+  // Types: TABLE I unless the scenario declares its own; a declared 'bulk' or 'droplet' starts
+  // from TABLE I's values, so a scenario may change just one property.
+  const auto defaults = table_one();
+  const auto names = r.table_keys("types");
+  if (names.empty()) {
+    sc.types = defaults;
+  } else {
+    for (const auto& n : names) {
+      ParticleType base{};
+      for (const auto& d : defaults)
+        if (d.name == n) base = d;
+      sc.types.push_back(read_type(r, n, base));
+    }
+  }
+
+  sc.box.width = r.number("box.width", sc.box.width);
+  sc.box.height = r.number("box.height", sc.box.height);
+  sc.box.thickness = r.number("box.thickness", sc.box.thickness);
+  for (const char* k : {"box.width", "box.height", "box.thickness"})
+    if (!(r.number(k, 1) > 0)) r.fail(k, "must be > 0");
+  sc.lid = r.boolean("box.lid", sc.lid);
+
+  sc.g = r.number("gravity.g", sc.g);
+  if (!(sc.g >= 0)) r.fail("gravity.g", "must be >= 0 (it acts along -y)");
+  sc.vibration.amplitude = r.number("vibration.amplitude", sc.vibration.amplitude);
+  sc.vibration.frequency = r.number("vibration.frequency", sc.vibration.frequency);
+  if (!(sc.vibration.amplitude >= 0)) r.fail("vibration.amplitude", "must be >= 0");
+  if (!(sc.vibration.frequency >= 0)) r.fail("vibration.frequency", "must be >= 0");
+
+  // Contact law.
+  const std::string mixing = r.string("contact.mixing", "min");
+  if (mixing == "min")
+    sc.mixing = Mixing::Min;
+  else if (mixing == "mean")
+    sc.mixing = Mixing::Mean;
+  else
+    r.fail("contact.mixing", "expected \"min\" or \"mean\", got \"" + mixing + "\"");
+  sc.wall_type =
+      type_index(r, sc.types, "contact.wall_type", r.string("contact.wall_type", sc.types[0].name));
+  for (const auto& a : r.table_keys("contact.pair")) {
+    for (const auto& b : r.table_keys("contact.pair." + a)) {
+      const std::string p = "contact.pair." + a + "." + b;
+      PairOverride o;
+      o.a = type_index(r, sc.types, p, a);
+      o.b = type_index(r, sc.types, p, b);
+      o.restitution = r.optional_number(p + ".restitution");
+      o.friction = r.optional_number(p + ".friction");
+      if (o.restitution && !(*o.restitution > 0 && *o.restitution <= 1))
+        r.fail(p + ".restitution", "must be in (0, 1]");
+      if (o.friction && !(*o.friction >= 0)) r.fail(p + ".friction", "must be >= 0");
+      sc.pair_overrides.push_back(o);
+    }
+  }
+  double d_max = 0;
+  for (const auto& t : sc.types) d_max = std::max(d_max, t.diameter);
+  sc.skin = r.number("contact.skin", 0.2 * d_max);
+  if (!(sc.skin > 0)) r.fail("contact.skin", "must be > 0");
+  sc.rayleigh_fraction = r.number("contact.rayleigh_fraction", sc.rayleigh_fraction);
+  if (!(sc.rayleigh_fraction > 0 && sc.rayleigh_fraction <= 1))
+    r.fail("contact.rayleigh_fraction", "must be in (0, 1]");
+
+  // Time.
+  sc.dt = r.number("run.dt", sc.dt);
+  if (!(sc.dt > 0)) r.fail("run.dt", "must be > 0");
+  for (const auto& t : sc.types) {
+    const double tr = rayleigh_time(t);
+    if (sc.dt > sc.rayleigh_fraction * tr)
+      r.fail("run.dt", fmt(sc.dt) + " s exceeds " + fmt(sc.rayleigh_fraction) +
+                           " x the Rayleigh time of type '" + t.name + "' (" + fmt(tr) +
+                           " s): use at most " + fmt(sc.rayleigh_fraction * tr) + " s");
+  }
+  sc.duration = r.number("run.duration", sc.duration);
+  if (!(sc.duration >= 0)) r.fail("run.duration", "must be >= 0");
+  sc.steps = static_cast<long>(std::llround(sc.duration / sc.dt));
+  const long seed = r.integer("run.seed", 1);
+  if (seed < 0) r.fail("run.seed", "must be >= 0");
+  sc.seed = static_cast<std::uint64_t>(seed);
+
+  sc.gas_model = r.string("gas.model", "none");
+  if (sc.gas_model != "none")
+    r.fail("gas.model", "unknown gas model \"" + sc.gas_model + "\" (this build has: none)");
+
+  // Output.
+  sc.output.snapshot_every =
+      to_steps(r, "output.snapshot_interval", r.number("output.snapshot_interval", 0.02), sc.dt);
+  const double ck = r.number("output.checkpoint_interval", 0.5);
+  sc.output.checkpoint_every = ck == 0 ? 0 : to_steps(r, "output.checkpoint_interval", ck, sc.dt);
+  sc.output.contacts = r.boolean("output.contacts", false);
+  sc.output.double_precision = r.boolean("output.double_precision", false);
+
+  // Packing.
+  PackingSpec& pk = sc.packing;
+  const std::string method = r.string("packing.method", "pour");
+  if (method == "pour")
+    pk.method = PackingMethod::Pour;
+  else if (method == "lattice")
+    pk.method = PackingMethod::Lattice;
+  else if (method == "particles")
+    pk.method = PackingMethod::Particles;
+  else if (method == "file")
+    pk.method = PackingMethod::File;
+  else
+    r.fail("packing.method", "expected pour, lattice, particles or file, got \"" + method + "\"");
+  pk.height = r.number("packing.height", pk.height);
+  if (!(pk.height > 0)) r.fail("packing.height", "must be > 0");
+  if (pk.height > sc.box.height &&
+      (pk.method == PackingMethod::Pour || pk.method == PackingMethod::Lattice))
+    r.fail("packing.height",
+           fmt(pk.height) + " m is above the box height " + fmt(sc.box.height) + " m");
+  pk.bulk_type =
+      type_index(r, sc.types, "packing.bulk_type", r.string("packing.bulk_type", sc.types[0].name));
+  pk.cache = r.boolean("packing.cache", pk.cache);
+  pk.cache_dir = r.string("packing.cache_dir", "");
+  pk.settle_speed = r.number("packing.settle_speed", pk.settle_speed);
+  pk.max_settle_time = r.number("packing.max_settle_time", pk.max_settle_time);
+  pk.lattice_spacing = r.number("packing.lattice_spacing", pk.lattice_spacing);
+  pk.lattice_jitter = r.number("packing.lattice_jitter", pk.lattice_jitter);
+  pk.lattice_speed = r.number("packing.lattice_speed", pk.lattice_speed);
+  if (!(pk.settle_speed > 0)) r.fail("packing.settle_speed", "must be > 0");
+  if (!(pk.max_settle_time > 0)) r.fail("packing.max_settle_time", "must be > 0");
+  if (!(pk.lattice_jitter >= 0)) r.fail("packing.lattice_jitter", "must be >= 0");
+  if (!(pk.lattice_spacing >= 1 + 2 * pk.lattice_jitter))
+    r.fail("packing.lattice_spacing",
+           "must be >= 1 + 2 x lattice_jitter, or the lattice starts with overlaps");
+  if (!(pk.lattice_speed >= 0)) r.fail("packing.lattice_speed", "must be >= 0");
+  const std::string file = r.string("packing.file", "");
+  if (pk.method == PackingMethod::File) {
+    if (file.empty()) r.fail("packing.file", "required with method = \"file\"");
+    pk.file = file;
+    if (pk.file.is_relative() && !sc.file.empty())
+      pk.file = std::filesystem::path(sc.file).parent_path() / pk.file;
+  }
+  const double d_bulk = sc.types[static_cast<std::size_t>(pk.bulk_type)].diameter;
+  if (pk.method == PackingMethod::Pour || pk.method == PackingMethod::Lattice) {
+    if (sc.box.thickness < d_bulk)
+      r.fail("box.thickness", "thinner than one bulk particle (" + fmt(d_bulk) + " m)");
+    if (sc.box.width < d_bulk) r.fail("box.width", "narrower than one bulk particle");
+  }
+
+  // Droplet (cut out of the packing, II.B.2).
+  DropletSpec& dr = sc.droplet;
+  dr.enabled = r.boolean("droplet.enabled", pk.method == PackingMethod::Pour);
+  const std::string dtype =
+      r.string("droplet.type", sc.types.size() > 1 ? sc.types[1].name : sc.types[0].name);
+  dr.type = type_index(r, sc.types, "droplet.type", dtype);
+  dr.size = r.number("droplet.size", dr.size);
+  dr.depth = r.number("droplet.depth", dr.depth);
+  dr.center_x = r.number("droplet.center_x", 0.5 * sc.box.width);
+  if (dr.enabled) {
+    if (pk.method != PackingMethod::Pour)
+      r.fail("droplet.enabled", "a droplet needs packing.method = \"pour\"");
+    if (!(dr.size > 0)) r.fail("droplet.size", "must be > 0");
+    const double bottom = pk.height - dr.depth;
+    if (!(dr.depth >= 0)) r.fail("droplet.depth", "must be >= 0");
+    if (bottom < 0)
+      r.fail("droplet.depth", "droplet outside the bed: its bottom edge would be " + fmt(-bottom) +
+                                  " m below the floor");
+    if (bottom + dr.size > pk.height + 1e-12)
+      r.fail("droplet.size", "droplet outside the bed: its top edge (" + fmt(bottom + dr.size) +
+                                 " m) is above the bed surface (" + fmt(pk.height) + " m)");
+    if (dr.center_x - 0.5 * dr.size < 0 || dr.center_x + 0.5 * dr.size > sc.box.width)
+      r.fail("droplet.center_x",
+             "droplet outside the bed: it spans x = " + fmt(dr.center_x - 0.5 * dr.size) + " .. " +
+                 fmt(dr.center_x + 0.5 * dr.size) + " m in a box " + fmt(sc.box.width) + " m wide");
+    const double d_drop = sc.types[static_cast<std::size_t>(dr.type)].diameter;
+    if (dr.size < 2 * d_drop) r.fail("droplet.size", "smaller than two droplet particles");
+  }
+
+  // Explicit particles.
+  const std::size_t np = r.array_size("particles");
+  if (pk.method == PackingMethod::Particles && np == 0)
+    r.fail("particles", "packing.method = \"particles\" needs a [[particles]] list");
+  if (pk.method != PackingMethod::Particles && np > 0)
+    r.fail("particles", "only read with packing.method = \"particles\"");
+  for (std::size_t i = 0; i < np; ++i) {
+    const std::string p = "particles[" + std::to_string(i) + "]";
+    r.array_table("particles", i);
+    ExplicitParticle q;
+    q.type = type_index(r, sc.types, p + ".type", r.string(p + ".type", sc.types[0].name));
+    q.diameter = r.number(p + ".diameter", sc.types[static_cast<std::size_t>(q.type)].diameter);
+    if (!(q.diameter > 0)) r.fail(p + ".diameter", "must be > 0 (got " + fmt(q.diameter) + " m)");
+    const auto pos = r.vector3(p + ".position");
+    if (!pos) r.fail(p + ".position", "missing");
+    q.position = *pos;
+    q.velocity = r.vector3(p + ".velocity").value_or(std::array<double, 3>{});
+    q.angular_velocity = r.vector3(p + ".angular_velocity").value_or(std::array<double, 3>{});
+    const double rad = 0.5 * q.diameter;
+    const double lim[3] = {sc.box.width, sc.box.height, sc.box.thickness};
+    for (int a = 0; a < 3; ++a) {
+      const double c = q.position[static_cast<std::size_t>(a)];
+      const bool top_open = a == 1 && !sc.lid;
+      if (c - rad < -1e-12 || (!top_open && c + rad > lim[a] + 1e-12))
+        r.fail(p + ".position", "the particle sticks out of the box");
+    }
+    sc.particles.push_back(q);
+  }
+  check_explicit_overlaps(r, sc);
+
+  r.reject_unknown();
+  return sc;
+}
+
+}  // namespace
+
+std::string Scenario::overrides_text() const {
+  std::string s;
+  for (const auto& o : overrides) s += o + "\n";
+  return s;
+}
+
+std::vector<std::string> split_overrides(const std::string& text) {
+  std::vector<std::string> v;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) v.push_back(line);
+  return v;
+}
+
+Materials Scenario::materials() const {
+  return Materials(types, wall_type, mixing, pair_overrides);
+}
+
+DemSettings Scenario::dem_settings() const {
+  DemSettings d;
+  d.dt = dt;
+  d.gravity = {0, -g, 0};
+  d.vibration = vibration;
+  d.skin = skin;
+  return d;
+}
+
+Scenario parse_scenario(const std::string& text, const std::string& name,
+                        const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(text, name);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream where;
+    where << name << ":" << e.source().begin.line << ":" << e.source().begin.column;
+    throw Error(where.str(), std::string(e.description()));
+  }
+  for (const auto& o : overrides) apply_override(root, o);
+  TomlReader r(root, name);
+  Scenario sc = read(r, name, text);
+  sc.overrides = overrides;
+  return sc;
+}
+
+Scenario load_scenario(const std::filesystem::path& path,
+                       const std::vector<std::string>& overrides) {
+  std::ifstream f(path);
+  if (!f) throw Error(path.string(), "cannot read the scenario file");
+  std::stringstream s;
+  s << f.rdbuf();
+  return parse_scenario(s.str(), path.string(), overrides);
+}
+
+}  // namespace gd::sim

@@ -1,0 +1,281 @@
+#include "sim/scene/toml_reader.hpp"
+
+#include <algorithm>
+#include <sstream>
+
+#include "core/error.hpp"
+
+namespace gd::sim {
+
+namespace {
+
+std::vector<std::string> split(const std::string& key) {
+  std::vector<std::string> parts;
+  std::string cur;
+  for (char c : key) {
+    if (c == '.') {
+      parts.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  parts.push_back(cur);
+  return parts;
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
+    prev.swap(cur);
+  }
+  return prev[b.size()];
+}
+
+std::string type_name(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    default:
+      return "a date/time";
+  }
+}
+
+}  // namespace
+
+TomlReader::TomlReader(const toml::table& root, std::string file)
+    : root_(root), file_(std::move(file)) {}
+
+void TomlReader::fail(const std::string& key, const std::string& reason) const {
+  throw Error::at_key(file_, key, reason);
+}
+
+const toml::node* TomlReader::find(const std::string& key) {
+  // Known keys, without array indices: "particles[3].x" is known as "particles[].x".
+  std::string generic;
+  for (char c : key) {
+    if (c == ']' && !generic.empty()) {
+      while (!generic.empty() && generic.back() != '[') generic.pop_back();
+      generic += ']';
+    } else {
+      generic += c;
+    }
+  }
+  std::string prefix;
+  for (const std::string& part : split(generic)) {
+    prefix = prefix.empty() ? part : prefix + "." + part;
+    known_.insert(prefix);
+  }
+  // "particles[3].x" addresses element 3 of an array of tables.
+  const toml::node* n = &root_;
+  for (const std::string& part : split(key)) {
+    std::string name = part;
+    long index = -1;
+    if (const auto lb = part.find('['); lb != std::string::npos) {
+      name = part.substr(0, lb);
+      index = std::stol(part.substr(lb + 1));
+    }
+    const toml::table* t = n->as_table();
+    if (!t) return nullptr;
+    n = t->get(name);
+    if (!n) return nullptr;
+    if (index >= 0) {
+      const toml::array* a = n->as_array();
+      if (!a || static_cast<std::size_t>(index) >= a->size()) return nullptr;
+      n = a->get(static_cast<std::size_t>(index));
+    }
+  }
+  return n;
+}
+
+void TomlReader::mark(const std::string& key) {
+  // A key marks its parents too, so a table that holds only used keys is not unknown itself.
+  std::string prefix;
+  for (const std::string& part : split(key)) {
+    prefix = prefix.empty() ? part : prefix + "." + part;
+    used_.insert(prefix);
+  }
+}
+
+bool TomlReader::has(const std::string& key) {
+  return find(key) != nullptr;
+}
+
+std::optional<double> TomlReader::optional_number(const std::string& key) {
+  const toml::node* n = find(key);
+  if (!n) return std::nullopt;
+  mark(key);
+  if (const auto v = n->value<double>(); v && (n->is_floating_point() || n->is_integer()))
+    return *v;
+  fail(key, "expected a number, got " + type_name(*n));
+}
+
+double TomlReader::number(const std::string& key, double fallback) {
+  return optional_number(key).value_or(fallback);
+}
+
+double TomlReader::number(const std::string& key) {
+  const auto v = optional_number(key);
+  if (!v) fail(key, "missing (a number is required)");
+  return *v;
+}
+
+long TomlReader::integer(const std::string& key, long fallback) {
+  const toml::node* n = find(key);
+  if (!n) return fallback;
+  mark(key);
+  if (!n->is_integer()) fail(key, "expected an integer, got " + type_name(*n));
+  return static_cast<long>(*n->value<std::int64_t>());
+}
+
+bool TomlReader::boolean(const std::string& key, bool fallback) {
+  const toml::node* n = find(key);
+  if (!n) return fallback;
+  mark(key);
+  if (!n->is_boolean()) fail(key, "expected true or false, got " + type_name(*n));
+  return *n->value<bool>();
+}
+
+std::string TomlReader::string(const std::string& key, const std::string& fallback) {
+  const toml::node* n = find(key);
+  if (!n) return fallback;
+  mark(key);
+  if (!n->is_string()) fail(key, "expected a string, got " + type_name(*n));
+  return *n->value<std::string>();
+}
+
+std::optional<std::array<double, 3>> TomlReader::vector3(const std::string& key) {
+  const toml::node* n = find(key);
+  if (!n) return std::nullopt;
+  mark(key);
+  const toml::array* a = n->as_array();
+  std::array<double, 3> v{};
+  if (!a || a->size() != 3) fail(key, "expected an array of 3 numbers");
+  for (std::size_t i = 0; i < 3; ++i) {
+    const toml::node* e = a->get(i);
+    if (!e || !(e->is_floating_point() || e->is_integer()))
+      fail(key, "expected an array of 3 numbers");
+    v[i] = *e->value<double>();
+  }
+  return v;
+}
+
+std::vector<std::string> TomlReader::table_keys(const std::string& key) {
+  std::vector<std::string> names;
+  const toml::node* n = find(key);
+  if (!n) return names;
+  mark(key);
+  const toml::table* t = n->as_table();
+  if (!t) fail(key, "expected a table, got " + type_name(*n));
+  for (const auto& [k, v] : *t) {
+    if (!v.is_table()) fail(key + "." + std::string(k.str()), "expected a table");
+    names.emplace_back(k.str());
+    mark(key + "." + names.back());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::size_t TomlReader::array_size(const std::string& key) {
+  const toml::node* n = find(key);
+  if (!n) return 0;
+  mark(key);
+  const toml::array* a = n->as_array();
+  if (!a || !a->is_array_of_tables()) fail(key, "expected an array of tables ([[" + key + "]])");
+  return a->size();
+}
+
+const toml::table* TomlReader::array_table(const std::string& key, std::size_t index) {
+  const std::string k = key + "[" + std::to_string(index) + "]";
+  const toml::node* n = find(k);
+  if (n) mark(k);
+  return n ? n->as_table() : nullptr;
+}
+
+void TomlReader::check_node(const toml::node& n, const std::string& path) const {
+  const bool container = n.is_table() || (n.is_array() && n.as_array()->is_array_of_tables());
+  // A known table whose keys are all unknown is reported by its keys, not as a whole.
+  if (!path.empty() && !used_.count(path) && !(container && known_.count(path))) {
+    // Suggest the closest known sibling key.
+    std::string generic;
+    for (char c : path) {
+      if (c == ']') {
+        while (!generic.empty() && generic.back() != '[') generic.pop_back();
+        generic += ']';
+      } else {
+        generic += c;
+      }
+    }
+    const auto dot = generic.rfind('.');
+    const std::string parent = dot == std::string::npos ? "" : generic.substr(0, dot);
+    const std::string leaf = dot == std::string::npos ? generic : generic.substr(dot + 1);
+    std::string best;
+    std::size_t best_d = 3;
+    for (const auto& u : known_) {
+      const auto ud = u.rfind('.');
+      if ((ud == std::string::npos ? "" : u.substr(0, ud)) != parent) continue;
+      const std::string ul = ud == std::string::npos ? u : u.substr(ud + 1);
+      if (const auto d = edit_distance(leaf, ul); d < best_d) {
+        best_d = d;
+        best = ul;
+      }
+    }
+    fail(path, best.empty() ? "unknown key" : "unknown key (did you mean '" + best + "'?)");
+  }
+  if (const toml::table* t = n.as_table()) {
+    for (const auto& [k, v] : *t)
+      check_node(v, path.empty() ? std::string(k.str()) : path + "." + std::string(k.str()));
+  } else if (const toml::array* a = n.as_array(); a && a->is_array_of_tables()) {
+    for (std::size_t i = 0; i < a->size(); ++i)
+      if (const toml::table* et = a->get(i)->as_table())
+        for (const auto& [k, v] : *et)
+          check_node(v, path + "[" + std::to_string(i) + "]." + std::string(k.str()));
+  }
+}
+
+void TomlReader::reject_unknown() const {
+  check_node(root_, "");
+}
+
+void apply_override(toml::table& root, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) throw Error("--set " + assignment, "expected key=value");
+  const std::string key = assignment.substr(0, eq);
+  const std::string value = assignment.substr(eq + 1);
+  if (key.find('[') != std::string::npos)
+    throw Error("--set " + key, "array elements cannot be set from the command line");
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {
+    parsed = toml::table{{"v", value}};  // a bare word: take it as a string
+  }
+  const auto parts = split(key);
+  toml::table* t = &root;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    toml::node* n = t->get(parts[i]);
+    if (!n) {
+      t->insert(parts[i], toml::table{});
+      n = t->get(parts[i]);
+    }
+    if (!n->is_table()) throw Error("--set " + key, "'" + parts[i] + "' is not a table");
+    t = n->as_table();
+  }
+  t->insert_or_assign(parts.back(), *parsed.get("v"));
+}
+
+}  // namespace gd::sim

@@ -1,0 +1,159 @@
+// Scenario files: defaults from the paper, overrides, and bad input named by file and key.
+#include <gtest/gtest.h>
+
+#include "core/error.hpp"
+#include "sim/scene/scenario.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace gd::sim {
+namespace {
+
+// The error a scenario text raises ("" if it parses).
+std::string error_of(const std::string& text, const std::vector<std::string>& sets = {}) {
+  try {
+    parse_scenario(text, "s.toml", sets);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Scenario, DefaultsAreThePapersSimulation) {
+  const Scenario sc = parse_scenario("", "empty.toml");
+  ASSERT_EQ(sc.types.size(), 2u);
+  EXPECT_EQ(sc.types[0].name, "bulk");
+  EXPECT_DOUBLE_EQ(sc.types[0].diameter, 1.7e-3);
+  EXPECT_DOUBLE_EQ(sc.types[0].density, 2500);
+  EXPECT_DOUBLE_EQ(sc.types[0].youngs_modulus, 5e6);
+  EXPECT_DOUBLE_EQ(sc.types[0].poisson_ratio, 0.2);
+  EXPECT_DOUBLE_EQ(sc.types[0].restitution, 0.88);
+  EXPECT_DOUBLE_EQ(sc.types[0].friction, 0.47);
+  EXPECT_EQ(sc.types[1].name, "droplet");
+  EXPECT_DOUBLE_EQ(sc.types[1].diameter, 1.1e-3);
+  EXPECT_DOUBLE_EQ(sc.types[1].density, 6000);
+  EXPECT_DOUBLE_EQ(sc.types[1].poisson_ratio, 0.3);
+  EXPECT_DOUBLE_EQ(sc.types[1].restitution, 0.7);
+  EXPECT_DOUBLE_EQ(sc.types[1].friction, 0.38);
+  EXPECT_DOUBLE_EQ(sc.box.width, 0.400);
+  EXPECT_DOUBLE_EQ(sc.box.height, 0.600);
+  EXPECT_DOUBLE_EQ(sc.box.thickness, 0.010);
+  EXPECT_DOUBLE_EQ(sc.packing.height, 0.480);
+  EXPECT_DOUBLE_EQ(sc.droplet.size, 0.050);
+  EXPECT_DOUBLE_EQ(sc.droplet.depth, 0.050);  // bottom edge 50 mm below the surface
+  EXPECT_DOUBLE_EQ(sc.droplet.center_x, 0.200);
+  EXPECT_DOUBLE_EQ(sc.vibration.amplitude, 1e-3);
+  EXPECT_DOUBLE_EQ(sc.vibration.frequency, 10);
+  EXPECT_DOUBLE_EQ(sc.dt, 1e-5);
+  EXPECT_EQ(sc.wall_type, 0);  // walls have the bulk's properties
+  const Materials m = sc.materials();
+  // Mixing rule: an unlike pair takes the lower e and μ.
+  EXPECT_DOUBLE_EQ(m.pair(0, 1).restitution, 0.7);
+  EXPECT_DOUBLE_EQ(m.pair(1, 0).mu, 0.38);
+}
+
+TEST(Scenario, PairOverridesAndMeanMixing) {
+  const Scenario sc = parse_scenario(
+      "[contact]\nmixing = \"mean\"\n[contact.pair.bulk.droplet]\nfriction = 0.2\n", "s.toml");
+  const Materials m = sc.materials();
+  EXPECT_DOUBLE_EQ(m.pair(0, 1).restitution, 0.5 * (0.88 + 0.7));
+  EXPECT_DOUBLE_EQ(m.pair(1, 0).mu, 0.2);
+  EXPECT_DOUBLE_EQ(m.pair(0, 0).mu, 0.47);
+}
+
+TEST(Scenario, OverridesFromTheCommandLine) {
+  const Scenario sc = parse_scenario("[run]\nduration = 1.0\n", "s.toml",
+                                     {"run.duration=0.25", "types.bulk.friction=0.3",
+                                      "packing.method=lattice", "droplet.enabled=false"});
+  EXPECT_DOUBLE_EQ(sc.duration, 0.25);
+  EXPECT_EQ(sc.steps, 25000);
+  EXPECT_DOUBLE_EQ(sc.types[0].friction, 0.3);
+  EXPECT_EQ(sc.packing.method, PackingMethod::Lattice);
+  // Outputs store the file's text and the overrides beside it.
+  EXPECT_EQ(sc.text, "[run]\nduration = 1.0\n");
+  EXPECT_EQ(split_overrides(sc.overrides_text()), sc.overrides);
+  EXPECT_EQ(sc.overrides.front(), "run.duration=0.25");
+  EXPECT_NE(error_of("", {"run.durration=1"}).find("s.toml: run.durration: unknown key"),
+            std::string::npos);
+  EXPECT_NE(error_of("", {"nonsense"}).find("expected key=value"), std::string::npos);
+}
+
+TEST(Scenario, UnknownKeyIsNamedWithASuggestion) {
+  const std::string e = error_of("[types.bulk]\ndiamter = 0.0017\n");
+  EXPECT_NE(e.find("s.toml: types.bulk.diamter: unknown key (did you mean 'diameter'?)"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(error_of("[vibraton]\namplitude = 0.001\n").find("s.toml: vibraton: unknown key"),
+            std::string::npos);
+  EXPECT_NE(error_of("[[particles]]\ntype = \"bulk\"\nposition = [0.01, 0.01, 0.005]\n"
+                     "colour = 1\n[packing]\nmethod = \"particles\"\n")
+                .find("particles[0].colour: unknown key"),
+            std::string::npos);
+}
+
+TEST(Scenario, NegativeRadiusIsRejected) {
+  EXPECT_NE(error_of("[types.bulk]\ndiameter = -0.0017\n")
+                .find("s.toml: types.bulk.diameter: must be > 0"),
+            std::string::npos);
+  EXPECT_NE(error_of("[packing]\nmethod = \"particles\"\n[[particles]]\ntype = \"bulk\"\n"
+                     "diameter = -1e-3\nposition = [0.01, 0.01, 0.005]\n")
+                .find("s.toml: particles[0].diameter: must be > 0"),
+            std::string::npos);
+}
+
+TEST(Scenario, DropletOutsideTheBedIsRejected) {
+  EXPECT_NE(
+      error_of("[droplet]\ndepth = 0.6\n").find("s.toml: droplet.depth: droplet outside the bed"),
+      std::string::npos);
+  EXPECT_NE(error_of("[droplet]\ncenter_x = 0.39\n")
+                .find("s.toml: droplet.center_x: droplet outside the bed"),
+            std::string::npos);
+  EXPECT_NE(error_of("[droplet]\ndepth = 0.01\nsize = 0.05\n")
+                .find("s.toml: droplet.size: droplet outside the bed"),
+            std::string::npos);
+}
+
+TEST(Scenario, TimeStepAboveTheRayleighBoundIsRejected) {
+  const std::string e = error_of("[run]\ndt = 1e-4\n");
+  EXPECT_NE(e.find("s.toml: run.dt: "), std::string::npos) << e;
+  EXPECT_NE(e.find("Rayleigh time"), std::string::npos) << e;
+  EXPECT_EQ(error_of("[run]\ndt = 2e-5\n"), "");  // 0.2 x 1.02e-4 s
+}
+
+TEST(Scenario, OverlappingInitialParticlesAreRejected) {
+  const std::string base =
+      "[box]\nwidth = 0.02\nheight = 0.02\nthickness = 0.006\n[packing]\nmethod = \"particles\"\n"
+      "[[particles]]\ntype = \"bulk\"\nposition = [0.005, 0.005, 0.003]\n"
+      "[[particles]]\ntype = \"bulk\"\nposition = [0.0067, 0.005, 0.003]\n";
+  EXPECT_EQ(error_of(base), "");  // exactly touching
+  const std::string over =
+      base + "[[particles]]\ntype = \"droplet\"\nposition = [0.0060, 0.0062, 0.003]\n";
+  const std::string e = error_of(over);
+  EXPECT_NE(e.find("s.toml: particles[2]: overlaps particles["), std::string::npos) << e;
+}
+
+TEST(Scenario, TypeAndSyntaxErrorsNameTheKeyOrLine) {
+  EXPECT_NE(
+      error_of("[run]\ndt = \"fast\"\n").find("s.toml: run.dt: expected a number, got a string"),
+      std::string::npos);
+  EXPECT_NE(error_of("[run\ndt = 1\n").find("s.toml:1:"), std::string::npos);
+  EXPECT_NE(error_of("[packing]\nmethod = \"heap\"\n").find("s.toml: packing.method:"),
+            std::string::npos);
+  EXPECT_NE(error_of("[droplet]\ntype = \"sand\"\n")
+                .find("s.toml: droplet.type: no particle type 'sand'"),
+            std::string::npos);
+  EXPECT_NE(error_of("[gas]\nmodel = \"vans\"\n").find("s.toml: gas.model:"), std::string::npos);
+  EXPECT_NE(error_of("[packing]\nheight = 0.7\n").find("s.toml: packing.height:"),
+            std::string::npos);
+}
+
+TEST(Scenario, PresetsParse) {
+  for (const char* p : {"paper_bed.toml", "small_bed.toml"}) {
+    const auto path = gd::test::source_dir() / "sim" / "scene" / "presets" / p;
+    EXPECT_NO_THROW(load_scenario(path)) << p;
+  }
+  const Scenario sc = load_scenario(gd::test::source_dir() / "sim/scene/presets/paper_bed.toml");
+  EXPECT_NEAR(sc.vibration.gamma(sc.g), 0.40, 0.01);
+}
+
+}  // namespace
+}  // namespace gd::sim

@@ -1,0 +1,263 @@
+// `sim` as a user runs it: runs, errors, determinism, checkpoints and resumption after SIGKILL
+// or SIGINT, the packing cache.
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "core/h5_file.hpp"
+#include "sim/io/snapshot.hpp"
+#include "tests/support/test_support.hpp"
+
+extern char** environ;
+
+namespace gd::sim {
+namespace {
+
+namespace fs = std::filesystem;
+using gd::test::TempDir;
+
+std::string sim_tool() {
+  return gd::test::tool("sim").string();
+}
+
+// A jittered lattice of ~1000 bulk particles falling into a 30 mm wide box that vibrates;
+// 0.12 s (12,000 steps, a few seconds of wall time), checkpoints every 0.01 s.
+void write_scenario(const fs::path& p, const std::string& extra = "") {
+  std::ofstream f(p);
+  f << "[run]\nduration = 0.12\n"
+       "[box]\nwidth = 0.030\nheight = 0.05\nthickness = 0.006\n"
+       "[vibration]\namplitude = 0.001\nfrequency = 20\n"
+       "[packing]\nmethod = \"lattice\"\nheight = 0.030\n"
+       "[output]\nsnapshot_interval = 0.01\ncheckpoint_interval = 0.01\n"
+    << extra;
+}
+
+std::string run_cmd(const std::string& args) {
+  return sim_tool() + " " + args;
+}
+
+// Every snapshot array of two run files, compared bit for bit.
+void expect_same_snapshots(const fs::path& a, const fs::path& b) {
+  const RunReader ra(a), rb(b);
+  ASSERT_EQ(ra.snapshots(), rb.snapshots());
+  ASSERT_GT(ra.snapshots(), 1u);
+  for (std::size_t k = 0; k < ra.snapshots(); ++k) {
+    EXPECT_EQ(ra.time(k), rb.time(k));
+    for (const char* name : {"x", "v", "omega", "fn"})
+      EXPECT_EQ(ra.array(k, name), rb.array(k, name)) << name << " of snapshot " << k;
+    EXPECT_EQ(ra.coordination(k), rb.coordination(k)) << "snapshot " << k;
+  }
+}
+
+pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  return rc == 0 ? pid : -1;
+}
+
+// Waits (up to a minute) for a file to appear.
+bool wait_for(const fs::path& p) {
+  for (int i = 0; i < 6000; ++i) {
+    if (fs::exists(p)) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+TEST(SimCli, HelpVersionAndUsage) {
+  const auto help = gd::test::run(run_cmd("--help"));
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.out.find("sim run"), std::string::npos);
+  EXPECT_NE(gd::test::run(run_cmd("--version")).out.find("granudrop"), std::string::npos);
+  EXPECT_EQ(gd::test::run(run_cmd("")).exit_code, 2);
+  EXPECT_EQ(gd::test::run(run_cmd("run")).exit_code, 2);
+  EXPECT_EQ(gd::test::run(run_cmd("run --bogus")).exit_code, 2);
+}
+
+TEST(SimCli, BadScenarioNamesTheKeyAndLeavesNothing) {
+  TempDir tmp;
+  write_scenario(tmp / "s.toml", "[types.bulk]\ndiameter = -0.0017\n");
+  const auto r = gd::test::run(
+      run_cmd("run " + (tmp / "s.toml").string() + " -o " + (tmp / "run.h5").string() + " -q"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(
+      r.err.find("sim: error: " + (tmp / "s.toml").string() + ": types.bulk.diameter: must be > 0"),
+      std::string::npos)
+      << r.err;
+  EXPECT_EQ(gd::test::list_files(tmp.path()), std::vector<std::string>{"s.toml"});
+  write_scenario(tmp / "t.toml");
+  const auto c = gd::test::run(run_cmd("check " + (tmp / "t.toml").string() + " --set run.dt=1e-4"));
+  EXPECT_EQ(c.exit_code, 1);
+  EXPECT_NE(c.err.find("run.dt:"), std::string::npos);
+}
+
+TEST(SimCli, RunWritesSnapshotsXdmfAndProvenance) {
+  TempDir tmp;
+  write_scenario(tmp / "s.toml", "[output.more]\n");  // an unknown table is rejected...
+  EXPECT_EQ(gd::test::run(
+                run_cmd("run " + (tmp / "s.toml").string() + " -q -o " + (tmp / "run.h5").string()))
+                .exit_code,
+            1);
+  write_scenario(tmp / "s.toml", "[output]\ncontacts = true\n");  // ...a duplicate table too
+  EXPECT_EQ(gd::test::run(
+                run_cmd("run " + (tmp / "s.toml").string() + " -q -o " + (tmp / "run.h5").string()))
+                .exit_code,
+            1);
+  write_scenario(tmp / "s.toml");
+  const auto r = gd::test::run(run_cmd("run " + (tmp / "s.toml").string() + " -q -o " +
+                                       (tmp / "run.h5").string() +
+                                       " --set output.contacts=true --set run.duration=0.05"
+                                       " --set vibration.amplitude=0"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(gd::test::list_files(tmp.path()),
+            (std::vector<std::string>{"run.h5", "run.xdmf", "s.toml"}));
+  const RunReader run(tmp / "run.h5");
+  EXPECT_EQ(run.snapshots(), 6u);  // t = 0, 0.01, ..., 0.05
+  EXPECT_NEAR(run.time(5), 0.05, 1e-12);
+  EXPECT_EQ(run.step(5), 5000);
+  const std::size_t n = run.particles();
+  EXPECT_GT(n, 500u);
+  EXPECT_EQ(run.array(5, "x").size(), 3 * n);
+  EXPECT_EQ(run.h5().string_attribute("/", gd::kAttrTool), "sim");
+  EXPECT_NE(run.scenario().find("duration = 0.12"), std::string::npos);
+  EXPECT_EQ(run.scenario_overrides(),
+            (std::vector<std::string>{"output.contacts=true", "run.duration=0.05",
+                                      "vibration.amplitude=0"}));
+  EXPECT_NE(run.h5().string_attribute("/", gd::kAttrCommand).find("run.duration=0.05"),
+            std::string::npos);
+  EXPECT_EQ(run.h5().string_attribute("snapshots/000001/x", "units"), "m");
+  // Contacts with their normal forces; particle–wall contacts name the wall as −1 − index.
+  const auto pairs = run.h5().read<std::int32_t>("snapshots/000005/contacts/pairs");
+  const auto fn = run.h5().read<float>("snapshots/000005/contacts/fn");
+  ASSERT_EQ(pairs.size(), 2 * fn.size());
+  EXPECT_GT(fn.size(), n);
+  // Σ over contacts of F_n equals Σ over particles of the per-particle sums / 2 (+ walls).
+  const auto coord = run.coordination(5);
+  long pp = 0;
+  for (std::size_t c = 0; c < fn.size(); ++c) pp += pairs[2 * c + 1] >= 0;
+  long sum_coord = 0;
+  for (auto z : coord) sum_coord += z;
+  EXPECT_EQ(sum_coord, 2 * pp);
+  EXPECT_NE(std::find(pairs.begin(), pairs.end(), -1), pairs.end());  // the floor
+  std::ifstream x(tmp / "run.xdmf");
+  const std::string xdmf((std::istreambuf_iterator<char>(x)), std::istreambuf_iterator<char>());
+  EXPECT_NE(xdmf.find("run.h5:/snapshots/000005/x"), std::string::npos);
+  EXPECT_NE(xdmf.find("CollectionType=\"Temporal\""), std::string::npos);
+}
+
+TEST(SimCli, SameScenarioGivesIdenticalSnapshotsOnAnyThreadCount) {
+  TempDir tmp;
+  write_scenario(tmp / "s.toml");
+  const std::string s = (tmp / "s.toml").string() + " -q --set run.duration=0.04";
+  ASSERT_EQ(
+      gd::test::run(run_cmd("--threads 1 run " + s + " -o " + (tmp / "a.h5").string())).exit_code,
+      0);
+  ASSERT_EQ(
+      gd::test::run(run_cmd("--threads 1 run " + s + " -o " + (tmp / "b.h5").string())).exit_code,
+      0);
+  ASSERT_EQ(
+      gd::test::run(run_cmd("--threads 2 run " + s + " -o " + (tmp / "c.h5").string())).exit_code,
+      0);
+  expect_same_snapshots(tmp / "a.h5", tmp / "b.h5");
+  expect_same_snapshots(tmp / "a.h5", tmp / "c.h5");
+}
+
+TEST(SimCli, ResumeAfterSigkillIsBitIdentical) {
+  TempDir tmp;
+  write_scenario(tmp / "s.toml");
+  const fs::path full = tmp / "full.h5", part = tmp / "part.h5";
+  ASSERT_EQ(gd::test::run(run_cmd("run " + (tmp / "s.toml").string() + " -q -o " + full.string()))
+                .exit_code,
+            0);
+
+  const pid_t pid =
+      spawn({sim_tool(), "run", (tmp / "s.toml").string(), "-q", "-o", part.string()}, tmp / "log");
+  ASSERT_GT(pid, 0);
+  // After the second periodic checkpoint (t = 0.02 s) and well before the end (0.12 s).
+  ASSERT_TRUE(wait_for(tmp / "part.h5.parts" / "segment-000003.h5"));
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be killed";
+  EXPECT_FALSE(fs::exists(part));
+
+  const auto r = gd::test::run(run_cmd("run -q --resume " + part.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(tmp / "part.h5.parts"));
+  expect_same_snapshots(full, part);
+  const H5Reader h(part);
+  EXPECT_NE(h.string_attribute("/", "resumed_by").find("--resume"), std::string::npos);
+  // Nothing left to resume now.
+  EXPECT_EQ(gd::test::run(run_cmd("run -q --resume " + part.string())).exit_code, 1);
+}
+
+TEST(SimCli, SigintWritesACheckpointAndResumes) {
+  TempDir tmp;
+  write_scenario(tmp / "s.toml");
+  const fs::path full = tmp / "full.h5", part = tmp / "part.h5";
+  const std::string s = (tmp / "s.toml").string() + " --set run.duration=0.06";
+  ASSERT_EQ(gd::test::run(run_cmd("run " + s + " -q -o " + full.string())).exit_code, 0);
+  const pid_t pid = spawn({sim_tool(), "run", (tmp / "s.toml").string(), "--set",
+                           "run.duration=0.06", "-q", "-o", part.string()},
+                          tmp / "log");
+  ASSERT_GT(pid, 0);
+  ASSERT_TRUE(wait_for(tmp / "part.h5.parts" / "segment-000002.h5"));
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  ASSERT_EQ(WEXITSTATUS(status), 128 + SIGINT);
+  std::ifstream log(tmp / "log");
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("sim run --resume"), std::string::npos) << text;
+  EXPECT_TRUE(fs::exists(tmp / "part.h5.parts" / "checkpoint.h5"));
+  // A fresh run must not overwrite the interrupted one.
+  const auto clobber = gd::test::run(run_cmd("run " + s + " -q -o " + part.string()));
+  EXPECT_EQ(clobber.exit_code, 1);
+  EXPECT_NE(clobber.err.find("--resume"), std::string::npos);
+  ASSERT_EQ(gd::test::run(run_cmd("run -q --resume " + part.string())).exit_code, 0);
+  expect_same_snapshots(full, part);
+}
+
+TEST(SimCli, PrepareCachesThePackingForLaterRuns) {
+  TempDir tmp;
+  std::ofstream(tmp / "p.toml")
+      << "[run]\nduration = 0.002\n[box]\nwidth = 0.010\nheight = 0.03\nthickness = 0.004\n"
+         "[packing]\nheight = 0.010\nmax_settle_time = 0.5\n"
+         "[droplet]\nsize = 0.004\ndepth = 0.005\n[output]\nsnapshot_interval = 0.001\n";
+  const std::string cache = " --cache-dir " + (tmp / "cache").string();
+  const auto prep = gd::test::run(
+      run_cmd("prepare " + (tmp / "p.toml").string() + " -o " + (tmp / "pk.h5").string() + cache));
+  ASSERT_EQ(prep.exit_code, 0) << prep.err;
+  EXPECT_EQ(gd::test::list_files(tmp / "cache").size(), 1u);
+  const auto r1 = gd::test::run(
+      run_cmd("run " + (tmp / "p.toml").string() + " -o " + (tmp / "a.h5").string() + cache));
+  ASSERT_EQ(r1.exit_code, 0) << r1.err;
+  EXPECT_NE(r1.err.find("packing from the cache"), std::string::npos) << r1.err;
+  // A run from the written packing file starts from the same particles.
+  const auto r2 = gd::test::run(
+      run_cmd("run " + (tmp / "p.toml").string() + " -q -o " + (tmp / "b.h5").string() +
+              " --set packing.method=file --set packing.file=pk.h5 --set droplet.enabled=false"));
+  ASSERT_EQ(r2.exit_code, 0) << r2.err;
+  expect_same_snapshots(tmp / "a.h5", tmp / "b.h5");
+}
+
+}  // namespace
+}  // namespace gd::sim
