@@ -7,15 +7,19 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <memory>
 #include <sstream>
 
 #include <CLI/CLI.hpp>
 
 #include "sim/dem/simulation.hpp"
+#include "core/h5_file.hpp"
+#include "sim/io/state_io.hpp"
 #include "sim/scene/lattice.hpp"
 #include "sim/scene/packing.hpp"
 #include "sim/scene/scenario.hpp"
@@ -69,6 +73,33 @@ double cpu_seconds() {
 }
 
 // Wall-clock seconds; `cpu` gets the process CPU seconds (all threads) of the same steps.
+// The paper's bed size for cost and memory: 400 mm × 10 mm box, 600 mm tall with a lid, TABLE I
+// bulk spheres on a dense lattice — six staggered layers across the thickness (1.66 mm apart,
+// alternate layers shifted half a pitch in x), hexagonal in the x–y plane at a pitch 0.99995 d
+// (so each particle starts in contact with its six neighbours in its layer, overlapping by
+// 0.09 µm: about the coordination of a poured bed) — stacked until `count` particles (φ ≈ 0.6,
+// as a random packing). main() settles it under gravity for the `--settle` steps, then times
+// it vibrated (A = 1 mm, f = 10 Hz) as in the runs. Built in seconds instead of the hour a
+// poured packing takes.
+Simulation paper_bed(long count) {
+  const ParticleType b = bulk();
+  const double d = b.diameter, r = 0.5 * d, a = 0.99995 * d, row = a * std::sqrt(3.0) / 2;
+  const double W = 0.400, T = 0.010;
+  const double dz = (T - d) / 5;
+  System s;
+  s.reserve(static_cast<std::size_t>(count));
+  for (long iy = 0; static_cast<long>(s.size()) < count; ++iy)
+    for (int iz = 0; iz < 6 && static_cast<long>(s.size()) < count; ++iz) {
+      const double shift = 0.5 * a * ((iy + iz) % 2);
+      for (double x = r + shift; x <= W - r && static_cast<long>(s.size()) < count; x += a)
+        s.add({x, r + iy * row, r + iz * dz}, r, b.density, 0);
+    }
+  DemSettings d_set;
+  d_set.skin = 0.2 * d;
+  return Simulation(std::move(s), Materials({b}, 0, Mixing::Min, {}),
+                    WallSet::box({W, 0.600, T}, true), d_set);
+}
+
 double time_steps(Simulation& sim, long steps, double* cpu = nullptr) {
   const double c0 = cpu_seconds();
   const auto t0 = std::chrono::steady_clock::now();
@@ -105,6 +136,12 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "thread counts to time")->delimiter(',');
   app.add_option("--seed", seed, "lattice jitter seed");
   std::string scenario, cache_dir;
+  long paper = 0;
+  std::string state;
+  app.add_option("--state", state,
+                 "settled state file: read it instead of settling when it exists, else write it");
+  app.add_option("--paper", paper,
+                 "time the paper-size bed with this many particles (e.g. 470000) instead");
   app.add_option("--scenario", scenario, "time this scenario (from its packing) instead");
   app.add_option("--cache-dir", cache_dir, "packing cache for --scenario");
   CLI11_PARSE(app, argc, argv);
@@ -115,14 +152,35 @@ int main(int argc, char** argv) {
     const Packing p = prepare_packing(sc, {cache_dir, false});
     owned = std::make_unique<Simulation>(system_from_packing(p, sc), sc.materials(), sc.walls(),
                                          sc.dem_settings(), nullptr, p.history);
+  } else if (paper > 0) {
+    owned = std::make_unique<Simulation>(paper_bed(paper));
   } else {
     owned = std::make_unique<Simulation>(thin_bed(nx, nz, seed));
   }
   Simulation& sim = *owned;
   const long n = static_cast<long>(sim.system().size());
   omp_set_num_threads(*std::max_element(threads.begin(), threads.end()));
-  sim.setup();
-  const double t_settle = time_steps(sim, settle);
+  double t_settle = 0;
+  if (!state.empty() && std::filesystem::exists(state)) {
+    const gd::H5Reader r(state);
+    System s = sorted_by_id(read_system(r, "state", sim.materials(), state));
+    const ContactHistory h = read_history(r, "state/history");
+    sim.reset_particles(std::move(s), h);
+    sim.setup();
+    std::printf("# settled state read from %s\n", state.c_str());
+  } else {
+    sim.setup();
+    t_settle = time_steps(sim, settle);
+    if (!state.empty()) {
+      gd::Provenance prov;
+      prov.tool = "bench_sim_dem";
+      gd::H5Writer w(state, prov);
+      write_system(w, "state", sorted_by_id(sim.system()), false);
+      write_history(w, "state/history", sim.history());
+      w.commit();
+    }
+  }
+  if (paper > 0) sim.settings().vibration = {1e-3, 10, 0};
   std::printf(
       "# %ld particles, settled %ld steps in %.1f s; %.2f contacts/particle, "
       "%.2f half-list neighbours/particle, %ld list builds\n",
@@ -152,7 +210,13 @@ int main(int argc, char** argv) {
           1e9 * pt.contacts / ps, 1e9 * pt.body / ps, sim.neighbors().builds - builds0);
     }
     std::printf("granudrop particle_steps_per_s=%.4g threads=%d\n", median(rates), t);
+    if (paper > 0)
+      std::printf("paper_bed particles=%ld seconds_per_simulated_second=%.4g threads=%d\n", n,
+                  static_cast<double>(n) / median(rates) / sim.settings().dt, t);
   }
   std::printf("# peak RSS %.1f MiB\n", peak_rss_bytes() / 1048576.0);
+  std::printf("peak_rss_bytes_per_particle=%.0f simulation_bytes_per_particle=%.0f\n",
+              peak_rss_bytes() / static_cast<double>(n),
+              static_cast<double>(sim.bytes()) / static_cast<double>(n));
   return 0;
 }

@@ -65,6 +65,7 @@ struct alignas(64) ContactBatch {
   double hx[kBatch], hy[kBatch], hz[kBatch];     // ξ, updated in place
   double ri[kBatch], rj[kBatch], mi[kBatch], mj[kBatch];
   std::int32_t slot[kBatch];  // half-list slot of each lane
+  std::int32_t pre[kBatch];   // ≥ 0: computed already (cross-chunk result index), −1: compute
   std::int32_t pair[kBatch];  // type-pair index into the coefficient table
   // outputs
   double fx[kBatch], fy[kBatch], fz[kBatch];     // force on i
@@ -109,41 +110,71 @@ inline double keep_if(double v, bool keep) {
   return std::bit_cast<double>(std::bit_cast<std::uint64_t>(v) & mask);
 }
 
-// Slots [k0, k1) in order: each touching pair becomes a lane; every full batch (and the last,
-// partial one) is completed and handed to flush(batch, lanes). The others' history is reset,
-// as LIGGGHTS does when a pair separates. Branch-free per slot: about half the candidates
-// touch, so a branch would be mispredicted all the time.
+// Turns slots, visited in order, into batch lanes: each touching pair becomes a lane, and every
+// full batch (and the last, partial one) is completed and handed to flush(batch, lanes). add()
+// tests the contact itself, resetting the history of pairs apart (as LIGGGHTS does when a pair
+// separates), branch-free: about half the candidates touch, so a branch would be mispredicted
+// all the time. add_given() takes a slot computed elsewhere with its result index and whether
+// it touched.
 template <class Flush>
-inline void scan_pairs(const System& s, NeighborList& nl, int nt, std::size_t k0, std::size_t k1,
-                       Batch& b, Flush&& flush) {
-  std::size_t lane = 0;
-  for (std::size_t k = k0; k < k1; ++k) {
-    const auto i = static_cast<std::size_t>(nl.owner[k]);
-    const auto j = static_cast<std::size_t>(nl.partner[k]);
-    const Vec3 d = s.x[i] - s.x[j];
-    const double ri = s.radius[i], rj = s.radius[j];
-    const double rs = ri + rj;
-    const bool touch = dot(d, d) < rs * rs;
-    b.dx[lane] = d.x;
-    b.dy[lane] = d.y;
-    b.dz[lane] = d.z;
-    b.ri[lane] = ri;
-    b.rj[lane] = rj;
-    b.slot[lane] = static_cast<std::int32_t>(k);
-    Vec3& h = nl.history[k];
+class Scanner {
+ public:
+  Scanner(const System& s, NeighborList& nl, int nt, Batch& b, Flush& flush)
+      : s_(s), nl_(nl), nt_(nt), b_(b), flush_(flush) {}
+
+  // `tag` is kept in the lane's `pre` (phase 1 stores its result index there).
+  void add(std::size_t k, std::int32_t tag = -1) {
+    const double d2 = lane(k, tag);
+    const auto i = static_cast<std::size_t>(nl_.owner[k]);
+    const auto j = static_cast<std::size_t>(nl_.partner[k]);
+    const double rs = s_.radius[i] + s_.radius[j];
+    const bool touch = d2 < rs * rs;
+    Vec3& h = nl_.history[k];
     h = {keep_if(h.x, touch), keep_if(h.y, touch), keep_if(h.z, touch)};
-    lane += touch;
-    if (lane == kBatch) {
-      complete(s, nl, nt, lane, b);
-      flush(b, lane);
-      lane = 0;
+    advance(touch);
+  }
+  void add_given(std::size_t k, std::int32_t pre, bool touch) {
+    lane(k, pre);
+    advance(touch);
+  }
+  void finish() {
+    if (lane_) {
+      complete(s_, nl_, nt_, lane_, b_);
+      flush_(b_, lane_);
+      lane_ = 0;
     }
   }
-  if (lane) {
-    complete(s, nl, nt, lane, b);
-    flush(b, lane);
+
+ private:
+  // Writes slot k's geometry into the current lane; returns |x_i − x_j|².
+  double lane(std::size_t k, std::int32_t pre) {
+    const auto i = static_cast<std::size_t>(nl_.owner[k]);
+    const auto j = static_cast<std::size_t>(nl_.partner[k]);
+    const Vec3 d = s_.x[i] - s_.x[j];
+    b_.dx[lane_] = d.x;
+    b_.dy[lane_] = d.y;
+    b_.dz[lane_] = d.z;
+    b_.ri[lane_] = s_.radius[i];
+    b_.rj[lane_] = s_.radius[j];
+    b_.slot[lane_] = static_cast<std::int32_t>(k);
+    b_.pre[lane_] = pre;
+    return dot(d, d);
   }
-}
+  void advance(bool touch) {
+    lane_ += touch;
+    if (lane_ == kBatch) {
+      complete(s_, nl_, nt_, lane_, b_);
+      flush_(b_, lane_);
+      lane_ = 0;
+    }
+  }
+  const System& s_;
+  NeighborList& nl_;
+  int nt_;
+  Batch& b_;
+  Flush& flush_;
+  std::size_t lane_ = 0;
+};
 
 inline void evaluate(Batch& b, std::size_t count, const PairCoefficients* table, double dt) {
 #pragma omp simd
@@ -243,162 +274,164 @@ void prepare_stats(ContactStats* stats, const System& s, const NeighborList& nl)
 }  // namespace
 
 // Every particle's force is the sum, from zero, of: its pairs as partner (ascending slot), its
-// pairs as owner (ascending slot), its walls (ascending). In slot order the serial loop meets
-// them exactly so; the threaded gather replays that order.
+// pairs as owner (ascending slot), its walls (ascending). One thread meets them exactly so in a
+// loop over the slots that adds each pair's force to both particles. With T threads the
+// particles are cut into T contiguous chunks: the pairs whose partner lies in a later chunk are
+// computed first and kept; then each thread adds, per particle of its chunk, what such pairs
+// from earlier chunks contribute (these slots come first in its order), and runs the one-thread
+// loop over its own slots, taking the kept results for its outgoing cross pairs. Same terms in
+// the same order: the same bits for any T.
 template <bool kStats>
-void HertzMindlinHistory::compute_serial(System& s, NeighborList& nl, const WallSet& walls,
-                                         const Materials& m, double dt, ContactStats* stats) {
+void HertzMindlinHistory::compute_chunked(System& s, NeighborList& nl, const WallSet& walls,
+                                          const Materials& m, double dt, ContactStats* stats,
+                                          int threads) {
   const std::size_t n = s.size();
-  std::fill(s.f.begin(), s.f.end(), Vec3{});
-  std::fill(s.torque.begin(), s.torque.end(), Vec3{});
-  const int nt = m.count();
-  const PairCoefficients* table = m.table().data();
-  if (batches_.empty()) batches_.emplace_back();
-  scan_pairs(s, nl, nt, 0, nl.pair_count(), batches_[0], [&](Batch& b, std::size_t cnt) {
-    evaluate(b, cnt, table, dt);
-    for (std::size_t l = 0; l < cnt; ++l) {
-      const auto k = static_cast<std::size_t>(b.slot[l]);
-      const auto i = static_cast<std::size_t>(nl.owner[k]);
-      const auto j = static_cast<std::size_t>(nl.partner[k]);
-      const Vec3 f{b.fx[l], b.fy[l], b.fz[l]};
-      s.f[i] += f;
-      s.f[j] -= f;
-      s.torque[i] -= Vec3{b.tix[l], b.tiy[l], b.tiz[l]};
-      s.torque[j] -= Vec3{b.tjx[l], b.tjy[l], b.tjz[l]};
-      nl.history[k] = {b.hx[l], b.hy[l], b.hz[l]};
-      if constexpr (kStats) {
-        stats->pair_fn[k] = b.fn[l];
-        stats->pair_touch[k] = 1;
-        ++stats->coordination[i];
-        ++stats->coordination[j];
-        stats->fn_sum[i] += std::abs(b.fn[l]);
-        stats->fn_sum[j] += std::abs(b.fn[l]);
-      }
-    }
-  });
-  const PairCoefficients* wall_row = table + m.wall_type() * nt;
-  for (std::size_t i = 0; i < n; ++i)
-    wall_contacts(s, nl, walls, wall_row, dt, i,
-                  [&](std::size_t k, const ContactOut& out, double cr) {
-                    s.f[i] += out.f;
-                    s.torque[i] -= cr * out.tor;
-                    if constexpr (kStats) {
-                      stats->wall_fn[k] = out.fn;
-                      stats->fn_sum[i] += std::abs(out.fn);
-                    }
-                  });
-}
-
-template <bool kStats>
-void HertzMindlinHistory::compute_threaded(System& s, NeighborList& nl, const WallSet& walls,
-                                           const Materials& m, double dt, ContactStats* stats,
-                                           int threads) {
-  const auto n = static_cast<long>(s.size());
-  const std::size_t pairs = nl.pair_count();
   const int nt = m.count();
   const PairCoefficients* table = m.table().data();
   const PairCoefficients* wall_row = table + m.wall_type() * nt;
-  pair_f_.resize(pairs);
-  pair_ti_.resize(pairs);
-  pair_tj_.resize(pairs);
-  wall_f_.resize(nl.wall_index.size());
-  wall_t_.resize(nl.wall_index.size());
   while (batches_.size() < static_cast<std::size_t>(threads)) batches_.emplace_back();
-#pragma omp parallel num_threads(threads)
+  cross_slots_.resize(static_cast<std::size_t>(threads));
+  cross_results_.resize(static_cast<std::size_t>(threads));
+#pragma omp parallel num_threads(threads) if (threads > 1)
   {
-    // Each thread: a contiguous block of slots; every slot's force is stored (zero if apart).
     const auto nth = static_cast<std::size_t>(omp_get_num_threads());
     const auto th = static_cast<std::size_t>(omp_get_thread_num());
-    const std::size_t k0 = pairs * th / nth, k1 = pairs * (th + 1) / nth;
-    std::fill(pair_f_.begin() + static_cast<long>(k0), pair_f_.begin() + static_cast<long>(k1),
-              Vec3{});
-    std::fill(pair_ti_.begin() + static_cast<long>(k0), pair_ti_.begin() + static_cast<long>(k1),
-              Vec3{});
-    std::fill(pair_tj_.begin() + static_cast<long>(k0), pair_tj_.begin() + static_cast<long>(k1),
-              Vec3{});
-    scan_pairs(s, nl, nt, k0, k1, batches_[th], [&](Batch& b, std::size_t cnt) {
-      evaluate(b, cnt, table, dt);
-      for (std::size_t l = 0; l < cnt; ++l) {
-        const auto k = static_cast<std::size_t>(b.slot[l]);
-        pair_f_[k] = {b.fx[l], b.fy[l], b.fz[l]};
-        pair_ti_[k] = {b.tix[l], b.tiy[l], b.tiz[l]};
-        pair_tj_[k] = {b.tjx[l], b.tjy[l], b.tjz[l]};
-        nl.history[k] = {b.hx[l], b.hy[l], b.hz[l]};
-        if constexpr (kStats) {
-          stats->pair_fn[k] = b.fn[l];
-          stats->pair_touch[k] = 1;
+    const auto chunk_begin = [&](std::size_t t) { return n * t / nth; };
+    const std::size_t a = chunk_begin(th), e = chunk_begin(th + 1);
+    const auto k0 = static_cast<std::size_t>(nl.offset[a]);
+    const auto k1 = static_cast<std::size_t>(nl.offset[e]);
+    Batch& b = batches_[th];
+    std::vector<std::int32_t>& cross = cross_slots_[th];
+    std::vector<CrossResult>& res = cross_results_[th];
+
+    // 1. This chunk's outgoing cross pairs.
+    cross.clear();
+    if (nth > 1)
+      for (std::size_t k = k0; k < k1; ++k)
+        if (static_cast<std::size_t>(nl.partner[k]) >= e)
+          cross.push_back(static_cast<std::int32_t>(k));
+    res.assign(cross.size(), CrossResult{});
+    {
+      auto keep = [&](Batch& bb, std::size_t cnt) {
+        evaluate(bb, cnt, table, dt);
+        for (std::size_t l = 0; l < cnt; ++l) {
+          const auto k = static_cast<std::size_t>(bb.slot[l]);
+          CrossResult& r = res[static_cast<std::size_t>(bb.pre[l])];
+          r.f = {bb.fx[l], bb.fy[l], bb.fz[l]};
+          r.ti = {bb.tix[l], bb.tiy[l], bb.tiz[l]};
+          r.tj = {bb.tjx[l], bb.tjy[l], bb.tjz[l]};
+          r.fn = bb.fn[l];
+          r.touch = 1;
+          nl.history[k] = {bb.hx[l], bb.hy[l], bb.hz[l]};
         }
+      };
+      Scanner<decltype(keep)> scan(s, nl, nt, b, keep);
+      for (std::size_t c = 0; c < cross.size(); ++c)
+        scan.add(static_cast<std::size_t>(cross[c]), static_cast<std::int32_t>(c));
+      scan.finish();
+    }
+#pragma omp barrier
+
+    // 2. Incoming cross pairs of this chunk's particles, then the one-thread loop.
+    for (std::size_t p = a; p < e; ++p) {
+      s.f[p] = {};
+      s.torque[p] = {};
+    }
+    if constexpr (kStats) {
+      for (std::size_t p = a; p < e; ++p) {
+        stats->coordination[p] = 0;
+        stats->fn_sum[p] = 0;
       }
-    });
-#pragma omp for schedule(static)
-    for (long li = 0; li < n; ++li) {
-      const auto i = static_cast<std::size_t>(li);
-      for (auto k = nl.wall_offset[i]; k < nl.wall_offset[i + 1]; ++k) {
-        wall_f_[static_cast<std::size_t>(k)] = {};
-        wall_t_[static_cast<std::size_t>(k)] = {};
+    }
+    if (th > 0) {
+      for (std::size_t p = a; p < e; ++p)
+        for (auto q = nl.t_offset[p]; q < nl.t_offset[p + 1]; ++q) {
+          const auto k = nl.t_slot[static_cast<std::size_t>(q)];
+          const auto owner = static_cast<std::size_t>(nl.owner[static_cast<std::size_t>(k)]);
+          if (owner >= a) break;  // the rest come from this chunk
+          std::size_t t = 0;
+          while (chunk_begin(t + 1) <= owner) ++t;
+          const auto& cs = cross_slots_[t];
+          const auto pos =
+              static_cast<std::size_t>(std::lower_bound(cs.begin(), cs.end(), k) - cs.begin());
+          const CrossResult& r = cross_results_[t][pos];
+          if (!r.touch) continue;
+          s.f[p] -= r.f;
+          s.torque[p] -= r.tj;
+          if constexpr (kStats) {
+            ++stats->coordination[p];
+            stats->fn_sum[p] += std::abs(r.fn);
+          }
+        }
+    }
+    {
+      auto add = [&](Batch& bb, std::size_t cnt) {
+        evaluate(bb, cnt, table, dt);
+        for (std::size_t l = 0; l < cnt; ++l) {
+          const auto slot = static_cast<std::size_t>(bb.slot[l]);
+          const auto i = static_cast<std::size_t>(nl.owner[slot]);
+          const auto j = static_cast<std::size_t>(nl.partner[slot]);
+          if (bb.pre[l] >= 0) {
+            // Outgoing cross pair: only this side; the partner's thread adds the other.
+            const CrossResult& r = res[static_cast<std::size_t>(bb.pre[l])];
+            s.f[i] += r.f;
+            s.torque[i] -= r.ti;
+            if constexpr (kStats) {
+              stats->pair_fn[slot] = r.fn;
+              stats->pair_touch[slot] = 1;
+              ++stats->coordination[i];
+              stats->fn_sum[i] += std::abs(r.fn);
+            }
+            continue;
+          }
+          const Vec3 f{bb.fx[l], bb.fy[l], bb.fz[l]};
+          s.f[i] += f;
+          s.f[j] -= f;
+          s.torque[i] -= Vec3{bb.tix[l], bb.tiy[l], bb.tiz[l]};
+          s.torque[j] -= Vec3{bb.tjx[l], bb.tjy[l], bb.tjz[l]};
+          nl.history[slot] = {bb.hx[l], bb.hy[l], bb.hz[l]};
+          if constexpr (kStats) {
+            stats->pair_fn[slot] = bb.fn[l];
+            stats->pair_touch[slot] = 1;
+            ++stats->coordination[i];
+            ++stats->coordination[j];
+            stats->fn_sum[i] += std::abs(bb.fn[l]);
+            stats->fn_sum[j] += std::abs(bb.fn[l]);
+          }
+        }
+      };
+      Scanner<decltype(add)> scan(s, nl, nt, b, add);
+      std::size_t k = k0;
+      for (std::size_t ci = 0; ci < cross.size(); ++ci) {
+        const auto c = static_cast<std::size_t>(cross[ci]);
+        for (; k < c; ++k) scan.add(k);
+        scan.add_given(c, static_cast<std::int32_t>(ci), res[ci].touch != 0);
+        k = c + 1;
       }
+      for (; k < k1; ++k) scan.add(k);
+      scan.finish();
+    }
+    for (std::size_t i = a; i < e; ++i)
       wall_contacts(s, nl, walls, wall_row, dt, i,
-                    [&](std::size_t k, const ContactOut& out, double cr) {
-                      wall_f_[k] = out.f;
-                      wall_t_[k] = cr * out.tor;
-                      if constexpr (kStats) stats->wall_fn[k] = out.fn;
+                    [&](std::size_t w, const ContactOut& out, double cr) {
+                      s.f[i] += out.f;
+                      s.torque[i] -= cr * out.tor;
+                      if constexpr (kStats) {
+                        stats->wall_fn[w] = out.fn;
+                        stats->fn_sum[i] += std::abs(out.fn);
+                      }
                     });
-    }
-    // (implicit barrier) Gather in the serial loop's order.
-#pragma omp for schedule(static)
-    for (long lp = 0; lp < n; ++lp) {
-      const auto p = static_cast<std::size_t>(lp);
-      Vec3 f{}, t{};
-      double fn = 0;
-      int co = 0;
-      for (auto q = nl.t_offset[p]; q < nl.t_offset[p + 1]; ++q) {
-        const auto k = static_cast<std::size_t>(nl.t_slot[static_cast<std::size_t>(q)]);
-        f -= pair_f_[k];
-        t -= pair_tj_[k];
-        if constexpr (kStats) {
-          co += stats->pair_touch[k];
-          fn += std::abs(stats->pair_fn[k]);
-        }
-      }
-      for (auto q = nl.offset[p]; q < nl.offset[p + 1]; ++q) {
-        const auto k = static_cast<std::size_t>(q);
-        f += pair_f_[k];
-        t -= pair_ti_[k];
-        if constexpr (kStats) {
-          co += stats->pair_touch[k];
-          fn += std::abs(stats->pair_fn[k]);
-        }
-      }
-      for (auto q = nl.wall_offset[p]; q < nl.wall_offset[p + 1]; ++q) {
-        const auto k = static_cast<std::size_t>(q);
-        f += wall_f_[k];
-        t -= wall_t_[k];
-        if constexpr (kStats) fn += std::abs(stats->wall_fn[k]);
-      }
-      s.f[p] = f;
-      s.torque[p] = t;
-      if constexpr (kStats) {
-        stats->coordination[p] = co;
-        stats->fn_sum[p] = fn;
-      }
-    }
   }
 }
 
 void HertzMindlinHistory::compute(System& s, NeighborList& nl, const WallSet& walls,
                                   const Materials& m, double dt, ContactStats* stats, int threads) {
   if (stats) prepare_stats(stats, s, nl);
-  if (threads > 1) {
-    if (stats)
-      compute_threaded<true>(s, nl, walls, m, dt, stats, threads);
-    else
-      compute_threaded<false>(s, nl, walls, m, dt, stats, threads);
-  } else {
-    if (stats)
-      compute_serial<true>(s, nl, walls, m, dt, stats);
-    else
-      compute_serial<false>(s, nl, walls, m, dt, stats);
-  }
+  threads = std::max(1, threads);
+  if (stats)
+    compute_chunked<true>(s, nl, walls, m, dt, stats, threads);
+  else
+    compute_chunked<false>(s, nl, walls, m, dt, stats, threads);
 }
 
 HertzMindlinHistory::HertzMindlinHistory() = default;
@@ -406,7 +439,10 @@ HertzMindlinHistory::~HertzMindlinHistory() = default;
 
 std::size_t HertzMindlinHistory::bytes() const {
   const auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  return cap(pair_f_) + cap(pair_ti_) + cap(pair_tj_) + cap(wall_f_) + cap(wall_t_) + cap(batches_);
+  std::size_t b = cap(batches_) + cap(cross_slots_) + cap(cross_results_);
+  for (const auto& v : cross_slots_) b += cap(v);
+  for (const auto& v : cross_results_) b += cap(v);
+  return b;
 }
 
 }  // namespace gd::sim

@@ -6,12 +6,12 @@
 //   ξ += v_t dt, ξ −= (ξ·n)n, F_t = −k_t ξ, Coulomb cap μ|F_n| with ξ = −F_t/k_t (no damping
 //   while sliding), else F_t −= γ_t v_t; contact arms R − δ/2.
 //
-// Loop structure: a branch-free pass finds the touching pairs of the Verlet list (about half
-// of them), then a straight-line loop evaluates the law on those. One thread adds each pair's
-// force to both particles as it goes; several threads store each pair's force and torques and
-// then gather them per particle. Both sum every particle's contributions in the same order —
-// its pairs as partner (ascending slot), then as owner, then its walls — so forces, and the
-// whole trajectory, are bit-identical for any thread count.
+// Loop structure: a branch-free scan finds the touching pairs of the Verlet list (about half of
+// them) and gathers them into batches, the law is evaluated on a whole batch at once
+// (vectorized), and the forces are added to both particles. Threads work on contiguous chunks
+// of particles; every particle's contributions are summed in the same order for any thread
+// count — its pairs as partner (ascending slot), then as owner, then its walls — so forces, and
+// the whole trajectory, are bit-identical for any thread count (hertz_mindlin.cpp).
 #include <cstdint>
 #include <vector>
 
@@ -31,16 +31,17 @@ class HertzMindlinHistory : public ContactModel {
 
  private:
   template <bool kStats>
-  void compute_serial(System& s, NeighborList& nl, const WallSet& walls, const Materials& m,
-                      double dt, ContactStats* stats);
-  template <bool kStats>
-  void compute_threaded(System& s, NeighborList& nl, const WallSet& walls, const Materials& m,
-                        double dt, ContactStats* stats, int threads);
-  std::vector<std::int32_t> list_;     // touching slots of this step
-  std::vector<ContactBatch> batches_;  // one per thread
-  // Threaded path: each slot's force on the owner and its two torque terms cr·(n × F_t), and
-  // likewise per wall slot.
-  std::vector<Vec3> pair_f_, pair_ti_, pair_tj_, wall_f_, wall_t_;
+  void compute_chunked(System& s, NeighborList& nl, const WallSet& walls, const Materials& m,
+                       double dt, ContactStats* stats, int threads);
+  // A pair whose partner lies in a later thread's chunk, computed before the chunks run.
+  struct CrossResult {
+    Vec3 f, ti, tj;  // force on the owner, cr_i (n × F_t), cr_j (n × F_t)
+    double fn = 0;
+    std::uint8_t touch = 0;
+  };
+  std::vector<ContactBatch> batches_;                   // one per thread
+  std::vector<std::vector<std::int32_t>> cross_slots_;  // per thread, ascending
+  std::vector<std::vector<CrossResult>> cross_results_;
 };
 
 }  // namespace gd::sim
