@@ -9,65 +9,30 @@
 
 namespace gd::sim {
 
-namespace {
-
-struct ContactOut {
-  Vec3 f;    // force on the owner (i, or the particle of a wall contact)
-  Vec3 tor;  // n × F_t; the torques are −cr_i·tor on i and −cr_j·tor on j
-  double fn;
-};
-
-// The law of the header for one touching contact. n points from j (or the wall) to i;
-// vr = v_i − v_j; wr = cr_i ω_i + cr_j ω_j; xi is the contact's history, updated in place.
-inline ContactOut hertz_mindlin(Vec3 n, double delta, Vec3 vr, Vec3 wr, double r_star,
-                                double m_star, const PairCoefficients& c, double dt, Vec3& xi) {
-  const double a = std::sqrt(r_star * delta);
-  const double kn = c.kn_c * a;
-  const double kt = c.kt_c * a;
-  const double sam = std::sqrt(a * m_star);
-  const double gn = c.gn_c * sam;
-  const double gt = c.gt_c * sam;
-  const double vn = dot(vr, n);
-  const double fn = kn * delta - gn * vn;
-  const Vec3 vt = vr - vn * n;
-  const Vec3 vtr = vt - cross(wr, n);
-  Vec3 s = xi + vtr * dt;
-  s -= dot(s, n) * n;
-  Vec3 ft = -kt * s;
-  const double f_fric = c.mu * std::abs(fn);
-  const double s2 = dot(s, s);
-  if (kt * kt * s2 > f_fric * f_fric) {
-    const double ratio = f_fric / (kt * std::sqrt(s2));
-    ft = ft * ratio;
-    s = {-ft.x / kt, -ft.y / kt, -ft.z / kt};
-  } else {
-    ft -= gt * vtr;
-  }
-  xi = s;
-  return {fn * n + ft, cross(n, ft), fn};
-}
-
-// Pair contacts in batches: gather each contact's inputs into arrays, evaluate the law on all
-// lanes at once (the compiler vectorizes the loop: every contact is a long chain of dependent
-// square roots and divisions, and only many contacts side by side keep the units busy), then
-// scatter. Each lane performs exactly the scalar operations of hertz_mindlin(),
-// so batching changes no result bit.
+// Contacts are evaluated in batches: each contact's inputs are gathered into arrays, the law
+// runs over all lanes at once — the compiler vectorizes these loops; a contact is a long chain
+// of dependent square roots and divisions, and only many contacts side by side keep the units
+// busy — and the results are scattered. Every lane performs the same IEEE operations whatever
+// its position, batch or thread, so batching changes no result bit.
 constexpr std::size_t kBatch = 64;
 
-}  // namespace
-
 struct alignas(64) ContactBatch {
-  // inputs
-  double dx[kBatch], dy[kBatch], dz[kBatch];     // x_i − x_j
-  double vx[kBatch], vy[kBatch], vz[kBatch];     // v_i − v_j
+  // Pair geometry inputs (walls fill the law inputs directly)
+  double dx[kBatch], dy[kBatch], dz[kBatch];  // x_i − x_j
+  double ri[kBatch], rj[kBatch], mi[kBatch], mj[kBatch];
   double wix[kBatch], wiy[kBatch], wiz[kBatch];  // ω_i
   double wjx[kBatch], wjy[kBatch], wjz[kBatch];  // ω_j
+  // Law inputs
+  double nx[kBatch], ny[kBatch], nz[kBatch];  // unit normal, from j (or the wall) to i
+  double delta[kBatch], rstar[kBatch], mstar[kBatch];
+  double cri[kBatch], crj[kBatch];               // contact arms R − δ/2 (crj = 0 for walls)
+  double vx[kBatch], vy[kBatch], vz[kBatch];     // v_i − v_j
+  double wrx[kBatch], wry[kBatch], wrz[kBatch];  // cr_i ω_i + cr_j ω_j
   double hx[kBatch], hy[kBatch], hz[kBatch];     // ξ, updated in place
-  double ri[kBatch], rj[kBatch], mi[kBatch], mj[kBatch];
-  std::int32_t slot[kBatch];  // half-list slot of each lane
-  std::int32_t pre[kBatch];   // ≥ 0: computed already (cross-chunk result index), −1: compute
-  std::int32_t pair[kBatch];  // type-pair index into the coefficient table
-  // outputs
+  std::int32_t pair[kBatch];                     // type-pair index into the coefficient table
+  std::int32_t slot[kBatch];                     // list slot of each lane
+  std::int32_t pre[kBatch];  // ≥ 0: computed already (cross-chunk result index), −1: compute
+  // Outputs
   double fx[kBatch], fy[kBatch], fz[kBatch];     // force on i
   double tix[kBatch], tiy[kBatch], tiz[kBatch];  // cr_i (n × F_t)
   double tjx[kBatch], tjy[kBatch], tjz[kBatch];  // cr_j (n × F_t)
@@ -78,78 +43,131 @@ namespace {
 
 using Batch = ContactBatch;
 
-// The rest of each lane's inputs (the scan already stored x_i − x_j, the radii and the slot).
-inline void complete(const System& s, const NeighborList& nl, int nt, std::size_t count, Batch& b) {
-  for (std::size_t l = 0; l < count; ++l) {
-    const auto k = static_cast<std::size_t>(b.slot[l]);
-    const auto i = static_cast<std::size_t>(nl.owner[k]);
-    const auto j = static_cast<std::size_t>(nl.partner[k]);
-    const Vec3 vi = s.v[i], vj = s.v[j];
-    const Vec3 wi = s.omega[i], wj = s.omega[j], h = nl.history[k];
-    b.vx[l] = vi.x - vj.x;
-    b.vy[l] = vi.y - vj.y;
-    b.vz[l] = vi.z - vj.z;
-    b.wix[l] = wi.x;
-    b.wiy[l] = wi.y;
-    b.wiz[l] = wi.z;
-    b.wjx[l] = wj.x;
-    b.wjy[l] = wj.y;
-    b.wjz[l] = wj.z;
-    b.hx[l] = h.x;
-    b.hy[l] = h.y;
-    b.hz[l] = h.z;
-    b.mi[l] = s.mass[i];
-    b.mj[l] = s.mass[j];
-    b.pair[l] = s.type[i] * nt + s.type[j];
-  }
-}
-
-// Zero unless `keep`, without a branch (+0, so a reset history compares equal to {}).
 inline double keep_if(double v, bool keep) {
   const std::uint64_t mask = ~(static_cast<std::uint64_t>(keep) - 1);
   return std::bit_cast<double>(std::bit_cast<std::uint64_t>(v) & mask);
 }
 
-// Turns slots, visited in order, into batch lanes: each touching pair becomes a lane, and every
-// full batch (and the last, partial one) is completed and handed to flush(batch, lanes). add()
-// tests the contact itself, resetting the history of pairs apart (as LIGGGHTS does when a pair
-// separates), branch-free: about half the candidates touch, so a branch would be mispredicted
-// all the time. add_given() takes a slot computed elsewhere with its result index and whether
-// it touched.
+// Pairs: the geometry of the contact from the two spheres. One division serves 1/r, R* and m*.
+inline void pair_geometry(Batch& b, std::size_t count) {
+#pragma omp simd
+  for (std::size_t l = 0; l < count; ++l) {
+    const double ri = b.ri[l], rj = b.rj[l], mi = b.mi[l], mj = b.mj[l];
+    const double radsum = ri + rj, msum = mi + mj;
+    const double r = std::sqrt(b.dx[l] * b.dx[l] + b.dy[l] * b.dy[l] + b.dz[l] * b.dz[l]);
+    const double inv = 1.0 / (r * radsum * msum);
+    const double rinv = inv * radsum * msum;
+    b.nx[l] = b.dx[l] * rinv;
+    b.ny[l] = b.dy[l] * rinv;
+    b.nz[l] = b.dz[l] * rinv;
+    const double delta = radsum - r;
+    b.delta[l] = delta;
+    b.rstar[l] = ri * rj * (r * msum * inv);
+    b.mstar[l] = mi * mj * (r * radsum * inv);
+    const double cri = ri - 0.5 * delta;
+    const double crj = rj - 0.5 * delta;
+    b.cri[l] = cri;
+    b.crj[l] = crj;
+    b.wrx[l] = cri * b.wix[l] + crj * b.wjx[l];
+    b.wry[l] = cri * b.wiy[l] + crj * b.wjy[l];
+    b.wrz[l] = cri * b.wiz[l] + crj * b.wjz[l];
+  }
+}
+
+// The law of the header, lane by lane.
+inline void law(Batch& b, std::size_t count, const PairCoefficients* table, double dt) {
+#pragma omp simd
+  for (std::size_t l = 0; l < count; ++l) {
+    const PairCoefficients& c = table[b.pair[l]];
+    const double nx = b.nx[l], ny = b.ny[l], nz = b.nz[l], delta = b.delta[l];
+    const double a = std::sqrt(b.rstar[l] * delta);
+    const double kn = c.kn_c * a;
+    const double kt = c.kt_c * a;
+    const double sam = std::sqrt(a * b.mstar[l]);
+    const double gn = c.gn_c * sam;
+    const double gt = c.gt_c * sam;
+    const double vrx = b.vx[l], vry = b.vy[l], vrz = b.vz[l];
+    const double vn = vrx * nx + vry * ny + vrz * nz;
+    const double fn = kn * delta - gn * vn;
+    const double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
+    // v_t at the contact point: vt − wr × n
+    const double wrx = b.wrx[l], wry = b.wry[l], wrz = b.wrz[l];
+    const double vtrx = vtx - (wry * nz - wrz * ny);
+    const double vtry = vty - (wrz * nx - wrx * nz);
+    const double vtrz = vtz - (wrx * ny - wry * nx);
+    // ξ += v_t dt, then projected onto the tangent plane
+    double sx = b.hx[l] + vtrx * dt, sy = b.hy[l] + vtry * dt, sz = b.hz[l] + vtrz * dt;
+    const double sn = sx * nx + sy * ny + sz * nz;
+    sx -= sn * nx;
+    sy -= sn * ny;
+    sz -= sn * nz;
+    double ftx = -kt * sx, fty = -kt * sy, ftz = -kt * sz;
+    // Coulomb: the spring part is capped at μ|F_n| (then ξ = −F_t/k_t, no damping); below the
+    // cap the damping −γ_t v_t is added. Both computed, then selected (the ratio is only used
+    // where s2 > 0).
+    const double f_fric = c.mu * std::abs(fn);
+    const double s2 = sx * sx + sy * sy + sz * sz;
+    const bool slide = kt * kt * s2 > f_fric * f_fric;
+    const double ratio = f_fric / (kt * std::sqrt(s2));
+    const double fsx = ftx * ratio, fsy = fty * ratio, fsz = ftz * ratio;
+    ftx = slide ? fsx : ftx - gt * vtrx;
+    fty = slide ? fsy : fty - gt * vtry;
+    ftz = slide ? fsz : ftz - gt * vtrz;
+    b.hx[l] = slide ? -fsx / kt : sx;
+    b.hy[l] = slide ? -fsy / kt : sy;
+    b.hz[l] = slide ? -fsz / kt : sz;
+    b.fx[l] = fn * nx + ftx;
+    b.fy[l] = fn * ny + fty;
+    b.fz[l] = fn * nz + ftz;
+    // n × F_t; the torques are −cr_i (n × F_t) on i and −cr_j (n × F_t) on j
+    const double tx = ny * ftz - nz * fty, ty = nz * ftx - nx * ftz, tz = nx * fty - ny * ftx;
+    const double cri = b.cri[l], crj = b.crj[l];
+    b.tix[l] = cri * tx;
+    b.tiy[l] = cri * ty;
+    b.tiz[l] = cri * tz;
+    b.tjx[l] = crj * tx;
+    b.tjy[l] = crj * ty;
+    b.tjz[l] = crj * tz;
+    b.fn[l] = fn;
+  }
+}
+
+// Turns pair slots, visited in order, into batch lanes: each touching pair becomes a lane, and
+// every full batch (and the last, partial one) is completed and handed to flush(batch, lanes).
+// add() tests the contact itself, resetting the history of pairs apart (as LIGGGHTS does when
+// a pair separates), branch-free: about half the candidates touch, so a branch would be
+// mispredicted all the time. add_given() takes a slot computed elsewhere with its result index
+// and whether it touched.
 template <class Flush>
-class Scanner {
+class PairScanner {
  public:
-  Scanner(const System& s, NeighborList& nl, int nt, Batch& b, Flush& flush)
+  PairScanner(const System& s, NeighborList& nl, int nt, Batch& b, Flush& flush)
       : s_(s), nl_(nl), nt_(nt), b_(b), flush_(flush) {}
 
   // `tag` is kept in the lane's `pre` (phase 1 stores its result index there).
   void add(std::size_t k, std::int32_t tag = -1) {
-    const double d2 = lane(k, tag);
     const auto i = static_cast<std::size_t>(nl_.owner[k]);
     const auto j = static_cast<std::size_t>(nl_.partner[k]);
+    const double d2 = lane(k, i, j, tag);
     const double rs = s_.radius[i] + s_.radius[j];
     const bool touch = d2 < rs * rs;
+    // A pair apart gets its history reset; a touching pair's zeros go to a scratch slot
+    // instead (a select of the address, not a branch, and no load of the history here).
     Vec3& h = nl_.history[k];
     h = {keep_if(h.x, touch), keep_if(h.y, touch), keep_if(h.z, touch)};
     advance(touch);
   }
   void add_given(std::size_t k, std::int32_t pre, bool touch) {
-    lane(k, pre);
+    lane(k, static_cast<std::size_t>(nl_.owner[k]), static_cast<std::size_t>(nl_.partner[k]), pre);
     advance(touch);
   }
   void finish() {
-    if (lane_) {
-      complete(s_, nl_, nt_, lane_, b_);
-      flush_(b_, lane_);
-      lane_ = 0;
-    }
+    if (lane_) flush();
   }
 
  private:
-  // Writes slot k's geometry into the current lane; returns |x_i − x_j|².
-  double lane(std::size_t k, std::int32_t pre) {
-    const auto i = static_cast<std::size_t>(nl_.owner[k]);
-    const auto j = static_cast<std::size_t>(nl_.partner[k]);
+  // Writes slot k's geometry inputs into the current lane; returns |x_i − x_j|².
+  double lane(std::size_t k, std::size_t i, std::size_t j, std::int32_t pre) {
     const Vec3 d = s_.x[i] - s_.x[j];
     b_.dx[lane_] = d.x;
     b_.dy[lane_] = d.y;
@@ -162,11 +180,35 @@ class Scanner {
   }
   void advance(bool touch) {
     lane_ += touch;
-    if (lane_ == kBatch) {
-      complete(s_, nl_, nt_, lane_, b_);
-      flush_(b_, lane_);
-      lane_ = 0;
+    if (lane_ == kBatch) flush();
+  }
+  // The rest of each lane's inputs, the geometry, then the caller's flush.
+  void flush() {
+    for (std::size_t l = 0; l < lane_; ++l) {
+      const auto k = static_cast<std::size_t>(b_.slot[l]);
+      const auto i = static_cast<std::size_t>(nl_.owner[k]);
+      const auto j = static_cast<std::size_t>(nl_.partner[k]);
+      const Vec3 vi = s_.v[i], vj = s_.v[j];
+      const Vec3 wi = s_.omega[i], wj = s_.omega[j], h = nl_.history[k];
+      b_.vx[l] = vi.x - vj.x;
+      b_.vy[l] = vi.y - vj.y;
+      b_.vz[l] = vi.z - vj.z;
+      b_.wix[l] = wi.x;
+      b_.wiy[l] = wi.y;
+      b_.wiz[l] = wi.z;
+      b_.wjx[l] = wj.x;
+      b_.wjy[l] = wj.y;
+      b_.wjz[l] = wj.z;
+      b_.hx[l] = h.x;
+      b_.hy[l] = h.y;
+      b_.hz[l] = h.z;
+      b_.mi[l] = s_.mass[i];
+      b_.mj[l] = s_.mass[j];
+      b_.pair[l] = s_.type[i] * nt_ + s_.type[j];
     }
+    pair_geometry(b_, lane_);
+    flush_(b_, lane_);
+    lane_ = 0;
   }
   const System& s_;
   NeighborList& nl_;
@@ -174,94 +216,72 @@ class Scanner {
   Batch& b_;
   Flush& flush_;
   std::size_t lane_ = 0;
+  Vec3 scratch_;
 };
 
-inline void evaluate(Batch& b, std::size_t count, const PairCoefficients* table, double dt) {
-#pragma omp simd
-  for (std::size_t l = 0; l < count; ++l) {
-    const PairCoefficients& c = table[b.pair[l]];
-    const double ri = b.ri[l], rj = b.rj[l], mi = b.mi[l], mj = b.mj[l];
-    const double radsum = ri + rj, msum = mi + mj;
-    const double r = std::sqrt(b.dx[l] * b.dx[l] + b.dy[l] * b.dy[l] + b.dz[l] * b.dz[l]);
-    const double inv = 1.0 / (r * radsum * msum);
-    const double rinv = inv * radsum * msum;
-    const double nx = b.dx[l] * rinv, ny = b.dy[l] * rinv, nz = b.dz[l] * rinv;
-    const double delta = radsum - r;
-    const double r_star = ri * rj * (r * msum * inv);
-    const double m_star = mi * mj * (r * radsum * inv);
-    const double cri = ri - 0.5 * delta;
-    const double crj = rj - 0.5 * delta;
-    const double wrx = cri * b.wix[l] + crj * b.wjx[l];
-    const double wry = cri * b.wiy[l] + crj * b.wjy[l];
-    const double wrz = cri * b.wiz[l] + crj * b.wjz[l];
-    // hertz_mindlin()
-    const double a = std::sqrt(r_star * delta);
-    const double kn = c.kn_c * a;
-    const double kt = c.kt_c * a;
-    const double sam = std::sqrt(a * m_star);
-    const double gn = c.gn_c * sam;
-    const double gt = c.gt_c * sam;
-    const double vrx = b.vx[l], vry = b.vy[l], vrz = b.vz[l];
-    const double vn = vrx * nx + vry * ny + vrz * nz;
-    const double fn = kn * delta - gn * vn;
-    const double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
-    // vtr = vt − wr × n
-    const double vtrx = vtx - (wry * nz - wrz * ny);
-    const double vtry = vty - (wrz * nx - wrx * nz);
-    const double vtrz = vtz - (wrx * ny - wry * nx);
-    double sx = b.hx[l] + vtrx * dt, sy = b.hy[l] + vtry * dt, sz = b.hz[l] + vtrz * dt;
-    const double sn = sx * nx + sy * ny + sz * nz;
-    sx -= sn * nx;
-    sy -= sn * ny;
-    sz -= sn * nz;
-    double ftx = -kt * sx, fty = -kt * sy, ftz = -kt * sz;
-    const double f_fric = c.mu * std::abs(fn);
-    const double s2 = sx * sx + sy * sy + sz * sz;
-    const bool slide = kt * kt * s2 > f_fric * f_fric;
-    // Both branches, then select (the ratio is only used where s2 > 0).
-    const double ratio = f_fric / (kt * std::sqrt(s2));
-    const double fsx = ftx * ratio, fsy = fty * ratio, fsz = ftz * ratio;
-    ftx = slide ? fsx : ftx - gt * vtrx;
-    fty = slide ? fsy : fty - gt * vtry;
-    ftz = slide ? fsz : ftz - gt * vtrz;
-    b.hx[l] = slide ? -fsx / kt : sx;
-    b.hy[l] = slide ? -fsy / kt : sy;
-    b.hz[l] = slide ? -fsz / kt : sz;
-    b.fx[l] = fn * nx + ftx;
-    b.fy[l] = fn * ny + fty;
-    b.fz[l] = fn * nz + ftz;
-    // n × F_t
-    const double tx = ny * ftz - nz * fty, ty = nz * ftx - nx * ftz, tz = nx * fty - ny * ftx;
-    b.tix[l] = cri * tx;
-    b.tiy[l] = cri * ty;
-    b.tiz[l] = cri * tz;
-    b.tjx[l] = crj * tx;
-    b.tjy[l] = crj * ty;
-    b.tjz[l] = crj * tz;
-    b.fn[l] = fn;
-  }
-}
+// The same for particle–wall slots (R* = R_i, m* = m_i, the wall at rest).
+template <class Flush>
+class WallScanner {
+ public:
+  WallScanner(const System& s, NeighborList& nl, const WallSet& walls, int row, Batch& b,
+              Flush& flush)
+      : s_(s), nl_(nl), walls_(walls), row_(row), b_(b), flush_(flush) {}
 
-// The wall contacts of particle i; calls emit(slot, out, cr) for each touching one.
-template <class Emit>
-inline void wall_contacts(const System& s, NeighborList& nl, const WallSet& walls,
-                          const PairCoefficients* wall_row, double dt, std::size_t i, Emit&& emit) {
-  for (auto k = nl.wall_offset[i]; k < nl.wall_offset[i + 1]; ++k) {
-    const auto uk = static_cast<std::size_t>(k);
-    const PlaneWall& w = walls[static_cast<std::size_t>(nl.wall_index[uk])];
-    const double ri = s.radius[i];
-    const double dist = w.distance(s.x[i]);
-    if (dist >= ri) {
-      nl.wall_history[uk] = {};
-      continue;
-    }
+  void add(std::size_t k) {
+    const auto i = static_cast<std::size_t>(nl_.wall_owner[k]);
+    const PlaneWall& w = walls_[static_cast<std::size_t>(nl_.wall_index[k])];
+    const double ri = s_.radius[i];
+    const double dist = w.distance(s_.x[i]);
     const double delta = ri - dist;
-    const double cr = ri - 0.5 * delta;
-    const ContactOut out = hertz_mindlin(w.normal, delta, s.v[i], cr * s.omega[i], ri, s.mass[i],
-                                         wall_row[s.type[i]], dt, nl.wall_history[uk]);
-    emit(uk, out, cr);
+    b_.nx[lane_] = w.normal.x;
+    b_.ny[lane_] = w.normal.y;
+    b_.nz[lane_] = w.normal.z;
+    b_.delta[lane_] = delta;
+    b_.cri[lane_] = ri - 0.5 * delta;
+    b_.slot[lane_] = static_cast<std::int32_t>(k);
+    const bool touch = dist < ri;
+    Vec3* const h = touch ? &scratch_ : &nl_.wall_history[k];
+    *h = {};
+    lane_ += touch;
+    if (lane_ == kBatch) flush();
   }
-}
+  void finish() {
+    if (lane_) flush();
+  }
+
+ private:
+  void flush() {
+    for (std::size_t l = 0; l < lane_; ++l) {
+      const auto k = static_cast<std::size_t>(b_.slot[l]);
+      const auto i = static_cast<std::size_t>(nl_.wall_owner[k]);
+      const Vec3 v = s_.v[i], w = s_.omega[i], h = nl_.wall_history[k];
+      const double cr = b_.cri[l];
+      b_.rstar[l] = s_.radius[i];
+      b_.mstar[l] = s_.mass[i];
+      b_.crj[l] = 0;
+      b_.vx[l] = v.x;
+      b_.vy[l] = v.y;
+      b_.vz[l] = v.z;
+      b_.wrx[l] = cr * w.x;
+      b_.wry[l] = cr * w.y;
+      b_.wrz[l] = cr * w.z;
+      b_.hx[l] = h.x;
+      b_.hy[l] = h.y;
+      b_.hz[l] = h.z;
+      b_.pair[l] = row_ + s_.type[i];
+    }
+    flush_(b_, lane_);
+    lane_ = 0;
+  }
+  const System& s_;
+  NeighborList& nl_;
+  const WallSet& walls_;
+  int row_;
+  Batch& b_;
+  Flush& flush_;
+  std::size_t lane_ = 0;
+  Vec3 scratch_;
+};
 
 void prepare_stats(ContactStats* stats, const System& s, const NeighborList& nl) {
   stats->coordination.assign(s.size(), 0);
@@ -288,7 +308,6 @@ void HertzMindlinHistory::compute_chunked(System& s, NeighborList& nl, const Wal
   const std::size_t n = s.size();
   const int nt = m.count();
   const PairCoefficients* table = m.table().data();
-  const PairCoefficients* wall_row = table + m.wall_type() * nt;
   while (batches_.size() < static_cast<std::size_t>(threads)) batches_.emplace_back();
   cross_slots_.resize(static_cast<std::size_t>(threads));
   cross_results_.resize(static_cast<std::size_t>(threads));
@@ -313,7 +332,7 @@ void HertzMindlinHistory::compute_chunked(System& s, NeighborList& nl, const Wal
     res.assign(cross.size(), CrossResult{});
     {
       auto keep = [&](Batch& bb, std::size_t cnt) {
-        evaluate(bb, cnt, table, dt);
+        law(bb, cnt, table, dt);
         for (std::size_t l = 0; l < cnt; ++l) {
           const auto k = static_cast<std::size_t>(bb.slot[l]);
           CrossResult& r = res[static_cast<std::size_t>(bb.pre[l])];
@@ -325,7 +344,7 @@ void HertzMindlinHistory::compute_chunked(System& s, NeighborList& nl, const Wal
           nl.history[k] = {bb.hx[l], bb.hy[l], bb.hz[l]};
         }
       };
-      Scanner<decltype(keep)> scan(s, nl, nt, b, keep);
+      PairScanner<decltype(keep)> scan(s, nl, nt, b, keep);
       for (std::size_t c = 0; c < cross.size(); ++c)
         scan.add(static_cast<std::size_t>(cross[c]), static_cast<std::int32_t>(c));
       scan.finish();
@@ -366,7 +385,7 @@ void HertzMindlinHistory::compute_chunked(System& s, NeighborList& nl, const Wal
     }
     {
       auto add = [&](Batch& bb, std::size_t cnt) {
-        evaluate(bb, cnt, table, dt);
+        law(bb, cnt, table, dt);
         for (std::size_t l = 0; l < cnt; ++l) {
           const auto slot = static_cast<std::size_t>(bb.slot[l]);
           const auto i = static_cast<std::size_t>(nl.owner[slot]);
@@ -400,7 +419,7 @@ void HertzMindlinHistory::compute_chunked(System& s, NeighborList& nl, const Wal
           }
         }
       };
-      Scanner<decltype(add)> scan(s, nl, nt, b, add);
+      PairScanner<decltype(add)> scan(s, nl, nt, b, add);
       std::size_t k = k0;
       for (std::size_t ci = 0; ci < cross.size(); ++ci) {
         const auto c = static_cast<std::size_t>(cross[ci]);
@@ -411,16 +430,27 @@ void HertzMindlinHistory::compute_chunked(System& s, NeighborList& nl, const Wal
       for (; k < k1; ++k) scan.add(k);
       scan.finish();
     }
-    for (std::size_t i = a; i < e; ++i)
-      wall_contacts(s, nl, walls, wall_row, dt, i,
-                    [&](std::size_t w, const ContactOut& out, double cr) {
-                      s.f[i] += out.f;
-                      s.torque[i] -= cr * out.tor;
-                      if constexpr (kStats) {
-                        stats->wall_fn[w] = out.fn;
-                        stats->fn_sum[i] += std::abs(out.fn);
-                      }
-                    });
+    // Walls last, in slot order.
+    {
+      auto add = [&](Batch& bb, std::size_t cnt) {
+        law(bb, cnt, table, dt);
+        for (std::size_t l = 0; l < cnt; ++l) {
+          const auto slot = static_cast<std::size_t>(bb.slot[l]);
+          const auto i = static_cast<std::size_t>(nl.wall_owner[slot]);
+          s.f[i] += Vec3{bb.fx[l], bb.fy[l], bb.fz[l]};
+          s.torque[i] -= Vec3{bb.tix[l], bb.tiy[l], bb.tiz[l]};
+          nl.wall_history[slot] = {bb.hx[l], bb.hy[l], bb.hz[l]};
+          if constexpr (kStats) {
+            stats->wall_fn[slot] = bb.fn[l];
+            stats->fn_sum[i] += std::abs(bb.fn[l]);
+          }
+        }
+      };
+      WallScanner<decltype(add)> scan(s, nl, walls, m.wall_type() * nt, b, add);
+      const auto w1 = static_cast<std::size_t>(nl.wall_offset[e]);
+      for (auto k = static_cast<std::size_t>(nl.wall_offset[a]); k < w1; ++k) scan.add(k);
+      scan.finish();
+    }
   }
 }
 

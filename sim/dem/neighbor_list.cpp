@@ -27,9 +27,13 @@ ContactHistory NeighborList::export_history(const System& s) const {
 
 void NeighborList::build_transposed(std::size_t n) {
   owner.resize(partner.size());
-  for (std::size_t i = 0; i < n; ++i)
+  wall_owner.resize(wall_index.size());
+  for (std::size_t i = 0; i < n; ++i) {
     for (auto k = offset[i]; k < offset[i + 1]; ++k)
       owner[static_cast<std::size_t>(k)] = static_cast<std::int32_t>(i);
+    for (auto k = wall_offset[i]; k < wall_offset[i + 1]; ++k)
+      wall_owner[static_cast<std::size_t>(k)] = static_cast<std::int32_t>(i);
+  }
   t_offset.assign(n + 1, 0);
   for (auto j : partner) ++t_offset[static_cast<std::size_t>(j) + 1];
   for (std::size_t i = 0; i < n; ++i) t_offset[i + 1] += t_offset[i];
@@ -42,8 +46,9 @@ void NeighborList::build_transposed(std::size_t n) {
 
 std::size_t NeighborList::bytes() const {
   const auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  return cap(offset) + cap(partner) + cap(owner) + cap(history) + cap(wall_offset) +
-         cap(wall_index) + cap(wall_history) + cap(t_offset) + cap(t_slot) + cap(x_ref);
+  return cap(offset) + cap(partner) + cap(owner) + cap(wall_owner) + cap(history) +
+         cap(wall_offset) + cap(wall_index) + cap(wall_history) + cap(t_offset) + cap(t_slot) +
+         cap(x_ref);
 }
 
 }  // namespace gd::sim

@@ -17,6 +17,7 @@ struct NeighborList {
   std::vector<std::int32_t> owner;    // i of each slot
   std::vector<Vec3> history;          // ξ per pair, n from j to i
   std::vector<std::int32_t> wall_offset, wall_index;
+  std::vector<std::int32_t> wall_owner;  // particle of each wall slot
   std::vector<Vec3> wall_history;
   // For particle j: the pair slots naming j as partner, ascending.
   std::vector<std::int32_t> t_offset, t_slot;
