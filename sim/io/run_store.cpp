@@ -59,11 +59,16 @@ fs::path RunStore::segment_path(long k) const {
   return dir_ / name;
 }
 
+void RunStore::check_fresh(const fs::path& output) {
+  const fs::path dir = parts_dir(output);
+  if (fs::exists(dir))
+    throw Error(dir.string(), "an interrupted run is here: continue it with `sim run --resume " +
+                                  output.string() + "`, or delete the folder to start afresh");
+}
+
 RunStore RunStore::create(const fs::path& output, const Scenario& sc, const Provenance& prov) {
+  check_fresh(output);
   RunStore s(output, prov);
-  if (fs::exists(s.dir_))
-    throw Error(s.dir_.string(), "an interrupted run is here: continue it with `sim run --resume " +
-                                     output.string() + "`, or delete the folder to start afresh");
   if (!output.parent_path().empty() && !fs::is_directory(output.parent_path()))
     throw Error(output.string(), "no such folder: " + output.parent_path().string());
   fs::create_directory(s.dir_);

@@ -47,6 +47,8 @@ class RunStore {
   ~RunStore();
 
   static std::filesystem::path parts_dir(const std::filesystem::path& output);
+  // Throws when an interrupted run writes to `output` (its parts would be lost).
+  static void check_fresh(const std::filesystem::path& output);
   const CheckpointInfo& info() const { return info_; }
   void restore(Simulation& sim) const;
 

@@ -1,7 +1,6 @@
 #include "sim/io/runner.hpp"
 
 #include <chrono>
-#include <csignal>
 
 #include "core/error.hpp"
 #include "core/progress.hpp"
@@ -52,8 +51,7 @@ RunReport advance(const Scenario& sc, Simulation& sim, RunStore& store, long sna
       sim.step();
     }
     progress.advance();
-    int sig = stop_requested();
-    if (opt.stop_after >= 0 && next - first >= opt.stop_after) sig = SIGTERM;
+    const int sig = stop_requested();
     if (sig && next < sc.steps) {
       store.checkpoint(sim, snapshots);
       guard.armed = false;
@@ -86,8 +84,7 @@ RunReport run_scenario(const Scenario& sc, const RunOptions& opt) {
   prov.extra["scenario"] = sc.text;
   prov.extra["scenario_overrides"] = sc.overrides_text();
   // Refuse to clobber an interrupted run before spending time on the packing.
-  if (std::filesystem::exists(RunStore::parts_dir(opt.output)))
-    RunStore::create(opt.output, sc, prov);
+  RunStore::check_fresh(opt.output);
   const Packing packing = prepare_packing(sc, {opt.cache_dir, opt.quiet});
   RunStore store = RunStore::create(opt.output, sc, prov);
   Simulation sim = make_simulation(sc, system_from_packing(packing, sc), packing.history);

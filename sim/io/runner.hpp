@@ -14,8 +14,6 @@ struct RunOptions {
   std::filesystem::path cache_dir;  // prepared packings ("" = no cache)
   bool quiet = false;
   Provenance provenance;
-  // Test hook: stop (as on SIGTERM) after this many steps of this invocation; <0: never.
-  long stop_after = -1;
 };
 
 struct RunReport {

@@ -19,7 +19,7 @@ namespace gd::sim {
 namespace {
 
 // Bump when the preparation procedure changes, so stale cache entries are not reused.
-constexpr int kPackingAlgorithm = 2;
+constexpr int kPackingAlgorithm = 3;
 // Random loose packing of monodisperse spheres between close walls; only sizes the pour.
 constexpr double kPackingFraction = 0.58;
 
@@ -153,7 +153,7 @@ class Preparation {
         if (y1 - top <= 0.5 * type(d.type).diameter) break;
         if (attempt == 6) throw Error("packing", "the droplet cuboid did not fill after 6 pours");
         pour(d.type, x0, x1, std::max(y0, top), (y1 - top + type(d.type).diameter) * 1.15);
-        settle("packing: fill droplet", retaining);
+        settle_region("packing: fill droplet", retaining, x0, x1);
         trim_type(d.type, y1);
       }
       for (std::size_t i = 0; i < s_.size(); ++i) s_.freeze(i);
@@ -161,7 +161,7 @@ class Preparation {
       const double top = column_top(x0, x1, -1, y0);
       if (H - top > 0.5 * bulk.diameter) {
         pour(sc_.packing.bulk_type, x0, x1, top, (H - top + bulk.diameter) * 1.25);
-        settle("packing: top up", retaining);
+        settle_region("packing: top up", retaining, x0, x1);
         trim(H);
       }
     }
@@ -258,6 +258,71 @@ class Preparation {
     for (std::size_t i = 0; i < s_.size(); ++i)
       keep[i] = s_.type[i] != t || s_.x[i].y + s_.radius[i] <= h;
     remove(s_, history_, keep);
+  }
+
+  // settle() on the particles of the column [x0, x1] and a margin of frozen neighbours only: the
+  // rest of the bed is frozen and out of reach, so computing it would change nothing.
+  void settle_region(const std::string& stage, const std::vector<PlaneWall>& extra, double x0,
+                     double x1) {
+    const double margin = 4 * max_radius() + 2 * sc_.skin;
+    std::vector<std::int32_t> members;  // indices into s_
+    std::vector<std::int32_t> sub_of_id(s_.size(), -1);
+    System sub;
+    for (std::size_t i = 0; i < s_.size(); ++i)
+      if ((s_.x[i].x >= x0 - margin && s_.x[i].x <= x1 + margin) || s_.inv_mass[i] > 0) {
+        sub_of_id[static_cast<std::size_t>(s_.id[i])] = static_cast<std::int32_t>(members.size());
+        members.push_back(static_cast<std::int32_t>(i));
+        sub.add(s_.x[i], s_.radius[i], 1.0, s_.type[i]);
+        const std::size_t k = sub.size() - 1;
+        sub.v[k] = s_.v[i];
+        sub.omega[k] = s_.omega[i];
+        sub.mass[k] = s_.mass[i];
+        sub.inv_mass[k] = s_.inv_mass[i];
+        sub.inv_inertia[k] = s_.inv_inertia[i];
+      }
+    // Histories among the members move into the sub-system; the others stay.
+    ContactHistory inside, outside;
+    for (std::size_t e = 0; e < history_.pair_count(); ++e) {
+      const auto a = sub_of_id[static_cast<std::size_t>(history_.a[e])];
+      const auto b = sub_of_id[static_cast<std::size_t>(history_.b[e])];
+      ContactHistory& h = a >= 0 && b >= 0 ? inside : outside;
+      h.a.push_back(a >= 0 && b >= 0 ? a : history_.a[e]);
+      h.b.push_back(a >= 0 && b >= 0 ? b : history_.b[e]);
+      h.xi.push_back(history_.xi[e]);
+    }
+    for (std::size_t e = 0; e < history_.wall_count(); ++e) {
+      const auto a = sub_of_id[static_cast<std::size_t>(history_.wall_particle[e])];
+      ContactHistory& h = a >= 0 ? inside : outside;
+      h.wall_particle.push_back(a >= 0 ? a : history_.wall_particle[e]);
+      h.wall_index.push_back(history_.wall_index[e]);
+      h.wall_xi.push_back(history_.wall_xi[e]);
+    }
+    System full = std::move(s_);
+    s_ = std::move(sub);
+    history_ = std::move(inside);
+    settle(stage, extra);
+    // Back into the full bed.
+    for (std::size_t k = 0; k < s_.size(); ++k) {
+      const auto i = static_cast<std::size_t>(members[static_cast<std::size_t>(s_.id[k])]);
+      full.x[i] = s_.x[k];
+      full.v[i] = s_.v[k];
+      full.omega[i] = s_.omega[k];
+    }
+    for (std::size_t e = 0; e < history_.pair_count(); ++e) {
+      outside.a.push_back(
+          full.id[static_cast<std::size_t>(members[static_cast<std::size_t>(history_.a[e])])]);
+      outside.b.push_back(
+          full.id[static_cast<std::size_t>(members[static_cast<std::size_t>(history_.b[e])])]);
+      outside.xi.push_back(history_.xi[e]);
+    }
+    for (std::size_t e = 0; e < history_.wall_count(); ++e) {
+      outside.wall_particle.push_back(full.id[static_cast<std::size_t>(
+          members[static_cast<std::size_t>(history_.wall_particle[e])])]);
+      outside.wall_index.push_back(history_.wall_index[e]);
+      outside.wall_xi.push_back(history_.wall_xi[e]);
+    }
+    s_ = std::move(full);
+    history_ = std::move(outside);
   }
 
   // Runs the DEM (no lid, no vibration) until no particle is faster than settle_speed.
