@@ -14,19 +14,13 @@ namespace gd::sim {
 
 namespace {
 
-class Stopwatch {
- public:
-  explicit Stopwatch(double& acc) : acc_(acc), t0_(std::chrono::steady_clock::now()) {}
-  ~Stopwatch() {
-    acc_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
-  }
-  Stopwatch(const Stopwatch&) = delete;
-  Stopwatch& operator=(const Stopwatch&) = delete;
-
- private:
-  double& acc_;
-  std::chrono::steady_clock::time_point t0_;
-};
+// Runs f and adds its wall-clock time to acc (the benchmark's breakdown).
+template <class F>
+void timed(double& acc, F&& f) {
+  const auto t0 = std::chrono::steady_clock::now();
+  f();
+  acc += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 
 // F_i += m_i g_eff + F_fp,i: the body and fluid terms of eq. (1).
 void add_body_forces(System& s, Vec3 g, int threads) {
@@ -68,13 +62,12 @@ void Simulation::rebuild() {
   pending_history_ = {};
 }
 
+// F_i = F_c,i + F_fp,i + m_i g_eff(t): the right-hand side of eq. (1).
 void Simulation::forces(double history_dt, ContactStats* stats) {
-  {
-    Stopwatch w(times_.contacts);
-    contacts_->compute(sys_, nl_, walls_, materials_, history_dt, stats, threads());  // F_c,i
-  }
-  Stopwatch w(times_.body);
-  add_body_forces(sys_, effective_gravity(time()), threads());  // + m_i g + F_fp,i
+  const int nt = threads();
+  timed(times_.contacts,
+        [&] { contacts_->compute(sys_, nl_, walls_, materials_, history_dt, stats, nt); });
+  timed(times_.body, [&] { add_body_forces(sys_, effective_gravity(time()), nt); });
 }
 
 void Simulation::setup(ContactStats* stats) {
@@ -84,25 +77,24 @@ void Simulation::setup(ContactStats* stats) {
   ready_ = true;
 }
 
+// One step of eq. (1) by velocity Verlet.
 void Simulation::step(ContactStats* stats) {
   if (!ready_) setup();
   const double dt = settings_.dt;
-  {
-    Stopwatch w(times_.integrate);
-    VelocityVerlet::initial(sys_, dt, threads());
-  }
+  const int nt = threads();
+  // Half kick with F(t), drift to x(t + dt),
+  timed(times_.integrate, [&] { VelocityVerlet::initial(sys_, dt, nt); });
   ++step_;
-  {
-    Stopwatch w(times_.neighbors);
-    if (search_->needs_rebuild(sys_, nl_, threads())) rebuild();
-  }
-  if (step_ % gas_->interval() == 0) {
-    Stopwatch w(times_.gas);
-    gas_->couple(sys_, time());
-  }
+  // the neighbours of the new positions,
+  timed(times_.neighbors, [&] {
+    if (search_->needs_rebuild(sys_, nl_, nt)) rebuild();
+  });
+  // the gas's F_fp every coupling interval,
+  if (step_ % gas_->interval() == 0) timed(times_.gas, [&] { gas_->couple(sys_, time()); });
+  // F(t + dt),
   forces(dt, stats);
-  Stopwatch w(times_.integrate);
-  VelocityVerlet::final(sys_, dt, threads());
+  // and the second half kick.
+  timed(times_.integrate, [&] { VelocityVerlet::final(sys_, dt, nt); });
 }
 
 void Simulation::run(long steps) {
