@@ -15,8 +15,9 @@ struct Grid {
   // Thin axis (z) fastest, then x, vertical (y) slowest.
   int index(int ix, int iy, int iz) const { return iz + nz * (ix + nx * iy); }
   int clamp_axis(double u, int n) const {
-    const int i = static_cast<int>(std::floor(u * inv_size));
-    return std::clamp(i, 0, n - 1);
+    // Clamped as a double: a particle gone astray (or NaN) must not overflow the cast.
+    const double c = std::floor(u * inv_size);
+    return c >= 0 ? (c < n ? static_cast<int>(c) : n - 1) : 0;
   }
   void coords(Vec3 p, int& ix, int& iy, int& iz) const {
     ix = clamp_axis(p.x - lo.x, nx);

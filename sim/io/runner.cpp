@@ -1,6 +1,8 @@
 #include "sim/io/runner.hpp"
 
 #include <chrono>
+#include <cmath>
+#include <string>
 
 #include "core/error.hpp"
 #include "core/progress.hpp"
@@ -15,6 +17,18 @@ namespace {
 
 SnapshotOptions snapshot_options(const Scenario& sc) {
   return {sc.output.contacts, sc.output.double_precision};
+}
+
+// A blown-up run (a time step far too large for the contacts, say) stops with an error
+// instead of writing NaN snapshots.
+void check_finite(const Simulation& sim) {
+  const System& s = sim.system();
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (!std::isfinite(s.x[i].x) || !std::isfinite(s.x[i].y) || !std::isfinite(s.x[i].z) ||
+        !std::isfinite(s.v[i].x) || !std::isfinite(s.v[i].y) || !std::isfinite(s.v[i].z))
+      throw Error("step " + std::to_string(sim.step_count()),
+                  "particle " + std::to_string(s.id[i]) +
+                      " has a non-finite position or velocity (the simulation blew up)");
 }
 
 Simulation make_simulation(const Scenario& sc, System s, ContactHistory h) {
@@ -46,6 +60,7 @@ RunReport advance(const Scenario& sc, Simulation& sim, RunStore& store, long sna
     if (snap) {
       ContactStats st;
       sim.step(&st);
+      check_finite(sim);
       write_snapshot(store.segment(), snapshots++, sim, st, so);
     } else {
       sim.step();
