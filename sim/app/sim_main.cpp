@@ -108,7 +108,9 @@ int main(int argc, char** argv) {
   run->add_option("-o,--output", output,
                   "run file to write (.h5; an .xdmf sidecar goes beside it)");
   run->add_option("--resume", resume, "continue the interrupted run that writes this file");
-  run->add_option("--set", sets, "override a scenario key: --set run.duration=2 (repeatable)");
+  run->add_option("--set", sets, "override a scenario key: --set run.duration=2 (repeatable)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   run->add_option("--cache-dir", cli_cache,
                   "folder of prepared packings (default: ~/.cache/granudrop/packings)");
   run->add_flag("--no-cache", no_cache, "prepare the packing afresh and do not store it");
@@ -117,14 +119,18 @@ int main(int argc, char** argv) {
       app.add_subcommand("prepare", "prepare a scenario's packing (II.B.2) and write it");
   prep->add_option("scenario", scenario_path, "scenario TOML file")->required();
   prep->add_option("-o,--output", output, "packing file to write (.h5)")->required();
-  prep->add_option("--set", sets, "override a scenario key (repeatable)");
+  prep->add_option("--set", sets, "override a scenario key (repeatable)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   prep->add_option("--cache-dir", cli_cache, "folder of prepared packings");
   prep->add_flag("--no-cache", no_cache, "do not read or store the packing cache");
 
   CLI::App* check =
       app.add_subcommand("check", "validate a scenario and print what it resolves to (JSON)");
   check->add_option("scenario", scenario_path, "scenario TOML file")->required();
-  check->add_option("--set", sets, "override a scenario key (repeatable)");
+  check->add_option("--set", sets, "override a scenario key (repeatable)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 
   int exit_code = 0;
   const int rc = gd::run_cli("sim", app, argc, argv, [&] {

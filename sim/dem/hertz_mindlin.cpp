@@ -25,12 +25,13 @@ struct alignas(64) ContactBatch {
   // Law inputs
   double nx[kBatch], ny[kBatch], nz[kBatch];  // unit normal, from j (or the wall) to i
   double delta[kBatch], rstar[kBatch], mstar[kBatch];
-  double cri[kBatch], crj[kBatch];               // contact arms R − δ/2 (crj = 0 for walls)
-  double vx[kBatch], vy[kBatch], vz[kBatch];     // v_i − v_j
-  double wrx[kBatch], wry[kBatch], wrz[kBatch];  // cr_i ω_i + cr_j ω_j
-  double hx[kBatch], hy[kBatch], hz[kBatch];     // ξ, updated in place
-  std::int32_t pair[kBatch];                     // type-pair index into the coefficient table
-  std::int32_t slot[kBatch];                     // list slot of each lane
+  double cri[kBatch];                            // contact arm R − δ/2
+  double wrx[kBatch], wry[kBatch], wrz[kBatch];  // cr_i ω_i
+  // Law inputs
+  double vx[kBatch], vy[kBatch], vz[kBatch];  // v_i − v_j
+  double hx[kBatch], hy[kBatch], hz[kBatch];  // ξ, updated in place
+  std::int32_t pair[kBatch];                  // type-pair index into the coefficient table
+  std::int32_t slot[kBatch];                  // list slot of each lane
   std::int32_t pre[kBatch];  // ≥ 0: computed already (cross-chunk result index), −1: compute
   // Outputs
   double fx[kBatch], fy[kBatch], fz[kBatch];     // force on i
@@ -48,8 +49,61 @@ inline double keep_if(double v, bool keep) {
   return std::bit_cast<double>(std::bit_cast<std::uint64_t>(v) & mask);
 }
 
-// Pairs: the geometry of the contact from the two spheres. One division serves 1/r, R* and m*.
-inline void pair_geometry(Batch& b, std::size_t count) {
+// The law of the header for lane l, given the contact's geometry.
+inline void law_lane(Batch& b, std::size_t l, const PairCoefficients& c, double dt, double nx,
+                     double ny, double nz, double delta, double r_star, double m_star, double cri,
+                     double crj, double wrx, double wry, double wrz) {
+  const double a = std::sqrt(r_star * delta);
+  const double kn = c.kn_c * a;
+  const double kt = c.kt_c * a;
+  const double sam = std::sqrt(a * m_star);
+  const double gn = c.gn_c * sam;
+  const double gt = c.gt_c * sam;
+  const double vrx = b.vx[l], vry = b.vy[l], vrz = b.vz[l];
+  const double vn = vrx * nx + vry * ny + vrz * nz;
+  const double fn = kn * delta - gn * vn;
+  const double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
+  // v_t at the contact point: vt − wr × n
+  const double vtrx = vtx - (wry * nz - wrz * ny);
+  const double vtry = vty - (wrz * nx - wrx * nz);
+  const double vtrz = vtz - (wrx * ny - wry * nx);
+  // ξ += v_t dt, then projected onto the tangent plane
+  double sx = b.hx[l] + vtrx * dt, sy = b.hy[l] + vtry * dt, sz = b.hz[l] + vtrz * dt;
+  const double sn = sx * nx + sy * ny + sz * nz;
+  sx -= sn * nx;
+  sy -= sn * ny;
+  sz -= sn * nz;
+  double ftx = -kt * sx, fty = -kt * sy, ftz = -kt * sz;
+  // Coulomb: the spring part is capped at μ|F_n| (then ξ = −F_t/k_t, no damping); below the
+  // cap the damping −γ_t v_t is added. Both computed, then selected (the ratio is only used
+  // where s2 > 0).
+  const double f_fric = c.mu * std::abs(fn);
+  const double s2 = sx * sx + sy * sy + sz * sz;
+  const bool slide = kt * kt * s2 > f_fric * f_fric;
+  const double ratio = f_fric / (kt * std::sqrt(s2));
+  const double fsx = ftx * ratio, fsy = fty * ratio, fsz = ftz * ratio;
+  ftx = slide ? fsx : ftx - gt * vtrx;
+  fty = slide ? fsy : fty - gt * vtry;
+  ftz = slide ? fsz : ftz - gt * vtrz;
+  b.hx[l] = slide ? -fsx / kt : sx;
+  b.hy[l] = slide ? -fsy / kt : sy;
+  b.hz[l] = slide ? -fsz / kt : sz;
+  b.fx[l] = fn * nx + ftx;
+  b.fy[l] = fn * ny + fty;
+  b.fz[l] = fn * nz + ftz;
+  // n × F_t; the torques are −cr_i (n × F_t) on i and −cr_j (n × F_t) on j
+  const double tx = ny * ftz - nz * fty, ty = nz * ftx - nx * ftz, tz = nx * fty - ny * ftx;
+  b.tix[l] = cri * tx;
+  b.tiy[l] = cri * ty;
+  b.tiz[l] = cri * tz;
+  b.tjx[l] = crj * tx;
+  b.tjy[l] = crj * ty;
+  b.tjz[l] = crj * tz;
+  b.fn[l] = fn;
+}
+
+// Pairs: the geometry from the two spheres (one division serves 1/r, R* and m*), then the law.
+inline void pair_law(Batch& b, std::size_t count, const PairCoefficients* table, double dt) {
 #pragma omp simd
   for (std::size_t l = 0; l < count; ++l) {
     const double ri = b.ri[l], rj = b.rj[l], mi = b.mi[l], mj = b.mj[l];
@@ -57,79 +111,22 @@ inline void pair_geometry(Batch& b, std::size_t count) {
     const double r = std::sqrt(b.dx[l] * b.dx[l] + b.dy[l] * b.dy[l] + b.dz[l] * b.dz[l]);
     const double inv = 1.0 / (r * radsum * msum);
     const double rinv = inv * radsum * msum;
-    b.nx[l] = b.dx[l] * rinv;
-    b.ny[l] = b.dy[l] * rinv;
-    b.nz[l] = b.dz[l] * rinv;
     const double delta = radsum - r;
-    b.delta[l] = delta;
-    b.rstar[l] = ri * rj * (r * msum * inv);
-    b.mstar[l] = mi * mj * (r * radsum * inv);
     const double cri = ri - 0.5 * delta;
     const double crj = rj - 0.5 * delta;
-    b.cri[l] = cri;
-    b.crj[l] = crj;
-    b.wrx[l] = cri * b.wix[l] + crj * b.wjx[l];
-    b.wry[l] = cri * b.wiy[l] + crj * b.wjy[l];
-    b.wrz[l] = cri * b.wiz[l] + crj * b.wjz[l];
+    law_lane(b, l, table[b.pair[l]], dt, b.dx[l] * rinv, b.dy[l] * rinv, b.dz[l] * rinv, delta,
+             ri * rj * (r * msum * inv), mi * mj * (r * radsum * inv), cri, crj,
+             cri * b.wix[l] + crj * b.wjx[l], cri * b.wiy[l] + crj * b.wjy[l],
+             cri * b.wiz[l] + crj * b.wjz[l]);
   }
 }
 
-// The law of the header, lane by lane.
-inline void law(Batch& b, std::size_t count, const PairCoefficients* table, double dt) {
+// Walls: the geometry is in the lanes already (R* = R_i, m* = m_i).
+inline void wall_law(Batch& b, std::size_t count, const PairCoefficients* table, double dt) {
 #pragma omp simd
-  for (std::size_t l = 0; l < count; ++l) {
-    const PairCoefficients& c = table[b.pair[l]];
-    const double nx = b.nx[l], ny = b.ny[l], nz = b.nz[l], delta = b.delta[l];
-    const double a = std::sqrt(b.rstar[l] * delta);
-    const double kn = c.kn_c * a;
-    const double kt = c.kt_c * a;
-    const double sam = std::sqrt(a * b.mstar[l]);
-    const double gn = c.gn_c * sam;
-    const double gt = c.gt_c * sam;
-    const double vrx = b.vx[l], vry = b.vy[l], vrz = b.vz[l];
-    const double vn = vrx * nx + vry * ny + vrz * nz;
-    const double fn = kn * delta - gn * vn;
-    const double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
-    // v_t at the contact point: vt − wr × n
-    const double wrx = b.wrx[l], wry = b.wry[l], wrz = b.wrz[l];
-    const double vtrx = vtx - (wry * nz - wrz * ny);
-    const double vtry = vty - (wrz * nx - wrx * nz);
-    const double vtrz = vtz - (wrx * ny - wry * nx);
-    // ξ += v_t dt, then projected onto the tangent plane
-    double sx = b.hx[l] + vtrx * dt, sy = b.hy[l] + vtry * dt, sz = b.hz[l] + vtrz * dt;
-    const double sn = sx * nx + sy * ny + sz * nz;
-    sx -= sn * nx;
-    sy -= sn * ny;
-    sz -= sn * nz;
-    double ftx = -kt * sx, fty = -kt * sy, ftz = -kt * sz;
-    // Coulomb: the spring part is capped at μ|F_n| (then ξ = −F_t/k_t, no damping); below the
-    // cap the damping −γ_t v_t is added. Both computed, then selected (the ratio is only used
-    // where s2 > 0).
-    const double f_fric = c.mu * std::abs(fn);
-    const double s2 = sx * sx + sy * sy + sz * sz;
-    const bool slide = kt * kt * s2 > f_fric * f_fric;
-    const double ratio = f_fric / (kt * std::sqrt(s2));
-    const double fsx = ftx * ratio, fsy = fty * ratio, fsz = ftz * ratio;
-    ftx = slide ? fsx : ftx - gt * vtrx;
-    fty = slide ? fsy : fty - gt * vtry;
-    ftz = slide ? fsz : ftz - gt * vtrz;
-    b.hx[l] = slide ? -fsx / kt : sx;
-    b.hy[l] = slide ? -fsy / kt : sy;
-    b.hz[l] = slide ? -fsz / kt : sz;
-    b.fx[l] = fn * nx + ftx;
-    b.fy[l] = fn * ny + fty;
-    b.fz[l] = fn * nz + ftz;
-    // n × F_t; the torques are −cr_i (n × F_t) on i and −cr_j (n × F_t) on j
-    const double tx = ny * ftz - nz * fty, ty = nz * ftx - nx * ftz, tz = nx * fty - ny * ftx;
-    const double cri = b.cri[l], crj = b.crj[l];
-    b.tix[l] = cri * tx;
-    b.tiy[l] = cri * ty;
-    b.tiz[l] = cri * tz;
-    b.tjx[l] = crj * tx;
-    b.tjy[l] = crj * ty;
-    b.tjz[l] = crj * tz;
-    b.fn[l] = fn;
-  }
+  for (std::size_t l = 0; l < count; ++l)
+    law_lane(b, l, table[b.pair[l]], dt, b.nx[l], b.ny[l], b.nz[l], b.delta[l], b.rstar[l],
+             b.mstar[l], b.cri[l], 0.0, b.wrx[l], b.wry[l], b.wrz[l]);
 }
 
 // Turns pair slots, visited in order, into batch lanes: each touching pair becomes a lane, and
@@ -206,7 +203,6 @@ class PairScanner {
       b_.mj[l] = s_.mass[j];
       b_.pair[l] = s_.type[i] * nt_ + s_.type[j];
     }
-    pair_geometry(b_, lane_);
     flush_(b_, lane_);
     lane_ = 0;
   }
@@ -258,7 +254,6 @@ class WallScanner {
       const double cr = b_.cri[l];
       b_.rstar[l] = s_.radius[i];
       b_.mstar[l] = s_.mass[i];
-      b_.crj[l] = 0;
       b_.vx[l] = v.x;
       b_.vy[l] = v.y;
       b_.vz[l] = v.z;
@@ -301,156 +296,185 @@ void prepare_stats(ContactStats* stats, const System& s, const NeighborList& nl)
 // from earlier chunks contribute (these slots come first in its order), and runs the one-thread
 // loop over its own slots, taking the kept results for its outgoing cross pairs. Same terms in
 // the same order: the same bits for any T.
+// Phase 1 (several threads only): chunk th's pairs whose partner lies in a later chunk.
+void HertzMindlinHistory::cross_pairs(System& s, NeighborList& nl, const Materials& m, double dt,
+                                      std::size_t th, std::size_t nth) {
+  const std::size_t n = s.size();
+  const int nt = m.count();
+  const PairCoefficients* table = m.table().data();
+  const auto chunk_begin = [&](std::size_t t) { return n * t / nth; };
+  const std::size_t a = chunk_begin(th), e = chunk_begin(th + 1);
+  const auto k0 = static_cast<std::size_t>(nl.offset[a]);
+  const auto k1 = static_cast<std::size_t>(nl.offset[e]);
+  Batch& b = batches_[th];
+  std::vector<std::int32_t>& cross = cross_slots_[th];
+  std::vector<CrossResult>& res = cross_results_[th];
+  // 1. This chunk's outgoing cross pairs.
+  cross.clear();
+  if (nth > 1)
+    for (std::size_t k = k0; k < k1; ++k)
+      if (static_cast<std::size_t>(nl.partner[k]) >= e)
+        cross.push_back(static_cast<std::int32_t>(k));
+  res.assign(cross.size(), CrossResult{});
+  {
+    auto keep = [&](Batch& bb, std::size_t cnt) {
+      pair_law(bb, cnt, table, dt);
+      for (std::size_t l = 0; l < cnt; ++l) {
+        const auto k = static_cast<std::size_t>(bb.slot[l]);
+        CrossResult& r = res[static_cast<std::size_t>(bb.pre[l])];
+        r.f = {bb.fx[l], bb.fy[l], bb.fz[l]};
+        r.ti = {bb.tix[l], bb.tiy[l], bb.tiz[l]};
+        r.tj = {bb.tjx[l], bb.tjy[l], bb.tjz[l]};
+        r.fn = bb.fn[l];
+        r.touch = 1;
+        nl.history[k] = {bb.hx[l], bb.hy[l], bb.hz[l]};
+      }
+    };
+    PairScanner<decltype(keep)> scan(s, nl, nt, b, keep);
+    for (std::size_t c = 0; c < cross.size(); ++c)
+      scan.add(static_cast<std::size_t>(cross[c]), static_cast<std::int32_t>(c));
+    scan.finish();
+  }
+}
+
+// Phase 2: chunk th's particles — incoming cross pairs, its own slots, its walls.
+template <bool kStats>
+void HertzMindlinHistory::chunk(System& s, NeighborList& nl, const WallSet& walls,
+                                const Materials& m, double dt, ContactStats* stats, std::size_t th,
+                                std::size_t nth) {
+  const std::size_t n = s.size();
+  const int nt = m.count();
+  const PairCoefficients* table = m.table().data();
+  const auto chunk_begin = [&](std::size_t t) { return n * t / nth; };
+  const std::size_t a = chunk_begin(th), e = chunk_begin(th + 1);
+  const auto k0 = static_cast<std::size_t>(nl.offset[a]);
+  const auto k1 = static_cast<std::size_t>(nl.offset[e]);
+  Batch& b = batches_[th];
+  std::vector<std::int32_t>& cross = cross_slots_[th];
+  std::vector<CrossResult>& res = cross_results_[th];
+
+  // 2. Incoming cross pairs of this chunk's particles, then the one-thread loop.
+  for (std::size_t p = a; p < e; ++p) {
+    s.f[p] = {};
+    s.torque[p] = {};
+  }
+  if constexpr (kStats) {
+    for (std::size_t p = a; p < e; ++p) {
+      stats->coordination[p] = 0;
+      stats->fn_sum[p] = 0;
+    }
+  }
+  if (th > 0) {
+    for (std::size_t p = a; p < e; ++p)
+      for (auto q = nl.t_offset[p]; q < nl.t_offset[p + 1]; ++q) {
+        const auto k = nl.t_slot[static_cast<std::size_t>(q)];
+        const auto owner = static_cast<std::size_t>(nl.owner[static_cast<std::size_t>(k)]);
+        if (owner >= a) break;  // the rest come from this chunk
+        std::size_t t = 0;
+        while (chunk_begin(t + 1) <= owner) ++t;
+        const auto& cs = cross_slots_[t];
+        const auto pos =
+            static_cast<std::size_t>(std::lower_bound(cs.begin(), cs.end(), k) - cs.begin());
+        const CrossResult& r = cross_results_[t][pos];
+        if (!r.touch) continue;
+        s.f[p] -= r.f;
+        s.torque[p] -= r.tj;
+        if constexpr (kStats) {
+          ++stats->coordination[p];
+          stats->fn_sum[p] += std::abs(r.fn);
+        }
+      }
+  }
+  {
+    auto add = [&](Batch& bb, std::size_t cnt) {
+      pair_law(bb, cnt, table, dt);
+      for (std::size_t l = 0; l < cnt; ++l) {
+        const auto slot = static_cast<std::size_t>(bb.slot[l]);
+        const auto i = static_cast<std::size_t>(nl.owner[slot]);
+        const auto j = static_cast<std::size_t>(nl.partner[slot]);
+        if (bb.pre[l] >= 0) {
+          // Outgoing cross pair: only this side; the partner's thread adds the other.
+          const CrossResult& r = res[static_cast<std::size_t>(bb.pre[l])];
+          s.f[i] += r.f;
+          s.torque[i] -= r.ti;
+          if constexpr (kStats) {
+            stats->pair_fn[slot] = r.fn;
+            stats->pair_touch[slot] = 1;
+            ++stats->coordination[i];
+            stats->fn_sum[i] += std::abs(r.fn);
+          }
+          continue;
+        }
+        const Vec3 f{bb.fx[l], bb.fy[l], bb.fz[l]};
+        s.f[i] += f;
+        s.f[j] -= f;
+        s.torque[i] -= Vec3{bb.tix[l], bb.tiy[l], bb.tiz[l]};
+        s.torque[j] -= Vec3{bb.tjx[l], bb.tjy[l], bb.tjz[l]};
+        nl.history[slot] = {bb.hx[l], bb.hy[l], bb.hz[l]};
+        if constexpr (kStats) {
+          stats->pair_fn[slot] = bb.fn[l];
+          stats->pair_touch[slot] = 1;
+          ++stats->coordination[i];
+          ++stats->coordination[j];
+          stats->fn_sum[i] += std::abs(bb.fn[l]);
+          stats->fn_sum[j] += std::abs(bb.fn[l]);
+        }
+      }
+    };
+    PairScanner<decltype(add)> scan(s, nl, nt, b, add);
+    std::size_t k = k0;
+    for (std::size_t ci = 0; ci < cross.size(); ++ci) {
+      const auto c = static_cast<std::size_t>(cross[ci]);
+      for (; k < c; ++k) scan.add(k);
+      scan.add_given(c, static_cast<std::int32_t>(ci), res[ci].touch != 0);
+      k = c + 1;
+    }
+    for (; k < k1; ++k) scan.add(k);
+    scan.finish();
+  }
+  // Walls last, in slot order.
+  {
+    auto add = [&](Batch& bb, std::size_t cnt) {
+      wall_law(bb, cnt, table, dt);
+      for (std::size_t l = 0; l < cnt; ++l) {
+        const auto slot = static_cast<std::size_t>(bb.slot[l]);
+        const auto i = static_cast<std::size_t>(nl.wall_owner[slot]);
+        s.f[i] += Vec3{bb.fx[l], bb.fy[l], bb.fz[l]};
+        s.torque[i] -= Vec3{bb.tix[l], bb.tiy[l], bb.tiz[l]};
+        nl.wall_history[slot] = {bb.hx[l], bb.hy[l], bb.hz[l]};
+        if constexpr (kStats) {
+          stats->wall_fn[slot] = bb.fn[l];
+          stats->fn_sum[i] += std::abs(bb.fn[l]);
+        }
+      }
+    };
+    WallScanner<decltype(add)> scan(s, nl, walls, m.wall_type() * nt, b, add);
+    const auto w1 = static_cast<std::size_t>(nl.wall_offset[e]);
+    for (auto k = static_cast<std::size_t>(nl.wall_offset[a]); k < w1; ++k) scan.add(k);
+    scan.finish();
+  }
+}
+
 template <bool kStats>
 void HertzMindlinHistory::compute_chunked(System& s, NeighborList& nl, const WallSet& walls,
                                           const Materials& m, double dt, ContactStats* stats,
                                           int threads) {
-  const std::size_t n = s.size();
-  const int nt = m.count();
-  const PairCoefficients* table = m.table().data();
   while (batches_.size() < static_cast<std::size_t>(threads)) batches_.emplace_back();
   cross_slots_.resize(static_cast<std::size_t>(threads));
   cross_results_.resize(static_cast<std::size_t>(threads));
-#pragma omp parallel num_threads(threads) if (threads > 1)
+  if (threads == 1) {
+    cross_slots_[0].clear();
+    cross_results_[0].clear();
+    chunk<kStats>(s, nl, walls, m, dt, stats, 0, 1);
+    return;
+  }
+#pragma omp parallel num_threads(threads)
   {
     const auto nth = static_cast<std::size_t>(omp_get_num_threads());
     const auto th = static_cast<std::size_t>(omp_get_thread_num());
-    const auto chunk_begin = [&](std::size_t t) { return n * t / nth; };
-    const std::size_t a = chunk_begin(th), e = chunk_begin(th + 1);
-    const auto k0 = static_cast<std::size_t>(nl.offset[a]);
-    const auto k1 = static_cast<std::size_t>(nl.offset[e]);
-    Batch& b = batches_[th];
-    std::vector<std::int32_t>& cross = cross_slots_[th];
-    std::vector<CrossResult>& res = cross_results_[th];
-
-    // 1. This chunk's outgoing cross pairs.
-    cross.clear();
-    if (nth > 1)
-      for (std::size_t k = k0; k < k1; ++k)
-        if (static_cast<std::size_t>(nl.partner[k]) >= e)
-          cross.push_back(static_cast<std::int32_t>(k));
-    res.assign(cross.size(), CrossResult{});
-    {
-      auto keep = [&](Batch& bb, std::size_t cnt) {
-        law(bb, cnt, table, dt);
-        for (std::size_t l = 0; l < cnt; ++l) {
-          const auto k = static_cast<std::size_t>(bb.slot[l]);
-          CrossResult& r = res[static_cast<std::size_t>(bb.pre[l])];
-          r.f = {bb.fx[l], bb.fy[l], bb.fz[l]};
-          r.ti = {bb.tix[l], bb.tiy[l], bb.tiz[l]};
-          r.tj = {bb.tjx[l], bb.tjy[l], bb.tjz[l]};
-          r.fn = bb.fn[l];
-          r.touch = 1;
-          nl.history[k] = {bb.hx[l], bb.hy[l], bb.hz[l]};
-        }
-      };
-      PairScanner<decltype(keep)> scan(s, nl, nt, b, keep);
-      for (std::size_t c = 0; c < cross.size(); ++c)
-        scan.add(static_cast<std::size_t>(cross[c]), static_cast<std::int32_t>(c));
-      scan.finish();
-    }
+    cross_pairs(s, nl, m, dt, th, nth);
 #pragma omp barrier
-
-    // 2. Incoming cross pairs of this chunk's particles, then the one-thread loop.
-    for (std::size_t p = a; p < e; ++p) {
-      s.f[p] = {};
-      s.torque[p] = {};
-    }
-    if constexpr (kStats) {
-      for (std::size_t p = a; p < e; ++p) {
-        stats->coordination[p] = 0;
-        stats->fn_sum[p] = 0;
-      }
-    }
-    if (th > 0) {
-      for (std::size_t p = a; p < e; ++p)
-        for (auto q = nl.t_offset[p]; q < nl.t_offset[p + 1]; ++q) {
-          const auto k = nl.t_slot[static_cast<std::size_t>(q)];
-          const auto owner = static_cast<std::size_t>(nl.owner[static_cast<std::size_t>(k)]);
-          if (owner >= a) break;  // the rest come from this chunk
-          std::size_t t = 0;
-          while (chunk_begin(t + 1) <= owner) ++t;
-          const auto& cs = cross_slots_[t];
-          const auto pos =
-              static_cast<std::size_t>(std::lower_bound(cs.begin(), cs.end(), k) - cs.begin());
-          const CrossResult& r = cross_results_[t][pos];
-          if (!r.touch) continue;
-          s.f[p] -= r.f;
-          s.torque[p] -= r.tj;
-          if constexpr (kStats) {
-            ++stats->coordination[p];
-            stats->fn_sum[p] += std::abs(r.fn);
-          }
-        }
-    }
-    {
-      auto add = [&](Batch& bb, std::size_t cnt) {
-        law(bb, cnt, table, dt);
-        for (std::size_t l = 0; l < cnt; ++l) {
-          const auto slot = static_cast<std::size_t>(bb.slot[l]);
-          const auto i = static_cast<std::size_t>(nl.owner[slot]);
-          const auto j = static_cast<std::size_t>(nl.partner[slot]);
-          if (bb.pre[l] >= 0) {
-            // Outgoing cross pair: only this side; the partner's thread adds the other.
-            const CrossResult& r = res[static_cast<std::size_t>(bb.pre[l])];
-            s.f[i] += r.f;
-            s.torque[i] -= r.ti;
-            if constexpr (kStats) {
-              stats->pair_fn[slot] = r.fn;
-              stats->pair_touch[slot] = 1;
-              ++stats->coordination[i];
-              stats->fn_sum[i] += std::abs(r.fn);
-            }
-            continue;
-          }
-          const Vec3 f{bb.fx[l], bb.fy[l], bb.fz[l]};
-          s.f[i] += f;
-          s.f[j] -= f;
-          s.torque[i] -= Vec3{bb.tix[l], bb.tiy[l], bb.tiz[l]};
-          s.torque[j] -= Vec3{bb.tjx[l], bb.tjy[l], bb.tjz[l]};
-          nl.history[slot] = {bb.hx[l], bb.hy[l], bb.hz[l]};
-          if constexpr (kStats) {
-            stats->pair_fn[slot] = bb.fn[l];
-            stats->pair_touch[slot] = 1;
-            ++stats->coordination[i];
-            ++stats->coordination[j];
-            stats->fn_sum[i] += std::abs(bb.fn[l]);
-            stats->fn_sum[j] += std::abs(bb.fn[l]);
-          }
-        }
-      };
-      PairScanner<decltype(add)> scan(s, nl, nt, b, add);
-      std::size_t k = k0;
-      for (std::size_t ci = 0; ci < cross.size(); ++ci) {
-        const auto c = static_cast<std::size_t>(cross[ci]);
-        for (; k < c; ++k) scan.add(k);
-        scan.add_given(c, static_cast<std::int32_t>(ci), res[ci].touch != 0);
-        k = c + 1;
-      }
-      for (; k < k1; ++k) scan.add(k);
-      scan.finish();
-    }
-    // Walls last, in slot order.
-    {
-      auto add = [&](Batch& bb, std::size_t cnt) {
-        law(bb, cnt, table, dt);
-        for (std::size_t l = 0; l < cnt; ++l) {
-          const auto slot = static_cast<std::size_t>(bb.slot[l]);
-          const auto i = static_cast<std::size_t>(nl.wall_owner[slot]);
-          s.f[i] += Vec3{bb.fx[l], bb.fy[l], bb.fz[l]};
-          s.torque[i] -= Vec3{bb.tix[l], bb.tiy[l], bb.tiz[l]};
-          nl.wall_history[slot] = {bb.hx[l], bb.hy[l], bb.hz[l]};
-          if constexpr (kStats) {
-            stats->wall_fn[slot] = bb.fn[l];
-            stats->fn_sum[i] += std::abs(bb.fn[l]);
-          }
-        }
-      };
-      WallScanner<decltype(add)> scan(s, nl, walls, m.wall_type() * nt, b, add);
-      const auto w1 = static_cast<std::size_t>(nl.wall_offset[e]);
-      for (auto k = static_cast<std::size_t>(nl.wall_offset[a]); k < w1; ++k) scan.add(k);
-      scan.finish();
-    }
+    chunk<kStats>(s, nl, walls, m, dt, stats, th, nth);
   }
 }
 

@@ -33,6 +33,11 @@ class HertzMindlinHistory : public ContactModel {
   template <bool kStats>
   void compute_chunked(System& s, NeighborList& nl, const WallSet& walls, const Materials& m,
                        double dt, ContactStats* stats, int threads);
+  void cross_pairs(System& s, NeighborList& nl, const Materials& m, double dt, std::size_t th,
+                   std::size_t nth);
+  template <bool kStats>
+  void chunk(System& s, NeighborList& nl, const WallSet& walls, const Materials& m, double dt,
+             ContactStats* stats, std::size_t th, std::size_t nth);
   // A pair whose partner lies in a later thread's chunk, computed before the chunks run.
   struct CrossResult {
     Vec3 f, ti, tj;  // force on the owner, cr_i (n × F_t), cr_j (n × F_t)
