@@ -7,8 +7,8 @@
 #include <sys/resource.h>
 
 #include <algorithm>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -17,8 +17,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "sim/dem/simulation.hpp"
 #include "core/h5_file.hpp"
+#include "sim/dem/simulation.hpp"
 #include "sim/io/state_io.hpp"
 #include "sim/scene/lattice.hpp"
 #include "sim/scene/packing.hpp"
@@ -188,16 +188,17 @@ int main(int argc, char** argv) {
       static_cast<double>(sim.neighbors().pair_count()) / static_cast<double>(n),
       sim.neighbors().builds);
   for (int t : threads) {
+    if (repeat <= 0) break;  // settle (and --state) only
     omp_set_num_threads(t);
     std::vector<double> rates;
     for (int r = 0; r < repeat; ++r) {
       sim.reset_phase_times();
       const long builds0 = sim.neighbors().builds;
       if (r == 0)
-        std::printf("# %.2f pair slots, %.2f wall slots per particle\n",
-                    static_cast<double>(sim.neighbors().pair_count()) / static_cast<double>(n),
-                    static_cast<double>(sim.neighbors().wall_index.size()) /
-                        static_cast<double>(n));
+        std::printf(
+            "# %.2f pair slots, %.2f wall slots per particle\n",
+            static_cast<double>(sim.neighbors().pair_count()) / static_cast<double>(n),
+            static_cast<double>(sim.neighbors().wall_index.size()) / static_cast<double>(n));
       double cpu = 0;
       const double sec = time_steps(sim, steps, &cpu);
       const double ps = static_cast<double>(n) * static_cast<double>(steps);

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "core/error.hpp"
+#include "core/progress.hpp"
 #include "sim/io/snapshot.hpp"
 #include "sim/io/state_io.hpp"
 
@@ -153,8 +154,11 @@ void RunStore::checkpoint(const Simulation& sim, long snapshots) {
   w.commit();
 }
 
-void RunStore::finish(const Simulation& sim, long snapshots, const SnapshotOptions& opt) {
+void RunStore::finish(const Simulation& sim, long snapshots, const SnapshotOptions& opt,
+                      bool quiet) {
   if (segment_) commit_segment(snapshots);
+  Progress progress("sim: assembling " + output_.filename().string(), snapshots, quiet,
+                    "snapshots");
   Provenance p = prov_;
   p.command_line = info_.command_line;
   p.extra["scenario"] = info_.scenario;
@@ -181,6 +185,7 @@ void RunStore::finish(const Simulation& sim, long snapshots, const SnapshotOptio
       times.push_back(in.number_attribute(g, "time"));
       steps.push_back(static_cast<std::int64_t>(in.number_attribute(g, "step")));
       index.push_back({s, times.back()});
+      progress.advance();
     }
   }
   out.write("snapshots/time", times, "s");
@@ -189,6 +194,7 @@ void RunStore::finish(const Simulation& sim, long snapshots, const SnapshotOptio
   out.attribute("/", "steps", static_cast<double>(sim.step_count()));
   out.attribute("/", "time", sim.time());
   out.commit();
+  progress.finish();
   const fs::path xdmf = fs::path(output_).replace_extension(".xdmf");
   write_xdmf(xdmf, output_.filename().string(), sim.system().size(), index, opt.double_precision);
   fs::remove_all(dir_);

@@ -58,7 +58,7 @@ class RunStore {
   void checkpoint(const Simulation& sim, long snapshots);
   // Assembles the output file and its XDMF sidecar (`snapshots` written in all), removes the
   // parts.
-  void finish(const Simulation& sim, long snapshots, const SnapshotOptions& opt);
+  void finish(const Simulation& sim, long snapshots, const SnapshotOptions& opt, bool quiet);
   // Removes the parts (a run that failed with an error has nothing to resume).
   void discard();
 

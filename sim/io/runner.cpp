@@ -86,7 +86,7 @@ RunReport advance(const Scenario& sc, Simulation& sim, RunStore& store, long sna
   rep.snapshots = snapshots;
   if (rep.signal) return rep;
   progress.finish();
-  store.finish(sim, snapshots, so);
+  store.finish(sim, snapshots, so, opt.quiet);
   guard.armed = false;
   rep.completed = true;
   return rep;
