@@ -32,6 +32,24 @@ void neighbours(int nx, int ny, int i, int j, const std::vector<double>& u,
     }
 }
 
+// Calls test(c, nu, nv) for every present vector c with at least two present neighbours
+// (nu, nv) and marks it rejected where the test says so.
+template <typename Test>
+Rejects reject_by_neighbours(int nx, int ny, const std::vector<double>& u,
+                             const std::vector<double>& v, Test test) {
+  Rejects r(u.size(), 0);
+  std::vector<double> nu, nv;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const std::size_t c = static_cast<std::size_t>(j) * nx + i;
+      if (std::isnan(u[c]) || std::isnan(v[c])) continue;
+      neighbours(nx, ny, i, j, u, v, nu, nv);
+      if (nu.size() < 2) continue;
+      r[c] = test(c, nu, nv);
+    }
+  return r;
+}
+
 }  // namespace
 
 Rejects global_outliers(const std::vector<double>& u, const std::vector<double>& v, double k) {
@@ -59,48 +77,32 @@ Rejects global_outliers(const std::vector<double>& u, const std::vector<double>&
 
 Rejects local_median_outliers(int nx, int ny, const std::vector<double>& u,
                               const std::vector<double>& v, double k) {
-  Rejects r(u.size(), 0);
-  std::vector<double> nu, nv;
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const std::size_t c = static_cast<std::size_t>(j) * nx + i;
-      if (std::isnan(u[c]) || std::isnan(v[c])) continue;
-      neighbours(nx, ny, i, j, u, v, nu, nv);
-      const std::size_t n = nu.size();
-      if (n < 2) continue;
-      double mu = 0, mv = 0;
-      for (std::size_t q = 0; q < n; ++q) mu += nu[q], mv += nv[q];
-      mu /= n;
-      mv /= n;
-      double var = 0;
-      for (std::size_t q = 0; q < n; ++q)
-        var += (nu[q] - mu) * (nu[q] - mu) + (nv[q] - mv) * (nv[q] - mv);
-      const double sigma = std::sqrt(var / (n - 1.0));
-      const double medu = median_of(nu), medv = median_of(nv);
-      r[c] = std::abs(u[c] - medu) > k * sigma || std::abs(v[c] - medv) > k * sigma;
-    }
-  return r;
+  return reject_by_neighbours(nx, ny, u, v, [&](std::size_t c, auto& nu, auto& nv) {
+    const std::size_t n = nu.size();
+    double mu = 0, mv = 0;
+    for (std::size_t q = 0; q < n; ++q) mu += nu[q], mv += nv[q];
+    mu /= n;
+    mv /= n;
+    double var = 0;
+    for (std::size_t q = 0; q < n; ++q)
+      var += (nu[q] - mu) * (nu[q] - mu) + (nv[q] - mv) * (nv[q] - mv);
+    const double sigma = std::sqrt(var / (n - 1.0));
+    const double medu = median_of(nu), medv = median_of(nv);
+    return std::abs(u[c] - medu) > k * sigma || std::abs(v[c] - medv) > k * sigma;
+  });
 }
 
 Rejects normalized_median_outliers(int nx, int ny, const std::vector<double>& u,
                                    const std::vector<double>& v, double threshold, double epsilon) {
-  Rejects r(u.size(), 0);
-  std::vector<double> nu, nv;
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const std::size_t c = static_cast<std::size_t>(j) * nx + i;
-      if (std::isnan(u[c]) || std::isnan(v[c])) continue;
-      neighbours(nx, ny, i, j, u, v, nu, nv);
-      if (nu.size() < 2) continue;
-      auto test = [&](std::vector<double>& a, double x0) {
-        const double m = median_of(a);
-        for (double& x : a) x = std::abs(x - m);
-        const double rm = median_of(a);
-        return std::abs(x0 - m) / (rm + epsilon) > threshold;
-      };
-      r[c] = test(nu, u[c]) || test(nv, v[c]);
-    }
-  return r;
+  auto test = [&](std::vector<double>& a, double x0) {
+    const double m = median_of(a);
+    for (double& x : a) x = std::abs(x - m);
+    const double rm = median_of(a);
+    return std::abs(x0 - m) / (rm + epsilon) > threshold;
+  };
+  return reject_by_neighbours(nx, ny, u, v, [&](std::size_t c, auto& nu, auto& nv) {
+    return test(nu, u[c]) || test(nv, v[c]);
+  });
 }
 
 std::size_t remove(const Rejects& r, std::vector<double>& u, std::vector<double>& v) {

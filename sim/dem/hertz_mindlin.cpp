@@ -278,6 +278,20 @@ class WallScanner {
   Vec3 scratch_;
 };
 
+// Thread th's share: particles [a, e) and their owned slots [k0, k1).
+struct Chunk {
+  std::size_t n, nth;
+  std::size_t a, e, k0, k1;
+  Chunk(std::size_t n_, const NeighborList& nl, std::size_t th, std::size_t nth_)
+      : n(n_),
+        nth(nth_),
+        a(begin(th)),
+        e(begin(th + 1)),
+        k0(static_cast<std::size_t>(nl.offset[a])),
+        k1(static_cast<std::size_t>(nl.offset[e])) {}
+  std::size_t begin(std::size_t t) const { return n * t / nth; }
+};
+
 void prepare_stats(ContactStats* stats, const System& s, const NeighborList& nl) {
   stats->coordination.assign(s.size(), 0);
   stats->fn_sum.assign(s.size(), 0.0);
@@ -299,13 +313,10 @@ void prepare_stats(ContactStats* stats, const System& s, const NeighborList& nl)
 // Phase 1 (several threads only): chunk th's pairs whose partner lies in a later chunk.
 void HertzMindlinHistory::cross_pairs(System& s, NeighborList& nl, const Materials& m, double dt,
                                       std::size_t th, std::size_t nth) {
-  const std::size_t n = s.size();
   const int nt = m.count();
   const PairCoefficients* table = m.table().data();
-  const auto chunk_begin = [&](std::size_t t) { return n * t / nth; };
-  const std::size_t a = chunk_begin(th), e = chunk_begin(th + 1);
-  const auto k0 = static_cast<std::size_t>(nl.offset[a]);
-  const auto k1 = static_cast<std::size_t>(nl.offset[e]);
+  const Chunk chunk(s.size(), nl, th, nth);
+  const std::size_t e = chunk.e, k0 = chunk.k0, k1 = chunk.k1;
   Batch& b = batches_[th];
   std::vector<std::int32_t>& cross = cross_slots_[th];
   std::vector<CrossResult>& res = cross_results_[th];
@@ -342,13 +353,10 @@ template <bool kStats>
 void HertzMindlinHistory::chunk(System& s, NeighborList& nl, const WallSet& walls,
                                 const Materials& m, double dt, ContactStats* stats, std::size_t th,
                                 std::size_t nth) {
-  const std::size_t n = s.size();
   const int nt = m.count();
   const PairCoefficients* table = m.table().data();
-  const auto chunk_begin = [&](std::size_t t) { return n * t / nth; };
-  const std::size_t a = chunk_begin(th), e = chunk_begin(th + 1);
-  const auto k0 = static_cast<std::size_t>(nl.offset[a]);
-  const auto k1 = static_cast<std::size_t>(nl.offset[e]);
+  const Chunk chunk(s.size(), nl, th, nth);
+  const std::size_t a = chunk.a, e = chunk.e, k0 = chunk.k0, k1 = chunk.k1;
   Batch& b = batches_[th];
   std::vector<std::int32_t>& cross = cross_slots_[th];
   std::vector<CrossResult>& res = cross_results_[th];
@@ -371,7 +379,7 @@ void HertzMindlinHistory::chunk(System& s, NeighborList& nl, const WallSet& wall
         const auto owner = static_cast<std::size_t>(nl.owner[static_cast<std::size_t>(k)]);
         if (owner >= a) break;  // the rest come from this chunk
         std::size_t t = 0;
-        while (chunk_begin(t + 1) <= owner) ++t;
+        while (chunk.begin(t + 1) <= owner) ++t;
         const auto& cs = cross_slots_[t];
         const auto pos =
             static_cast<std::size_t>(std::lower_bound(cs.begin(), cs.end(), k) - cs.begin());
