@@ -149,9 +149,10 @@ int main(int argc, char** argv) {
   std::unique_ptr<Simulation> owned;
   if (!scenario.empty()) {
     const Scenario sc = load_scenario(scenario);
-    const Packing p = prepare_packing(sc, {cache_dir, false});
-    owned = std::make_unique<Simulation>(system_from_packing(p, sc), sc.materials(), sc.walls(),
-                                         sc.dem_settings(), nullptr, p.history);
+    Packing p = prepare_packing(sc, {cache_dir, false});
+    owned = std::make_unique<Simulation>(system_from_packing(std::move(p.particles), sc),
+                                         sc.materials(), sc.walls(), sc.dem_settings(), nullptr,
+                                         std::move(p.history));
   } else if (paper > 0) {
     owned = std::make_unique<Simulation>(paper_bed(paper));
   } else {

@@ -74,7 +74,8 @@ bool CellVerletSearch::needs_rebuild(const System& s, const NeighborList& nl, in
   const double limit = 0.25 * skin_ * skin_;
   const auto n = static_cast<long>(s.size());
   double worst = 0;
-#pragma omp parallel for schedule(static) reduction(max : worst) num_threads(threads) if (threads > 1)
+#pragma omp parallel for schedule(static) reduction(max \
+                                                    : worst) num_threads(threads) if (threads > 1)
   for (long i = 0; i < n; ++i) worst = std::max(worst, norm2(s.x[i] - nl.x_ref[i]));
   return worst > limit;
 }

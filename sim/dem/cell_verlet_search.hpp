@@ -14,7 +14,6 @@ namespace gd::sim {
 class CellVerletSearch : public NeighborSearch {
  public:
   explicit CellVerletSearch(double skin) : skin_(skin) {}
-  double skin() const { return skin_; }
   bool needs_rebuild(const System& s, const NeighborList& nl, int threads) const override;
   void build(System& s, const WallSet& walls, const ContactHistory& history, NeighborList& nl,
              int threads = 1) override;

@@ -2,6 +2,53 @@
 
 namespace gd::sim {
 
+ContactHistory ContactHistory::remapped(const std::vector<std::int32_t>& new_id,
+                                        ContactHistory* rest) const {
+  ContactHistory out;
+  for (std::size_t e = 0; e < pair_count(); ++e) {
+    const auto na = new_id[static_cast<std::size_t>(a[e])];
+    const auto nb = new_id[static_cast<std::size_t>(b[e])];
+    const bool in = na >= 0 && nb >= 0;
+    if (!in && !rest) continue;
+    ContactHistory& h = in ? out : *rest;
+    h.a.push_back(in ? na : a[e]);
+    h.b.push_back(in ? nb : b[e]);
+    h.xi.push_back(xi[e]);
+  }
+  for (std::size_t e = 0; e < wall_count(); ++e) {
+    const auto np = new_id[static_cast<std::size_t>(wall_particle[e])];
+    if (np < 0 && !rest) continue;
+    ContactHistory& h = np >= 0 ? out : *rest;
+    h.wall_particle.push_back(np >= 0 ? np : wall_particle[e]);
+    h.wall_index.push_back(wall_index[e]);
+    h.wall_xi.push_back(wall_xi[e]);
+  }
+  return out;
+}
+
+void ContactHistory::append(const ContactHistory& o) {
+  a.insert(a.end(), o.a.begin(), o.a.end());
+  b.insert(b.end(), o.b.begin(), o.b.end());
+  xi.insert(xi.end(), o.xi.begin(), o.xi.end());
+  wall_particle.insert(wall_particle.end(), o.wall_particle.begin(), o.wall_particle.end());
+  wall_index.insert(wall_index.end(), o.wall_index.begin(), o.wall_index.end());
+  wall_xi.insert(wall_xi.end(), o.wall_xi.begin(), o.wall_xi.end());
+}
+
+void ContactHistory::keep_walls_below(std::int32_t n) {
+  std::size_t o = 0;
+  for (std::size_t e = 0; e < wall_count(); ++e)
+    if (wall_index[e] < n) {
+      wall_particle[o] = wall_particle[e];
+      wall_index[o] = wall_index[e];
+      wall_xi[o] = wall_xi[e];
+      ++o;
+    }
+  wall_particle.resize(o);
+  wall_index.resize(o);
+  wall_xi.resize(o);
+}
+
 namespace {
 
 // Counting sort of (key, partner, value) triples into per-key CSR, keeping input order.

@@ -19,6 +19,14 @@ struct ContactHistory {
   std::size_t pair_count() const { return a.size(); }
   std::size_t wall_count() const { return wall_particle.size(); }
   bool empty() const { return a.empty() && wall_particle.empty(); }
+
+  // The entries whose particles all have a new id (new_id[old] >= 0), keyed by it; the others go
+  // to `rest` (when given) with their old ids.
+  ContactHistory remapped(const std::vector<std::int32_t>& new_id,
+                          ContactHistory* rest = nullptr) const;
+  void append(const ContactHistory& other);
+  // Forgets the contacts with walls of index >= n.
+  void keep_walls_below(std::int32_t n);
 };
 
 // Constant-time-ish lookup of a ContactHistory: per id, its contacts (a few at most).

@@ -148,8 +148,7 @@ class PairScanner {
     const double d2 = lane(k, i, j, tag);
     const double rs = s_.radius[i] + s_.radius[j];
     const bool touch = d2 < rs * rs;
-    // A pair apart gets its history reset; a touching pair's zeros go to a scratch slot
-    // instead (a select of the address, not a branch, and no load of the history here).
+    // A pair apart gets its history reset (a select, not a branch).
     Vec3& h = nl_.history[k];
     h = {keep_if(h.x, touch), keep_if(h.y, touch), keep_if(h.z, touch)};
     advance(touch);
@@ -212,7 +211,6 @@ class PairScanner {
   Batch& b_;
   Flush& flush_;
   std::size_t lane_ = 0;
-  Vec3 scratch_;
 };
 
 // The same for particle–wall slots (R* = R_i, m* = m_i, the wall at rest).

@@ -56,12 +56,6 @@ Materials::Materials(std::vector<ParticleType> types, int wall_type, Mixing mixi
     }
 }
 
-int Materials::find(const std::string& name) const {
-  for (int i = 0; i < count(); ++i)
-    if (types_[static_cast<std::size_t>(i)].name == name) return i;
-  return -1;
-}
-
 double rayleigh_time(const ParticleType& t) {
   const double g = t.youngs_modulus / (2 * (1 + t.poisson_ratio));
   return std::numbers::pi * 0.5 * t.diameter * std::sqrt(t.density / g) /

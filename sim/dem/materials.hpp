@@ -47,8 +47,6 @@ class Materials {
   const ParticleType& type(int i) const { return types_[static_cast<std::size_t>(i)]; }
   const std::vector<ParticleType>& types() const { return types_; }
   int wall_type() const { return wall_type_; }
-  // Index of the named type, or -1.
-  int find(const std::string& name) const;
   const PairCoefficients& pair(int a, int b) const {
     return table_[static_cast<std::size_t>(a * count() + b)];
   }

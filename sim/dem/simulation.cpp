@@ -57,7 +57,7 @@ int Simulation::threads() const {
 }
 
 void Simulation::rebuild() {
-  const ContactHistory h = nl_.built_for(sys_) ? nl_.export_history(sys_) : pending_history_;
+  ContactHistory h = nl_.built_for(sys_) ? nl_.export_history(sys_) : std::move(pending_history_);
   search_->build(sys_, walls_, h, nl_, threads());
   pending_history_ = {};
 }

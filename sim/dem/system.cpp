@@ -29,21 +29,6 @@ void compact(std::vector<T>& a, const std::vector<char>& keep) {
 
 }  // namespace
 
-void System::clear() {
-  x.clear();
-  v.clear();
-  omega.clear();
-  f.clear();
-  torque.clear();
-  f_fluid.clear();
-  radius.clear();
-  mass.clear();
-  inv_mass.clear();
-  inv_inertia.clear();
-  type.clear();
-  id.clear();
-}
-
 void System::reserve(std::size_t n) {
   for (auto* a : {&x, &v, &omega, &f, &torque, &f_fluid}) a->reserve(n);
   for (auto* a : {&radius, &mass, &inv_mass, &inv_inertia}) a->reserve(n);

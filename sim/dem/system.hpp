@@ -24,7 +24,6 @@ struct System {
   std::vector<std::int32_t> id;
 
   std::size_t size() const { return x.size(); }
-  void clear();
   void reserve(std::size_t n);
   // Appends an at-rest particle of the given density; its id is its index.
   void add(Vec3 pos, double r, double density, std::int32_t type_index);

@@ -37,7 +37,7 @@ void copy_snapshot(const H5Reader& in, H5Writer& out, const std::string& g) {
     out.write<T>(g + "/contacts/fn", in.read<T>(g + "/contacts/fn"), in.dims(g + "/contacts/fn"),
                  "N");
   }
-  for (const char* a : {"time", "step", "container_displacement"})
+  for (const char* a : {"time", "step", "container_displacement", "container_velocity"})
     out.attribute(g, a, in.number_attribute(g, a));
 }
 
@@ -62,6 +62,8 @@ fs::path RunStore::segment_path(long k) const {
 
 void RunStore::check_fresh(const fs::path& output) {
   const fs::path dir = parts_dir(output);
+  // A run killed before its step-0 checkpoint left nothing to resume: start afresh.
+  if (fs::is_directory(dir) && !fs::exists(dir / kCheckpoint)) fs::remove_all(dir);
   if (fs::exists(dir))
     throw Error(dir.string(), "an interrupted run is here: continue it with `sim run --resume " +
                                   output.string() + "`, or delete the folder to start afresh");

@@ -100,9 +100,11 @@ RunReport run_scenario(const Scenario& sc, const RunOptions& opt) {
   prov.extra["scenario_overrides"] = sc.overrides_text();
   // Refuse to clobber an interrupted run before spending time on the packing.
   RunStore::check_fresh(opt.output);
-  const Packing packing = prepare_packing(sc, {opt.cache_dir, opt.quiet});
+  Packing packing = prepare_packing(sc, {opt.cache_dir, opt.quiet});
   RunStore store = RunStore::create(opt.output, sc, prov);
-  Simulation sim = make_simulation(sc, system_from_packing(packing, sc), packing.history);
+  // Moved, not copied: the packing's arrays would otherwise stay allocated for the whole run.
+  Simulation sim = make_simulation(sc, system_from_packing(std::move(packing.particles), sc),
+                                   std::move(packing.history));
   long snapshots = 0;
   try {
     ContactStats st;

@@ -99,6 +99,7 @@ void write_snapshot(H5Writer& w, long index, const Simulation& sim, const Contac
   w.attribute(g, "time", t);
   w.attribute(g, "step", static_cast<double>(sim.step_count()));
   w.attribute(g, "container_displacement", sim.settings().vibration.displacement(t));
+  w.attribute(g, "container_velocity", sim.settings().vibration.velocity(t));
 }
 
 RunReader::RunReader(const std::filesystem::path& path) : r_(path) {

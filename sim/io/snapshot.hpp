@@ -5,7 +5,8 @@
 //   /snapshots/<k:06d>/fn               (N) [N]     Σ |F_n| over the particle's contacts
 //   /snapshots/<k:06d>/contacts/pairs   (M, 2) int32 ids (b = −1 − wall index for walls)
 //   /snapshots/<k:06d>/contacts/fn      (M) [N]     normal force of each contact (optional)
-//   attributes: time [s], step, container_displacement [m] (δ(t); lab frame y = y + δ)
+//   attributes: time [s], step, container_displacement [m] (δ(t); lab frame y = y + δ),
+//   container_velocity [m/s] (δ̇(t); lab frame v_y = v_y + δ̇)
 // Arrays are in id order (row i is particle i in every snapshot); float32 unless
 // output.double_precision. The per-run constants are in /particles/{radius, type}.
 #include <string>

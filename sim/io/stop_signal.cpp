@@ -26,11 +26,5 @@ void install_stop_handlers() {
 int stop_requested() {
   return flag();
 }
-void request_stop(int sig) {
-  flag() = sig;
-}
-void clear_stop() {
-  flag() = 0;
-}
 
 }  // namespace gd::sim

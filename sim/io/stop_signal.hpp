@@ -10,8 +10,5 @@ namespace gd::sim {
 void install_stop_handlers();
 // The signal number that asked to stop, or 0.
 int stop_requested();
-// Test hook: behave as if `sig` had arrived.
-void request_stop(int sig);
-void clear_stop();
 
 }  // namespace gd::sim

@@ -91,23 +91,7 @@ void remove(System& s, ContactHistory& h, const std::vector<char>& keep) {
     if (keep[i]) new_id[static_cast<std::size_t>(s.id[i])] = next++;
   s.remove_if_not(keep);
   // remove_if_not numbers ids in the current order, as new_id does.
-  ContactHistory out;
-  for (std::size_t e = 0; e < h.pair_count(); ++e) {
-    const auto a = new_id[static_cast<std::size_t>(h.a[e])],
-               b = new_id[static_cast<std::size_t>(h.b[e])];
-    if (a < 0 || b < 0) continue;
-    out.a.push_back(a);
-    out.b.push_back(b);
-    out.xi.push_back(h.xi[e]);
-  }
-  for (std::size_t e = 0; e < h.wall_count(); ++e) {
-    const auto a = new_id[static_cast<std::size_t>(h.wall_particle[e])];
-    if (a < 0) continue;
-    out.wall_particle.push_back(a);
-    out.wall_index.push_back(h.wall_index[e]);
-    out.wall_xi.push_back(h.wall_xi[e]);
-  }
-  h = std::move(out);
+  h = h.remapped(new_id);
 }
 
 class Preparation {
@@ -281,22 +265,8 @@ class Preparation {
         sub.inv_inertia[k] = s_.inv_inertia[i];
       }
     // Histories among the members move into the sub-system; the others stay.
-    ContactHistory inside, outside;
-    for (std::size_t e = 0; e < history_.pair_count(); ++e) {
-      const auto a = sub_of_id[static_cast<std::size_t>(history_.a[e])];
-      const auto b = sub_of_id[static_cast<std::size_t>(history_.b[e])];
-      ContactHistory& h = a >= 0 && b >= 0 ? inside : outside;
-      h.a.push_back(a >= 0 && b >= 0 ? a : history_.a[e]);
-      h.b.push_back(a >= 0 && b >= 0 ? b : history_.b[e]);
-      h.xi.push_back(history_.xi[e]);
-    }
-    for (std::size_t e = 0; e < history_.wall_count(); ++e) {
-      const auto a = sub_of_id[static_cast<std::size_t>(history_.wall_particle[e])];
-      ContactHistory& h = a >= 0 ? inside : outside;
-      h.wall_particle.push_back(a >= 0 ? a : history_.wall_particle[e]);
-      h.wall_index.push_back(history_.wall_index[e]);
-      h.wall_xi.push_back(history_.wall_xi[e]);
-    }
+    ContactHistory outside;
+    ContactHistory inside = history_.remapped(sub_of_id, &outside);
     System full = std::move(s_);
     s_ = std::move(sub);
     history_ = std::move(inside);
@@ -308,19 +278,10 @@ class Preparation {
       full.v[i] = s_.v[k];
       full.omega[i] = s_.omega[k];
     }
-    for (std::size_t e = 0; e < history_.pair_count(); ++e) {
-      outside.a.push_back(
-          full.id[static_cast<std::size_t>(members[static_cast<std::size_t>(history_.a[e])])]);
-      outside.b.push_back(
-          full.id[static_cast<std::size_t>(members[static_cast<std::size_t>(history_.b[e])])]);
-      outside.xi.push_back(history_.xi[e]);
-    }
-    for (std::size_t e = 0; e < history_.wall_count(); ++e) {
-      outside.wall_particle.push_back(full.id[static_cast<std::size_t>(
-          members[static_cast<std::size_t>(history_.wall_particle[e])])]);
-      outside.wall_index.push_back(history_.wall_index[e]);
-      outside.wall_xi.push_back(history_.wall_xi[e]);
-    }
+    std::vector<std::int32_t> full_id(members.size());
+    for (std::size_t k = 0; k < members.size(); ++k)
+      full_id[k] = full.id[static_cast<std::size_t>(members[k])];
+    outside.append(history_.remapped(full_id));
     s_ = std::move(full);
     history_ = std::move(outside);
   }
@@ -350,18 +311,7 @@ class Preparation {
     history_ = sim.history();
     s_ = std::move(sim.system());
     // Forget the contacts with temporary walls (their indices mean other walls later).
-    ContactHistory& h = history_;
-    std::size_t o = 0;
-    for (std::size_t e = 0; e < h.wall_count(); ++e)
-      if (h.wall_index[e] < box_walls) {
-        h.wall_particle[o] = h.wall_particle[e];
-        h.wall_index[o] = h.wall_index[e];
-        h.wall_xi[o] = h.wall_xi[e];
-        ++o;
-      }
-    h.wall_particle.resize(o);
-    h.wall_index.resize(o);
-    h.wall_xi.resize(o);
+    history_.keep_walls_below(box_walls);
   }
 
   const Scenario& sc_;
@@ -477,8 +427,7 @@ Packing read_packing(const std::filesystem::path& path, const Scenario& sc) {
   return p;
 }
 
-System system_from_packing(const Packing& p, const Scenario& sc) {
-  System s = p.particles;
+System system_from_packing(System s, const Scenario& sc) {
   for (std::size_t i = 0; i < s.size(); ++i)
     s.set_mass_from_density(i, sc.types[static_cast<std::size_t>(s.type[i])].density);
   return s;

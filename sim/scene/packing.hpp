@@ -54,6 +54,6 @@ void write_packing(const std::filesystem::path& path, const Packing& p, const Sc
 Packing read_packing(const std::filesystem::path& path, const Scenario& sc);
 
 // The per-run System from a packing (masses from the scenario's densities).
-System system_from_packing(const Packing& p, const Scenario& sc);
+System system_from_packing(System particles, const Scenario& sc);
 
 }  // namespace gd::sim

@@ -89,24 +89,43 @@ void check_explicit_overlaps(const TomlReader& r, const Scenario& sc) {
   }
 }
 
+// dt against the Rayleigh time of every type that particles of the run have (a type declared
+// but not used does not limit it; a packing file may hold any type).
+void check_time_step(const TomlReader& r, const Scenario& sc) {
+  std::vector<char> used(sc.types.size(), 0);
+  const PackingSpec& pk = sc.packing;
+  if (pk.method == PackingMethod::File) std::fill(used.begin(), used.end(), 1);
+  if (pk.method == PackingMethod::Pour || pk.method == PackingMethod::Lattice)
+    used[static_cast<std::size_t>(pk.bulk_type)] = 1;
+  if (sc.droplet.enabled) used[static_cast<std::size_t>(sc.droplet.type)] = 1;
+  for (const auto& q : sc.particles) used[static_cast<std::size_t>(q.type)] = 1;
+  for (std::size_t i = 0; i < sc.types.size(); ++i) {
+    if (!used[i]) continue;
+    const ParticleType& t = sc.types[i];
+    const double tr = rayleigh_time(t);
+    if (sc.dt > sc.rayleigh_fraction * tr)
+      r.fail("run.dt", fmt(sc.dt) + " s exceeds " + fmt(sc.rayleigh_fraction) +
+                           " x the Rayleigh time of type '" + t.name + "' (" + fmt(tr) +
+                           " s): use at most " + fmt(sc.rayleigh_fraction * tr) + " s");
+  }
+}
+
 Scenario read(TomlReader& r, const std::string& name, std::string text) {
   Scenario sc;
   sc.file = name;
   sc.text = std::move(text);
 
-  // Types: TABLE I unless the scenario declares its own; a declared 'bulk' or 'droplet' starts
-  // from TABLE I's values, so a scenario may change just one property.
-  const auto defaults = table_one();
-  const auto names = r.table_keys("types");
-  if (names.empty()) {
-    sc.types = defaults;
-  } else {
-    for (const auto& n : names) {
-      ParticleType base{};
-      for (const auto& d : defaults)
-        if (d.name == n) base = d;
-      sc.types.push_back(read_type(r, n, base));
-    }
+  // Types: TABLE I's 'bulk' and 'droplet' are always there, so a scenario (or a --set) may change
+  // just one property of one of them without losing the other; any other declared type is added
+  // and must give its properties.
+  sc.types = table_one();
+  for (const auto& n : r.table_keys("types")) {
+    const auto it = std::find_if(sc.types.begin(), sc.types.end(),
+                                 [&](const ParticleType& t) { return t.name == n; });
+    if (it != sc.types.end())
+      *it = read_type(r, n, *it);
+    else
+      sc.types.push_back(read_type(r, n, ParticleType{}));
   }
 
   sc.box.width = r.number("box.width", sc.box.width);
@@ -132,7 +151,7 @@ Scenario read(TomlReader& r, const std::string& name, std::string text) {
   else
     r.fail("contact.mixing", "expected \"min\" or \"mean\", got \"" + mixing + "\"");
   sc.wall_type =
-      type_index(r, sc.types, "contact.wall_type", r.string("contact.wall_type", sc.types[0].name));
+      type_index(r, sc.types, "contact.wall_type", r.string("contact.wall_type", "bulk"));
   for (const auto& a : r.table_keys("contact.pair")) {
     for (const auto& b : r.table_keys("contact.pair." + a)) {
       const std::string p = "contact.pair." + a + "." + b;
@@ -158,13 +177,6 @@ Scenario read(TomlReader& r, const std::string& name, std::string text) {
   // Time.
   sc.dt = r.number("run.dt", sc.dt);
   if (!(sc.dt > 0)) r.fail("run.dt", "must be > 0");
-  for (const auto& t : sc.types) {
-    const double tr = rayleigh_time(t);
-    if (sc.dt > sc.rayleigh_fraction * tr)
-      r.fail("run.dt", fmt(sc.dt) + " s exceeds " + fmt(sc.rayleigh_fraction) +
-                           " x the Rayleigh time of type '" + t.name + "' (" + fmt(tr) +
-                           " s): use at most " + fmt(sc.rayleigh_fraction * tr) + " s");
-  }
   sc.duration = r.number("run.duration", sc.duration);
   if (!(sc.duration >= 0)) r.fail("run.duration", "must be >= 0");
   sc.steps = static_cast<long>(std::llround(sc.duration / sc.dt));
@@ -204,7 +216,7 @@ Scenario read(TomlReader& r, const std::string& name, std::string text) {
     r.fail("packing.height",
            fmt(pk.height) + " m is above the box height " + fmt(sc.box.height) + " m");
   pk.bulk_type =
-      type_index(r, sc.types, "packing.bulk_type", r.string("packing.bulk_type", sc.types[0].name));
+      type_index(r, sc.types, "packing.bulk_type", r.string("packing.bulk_type", "bulk"));
   pk.cache = r.boolean("packing.cache", pk.cache);
   pk.cache_dir = r.string("packing.cache_dir", "");
   pk.settle_speed = r.number("packing.settle_speed", pk.settle_speed);
@@ -236,9 +248,7 @@ Scenario read(TomlReader& r, const std::string& name, std::string text) {
   // Droplet (cut out of the packing, II.B.2).
   DropletSpec& dr = sc.droplet;
   dr.enabled = r.boolean("droplet.enabled", pk.method == PackingMethod::Pour);
-  const std::string dtype =
-      r.string("droplet.type", sc.types.size() > 1 ? sc.types[1].name : sc.types[0].name);
-  dr.type = type_index(r, sc.types, "droplet.type", dtype);
+  dr.type = type_index(r, sc.types, "droplet.type", r.string("droplet.type", "droplet"));
   dr.size = r.number("droplet.size", dr.size);
   dr.depth = r.number("droplet.depth", dr.depth);
   dr.center_x = r.number("droplet.center_x", 0.5 * sc.box.width);
@@ -272,7 +282,7 @@ Scenario read(TomlReader& r, const std::string& name, std::string text) {
     const std::string p = "particles[" + std::to_string(i) + "]";
     r.array_table("particles", i);
     ExplicitParticle q;
-    q.type = type_index(r, sc.types, p + ".type", r.string(p + ".type", sc.types[0].name));
+    q.type = type_index(r, sc.types, p + ".type", r.string(p + ".type", "bulk"));
     q.diameter = r.number(p + ".diameter", sc.types[static_cast<std::size_t>(q.type)].diameter);
     if (!(q.diameter > 0)) r.fail(p + ".diameter", "must be > 0 (got " + fmt(q.diameter) + " m)");
     const auto pos = r.vector3(p + ".position");
@@ -291,6 +301,7 @@ Scenario read(TomlReader& r, const std::string& name, std::string text) {
     sc.particles.push_back(q);
   }
   check_explicit_overlaps(r, sc);
+  check_time_step(r, sc);
 
   r.reject_unknown();
   return sc;

@@ -24,6 +24,20 @@ std::vector<std::string> split(const std::string& key) {
   return parts;
 }
 
+// A key without its array indices: "particles[3].x" -> "particles[].x".
+std::string generic_key(const std::string& key) {
+  std::string g;
+  for (char c : key) {
+    if (c == ']') {
+      while (!g.empty() && g.back() != '[') g.pop_back();
+      g += ']';
+    } else {
+      g += c;
+    }
+  }
+  return g;
+}
+
 std::size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
@@ -66,15 +80,7 @@ void TomlReader::fail(const std::string& key, const std::string& reason) const {
 
 const toml::node* TomlReader::find(const std::string& key) {
   // Known keys, without array indices: "particles[3].x" is known as "particles[].x".
-  std::string generic;
-  for (char c : key) {
-    if (c == ']' && !generic.empty()) {
-      while (!generic.empty() && generic.back() != '[') generic.pop_back();
-      generic += ']';
-    } else {
-      generic += c;
-    }
-  }
+  const std::string generic = generic_key(key);
   std::string prefix;
   for (const std::string& part : split(generic)) {
     prefix = prefix.empty() ? part : prefix + "." + part;
@@ -211,15 +217,7 @@ void TomlReader::check_node(const toml::node& n, const std::string& path) const 
   // A known table whose keys are all unknown is reported by its keys, not as a whole.
   if (!path.empty() && !used_.count(path) && !(container && known_.count(path))) {
     // Suggest the closest known sibling key.
-    std::string generic;
-    for (char c : path) {
-      if (c == ']') {
-        while (!generic.empty() && generic.back() != '[') generic.pop_back();
-        generic += ']';
-      } else {
-        generic += c;
-      }
-    }
+    const std::string generic = generic_key(path);
     const auto dot = generic.rfind('.');
     const std::string parent = dot == std::string::npos ? "" : generic.substr(0, dot);
     const std::string leaf = dot == std::string::npos ? generic : generic.substr(dot + 1);

@@ -77,6 +77,28 @@ TEST(Scenario, OverridesFromTheCommandLine) {
   EXPECT_NE(error_of("", {"nonsense"}).find("expected key=value"), std::string::npos);
 }
 
+TEST(Scenario, DeclaringOneTypeKeepsTheOther) {
+  // Changing one property of the bulk must not drop TABLE I's droplet type.
+  const Scenario sc = parse_scenario("", "s.toml", {"types.bulk.friction=0"});
+  ASSERT_EQ(sc.types.size(), 2u);
+  EXPECT_DOUBLE_EQ(sc.types[0].friction, 0);
+  EXPECT_EQ(sc.types[1].name, "droplet");
+  EXPECT_DOUBLE_EQ(sc.types[1].density, 6000);
+  EXPECT_EQ(sc.types[static_cast<std::size_t>(sc.droplet.type)].name, "droplet");
+  // A new type is added; the bulk, the walls and the droplet stay what their names say.
+  const Scenario more = parse_scenario(
+      "[types.sand]\ndiameter = 2e-3\ndensity = 2600\nyoungs_modulus = 5e6\npoisson_ratio = 0.2\n"
+      "restitution = 0.8\nfriction = 0.5\n",
+      "s.toml");
+  ASSERT_EQ(more.types.size(), 3u);
+  EXPECT_EQ(more.types[static_cast<std::size_t>(more.packing.bulk_type)].name, "bulk");
+  EXPECT_EQ(more.types[static_cast<std::size_t>(more.wall_type)].name, "bulk");
+  EXPECT_EQ(more.types[static_cast<std::size_t>(more.droplet.type)].name, "droplet");
+  // A new type gives its properties.
+  EXPECT_NE(error_of("[types.sand]\ndensity = 2600\n").find("s.toml: types.sand.diameter: must"),
+            std::string::npos);
+}
+
 TEST(Scenario, UnknownKeyIsNamedWithASuggestion) {
   const std::string e = error_of("[types.bulk]\ndiamter = 0.0017\n");
   EXPECT_NE(e.find("s.toml: types.bulk.diamter: unknown key (did you mean 'diameter'?)"),
@@ -117,6 +139,14 @@ TEST(Scenario, TimeStepAboveTheRayleighBoundIsRejected) {
   EXPECT_NE(e.find("s.toml: run.dt: "), std::string::npos) << e;
   EXPECT_NE(e.find("Rayleigh time"), std::string::npos) << e;
   EXPECT_EQ(error_of("[run]\ndt = 2e-5\n"), "");  // 0.2 x 1.02e-4 s
+  // Only the types the run's particles have limit dt: a bed of big stiff-enough spheres alone.
+  const std::string big =
+      "[run]\ndt = 4e-5\n[types.big]\ndiameter = 8e-3\ndensity = 2500\nyoungs_modulus = 5e6\n"
+      "poisson_ratio = 0.2\nrestitution = 0.9\nfriction = 0.5\n[droplet]\nenabled = false\n"
+      "[packing]\nbulk_type = \"big\"\n";
+  EXPECT_EQ(error_of(big), "");
+  EXPECT_NE(error_of(big + "[contact]\nrayleigh_fraction = 0.05\n").find("type 'big'"),
+            std::string::npos);
 }
 
 TEST(Scenario, OverlappingInitialParticlesAreRejected) {

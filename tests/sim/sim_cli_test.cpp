@@ -103,7 +103,8 @@ TEST(SimCli, BadScenarioNamesTheKeyAndLeavesNothing) {
       << r.err;
   EXPECT_EQ(gd::test::list_files(tmp.path()), std::vector<std::string>{"s.toml"});
   write_scenario(tmp / "t.toml");
-  const auto c = gd::test::run(run_cmd("check " + (tmp / "t.toml").string() + " --set run.dt=1e-4"));
+  const auto c =
+      gd::test::run(run_cmd("check " + (tmp / "t.toml").string() + " --set run.dt=1e-4"));
   EXPECT_EQ(c.exit_code, 1);
   EXPECT_NE(c.err.find("run.dt:"), std::string::npos);
 }
@@ -121,6 +122,8 @@ TEST(SimCli, RunWritesSnapshotsXdmfAndProvenance) {
                 .exit_code,
             1);
   write_scenario(tmp / "s.toml");
+  // What a run killed before its step-0 checkpoint leaves: nothing to resume, so not in the way.
+  fs::create_directory(tmp / "run.h5.parts");
   const auto r = gd::test::run(run_cmd("run " + (tmp / "s.toml").string() + " -q -o " +
                                        (tmp / "run.h5").string() +
                                        " --set output.contacts=true --set run.duration=0.05"
@@ -143,6 +146,7 @@ TEST(SimCli, RunWritesSnapshotsXdmfAndProvenance) {
   EXPECT_NE(run.h5().string_attribute("/", gd::kAttrCommand).find("run.duration=0.05"),
             std::string::npos);
   EXPECT_EQ(run.h5().string_attribute("snapshots/000001/x", "units"), "m");
+  EXPECT_EQ(run.h5().number_attribute("snapshots/000005", "container_velocity"), 0.0);
   // Contacts with their normal forces; particle–wall contacts name the wall as −1 − index.
   const auto pairs = run.h5().read<std::int32_t>("snapshots/000005/contacts/pairs");
   const auto fn = run.h5().read<float>("snapshots/000005/contacts/fn");
