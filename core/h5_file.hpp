@@ -41,6 +41,8 @@ class H5Appender {
   std::string where_;
 };
 
+class H5Reader;
+
 class H5Writer {
  public:
   H5Writer(const std::filesystem::path& path, const Provenance& provenance);
@@ -58,6 +60,10 @@ class H5Writer {
   }
   template <class T>
   H5Appender appender(const std::string& name, const H5Dims& row_dims, const std::string& units);
+
+  // Copies an object of another file (a dataset, or a group with everything below it), with its
+  // attributes, to the same name here; the stored (compressed) chunks are copied as they are.
+  void copy(const H5Reader& from, const std::string& name);
 
   // Attributes on an existing object ("/" = root).
   void attribute(const std::string& object, const std::string& name, const std::string& value);
@@ -89,6 +95,7 @@ class H5Reader {
   bool has_attribute(const std::string& object, const std::string& name) const;
 
  private:
+  friend class H5Writer;  // copy()
   void read_raw(const std::string& name, void* out, std::size_t n, int type_tag) const;
   std::filesystem::path path_;
   std::unique_ptr<H5::H5File> file_;

@@ -21,26 +21,6 @@ Provenance part_provenance(const Provenance& p) {
   return q;
 }
 
-// Copies one snapshot group from a segment into the final file.
-template <class T>
-void copy_snapshot(const H5Reader& in, H5Writer& out, const std::string& g) {
-  for (const char* name : {"x", "v", "omega"}) {
-    const std::string ds = g + "/" + name;
-    out.write<T>(ds, in.read<T>(ds), in.dims(ds), in.string_attribute(ds, "units"));
-  }
-  out.write<std::int32_t>(g + "/coordination", in.read<std::int32_t>(g + "/coordination"),
-                          in.dims(g + "/coordination"), "1");
-  out.write<T>(g + "/fn", in.read<T>(g + "/fn"), in.dims(g + "/fn"), "N");
-  if (in.has(g + "/contacts/pairs")) {
-    out.write<std::int32_t>(g + "/contacts/pairs", in.read<std::int32_t>(g + "/contacts/pairs"),
-                            in.dims(g + "/contacts/pairs"), "1");
-    out.write<T>(g + "/contacts/fn", in.read<T>(g + "/contacts/fn"), in.dims(g + "/contacts/fn"),
-                 "N");
-  }
-  for (const char* a : {"time", "step", "container_displacement", "container_velocity"})
-    out.attribute(g, a, in.number_attribute(g, a));
-}
-
 }  // namespace
 
 RunStore::RunStore(fs::path output, Provenance prov)
@@ -180,10 +160,8 @@ void RunStore::finish(const Simulation& sim, long snapshots, const SnapshotOptio
     const auto count = static_cast<long>(in.number_attribute("/", "snapshots"));
     for (long s = first; s < first + count; ++s) {
       const std::string g = snapshot_group(s);
-      if (opt.double_precision)
-        copy_snapshot<double>(in, out, g);
-      else
-        copy_snapshot<float>(in, out, g);
+      // As stored: no decompression and recompression of every array at the end of a run.
+      out.copy(in, g);
       times.push_back(in.number_attribute(g, "time"));
       steps.push_back(static_cast<std::int64_t>(in.number_attribute(g, "step")));
       index.push_back({s, times.back()});

@@ -89,6 +89,32 @@ TEST(H5File, LargeDatasetsAreCompressedAndExact) {
   EXPECT_EQ(gd::H5Reader(tmp / "b.h5").read<std::int32_t>("big"), big);
 }
 
+TEST(H5File, CopyTakesAGroupWithItsAttributesAndData) {
+  TempDir tmp;
+  std::vector<float> big(50000);
+  for (std::size_t i = 0; i < big.size(); ++i) big[i] = 0.5f * static_cast<float>(i % 101);
+  {
+    gd::H5Writer w(tmp / "a.h5", prov());
+    w.write("snap/000001/x", big, "m");
+    w.write("snap/000001/n", std::vector<std::int32_t>{3, 4}, "1");
+    w.attribute("snap/000001", "time", 0.25);
+    w.commit();
+  }
+  const gd::H5Reader a(tmp / "a.h5");
+  {
+    gd::H5Writer w(tmp / "b.h5", prov());
+    w.copy(a, "snap/000001");  // the parent group is created
+    EXPECT_THROW(w.copy(a, "snap/000002"), gd::Error);
+    w.commit();
+  }
+  const gd::H5Reader b(tmp / "b.h5");
+  EXPECT_EQ(b.read<float>("snap/000001/x"), big);
+  EXPECT_EQ(b.string_attribute("snap/000001/x", "units"), "m");
+  EXPECT_EQ(b.read<std::int32_t>("snap/000001/n"), (std::vector<std::int32_t>{3, 4}));
+  EXPECT_DOUBLE_EQ(b.number_attribute("snap/000001", "time"), 0.25);
+  EXPECT_LT(fs::file_size(tmp / "b.h5"), big.size() * 4 / 2);  // still compressed
+}
+
 TEST(H5File, UncommittedWriterLeavesNothing) {
   TempDir tmp;
   {
