@@ -228,8 +228,8 @@ void H5Writer::copy(const H5Reader& from, const std::string& name) {
   if (!from.has(name)) throw Error(from.path_.string() + ": " + name, "no such object to copy");
   const hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
   H5Pset_create_intermediate_group(lcpl, 1);
-  const herr_t rc = H5Ocopy(from.file_->getId(), name.c_str(), file_->getId(), name.c_str(),
-                            H5P_DEFAULT, lcpl);
+  const herr_t rc =
+      H5Ocopy(from.file_->getId(), name.c_str(), file_->getId(), name.c_str(), H5P_DEFAULT, lcpl);
   H5Pclose(lcpl);
   if (rc < 0) throw Error(where, "HDF5: copying from " + from.path_.string() + " failed");
 }

@@ -10,8 +10,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/frame_source.hpp"
-#include "tests/support/test_support.hpp"
 #include "data_samples/synthetic_droplet.hpp"
+#include "tests/support/test_support.hpp"
 #include "tracking/light_particles.hpp"
 
 namespace {

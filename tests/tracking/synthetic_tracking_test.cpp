@@ -6,8 +6,8 @@
 
 #include <opencv2/core.hpp>
 
-#include "tests/support/test_support.hpp"
 #include "data_samples/synthetic_droplet.hpp"
+#include "tests/support/test_support.hpp"
 #include "tracking/track_report.hpp"
 #include "tracking/tracker.hpp"
 

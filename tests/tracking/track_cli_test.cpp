@@ -9,8 +9,8 @@
 
 #include "core/h5_file.hpp"
 #include "core/json_writer.hpp"
-#include "tests/support/test_support.hpp"
 #include "data_samples/synthetic_droplet.hpp"
+#include "tests/support/test_support.hpp"
 
 namespace {
 
