@@ -41,6 +41,8 @@ fs::path RunStore::segment_path(long k) const {
 }
 
 void RunStore::check_fresh(const fs::path& output) {
+  if (!output.parent_path().empty() && !fs::is_directory(output.parent_path()))
+    throw Error(output.string(), "no such folder: " + output.parent_path().string());
   const fs::path dir = parts_dir(output);
   // A run killed before its step-0 checkpoint left nothing to resume: start afresh.
   if (fs::is_directory(dir) && !fs::exists(dir / kCheckpoint)) fs::remove_all(dir);
@@ -52,8 +54,6 @@ void RunStore::check_fresh(const fs::path& output) {
 RunStore RunStore::create(const fs::path& output, const Scenario& sc, const Provenance& prov) {
   check_fresh(output);
   RunStore s(output, prov);
-  if (!output.parent_path().empty() && !fs::is_directory(output.parent_path()))
-    throw Error(output.string(), "no such folder: " + output.parent_path().string());
   fs::create_directory(s.dir_);
   s.info_.scenario = sc.text;
   s.info_.overrides = sc.overrides_text();
