@@ -104,8 +104,8 @@ TEST(SimCli, BadScenarioNamesTheKeyAndLeavesNothing) {
   EXPECT_EQ(gd::test::list_files(tmp.path()), std::vector<std::string>{"s.toml"});
   write_scenario(tmp / "t.toml");
   // A missing output folder is named before any time goes into the packing.
-  const auto f = gd::test::run(run_cmd("run " + (tmp / "t.toml").string() + " -q -o " +
-                                       (tmp / "no" / "run.h5").string()));
+  const auto f = gd::test::run(
+      run_cmd("run " + (tmp / "t.toml").string() + " -q -o " + (tmp / "no" / "run.h5").string()));
   EXPECT_EQ(f.exit_code, 1);
   EXPECT_NE(f.err.find("no such folder"), std::string::npos) << f.err;
   EXPECT_EQ(gd::test::list_files(tmp.path()), (std::vector<std::string>{"s.toml", "t.toml"}));
