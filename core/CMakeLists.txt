@@ -1,6 +1,7 @@
 # The frame base classes, shared by gd_core and the video plugin (each holds its own copy;
 # the plugin is loaded RTLD_LOCAL).
-add_library(gd_frames_base STATIC atomic_path.cpp error.cpp frame_source_base.cpp)
+add_library(gd_frames_base STATIC atomic_path.cpp checked_file.cpp error.cpp frame_source_base.cpp
+  io_error.cpp output_lock.cpp output_set.cpp)
 set_target_properties(gd_frames_base PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(gd_frames_base PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gd_frames_base PUBLIC gd_warnings opencv_core opencv_imgproc)
@@ -16,7 +17,7 @@ add_dependencies(gd_video_runtime gd_video)
 
 add_library(gd_core
   calibration.cpp cli.cpp csv_writer.cpp frame_sink.cpp frame_source.cpp gnuplot.cpp h5_file.cpp
-  image_list_source.cpp json_writer.cpp progress.cpp provenance.cpp synthetic_particles.cpp
+  image_list_source.cpp interrupt.cpp json_writer.cpp progress.cpp provenance.cpp suggest.cpp synthetic_particles.cpp
   tiff_stack_source.cpp video_backend.cpp ${GD_VERSION_CPP})
 add_dependencies(gd_core gd_version_gen)
 target_include_directories(gd_core PUBLIC ${PROJECT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})

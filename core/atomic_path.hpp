@@ -1,18 +1,33 @@
 #pragma once
-// No partial outputs (DESIGN.md, Conventions): work goes to a `.partial` name and is renamed
-// to the final name only when complete, so an interrupted or failed run never leaves a file
-// under the final name. Unwinding without commit() removes the partial.
+// No partial outputs, and nothing lost (docs/architecture.md, Safety of your data):
+// - work goes to a partial beside the target whose name is unique to this run
+//   (`name.partial-XXXXXX`, made with O_EXCL / mkdtemp), renamed to the final name only when
+//   complete; unwinding without commit() removes it;
+// - the target is locked (flock on `.name.lock`) from the start of the work to its commit, so a
+//   second process writing the same output fails at once instead of silently replacing the
+//   first one's result;
+// - an existing target is checked before any work: a folder output may replace only an empty
+//   folder or an earlier output of the same tool (marked by a `.granudrop-output` file); the
+//   current folder, one above it and the home folder are refused; a file output never replaces
+//   a folder. The old target is moved aside and removed only after the new one is in place.
+// Outputs of one run that must land together are enlisted in an OutputSet.
 #include <filesystem>
+#include <memory>
+#include <string>
 
 namespace gd {
+
+class OutputSet;
+class OutputLock;
 
 class AtomicPath {
  public:
   enum class Kind { File, Directory };
-  // `keep_extension`: the partial is `stem.partial.ext` instead of `name.partial`, for writers
-  // that pick the container format from the extension (video).
+  // `keep_extension`: the partial is `stem.partial-XXXXXX.ext` instead of `name.partial-XXXXXX`,
+  // for writers that pick the container format from the extension (video, TIFF, PNG).
+  // `set`: commit() hands the finished partial to the set, which renames all its outputs at once.
   explicit AtomicPath(std::filesystem::path final_path, Kind kind = Kind::File,
-                      bool keep_extension = false);
+                      bool keep_extension = false, OutputSet* set = nullptr);
   AtomicPath(const AtomicPath&) = delete;
   AtomicPath& operator=(const AtomicPath&) = delete;
   AtomicPath(AtomicPath&& other) noexcept;
@@ -23,7 +38,8 @@ class AtomicPath {
   const std::filesystem::path& final_path() const { return final_; }
   bool committed() const { return committed_; }
 
-  // Renames the partial to the final name (a directory replaces an existing one).
+  // The partial is complete: renames it to the final name (replacing an earlier output), or,
+  // when enlisted in a set, leaves that to OutputSet::commit().
   void commit();
   // Removes the partial now (also done by the destructor when not committed).
   void discard() noexcept;
@@ -32,8 +48,18 @@ class AtomicPath {
   std::filesystem::path final_;
   std::filesystem::path partial_;
   Kind kind_;
+  OutputSet* set_ = nullptr;
+  std::unique_ptr<OutputLock> lock_;
   bool committed_ = false;
   bool active_ = true;
 };
+
+// The file that marks a folder as a granudrop output; it holds the tool's name.
+inline constexpr const char* kOutputMarker = ".granudrop-output";
+
+// Throws an Error naming `target` when it may not be written as an output of `tool` (see the
+// rules above); does nothing when it may.
+void check_output_target(const std::filesystem::path& target, AtomicPath::Kind kind,
+                         const std::string& tool);
 
 }  // namespace gd

@@ -8,7 +8,9 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "core/cli.hpp"
 #include "core/error.hpp"
+#include "core/suggest.hpp"
 
 namespace gd {
 
@@ -91,10 +93,12 @@ Calibration Calibration::from_toml(const std::string& path) {
     };
     if (k == "mm_per_px" || k == "scale") {
       c.mm_per_px = number();
-      if (c.mm_per_px <= 0) throw Error::at_key(path, k, "must be > 0");
+      if (!(c.mm_per_px > 0) || !std::isfinite(c.mm_per_px))
+        throw Error::at_key(path, k, "must be a finite number > 0");
     } else if (k == "fps") {
       c.fps = number();
-      if (c.fps <= 0) throw Error::at_key(path, k, "must be > 0");
+      if (!(c.fps > 0) || !std::isfinite(c.fps))
+        throw Error::at_key(path, k, "must be a finite number > 0");
     } else if (k == "origin_px") {
       const auto* arr = node.as_array();
       if (!arr || arr->size() != 2 || !arr->get(0)->value<double>() ||
@@ -107,7 +111,9 @@ Calibration Calibration::from_toml(const std::string& path) {
         throw Error::at_key(path, k, "must be \"up\" or \"down\"");
       c.y_up = *v == "up";
     } else {
-      throw Error::at_key(path, k, "unknown key");
+      throw Error::at_key(path, k,
+                          "unknown key" + did_you_mean(k, {"mm_per_px", "scale", "fps", "origin_px",
+                                                           "y_direction"}));
     }
   }
   c.validate(path);
@@ -116,10 +122,10 @@ Calibration Calibration::from_toml(const std::string& path) {
 
 void CalibrationOptions::add_to(CLI::App& app) {
   app.add_option("--scale", scale_, "calibration: millimetres per pixel")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number())
       ->group("Calibration");
   app.add_option("--fps", fps_, "calibration: frames per second")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number())
       ->group("Calibration");
   app.add_option("--origin-px", origin_, "calibration: image pixel 'x,y' that becomes (0,0) mm")
       ->group("Calibration");

@@ -1,8 +1,18 @@
 #include "core/cli.hpp"
 
+#include <cmath>
+#include <filesystem>
 #include <iostream>
+#include <sstream>
+
+#include <tiffio.h>
+#include <toml++/toml.h>
+#include <opencv2/core.hpp>
+#include <opencv2/core/utils/logger.hpp>
 
 #include "core/error.hpp"
+#include "core/interrupt.hpp"
+#include "core/suggest.hpp"
 #include "core/version.hpp"
 
 namespace gd {
@@ -16,8 +26,109 @@ void add_common_options(CLI::App& app, CommonOptions& common, const std::string&
   if (!example.empty()) app.footer("Example:\n  " + example);
 }
 
+namespace {
+
+std::vector<std::string> option_keys(const CLI::App& app) {
+  std::vector<std::string> keys;
+  for (const CLI::Option* o : app.get_options()) {
+    for (const auto& n : o->get_lnames()) keys.push_back(n);
+    if (!o->get_name(true, false).empty() && o->get_lnames().empty())
+      keys.push_back(o->get_name(true, false));
+  }
+  return keys;
+}
+
+void check_table(const CLI::App& app, const toml::table& t, const std::string& file,
+                 const std::string& prefix) {
+  const auto keys = option_keys(app);
+  for (const auto& [k, node] : t) {
+    std::string key(k.str());
+    if (const auto* sub = node.as_table()) {
+      const CLI::App* sc = nullptr;
+      for (const CLI::App* c : app.get_subcommands({}))
+        if (c->get_name() == key) sc = c;
+      if (!sc) throw UsageError(file + ": [" + prefix + key + "]: unknown section");
+      check_table(*sc, *sub, file, prefix + key + ".");
+      continue;
+    }
+    std::string norm = key;
+    for (auto& c : norm)
+      if (c == '_') c = '-';
+    const bool known = std::find(keys.begin(), keys.end(), key) != keys.end() ||
+                       std::find(keys.begin(), keys.end(), norm) != keys.end();
+    if (!known)
+      throw UsageError(file + ": " + prefix + key + ": unknown option" + did_you_mean(norm, keys));
+  }
+}
+
+// The value of --config in argv, or empty.
+std::string config_argument(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--") break;
+    if (a == "--config" && i + 1 < argc) return argv[i + 1];
+    if (a.rfind("--config=", 0) == 0) return a.substr(9);
+  }
+  return {};
+}
+
+CLI::Validator number_check(const std::string& name, bool (*ok)(double), const std::string& rule) {
+  return CLI::Validator(
+      [ok, rule](std::string& text) {
+        double v = 0;
+        std::size_t used = 0;
+        try {
+          v = std::stod(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used == 0 || used != text.size()) return "must be a number, got '" + text + "'";
+        if (!std::isfinite(v) || !ok(v)) return "must be " + rule + ", got " + text;
+        return std::string();
+      },
+      name);
+}
+
+}  // namespace
+
+void check_config_file(const CLI::App& app, const std::string& file) {
+  toml::table root;
+  try {
+    root = toml::parse_file(file);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream what;
+    what << file << ": line " << e.source().begin.line << ": " << e.description();
+    throw UsageError(what.str());
+  }
+  check_table(app, root, file, "");
+}
+
+CLI::Validator positive_number() {
+  return number_check(
+      "> 0", [](double v) { return v > 0; }, "a finite number > 0");
+}
+CLI::Validator non_negative_number() {
+  return number_check(
+      ">= 0", [](double v) { return v >= 0; }, "a finite number >= 0");
+}
+CLI::Validator finite_number() {
+  return number_check(
+      "finite", [](double) { return true; }, "a finite number");
+}
+
 int run_cli(const std::string& tool, CLI::App& app, int argc, char** argv,
             const std::function<void()>& body) {
+  try {
+    if (const std::string cfg = config_argument(argc, argv); !cfg.empty()) {
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(cfg, ec))
+        throw UsageError(cfg + ": --config: no such file");
+      check_config_file(app, cfg);
+    }
+  } catch (const UsageError& e) {
+    std::cerr << tool << ": error: " << e.what() << "\n";
+    return kExitUsage;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
@@ -27,9 +138,29 @@ int run_cli(const std::string& tool, CLI::App& app, int argc, char** argv,
               << "Run with --help for more information.\n";
     return kExitUsage;
   }
+  install_interrupt_handlers();
+  // Library chatter (OpenCV's log) would come before the tool's own one-line error.
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+  TIFFSetWarningHandler(nullptr);  // libtiff's messages too: the failure is reported once, by us
+  TIFFSetErrorHandler(nullptr);
   try {
     body();
     return kExitOk;
+  } catch (const std::bad_alloc&) {
+    std::cerr << tool
+              << ": error: out of memory (the input or the settings need more memory "
+                 "than this machine has)\n";
+    return kExitRuntime;
+  } catch (const cv::Exception& e) {
+    if (e.code == cv::Error::StsNoMem) {
+      std::cerr << tool << ": error: out of memory (OpenCV could not allocate an image)\n";
+    } else {
+      std::cerr << tool << ": error: OpenCV: " << e.err << "\n";
+    }
+    return kExitRuntime;
+  } catch (const Interrupted& e) {
+    std::cerr << tool << ": " << e.what() << "\n";
+    return 128 + e.signal();
   } catch (const UsageError& e) {
     std::cerr << tool << ": error: " << e.what() << "\n";
     return kExitUsage;

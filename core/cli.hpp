@@ -23,6 +23,17 @@ void add_common_options(CLI::App& app, CommonOptions& common, const std::string&
 int run_cli(const std::string& tool, CLI::App& app, int argc, char** argv,
             const std::function<void()>& body);
 
+// Checks a --config TOML file against the options of `app` (and of its subcommands, as
+// [subcommand] tables) before CLI11 reads it: a syntax error or an unknown key is a usage
+// error naming the file and the key, with the closest option suggested. CLI11 would ignore both.
+void check_config_file(const CLI::App& app, const std::string& file);
+
+// Validators whose messages read well ("must be > 0, got -1"; no DBL_MAX in 309 digits) and
+// that refuse nan and inf, for every numeric flag of every tool.
+CLI::Validator positive_number();
+CLI::Validator non_negative_number();
+CLI::Validator finite_number();
+
 // Exit codes.
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitRuntime = 1;

@@ -17,13 +17,13 @@ std::string format_number(double v) {
 
 CsvWriter::CsvWriter(const std::filesystem::path& path, const Provenance& p,
                      std::vector<std::string> columns)
-    : path_(path), out_(path_.partial()), columns_(std::move(columns)) {
-  if (!out_) throw Error(path.string(), "cannot open for writing");
-  out_ << "# tool: " << p.tool << " " << p.version << "\n"
-       << "# command: " << p.command_line << "\n"
-       << "# calibration: " << p.calibration.summary() << "\n";
-  for (std::size_t i = 0; i < columns_.size(); ++i) out_ << (i ? "," : "") << columns_[i];
-  out_ << "\n";
+    : path_(path, AtomicPath::Kind::File, false, p.outputs.get()),
+      out_(path_.partial(), path_.final_path().string()),
+      columns_(std::move(columns)) {
+  std::string head = "# tool: " + p.tool + " " + p.version + "\n" + "# command: " + p.command_line +
+                     "\n" + "# calibration: " + p.calibration.summary() + "\n";
+  for (std::size_t i = 0; i < columns_.size(); ++i) head += (i ? "," : "") + columns_[i];
+  out_.write(head + "\n");
 }
 
 void CsvWriter::row(std::span<const double> values) {
@@ -31,14 +31,17 @@ void CsvWriter::row(std::span<const double> values) {
     throw Error(path_.final_path().string(), "row has " + std::to_string(values.size()) +
                                                  " values for " + std::to_string(columns_.size()) +
                                                  " columns");
-  for (std::size_t i = 0; i < values.size(); ++i)
-    out_ << (i ? "," : "") << format_number(values[i]);
-  out_ << '\n';
+  std::string line;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (i) line += ',';
+    line += format_number(values[i]);
+  }
+  line += '\n';
+  out_.write(line);
 }
 
 void CsvWriter::commit() {
   out_.close();
-  if (!out_) throw Error(path_.final_path().string(), "write failed");
   path_.commit();
 }
 

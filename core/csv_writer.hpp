@@ -2,13 +2,13 @@
 // CSV output: `#` comment lines carry provenance and calibration (pandas: comment='#'), then one
 // header row whose names end in their unit (x_px, u_mm_s, t_s), then the rows. Atomic.
 #include <filesystem>
-#include <fstream>
 #include <initializer_list>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "core/atomic_path.hpp"
+#include "core/checked_file.hpp"
 #include "core/provenance.hpp"
 
 namespace gd {
@@ -24,7 +24,7 @@ class CsvWriter {
 
  private:
   AtomicPath path_;
-  std::ofstream out_;
+  CheckedFile out_;
   std::vector<std::string> columns_;
 };
 

@@ -8,7 +8,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/atomic_path.hpp"
+#include "core/checked_file.hpp"
 #include "core/error.hpp"
+#include "core/io_error.hpp"
 #include "core/video_backend.hpp"
 
 namespace gd {
@@ -42,13 +44,19 @@ class FrameChecker {
 
 class PngSequenceSink final : public FrameSink {
  public:
-  explicit PngSequenceSink(const fs::path& dir) : out_(dir, AtomicPath::Kind::Directory) {}
+  PngSequenceSink(const fs::path& dir, OutputSet* set)
+      : out_(dir, AtomicPath::Kind::Directory, false, set) {}
   void write(const cv::Mat& m) override {
     checker_.check(m, out_.final_path().string(), n_);
     char name[32];
     std::snprintf(name, sizeof name, "frame_%05ld.png", n_);
-    if (!cv::imwrite((out_.partial() / name).string(), m))
-      throw Error((out_.final_path() / name).string(), "cannot write");
+    // Encoded in memory and written through checked calls: cv::imwrite reports a full disk as
+    // success with an empty file.
+    if (!cv::imencode(".png", m, png_))
+      throw Error((out_.final_path() / name).string(), "cannot encode PNG");
+    write_file_checked(out_.partial() / name,
+                       std::string_view(reinterpret_cast<const char*>(png_.data()), png_.size()),
+                       (out_.final_path() / name).string());
     ++n_;
   }
   void commit() override { out_.commit(); }
@@ -57,6 +65,7 @@ class PngSequenceSink final : public FrameSink {
  private:
   AtomicPath out_;
   FrameChecker checker_;
+  std::vector<unsigned char> png_;
   long n_ = 0;
 };
 
@@ -64,15 +73,22 @@ class PngSequenceSink final : public FrameSink {
 // sequence or a video for long clips.
 class TiffStackSink final : public FrameSink {
  public:
-  explicit TiffStackSink(const fs::path& file) : out_(file, AtomicPath::Kind::File, true) {}
+  TiffStackSink(const fs::path& file, OutputSet* set)
+      : out_(file, AtomicPath::Kind::File, true, set) {}
   void write(const cv::Mat& m) override {
     checker_.check(m, out_.final_path().string(), static_cast<long>(pages_.size()));
     pages_.push_back(m.clone());
   }
   void commit() override {
     if (pages_.empty()) throw Error(out_.final_path().string(), "no frames to write");
+    const std::string where = out_.final_path().string();
     if (!cv::imwritemulti(out_.partial().string(), pages_))
-      throw Error(out_.final_path().string(), "cannot write TIFF stack");
+      throw Error(where, write_failure_reason(out_.partial(), 0, "cannot write the TIFF stack"));
+    // libtiff's errors on a full disk do not all reach imwritemulti's result: read it back.
+    if (cv::imcount(out_.partial().string(), cv::IMREAD_UNCHANGED) != pages_.size())
+      throw Error(where,
+                  write_failure_reason(out_.partial(), 0, "the written TIFF stack is incomplete"));
+    sync_file_checked(out_.partial(), where);
     out_.commit();
   }
   long written() const override { return static_cast<long>(pages_.size()); }
@@ -88,11 +104,12 @@ class TiffStackSink final : public FrameSink {
 std::unique_ptr<FrameSink> create_frame_sink(const fs::path& path, const FrameSinkOptions& opt) {
   const std::string s = path.string();
   if (s.empty()) throw Error("output", "empty output path");
-  if (s.back() == '/' || !path.has_extension()) return std::make_unique<PngSequenceSink>(path);
+  if (s.back() == '/' || !path.has_extension())
+    return std::make_unique<PngSequenceSink>(path, opt.outputs);
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return std::tolower(c); });
-  if (ext == ".tif" || ext == ".tiff") return std::make_unique<TiffStackSink>(path);
+  if (ext == ".tif" || ext == ".tiff") return std::make_unique<TiffStackSink>(path, opt.outputs);
   return video_backend().create_sink(path, opt);
 }
 

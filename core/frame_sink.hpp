@@ -9,12 +9,16 @@
 
 namespace gd {
 
+class OutputSet;
+
 struct FrameSinkOptions {
   double fps = 50.0;
   // Video codec: "ffv1" (lossless, .avi/.mkv), "mjpg", "mp4v"; empty = lossless FFV1 for
   // .avi/.mkv, mp4v for .mp4/.mov.
   std::string codec;
   int mjpg_quality = 95;
+  // The run's outputs, committed together (core/output_set.hpp); null = commit on its own.
+  OutputSet* outputs = nullptr;
 };
 
 class FrameSink {

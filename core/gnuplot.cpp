@@ -8,8 +8,10 @@
 #include <sstream>
 
 #include "core/atomic_path.hpp"
+#include "core/checked_file.hpp"
 #include "core/csv_writer.hpp"
 #include "core/error.hpp"
+#include "core/io_error.hpp"
 
 namespace gd {
 
@@ -56,14 +58,10 @@ std::string GnuplotFigure::script(const std::filesystem::path& output) const {
   return s.str();
 }
 
-void GnuplotFigure::render_png(const std::filesystem::path& png) const {
-  AtomicPath out(png, AtomicPath::Kind::File, true);
+void GnuplotFigure::render_png(const std::filesystem::path& png, OutputSet* outputs) const {
+  AtomicPath out(png, AtomicPath::Kind::File, true, outputs);
   const std::filesystem::path script_file = out.partial().string() + ".gp";
-  {
-    std::ofstream f(script_file);
-    if (!f) throw Error(png.string(), "cannot write the gnuplot script");
-    f << script(out.partial());
-  }
+  write_file_checked(script_file, script(out.partial()), png.string());
   const std::string cmd = "gnuplot " + gnuplot_quote(script_file.string()) + " 2>&1";
   std::string messages;
   int status = -1;
@@ -81,6 +79,13 @@ void GnuplotFigure::render_png(const std::filesystem::path& png) const {
     throw Error(png.string(),
                 "gnuplot failed: " + messages.substr(0, nl == std::string::npos ? 0 : nl + 1));
   }
+  // gnuplot exits 0 on a full disk with a short PNG.
+  std::error_code sec;
+  if (const auto why = diagnose_write_failure(out.partial()); !why.empty())
+    throw Error(png.string(), why);
+  if (std::filesystem::file_size(out.partial(), sec) < 8 || sec)
+    throw Error(png.string(), "gnuplot wrote an empty PNG");
+  sync_file_checked(out.partial(), png.string());
   out.commit();
 }
 

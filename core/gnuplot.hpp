@@ -8,6 +8,8 @@
 
 namespace gd {
 
+class OutputSet;
+
 class GnuplotFigure {
  public:
   GnuplotFigure(int width_px = 900, int height_px = 600);
@@ -16,7 +18,8 @@ class GnuplotFigure {
   // A gnuplot command line (set ..., plot ...). Data blocks are referred to as $name.
   GnuplotFigure& operator<<(const std::string& command);
   // Runs gnuplot; errors name the output file and carry gnuplot's message.
-  void render_png(const std::filesystem::path& png) const;
+  // `outputs`: the run's output set, to commit with the others (core/output_set.hpp).
+  void render_png(const std::filesystem::path& png, OutputSet* outputs = nullptr) const;
   std::string script(const std::filesystem::path& output) const;
 
  private:

@@ -2,10 +2,14 @@
 
 #include <H5Cpp.h>
 
+#include <cerrno>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "core/checked_file.hpp"
 #include "core/error.hpp"
+#include "core/io_error.hpp"
+#include "core/output_set.hpp"
 
 namespace gd {
 
@@ -101,6 +105,30 @@ auto guarded(const std::string& where, F&& f) {
   }
 }
 
+// The same for writes: a failed write says why in strerror's words (a full disk, a lost
+// permission) when the file system tells, rather than HDF5's "H5Dwrite failed".
+template <class F>
+auto guarded_write(const std::string& where, const fs::path& file, F&& f) {
+  errno = 0;
+  try {
+    return f();
+  } catch (const H5::Exception& e) {
+    const int err = errno;
+    throw Error(where,
+                write_failure_reason(file, err == ENOENT ? 0 : err, "HDF5: " + e.getDetailMsg()));
+  }
+}
+
+// Closes an HDF5 file id without throwing or printing (error paths, destructors).
+herr_t close_quietly(hid_t id) {
+  herr_t rc = -1;
+  H5E_BEGIN_TRY {
+    rc = H5Fclose(id);
+  }
+  H5E_END_TRY;
+  return rc;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------- H5Appender
@@ -112,14 +140,29 @@ H5Appender::H5Appender(std::unique_ptr<H5::DataSet> ds, H5Dims row_dims, int typ
       type_tag_(type_tag),
       where_(std::move(where)) {}
 H5Appender::H5Appender(H5Appender&&) noexcept = default;
-H5Appender::~H5Appender() = default;
+H5Appender::~H5Appender() {
+  // Closing flushes the chunk cache, which fails on a full disk: close quietly (H5Cpp's own
+  // destructor prints) and let the object go with an id that is no longer valid.
+  if (!ds_) return;
+  const hid_t id = ds_->getId();
+  if (H5Iis_valid(id) > 0) {
+    H5E_BEGIN_TRY {
+      H5Dclose(id);
+    }
+    H5E_END_TRY;
+  }
+  H5E_BEGIN_TRY {
+    ds_.reset();
+  }
+  H5E_END_TRY;
+}
 
 void H5Appender::append_raw(const void* data, std::size_t n, int type_tag) {
   if (type_tag != type_tag_) throw Error(where_, "appended row has the wrong element type");
   if (n != product(row_dims_))
     throw Error(where_, "appended row has " + std::to_string(n) + " values, expected " +
                             std::to_string(product(row_dims_)));
-  guarded(where_, [&] {
+  guarded_write(where_, fs::path(where_.substr(0, where_.find(": "))), [&] {
     std::vector<hsize_t> size{rows_ + 1};
     for (auto d : row_dims_) size.push_back(d);
     ds_->extend(size.data());
@@ -141,10 +184,16 @@ void H5Appender::append(std::span<const T> row) {
 
 // ---------------------------------------------------------------- H5Writer
 
-H5Writer::H5Writer(const fs::path& path, const Provenance& p) : path_(path) {
+H5Writer::H5Writer(const fs::path& path, const Provenance& p)
+    : path_(path, AtomicPath::Kind::File, false, p.outputs.get()) {
   H5::Exception::dontPrint();
-  guarded(path.string(), [&] {
-    file_ = std::make_unique<H5::H5File>(path_.partial().string(), H5F_ACC_TRUNC);
+  guarded_write(path.string(), path_.partial(), [&] {
+    // Closing the file closes what is still open in it (appenders), so commit() can read the
+    // finished file back.
+    H5::FileAccPropList access;
+    access.setFcloseDegree(H5F_CLOSE_STRONG);
+    file_ = std::make_unique<H5::H5File>(path_.partial().string(), H5F_ACC_TRUNC,
+                                         H5::FileCreatPropList::DEFAULT, access);
     set_string_attr(*file_, kAttrTool, p.tool);
     set_string_attr(*file_, kAttrVersion, p.version);
     set_string_attr(*file_, kAttrCommand, p.command_line);
@@ -157,11 +206,25 @@ H5Writer::H5Writer(const fs::path& path, const Provenance& p) : path_(path) {
 }
 
 H5Writer::~H5Writer() {
-  // Close before the AtomicPath removes the uncommitted partial.
-  try {
-    if (file_) file_->close();
-  } catch (...) {
+  // Close before the AtomicPath removes the uncommitted partial. Never throw here: this runs
+  // while unwinding from a failed write, e.g. on a full disk.
+  release_file();
+}
+
+void H5Writer::release_file() noexcept {
+  if (!file_) return;
+  // This file is being discarded. A close that fails (a full disk cannot take the metadata) and
+  // is retried crashes inside HDF5, so give the closing flush room first: empty the partial.
+  std::error_code ec;
+  fs::resize_file(path_.partial(), 0, ec);
+  const hid_t id = file_->getId();
+  // H5File's own destructor would retry a failed close and print; close the id ourselves and
+  // let the C++ object go with an id that is no longer valid.
+  if (H5Iis_valid(id) > 0) close_quietly(id);
+  H5E_BEGIN_TRY {
+    file_.reset();
   }
+  H5E_END_TRY;
 }
 
 void H5Writer::write_raw(const std::string& name, const void* data, std::size_t n,
@@ -169,7 +232,7 @@ void H5Writer::write_raw(const std::string& name, const void* data, std::size_t 
   const H5Dims dims = dims_in.empty() ? H5Dims{n} : dims_in;
   if (product(dims) != n)
     throw Error(path().string() + ": " + name, "data size does not match its dimensions");
-  guarded(path().string() + ": " + name, [&] {
+  guarded_write(path().string() + ": " + name, path_.partial(), [&] {
     ensure_groups(*file_, name);
     const auto hd = to_hsize(dims);
     H5::DataSpace space(static_cast<int>(hd.size()), hd.data());
@@ -195,7 +258,7 @@ void H5Writer::write(const std::string& name, std::span<const T> data, const H5D
 
 H5Appender H5Writer::make_appender(const std::string& name, const H5Dims& row_dims,
                                    const std::string& units, int tag) {
-  return guarded(path().string() + ": " + name, [&] {
+  return guarded_write(path().string() + ": " + name, path_.partial(), [&] {
     ensure_groups(*file_, name);
     std::vector<hsize_t> dims{0}, maxdims{H5S_UNLIMITED}, chunk{1};
     for (auto d : row_dims) {
@@ -231,25 +294,65 @@ void H5Writer::copy(const H5Reader& from, const std::string& name) {
   const herr_t rc =
       H5Ocopy(from.file_->getId(), name.c_str(), file_->getId(), name.c_str(), H5P_DEFAULT, lcpl);
   H5Pclose(lcpl);
-  if (rc < 0) throw Error(where, "HDF5: copying from " + from.path_.string() + " failed");
+  if (rc < 0)
+    throw Error(where,
+                write_failure_reason(path_.partial(), 0,
+                                     "HDF5: copying from " + from.path_.string() + " failed"));
 }
 
 void H5Writer::attribute(const std::string& object, const std::string& name,
                          const std::string& value) {
-  guarded(path().string() + ": " + object, [&] {
+  guarded_write(path().string() + ": " + object, path_.partial(), [&] {
     with_object(*file_, object, [&](H5::H5Object& o) { set_string_attr(o, name, value); });
   });
 }
 
 void H5Writer::attribute(const std::string& object, const std::string& name, double value) {
-  guarded(path().string() + ": " + object, [&] {
+  guarded_write(path().string() + ": " + object, path_.partial(), [&] {
     with_object(*file_, object, [&](H5::H5Object& o) { set_number_attr(o, name, value); });
   });
 }
 
 void H5Writer::commit() {
-  guarded(path().string(), [&] { file_->close(); });
-  file_.reset();
+  const std::string where = path().string();
+  // Flush first: on a full disk the metadata written at close is what fails, and the errno of
+  // that write is the reason to report.
+  errno = 0;
+  herr_t rc = -1;
+  H5E_BEGIN_TRY {
+    rc = H5Fflush(file_->getId(), H5F_SCOPE_GLOBAL);
+  }
+  H5E_END_TRY;
+  int err = rc < 0 ? errno : 0;
+  if (rc < 0) {
+    // The file is lost; a failing close would crash on the retry (see release_file).
+    release_file();
+    throw Error(where, write_failure_reason(path_.partial(), err, "HDF5: writing failed"));
+  }
+  const hid_t id = file_->getId();
+  if (close_quietly(id) < 0) {
+    err = errno;
+    // A second close of this id crashes inside HDF5, and H5File's destructor would make one:
+    // abandon the wrapper (a few bytes, on a path that ends the run with an error).
+    if (H5Iis_valid(id) > 0) static_cast<void>(file_.release());
+    file_.reset();
+    throw Error(where, write_failure_reason(path_.partial(), err, "HDF5: closing the file failed"));
+  }
+  H5E_BEGIN_TRY {
+    file_.reset();
+  }
+  H5E_END_TRY;
+  // Read back what was written: a file HDF5 cannot open must never get the final name.
+  hid_t check = -1;
+  H5E_BEGIN_TRY {
+    check = H5Fopen(path_.partial().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  }
+  H5E_END_TRY;
+  if (check < 0)
+    throw Error(where,
+                write_failure_reason(path_.partial(), 0, "the written HDF5 file is unreadable"));
+  close_quietly(check);
+  sync_file_checked(path_.partial(), where);
   path_.commit();
 }
 

@@ -77,6 +77,7 @@ class H5Writer {
                  const std::string& units, int type_tag);
   H5Appender make_appender(const std::string& name, const H5Dims& row_dims,
                            const std::string& units, int type_tag);
+  void release_file() noexcept;
   AtomicPath path_;
   std::unique_ptr<H5::H5File> file_;
 };

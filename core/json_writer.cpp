@@ -3,20 +3,16 @@
 #include <fstream>
 
 #include "core/atomic_path.hpp"
+#include "core/checked_file.hpp"
 #include "core/error.hpp"
 
 namespace gd {
 
 void write_json(const std::filesystem::path& path, nlohmann::json doc, const Provenance& p) {
-  AtomicPath out(path);
+  AtomicPath out(path, AtomicPath::Kind::File, false, p.outputs.get());
   doc["provenance"] = p.to_json();
-  {
-    std::ofstream f(out.partial());
-    if (!f) throw Error(path.string(), "cannot open for writing");
-    // NaN has no JSON spelling; nlohmann writes null for it, which readers handle.
-    f << doc.dump(2) << '\n';
-    if (!f) throw Error(path.string(), "write failed");
-  }
+  // NaN has no JSON spelling; nlohmann writes null for it, which readers handle.
+  write_file_checked(out.partial(), doc.dump(2) + "\n", path.string());
   out.commit();
 }
 

@@ -7,6 +7,8 @@
 #include <iostream>
 #include <sstream>
 
+#include "core/interrupt.hpp"
+
 namespace gd {
 
 std::string format_duration(double s) {
@@ -43,6 +45,7 @@ Progress::~Progress() {
 }
 
 void Progress::advance(long n) {
+  throw_if_interrupted();
   done_ += n;
   if (quiet_) return;
   const auto now = Clock::now();

@@ -7,6 +7,7 @@
 #include "core/csv_writer.hpp"
 #include "core/error.hpp"
 #include "core/frame_sink.hpp"
+#include "core/output_set.hpp"
 #include "core/progress.hpp"
 #include "core/synthetic_particles.hpp"
 #include "data_samples/displacement_fields.hpp"
@@ -36,7 +37,7 @@ void write_droplet_clip(const std::string& mode, gd::samples::DropletClipParams 
   dp.seed = seed;
   prov.calibration.mm_per_px = dp.mm_per_px;
   const gd::samples::SyntheticDropletClip clip(dp);
-  auto sink = gd::create_frame_sink(out, {fps, ""});
+  auto sink = gd::create_frame_sink(out, {fps, "", 95, prov.outputs.get()});
   gd::Progress progress("synthclip", frames, quiet);
   for (int k = 0; k < frames; ++k) {
     sink->write(clip.render(k));
@@ -53,7 +54,18 @@ void write_droplet_clip(const std::string& mode, gd::samples::DropletClipParams 
     csv.commit();
   }
   sink->commit();
+  prov.outputs->commit();
   progress.finish();
+}
+
+// Both outputs are checked before any frame is drawn, and land together.
+std::shared_ptr<gd::OutputSet> declare_outputs(const std::string& out, const std::string& truth) {
+  auto set = std::make_shared<gd::OutputSet>("synthclip");
+  const std::filesystem::path o(out);
+  set->declare(o, out.back() == '/' || !o.has_extension() ? gd::AtomicPath::Kind::Directory
+                                                          : gd::AtomicPath::Kind::File);
+  if (!truth.empty()) set->declare(truth, gd::AtomicPath::Kind::File);
+  return set;
 }
 
 }  // namespace
@@ -115,6 +127,8 @@ int main(int argc, char** argv) {
   return gd::run_cli("synthclip", app, argc, argv, [&] {
     gd::Provenance prov = gd::Provenance::for_tool("synthclip", argc, argv);
     prov.calibration.fps = fps;
+    if (out.empty()) throw gd::Error("-o", "empty output path");
+    prov.outputs = declare_outputs(out, truth);
     if (!droplet.empty()) {
       write_droplet_clip(droplet, dp, size, frames, fps, p.seed, out, truth, prov, common.quiet);
       return;
@@ -127,7 +141,7 @@ int main(int argc, char** argv) {
     p.depth = bits == 16 ? CV_16U : CV_8U;
     const auto f = gd::samples::make_field(field, p.size);
 
-    auto sink = gd::create_frame_sink(out, {fps, ""});
+    auto sink = gd::create_frame_sink(out, {fps, "", 95, prov.outputs.get()});
     gd::ParticleImageGenerator gen(p);
     gd::Progress progress("synthclip", frames, common.quiet);
     for (int k = 0; k < frames; ++k) {
@@ -145,6 +159,7 @@ int main(int argc, char** argv) {
       csv.commit();
     }
     sink->commit();
+    prov.outputs->commit();
     progress.finish();
   });
 }

@@ -133,7 +133,7 @@ cv::Mat render_overlay(const cv::Mat& frame, const VectorField& f, double vmax, 
 }
 
 void plot_field_png(const std::filesystem::path& png, const cv::Mat& frame, const VectorField& f,
-                    double vmax_in) {
+                    double vmax_in, OutputSet* outputs) {
   const double vmax = vmax_in > 0 ? vmax_in : std::max(max_display_speed(f), 1e-12);
   const cv::Mat full = render_overlay(frame, f, vmax, false);
   // gnuplot reads the picture as text: keep it near 600 px on its long side.
@@ -204,7 +204,7 @@ void plot_field_png(const std::filesystem::path& png, const cv::Mat& frame, cons
   if (!ax.empty()) plot += ", $vec using 1:2:3:4 with vectors lc rgb 'white' lw 1.2";
   if (!rx.empty()) plot += ", $rep using 1:2:3:4 with vectors lc rgb 'red' lw 1.2";
   fig << plot;
-  fig.render_png(png);
+  fig.render_png(png, outputs);
 }
 
 struct OverlayVideo::Impl {
@@ -212,10 +212,10 @@ struct OverlayVideo::Impl {
   double vmax;
 };
 
-OverlayVideo::OverlayVideo(const std::filesystem::path& path, double fps, double vmax)
-    : impl_(
-          std::make_unique<Impl>(Impl{create_frame_sink(path, {fps > 0 ? fps : 10.0, ""}), vmax})) {
-}
+OverlayVideo::OverlayVideo(const std::filesystem::path& path, double fps, double vmax,
+                           OutputSet* outputs)
+    : impl_(std::make_unique<Impl>(
+          Impl{create_frame_sink(path, {fps > 0 ? fps : 10.0, "", 95, outputs}), vmax})) {}
 OverlayVideo::~OverlayVideo() = default;
 
 void OverlayVideo::write(const cv::Mat& frame, const VectorField& f) {

@@ -9,6 +9,10 @@
 
 #include "piv/vector_field.hpp"
 
+namespace gd {
+class OutputSet;
+}
+
 namespace gd::piv {
 
 // Speed in the plot's unit: mm/s when the calibration has scale and fps, else px/frame.
@@ -24,13 +28,14 @@ cv::Mat render_overlay(const cv::Mat& frame, const VectorField& f, double vmax, 
 // PNG of one field over its frame, with axes and a speed colour bar (gnuplot, atomic).
 // vmax <= 0: the field's largest speed.
 void plot_field_png(const std::filesystem::path& png, const cv::Mat& frame, const VectorField& f,
-                    double vmax = 0.0);
+                    double vmax = 0.0, OutputSet* outputs = nullptr);
 
 // Overlay video: one frame per field (FFV1 in .avi/.mkv, mp4v in .mp4), atomic.
 class OverlayVideo {
  public:
   // vmax <= 0: the largest speed of the first field, kept for the whole video.
-  OverlayVideo(const std::filesystem::path& path, double fps, double vmax = 0.0);
+  OverlayVideo(const std::filesystem::path& path, double fps, double vmax = 0.0,
+               OutputSet* outputs = nullptr);
   ~OverlayVideo();
   void write(const cv::Mat& frame, const VectorField& f);
   void commit();

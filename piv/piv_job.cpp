@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "core/frame_source.hpp"
+#include "core/output_set.hpp"
 #include "core/progress.hpp"
 #include "piv/field_average.hpp"
 #include "piv/field_output.hpp"
@@ -31,6 +32,21 @@ bool is_h5(const std::string& p) {
 
 }  // namespace
 
+void declare_piv_io(const PivJob& job, OutputSet& outputs) {
+  std::error_code ec;
+  for (const auto& in : job.inputs)
+    if (std::filesystem::exists(in, ec)) outputs.add_input(in);
+  if (!job.mask_file.empty()) outputs.add_input(job.mask_file);
+  for (const auto& o : job.outputs) outputs.declare(o, AtomicPath::Kind::File);
+  if (!job.plot.empty()) outputs.declare(job.plot, AtomicPath::Kind::File);
+  if (!job.overlay.empty()) {
+    const std::filesystem::path ov(job.overlay);
+    outputs.declare(ov, job.overlay.back() == '/' || !ov.has_extension()
+                            ? AtomicPath::Kind::Directory
+                            : AtomicPath::Kind::File);
+  }
+}
+
 void check_job(const PivJob& job) {
   if (job.inputs.empty()) throw Error("input", "give two images or one video / sequence");
   if (job.outputs.empty() && job.plot.empty() && job.overlay.empty())
@@ -49,6 +65,11 @@ void check_job(const PivJob& job) {
 PivJobSummary run_piv_job(const PivJob& job, Provenance prov) {
   const auto t0 = std::chrono::steady_clock::now();
   check_job(job);
+  // Every output is declared before any work: two outputs with one path, an output that is an
+  // input, or a target that may not be replaced stop the run here; all land together at the end.
+  auto outputs = std::make_shared<OutputSet>(prov.tool.empty() ? "piv" : prov.tool);
+  prov.outputs = outputs;
+  declare_piv_io(job, *outputs);
   Calibration cal = job.calibration;
   auto src = open_frames(job.inputs, {cal.fps});
   if (!cal.has_fps() && src->fps() > 0) cal.fps = src->fps();
@@ -102,7 +123,7 @@ PivJobSummary run_piv_job(const PivJob& job, Provenance prov) {
             job.overlay,
             cal.has_fps() ? cal.fps / static_cast<double>(job.selection.stride * job.average)
                           : 10.0,
-            job.speed_max);
+            job.speed_max, outputs.get());
       sum.nx = f.nx();
       sum.ny = f.ny();
     }
@@ -147,11 +168,12 @@ PivJobSummary run_piv_job(const PivJob& job, Provenance prov) {
   if (!job.plot.empty()) {
     if (!plot_field)
       throw Error("--plot-field", "there are only " + std::to_string(sum.fields) + " fields");
-    plot_field_png(job.plot, plot_frame, *plot_field, job.speed_max);
+    plot_field_png(job.plot, plot_frame, *plot_field, job.speed_max, outputs.get());
   }
   for (auto& w : h5) w->commit();
   for (auto& w : csv) w->commit();
   if (video) video->commit();
+  outputs->commit();
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sum;
 }

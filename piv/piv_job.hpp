@@ -11,6 +11,10 @@
 #include "piv/multipass.hpp"
 #include "piv/pair_stream.hpp"
 
+namespace gd {
+class OutputSet;
+}
+
 namespace gd::piv {
 
 struct PivJob {
@@ -39,6 +43,8 @@ struct PivJobSummary {
 
 // Checks what can be checked before reading any frame (output names, options); gd::Error.
 void check_job(const PivJob& job);
+// Declares the job's inputs and outputs in `outputs` (checks them before any work).
+void declare_piv_io(const PivJob& job, OutputSet& outputs);
 PivJobSummary run_piv_job(const PivJob& job, Provenance provenance);
 
 }  // namespace gd::piv

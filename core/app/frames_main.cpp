@@ -15,6 +15,7 @@
 #include "core/frame_source.hpp"
 #include "core/h5_file.hpp"
 #include "core/json_writer.hpp"
+#include "core/output_set.hpp"
 #include "core/progress.hpp"
 
 namespace {
@@ -78,7 +79,7 @@ int main(int argc, char** argv) {
                  "write the frames to a video (.avi/.mkv/.mp4), .tif stack or PNG folder");
   app.add_option("--codec", codec, "video codec for --convert: ffv1 (lossless), mjpg, mp4v");
   app.add_option("--first", first, "first frame index")->check(CLI::NonNegativeNumber);
-  app.add_option("--count", count, "number of frames (default: all)");
+  app.add_option("--count", count, "number of frames (default: all)")->check(CLI::PositiveNumber);
   app.add_option("--stride", stride, "take every n-th frame")->check(CLI::PositiveNumber);
 
   return gd::run_cli("frames", app, argc, argv, [&] {
@@ -87,12 +88,35 @@ int main(int argc, char** argv) {
     for (const auto& o : outputs)
       if (const auto e = lower_ext(o); e != ".json" && e != ".csv" && e != ".h5" && e != ".hdf5")
         throw gd::Error(o, "unknown output format (use .json, .csv or .h5)");
+    // Inputs and outputs are checked before any frame is read; all outputs land together.
+    auto set = std::make_shared<gd::OutputSet>("frames");
+    prov.outputs = set;
+    std::error_code ec;
+    for (const auto& in : inputs)
+      if (std::filesystem::exists(in, ec)) set->add_input(in);
+    for (const auto& o : outputs) set->declare(o, gd::AtomicPath::Kind::File);
+    const bool to_folder = !convert.empty() && (convert.back() == '/' ||
+                                                !std::filesystem::path(convert).has_extension());
+    const bool to_video = !convert.empty() && !to_folder && lower_ext(convert) != ".tif" &&
+                          lower_ext(convert) != ".tiff";
+    if (!convert.empty())
+      set->declare(convert,
+                   to_folder ? gd::AtomicPath::Kind::Directory : gd::AtomicPath::Kind::File);
     auto src = gd::open_frames(inputs, {prov.calibration.fps});
     if (!prov.calibration.has_fps() && src->fps() > 0) prov.calibration.fps = src->fps();
 
     std::unique_ptr<gd::FrameSink> sink;
-    if (!convert.empty())
-      sink = gd::create_frame_sink(convert, {src->fps() > 0 ? src->fps() : 50.0, codec});
+    if (!convert.empty()) {
+      // A video needs a frame rate; inventing one would silently change every speed measured on it.
+      if (to_video && !prov.calibration.has_fps())
+        throw gd::UsageError("--fps: " + src->name() +
+                             " carries no frame rate; give --fps to write a video");
+      gd::FrameSinkOptions so;
+      so.fps = prov.calibration.has_fps() ? prov.calibration.fps : 50.0;
+      so.codec = codec;
+      so.outputs = set.get();
+      sink = gd::create_frame_sink(convert, so);
+    }
 
     FrameStats s;
     const long total =
@@ -135,6 +159,7 @@ int main(int argc, char** argv) {
                                      prov.calibration.length_mm(src->frame_size().height)};
     for (const auto& o : outputs) write_stats(o, s, summary, prov);
     if (sink) sink->commit();
+    set->commit();
     if (outputs.empty()) std::cout << summary.dump(2) << "\n";
   });
 }

@@ -6,7 +6,9 @@
 #include <opencv2/videoio.hpp>
 
 #include "core/atomic_path.hpp"
+#include "core/checked_file.hpp"
 #include "core/error.hpp"
+#include "core/io_error.hpp"
 #include "core/video/video_plugin.hpp"
 
 namespace gd::video {
@@ -16,7 +18,7 @@ namespace {
 class VideoSink final : public FrameSink {
  public:
   VideoSink(const std::filesystem::path& file, const FrameSinkOptions& opt)
-      : out_(file, AtomicPath::Kind::File, true), opt_(opt) {
+      : out_(file, AtomicPath::Kind::File, true, opt.outputs), opt_(opt) {
     std::string ext = file.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char c) { return std::tolower(c); });
@@ -42,6 +44,20 @@ class VideoSink final : public FrameSink {
   void commit() override {
     if (n_ == 0) throw Error(out_.final_path().string(), "no frames to write");
     writer_.release();
+    // OpenCV's writer drops write errors: check the file system, then that the container
+    // opens again and holds every frame (a truncated AVI loses its index).
+    const std::string where = out_.final_path().string();
+    if (const auto why = diagnose_write_failure(out_.partial()); !why.empty())
+      throw Error(where, why);
+    sync_file_checked(out_.partial(), where);
+    {
+      cv::VideoCapture check(out_.partial().string(), mjpg_ ? cv::CAP_ANY : cv::CAP_FFMPEG);
+      if (!check.isOpened()) throw Error(where, "the written video does not open again");
+      const double frames = check.get(cv::CAP_PROP_FRAME_COUNT);
+      if (codec_ != "mp4v" && frames > 0 && static_cast<long>(frames + 0.5) != n_)
+        throw Error(where, "the written video holds " + std::to_string(static_cast<long>(frames)) +
+                               " of " + std::to_string(n_) + " frames");
+    }
     out_.commit();
   }
   long written() const override { return n_; }

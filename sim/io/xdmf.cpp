@@ -1,8 +1,9 @@
 #include "sim/io/xdmf.hpp"
 
-#include <fstream>
+#include <sstream>
 
 #include "core/atomic_path.hpp"
+#include "core/checked_file.hpp"
 #include "core/error.hpp"
 #include "sim/io/snapshot.hpp"
 
@@ -11,8 +12,7 @@ namespace gd::sim {
 void write_xdmf(const std::filesystem::path& path, const std::string& h5, std::size_t n,
                 const std::vector<XdmfSnapshot>& snaps, bool dbl) {
   AtomicPath out(path);
-  std::ofstream f(out.partial());
-  if (!f) throw Error(path.string(), "cannot write");
+  std::ostringstream f;
   const std::string prec = dbl ? "8" : "4";
   const auto item = [&](const std::string& dims, const std::string& type, const std::string& p,
                         const std::string& ds) {
@@ -44,8 +44,7 @@ void write_xdmf(const std::filesystem::path& path, const std::string& h5, std::s
     f << " </Grid>\n";
   }
   f << "</Grid>\n</Domain>\n</Xdmf>\n";
-  f.close();
-  if (!f) throw Error(path.string(), "write failed");
+  write_file_checked(out.partial(), f.str(), path.string());
   out.commit();
 }
 

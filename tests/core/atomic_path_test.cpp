@@ -20,7 +20,8 @@ TEST(AtomicPath, CommitRenamesAndUnwindRemoves) {
   TempDir tmp;
   {
     gd::AtomicPath p(tmp / "a.txt");
-    EXPECT_EQ(p.partial(), tmp / "a.txt.partial");
+    EXPECT_EQ(p.partial().parent_path(), tmp.path());
+    EXPECT_EQ(p.partial().filename().string().rfind("a.txt.partial-", 0), 0u);
     std::ofstream(p.partial()) << "x";
     p.commit();
   }
@@ -33,16 +34,23 @@ TEST(AtomicPath, CommitRenamesAndUnwindRemoves) {
   EXPECT_EQ(gd::test::list_files(tmp.path()), std::vector<std::string>{"a.txt"});
 }
 
-TEST(AtomicPath, VideoPartialKeepsTheExtension) {
+TEST(AtomicPath, PartialNamesAreUniquePerRun) {
   TempDir tmp;
-  gd::AtomicPath p(tmp / "clip.avi", gd::AtomicPath::Kind::File, true);
-  EXPECT_EQ(p.partial().filename(), "clip.partial.avi");
+  gd::AtomicPath a(tmp / "clip.avi", gd::AtomicPath::Kind::File, true);
+  const std::string name = a.partial().filename().string();
+  EXPECT_EQ(name.rfind("clip.partial-", 0), 0u);
+  EXPECT_EQ(a.partial().extension(), ".avi");
+  gd::AtomicPath b(tmp / "other.avi", gd::AtomicPath::Kind::File, true);
+  EXPECT_NE(a.partial(), b.partial());
 }
 
 TEST(AtomicPath, DirectoryReplacesOldOutputOnlyOnCommit) {
   TempDir tmp;
-  fs::create_directory(tmp / "out");
-  std::ofstream(tmp / "out/old.csv") << "old";
+  {
+    gd::AtomicPath d(tmp / "out/", gd::AtomicPath::Kind::Directory);
+    std::ofstream(d.partial() / "old.csv") << "old";
+    d.commit();
+  }
   {
     gd::AtomicPath d(tmp / "out/", gd::AtomicPath::Kind::Directory);
     std::ofstream(d.partial() / "new.csv") << "new";
@@ -54,7 +62,8 @@ TEST(AtomicPath, DirectoryReplacesOldOutputOnlyOnCommit) {
     std::ofstream(d.partial() / "new.csv") << "new";
     d.commit();
   }
-  EXPECT_EQ(gd::test::list_files(tmp / "out"), std::vector<std::string>{"new.csv"});
+  EXPECT_EQ(gd::test::list_files(tmp / "out"),
+            (std::vector<std::string>{".granudrop-output", "new.csv"}));
 }
 
 TEST(AtomicPath, MissingOutputFolderIsAnError) {

@@ -54,12 +54,12 @@ TEST(Cli, FailureHalfwayRemovesTheOutput) {
   const std::string synth = gd::test::tool("synthclip").string();
   ASSERT_EQ(run(synth + " -q --frames 5 --size 64,48 -o " + (tmp / "seq").string()).exit_code, 0);
   std::ofstream(tmp / "seq/frame_00003.png", std::ios::trunc) << "broken";
-  const auto r = run(frames() + " -q " + (tmp / "seq").string() + " --convert " +
+  const auto r = run(frames() + " -q " + (tmp / "seq").string() + " --fps 50 --convert " +
                      (tmp / "copy.avi").string() + " -o " + (tmp / "stats.csv").string());
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("frame_00003.png: frame 3: cannot decode"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(tmp / "copy.avi"));
-  EXPECT_FALSE(fs::exists(tmp / "copy.partial.avi"));
+  EXPECT_FALSE(gd::test::has_partials(tmp.path()));
   EXPECT_FALSE(fs::exists(tmp / "stats.csv"));
 }
 

@@ -78,4 +78,10 @@ std::vector<std::string> list_files(const fs::path& dir) {
   return v;
 }
 
+bool has_partials(const fs::path& dir) {
+  for (const auto& f : list_files(dir))
+    if (f.find(".partial") != std::string::npos || f.ends_with(".lock")) return true;
+  return false;
+}
+
 }  // namespace gd::test

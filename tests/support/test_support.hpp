@@ -40,6 +40,8 @@ RunResult run(const std::string& command_line);
 
 // Lists every file under `dir` (for "nothing partial left behind" checks).
 std::vector<std::string> list_files(const std::filesystem::path& dir);
+// Whether a partial output or an output lock is left anywhere under `dir`.
+bool has_partials(const std::filesystem::path& dir);
 
 }  // namespace gd::test
 

@@ -57,8 +57,10 @@ TEST(TrackCli, WritesTheOutputFolder) {
   for (const char* f :
        {"edges.csv", "summary.json", "alpha.png", "trajectories.png", "masks.h5", "overlay.avi"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
-  EXPECT_TRUE(gd::test::list_files(out).size() == 6u) << "nothing partial left";
-  EXPECT_FALSE(fs::exists(tmp / "out.partial"));
+  // The six results and the marker that makes the folder replaceable by the next track run.
+  EXPECT_TRUE(gd::test::list_files(out).size() == 7u) << "nothing partial left";
+  EXPECT_TRUE(fs::exists(out / ".granudrop-output"));
+  EXPECT_FALSE(gd::test::has_partials(tmp.path()));
 
   const auto cols = csv_columns(out / "edges.csv");
   for (const char* c :
@@ -159,7 +161,7 @@ TEST(TrackCli, BadInputGetsAClearMessageAndNoOutput) {
     EXPECT_NE(r.err.find("track: error: "), std::string::npos) << r.err;
     if (code == 1 || code == 2) {
       EXPECT_FALSE(fs::exists(out)) << message;
-      EXPECT_FALSE(fs::exists(tmp / "out.partial")) << message;
+      EXPECT_FALSE(gd::test::has_partials(tmp.path())) << message;
     }
   };
   {  // No droplet: bulk and tracers only.

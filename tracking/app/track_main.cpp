@@ -17,6 +17,7 @@
 #include "core/frame_sink.hpp"
 #include "core/frame_source.hpp"
 #include "core/json_writer.hpp"
+#include "core/output_set.hpp"
 #include "tracking/leading_edges.hpp"
 #include "tracking/track_outputs.hpp"
 #include "tracking/track_report.hpp"
@@ -213,6 +214,15 @@ int main(int argc, char** argv) {
     if (!cal.has_scale())
       throw gd::UsageError("--scale (mm per px) is required: particle sizes are in mm");
     ropt.quiet = common.quiet;
+    // The output folder is checked before any work: it may not be an input's folder, the current
+    // folder or one holding files track did not write.
+    gd::OutputSet outputs("track");
+    std::error_code ec;
+    for (const auto& in : inputs)
+      if (fs::exists(in, ec)) outputs.add_input(in);
+    if (!mask_file.empty()) outputs.add_input(mask_file);
+    if (!background_file.empty()) outputs.add_input(background_file);
+    outputs.declare(output, gd::AtomicPath::Kind::Directory);
     std::vector<std::unique_ptr<gd::FrameSource>> sources;
     for (const auto& in : inputs) sources.push_back(gd::open_frames(in, {cal.fps}));
     if (!cal.has_fps()) {
@@ -227,7 +237,7 @@ int main(int argc, char** argv) {
         background_file.empty() ? cv::Mat() : read_background(background_file);
     const Tracker tracker(s, cal, roi, background);
 
-    gd::AtomicPath out(output, gd::AtomicPath::Kind::Directory);
+    gd::AtomicPath out(output, gd::AtomicPath::Kind::Directory, false, &outputs);
     const fs::path dir = out.partial();
     MaskWriter masks(dir / "masks.h5", prov, s.mask_subsample, s.mask_stride);
     std::vector<RunResult> runs;
@@ -262,6 +272,7 @@ int main(int argc, char** argv) {
     masks.commit();
     gd::write_json(dir / "summary.json", summary, prov);
     out.commit();
+    outputs.commit();
 
     const FitResult& fit = report.fit;
     if (fit.converged) {
