@@ -4,6 +4,8 @@ add_library(gd_sim
   dem/cell_verlet_search.cpp dem/contact_history.cpp dem/energy.cpp dem/hertz_mindlin.cpp
   dem/integrator.cpp dem/materials.cpp dem/neighbor_list.cpp dem/simulation.cpp dem/system.cpp
   dem/vibration.cpp dem/walls.cpp
+  gas/drag_law.cpp gas/gas_factory.cpp gas/koch_hill_drag.cpp gas/schiller_naumann_drag.cpp
+  gas/vans_gas.cpp gas/vans_solver.cpp gas/void_fraction.cpp
   scene/lattice.cpp scene/packing.cpp scene/scenario.cpp scene/toml_reader.cpp
   io/run_store.cpp io/runner.cpp io/snapshot.cpp io/state_io.cpp io/stop_signal.cpp io/xdmf.cpp)
 target_link_libraries(gd_sim PUBLIC gd_core)
@@ -13,3 +15,6 @@ target_compile_options(gd_sim PRIVATE -ffp-contract=off -fno-math-errno)
 
 add_executable(sim app/sim_main.cpp)
 target_link_libraries(sim PRIVATE gd_sim)
+# GCC 12 reports a false maybe-uninitialized inside Eigen's ConjugateGradient when it inlines the
+# AVX-512 packet code; the warning is in Eigen, not in the solver.
+set_source_files_properties(gas/vans_solver.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)

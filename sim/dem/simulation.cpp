@@ -50,6 +50,18 @@ Vec3 Simulation::effective_gravity(double t) const {
   return settings_.vibration.effective_gravity(settings_.gravity, t);
 }
 
+CouplingContext Simulation::coupling_context(double interval) const {
+  CouplingContext c;
+  c.time = time();
+  c.interval = interval;
+  c.dem_dt = settings_.dt;
+  c.box = settings_.box;
+  c.g_eff = effective_gravity(time());
+  c.vibration = settings_.vibration;
+  c.threads = threads();
+  return c;
+}
+
 int Simulation::threads() const {
   const long per = std::max(1L, settings_.min_particles_per_thread);
   const long want = static_cast<long>(sys_.size()) / per;
@@ -67,12 +79,13 @@ void Simulation::forces(double history_dt, ContactStats* stats) {
   const int nt = threads();
   timed(times_.contacts,
         [&] { contacts_->compute(sys_, nl_, walls_, materials_, history_dt, stats, nt); });
+  timed(times_.gas, [&] { gas_->apply(sys_, nt); });
   timed(times_.body, [&] { add_body_forces(sys_, effective_gravity(time()), nt); });
 }
 
 void Simulation::setup(ContactStats* stats) {
   rebuild();
-  gas_->couple(sys_, time());
+  gas_->couple(sys_, coupling_context(0.0));
   forces(0.0, stats);
   ready_ = true;
 }
@@ -90,7 +103,9 @@ void Simulation::step(ContactStats* stats) {
     if (search_->needs_rebuild(sys_, nl_, nt)) rebuild();
   });
   // the gas's F_fp every coupling interval,
-  if (step_ % gas_->interval() == 0) timed(times_.gas, [&] { gas_->couple(sys_, time()); });
+  if (step_ % gas_->interval() == 0)
+    timed(times_.gas,
+          [&] { gas_->couple(sys_, coupling_context(gas_->interval() * settings_.dt)); });
   // F(t + dt),
   forces(dt, stats);
   // and the second half kick.

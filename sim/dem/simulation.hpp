@@ -27,6 +27,7 @@ struct DemSettings {
   double dt = 1e-5;           // [s]
   Vec3 gravity{0, -9.81, 0};  // lab gravity [m/s²], y up
   Vibration vibration;        // of the container
+  Box box;                    // the container (what a gas grid covers)
   double skin = 0.34e-3;      // Verlet skin [m]
   // Threads are used only with at least this many particles each (smaller systems run faster
   // on one); results are the same either way.
@@ -63,6 +64,8 @@ class Simulation {
   const GasCoupling& gas() const { return *gas_; }
   // Gravity in the container frame at time t.
   Vec3 effective_gravity(double t) const;
+  // What the gas coupling is told at time t.
+  CouplingContext coupling_context(double interval) const;
 
   // Restores a checkpointed state exactly: particles in their stored order, the neighbor list
   // with its histories, forces, and the step count.

@@ -1,29 +1,55 @@
 #pragma once
-// The gas side of eq. (1): the fluid–particle force F_fp,i. The CFD-DEM solver (VANS on 5 mm
-// cells, Koch–Hill drag, coupling every 10th DEM step; DESIGN.md, Gas) implements this
-// interface; until then `NoGas` stands in. The DEM loop calls couple() every interval() steps
-// and keeps the forces it wrote in System::f_fluid until the next call.
+// The gas side of eq. (1): the fluid–particle force F_fp,i. `VansGas` (sim/gas/vans_gas.hpp)
+// is the CFD-DEM solver, `NoGas` the DEM-only stand-in. The DEM loop calls couple() every
+// interval() steps with what a gas solver needs to know about the DEM (CouplingContext), and
+// apply() every DEM step to refresh System::f_fluid from what the last coupling froze: the
+// implicit drag K_p (u_f − v_p(t)) with the particle's current velocity, as CFDEM's
+// couple/cfd/force/implicit fix does, plus the explicit forces.
 #include <string>
 
 #include "core/h5_file.hpp"
 #include "sim/dem/system.hpp"
+#include "sim/dem/vibration.hpp"
+#include "sim/dem/walls.hpp"
 
 namespace gd::sim {
+
+struct CouplingContext {
+  double time = 0;      // t [s]: the particles are at x(t)
+  double interval = 0;  // time since the previous coupling [s] (T_c; 0 at set-up)
+  double dem_dt = 0;    // [s]
+  Box box;              // the container (the gas grid covers it)
+  Vec3 g_eff;           // gravity in the container frame at t [m/s²]
+  Vibration vibration;  // of the container
+  int threads = 1;
+};
+
+// One line of run feedback (the thermo line's gas columns).
+struct GasStatus {
+  int iterations = 0;      // pressure CG iterations of the last step
+  double continuity = 0;   // max cell |Σ F| Δt / V after the last step
+  double lost_volume = 0;  // solid volume dropped by the alpha_min floor [m³]
+  double mean_eps = 1;     // over the cells that hold particles
+};
 
 class GasCoupling {
  public:
   virtual ~GasCoupling() = default;
   virtual std::string name() const = 0;
-  // DEM steps between two couplings (CFD dt / DEM dt; the paper: 1e-4 / 1e-5 = 10).
+  // DEM steps between two couplings (the paper: CFD dt / DEM dt = 1e-4 / 1e-5 = 10).
   virtual int interval() const = 0;
-  // Advances the gas to time t (container frame) given the particles, and writes each
-  // particle's F_fp into s.f_fluid. `s` is in the current (cell-sorted) order: use s.id to keep
+  // Advances the gas to ctx.time given the particles and freezes each particle's force terms
+  // until the next coupling. `s` is in the current (cell-sorted) order: use s.id to keep
   // per-particle state.
-  virtual void couple(System& s, double t) = 0;
+  virtual void couple(System& s, const CouplingContext& ctx) = 0;
+  // Writes F_fp into s.f_fluid for the current velocities (every DEM step).
+  virtual void apply(System& /*s*/, int /*threads*/) const {}
+  virtual GasStatus status() const { return {}; }
   // Checkpoint and snapshot hooks: write and read the solver's own datasets under `group`.
   virtual void save(H5Writer& /*w*/, const std::string& /*group*/) const {}
   virtual void load(const H5Reader& /*r*/, const std::string& /*group*/) {}
-  virtual void write_snapshot(H5Writer& /*w*/, const std::string& /*group*/) const {}
+  virtual void write_snapshot(H5Writer& /*w*/, const std::string& /*group*/, const System& /*s*/,
+                              bool /*double_precision*/) const {}
 };
 
 }  // namespace gd::sim

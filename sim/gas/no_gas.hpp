@@ -8,7 +8,7 @@ class NoGas : public GasCoupling {
  public:
   std::string name() const override { return "none"; }
   int interval() const override { return 1; }
-  void couple(System&, double) override {}
+  void couple(System&, const CouplingContext&) override {}
 };
 
 }  // namespace gd::sim

@@ -4,6 +4,7 @@
 
 #include "core/error.hpp"
 #include "core/progress.hpp"
+#include "sim/gas/vans_gas.hpp"
 #include "sim/io/snapshot.hpp"
 #include "sim/io/state_io.hpp"
 
@@ -176,7 +177,9 @@ void RunStore::finish(const Simulation& sim, long snapshots, const SnapshotOptio
   out.commit();
   progress.finish();
   const fs::path xdmf = fs::path(output_).replace_extension(".xdmf");
-  write_xdmf(xdmf, output_.filename().string(), sim.system().size(), index, opt.double_precision);
+  const auto* vans = dynamic_cast<const VansGas*>(&sim.gas());
+  write_xdmf(xdmf, output_.filename().string(), sim.system().size(), index, opt.double_precision,
+             vans ? &vans->grid() : nullptr);
   fs::remove_all(dir_);
 }
 

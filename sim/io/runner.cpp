@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "core/progress.hpp"
+#include "sim/gas/gas_factory.hpp"
 #include "sim/io/run_store.hpp"
 #include "sim/io/snapshot.hpp"
 #include "sim/io/stop_signal.hpp"
@@ -32,8 +33,8 @@ void check_finite(const Simulation& sim) {
 }
 
 Simulation make_simulation(const Scenario& sc, System s, ContactHistory h) {
-  return Simulation(std::move(s), sc.materials(), sc.walls(), sc.dem_settings(), nullptr,
-                    std::move(h));
+  return Simulation(std::move(s), sc.materials(), sc.walls(), sc.dem_settings(),
+                    make_gas(sc.gas, sc.box, sc.dt), std::move(h));
 }
 
 // The time loop. A failure (an exception) removes the parts: nothing is left to resume.

@@ -95,6 +95,7 @@ void write_snapshot(H5Writer& w, long index, const Simulation& sim, const Contac
     write_all<double>(w, g, sim, st, opt);
   else
     write_all<float>(w, g, sim, st, opt);
+  sim.gas().write_snapshot(w, g + "/gas", sim.system(), opt.double_precision);
   const double t = sim.time();
   w.attribute(g, "time", t);
   w.attribute(g, "step", static_cast<double>(sim.step_count()));

@@ -5,6 +5,10 @@
 //   /snapshots/<k:06d>/fn               (N) [N]     Σ |F_n| over the particle's contacts
 //   /snapshots/<k:06d>/contacts/pairs   (M, 2) int32 ids (b = −1 − wall index for walls)
 //   /snapshots/<k:06d>/contacts/fn      (M) [N]     normal force of each contact (optional)
+//   /snapshots/<k:06d>/gas/eps, p          (nz, ny, nx) void fraction, gauge pressure [Pa]
+//   /snapshots/<k:06d>/gas/superficial_velocity (nz, ny, nx, 3) ε·u_f [m/s] (cell centres)
+//   /snapshots/<k:06d>/gas/drag             (N, 3) [N]  drag on each particle
+//   (gas/ only with gas.model = "vans"; the grid is /gas_grid's attributes, sim/io/xdmf.hpp)
 //   attributes: time [s], step, container_displacement [m] (δ(t); lab frame y = y + δ),
 //   container_velocity [m/s] (δ̇(t); lab frame v_y = v_y + δ̇)
 // Arrays are in id order (row i is particle i in every snapshot); float32 unless

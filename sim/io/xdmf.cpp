@@ -9,7 +9,7 @@
 namespace gd::sim {
 
 void write_xdmf(const std::filesystem::path& path, const std::string& h5, std::size_t n,
-                const std::vector<XdmfSnapshot>& snaps, bool dbl) {
+                const std::vector<XdmfSnapshot>& snaps, bool dbl, const GasGrid* gas) {
   AtomicPath out(path);
   std::ofstream f(out.partial());
   if (!f) throw Error(path.string(), "cannot write");
@@ -43,7 +43,36 @@ void write_xdmf(const std::filesystem::path& path, const std::string& h5, std::s
     attr("normal_force", "Scalar", N, "Float", prec, g + "/fn");
     f << " </Grid>\n";
   }
-  f << "</Grid>\n</Domain>\n</Xdmf>\n";
+  f << "</Grid>\n";
+  if (gas) {
+    const std::string cells =
+        std::to_string(gas->nz) + " " + std::to_string(gas->ny) + " " + std::to_string(gas->nx);
+    const std::string nodes = std::to_string(gas->nz + 1) + " " + std::to_string(gas->ny + 1) +
+                              " " + std::to_string(gas->nx + 1);
+    const std::string h = std::to_string(gas->h);
+    f << "<Grid Name=\"gas\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    for (const auto& s : snaps) {
+      const std::string g = snapshot_group(s.index) + "/gas";
+      f << " <Grid Name=\"" << g << "\" GridType=\"Uniform\">\n"
+        << "  <Time Value=\"" << s.time << "\"/>\n"
+        << "  <Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"" << nodes << "\"/>\n"
+        << "  <Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n"
+        << "   <DataItem Dimensions=\"3\" NumberType=\"Float\" Format=\"XML\">0 0 0</DataItem>\n"
+        << "   <DataItem Dimensions=\"3\" NumberType=\"Float\" Format=\"XML\">" << h << " " << h
+        << " " << h << "</DataItem>\n  </Geometry>\n";
+      const auto attr = [&](const char* name, const char* kind, const std::string& dims,
+                            const std::string& ds) {
+        f << "  <Attribute Name=\"" << name << "\" AttributeType=\"" << kind
+          << "\" Center=\"Cell\">" << item(dims, "Float", prec, ds) << "</Attribute>\n";
+      };
+      attr("eps", "Scalar", cells, g + "/eps");
+      attr("p", "Scalar", cells, g + "/p");
+      attr("superficial_velocity", "Vector", cells + " 3", g + "/superficial_velocity");
+      f << " </Grid>\n";
+    }
+    f << "</Grid>\n";
+  }
+  f << "</Domain>\n</Xdmf>\n";
   f.close();
   if (!f) throw Error(path.string(), "write failed");
   out.commit();

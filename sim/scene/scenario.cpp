@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "sim/gas/gas_grid.hpp"
 #include "sim/scene/toml_reader.hpp"
 
 namespace gd::sim {
@@ -110,6 +111,77 @@ void check_time_step(const TomlReader& r, const Scenario& sc) {
   }
 }
 
+// [gas]: the CFD-DEM coupling (sim/gas/gas_settings.hpp). Needs the types, box and run.dt.
+void read_gas(TomlReader& r, Scenario& sc) {
+  GasSettings& g = sc.gas;
+  g.model = r.string("gas.model", "none");
+  sc.gas_model = g.model;
+  if (g.model != "none" && g.model != "vans")
+    r.fail("gas.model", "unknown gas model \"" + g.model + "\" (none, vans)");
+  g.density = r.number("gas.density", g.density);
+  g.viscosity = r.number("gas.viscosity", g.viscosity);
+  g.cell_size = r.number("gas.cell_size", g.cell_size);
+  g.dt = r.number("gas.dt", g.dt);
+  g.coupling_interval = static_cast<int>(r.integer("gas.coupling_interval", 0));
+  g.drag = r.string("gas.drag", g.drag);
+  g.void_fraction = r.string("gas.void_fraction", g.void_fraction);
+  g.alpha_min = r.number("gas.alpha_min", g.alpha_min);
+  g.eps_clamp = r.number("gas.eps_clamp", g.eps_clamp);
+  g.tolerance = r.number("gas.tolerance", g.tolerance);
+  g.max_iterations = static_cast<int>(r.integer("gas.max_iterations", g.max_iterations));
+  g.two_way = r.boolean("gas.two_way", g.two_way);
+  const auto U = r.optional_number("gas.U");
+  const auto ratio = r.optional_number("gas.U_over_Umf");
+  const auto umf = r.optional_number("gas.Umf");
+  if (g.model == "none") return;
+  if (!(g.density > 0 && std::isfinite(g.density))) r.fail("gas.density", "must be > 0");
+  if (!(g.viscosity > 0 && std::isfinite(g.viscosity))) r.fail("gas.viscosity", "must be > 0");
+  if (U && ratio) r.fail("gas.U_over_Umf", "give either gas.U or gas.U_over_Umf, not both");
+  if (ratio) {
+    if (!(*ratio > 0 && std::isfinite(*ratio))) r.fail("gas.U_over_Umf", "must be > 0");
+    if (!umf) r.fail("gas.Umf", "required with gas.U_over_Umf (measure it with `sim umf`)");
+    if (!(*umf > 0 && std::isfinite(*umf))) r.fail("gas.Umf", "must be > 0");
+    g.U_over_Umf = *ratio;
+    g.Umf = *umf;
+    g.U = *ratio * *umf;
+  } else {
+    if (!U) r.fail("gas.U", "required with gas.model = \"vans\" (or gas.U_over_Umf)");
+    if (!(*U > 0 && std::isfinite(*U))) r.fail("gas.U", "must be > 0 (got " + fmt(*U) + " m/s)");
+    g.U = *U;
+    if (umf) g.Umf = *umf;
+  }
+  double d_max = 0;
+  for (const auto& t : sc.types) d_max = std::max(d_max, t.diameter);
+  if (!(g.cell_size > 0 && std::isfinite(g.cell_size))) r.fail("gas.cell_size", "must be > 0");
+  if (g.cell_size < 2 * d_max)
+    r.fail("gas.cell_size",
+           fmt(g.cell_size) + " m is smaller than 2 particle diameters (" + fmt(2 * d_max) + " m)");
+  const GasGrid grid = grid_covering(sc.box.width, sc.box.height, sc.box.thickness, g.cell_size);
+  if (grid.nx == 0 || grid.ny == 0 || grid.nz == 0)
+    r.fail("gas.cell_size", "the grid does not cover the box: " + fmt(sc.box.width) + " x " +
+                                fmt(sc.box.height) + " x " + fmt(sc.box.thickness) +
+                                " m is not a whole number of " + fmt(g.cell_size) + " m cells");
+  if (grid.ny < 2) r.fail("gas.cell_size", "the grid needs at least 2 cells in height");
+  if (!(g.dt > 0 && std::isfinite(g.dt))) r.fail("gas.dt", "must be > 0");
+  const double per = g.dt / sc.dt;
+  const long per_cfd = std::lround(per);
+  if (per_cfd < 1 || std::abs(per - static_cast<double>(per_cfd)) > 1e-6 * per)
+    r.fail("gas.dt",
+           fmt(g.dt) + " s is not a whole number of DEM steps (run.dt = " + fmt(sc.dt) + " s)");
+  if (g.coupling_interval < 0) r.fail("gas.coupling_interval", "must be >= 1 DEM steps");
+  if (g.coupling_interval > 0 && g.coupling_interval % per_cfd != 0)
+    r.fail("gas.coupling_interval",
+           "must be a whole number of CFD steps (" + std::to_string(per_cfd) + " DEM steps)");
+  if (g.drag != "koch_hill" && g.drag != "schiller_naumann")
+    r.fail("gas.drag", "unknown drag law \"" + g.drag + "\" (koch_hill, schiller_naumann)");
+  if (g.void_fraction != "divided" && g.void_fraction != "centre")
+    r.fail("gas.void_fraction", "unknown model \"" + g.void_fraction + "\" (divided, centre)");
+  if (!(g.alpha_min > 0 && g.alpha_min < 1)) r.fail("gas.alpha_min", "must be in (0, 1)");
+  if (!(g.eps_clamp >= 0 && g.eps_clamp < 1)) r.fail("gas.eps_clamp", "must be in [0, 1)");
+  if (!(g.tolerance > 0 && g.tolerance < 1)) r.fail("gas.tolerance", "must be in (0, 1)");
+  if (g.max_iterations < 1) r.fail("gas.max_iterations", "must be >= 1");
+}
+
 Scenario read(TomlReader& r, const std::string& name, std::string text) {
   Scenario sc;
   sc.file = name;
@@ -184,9 +256,7 @@ Scenario read(TomlReader& r, const std::string& name, std::string text) {
   if (seed < 0) r.fail("run.seed", "must be >= 0");
   sc.seed = static_cast<std::uint64_t>(seed);
 
-  sc.gas_model = r.string("gas.model", "none");
-  if (sc.gas_model != "none")
-    r.fail("gas.model", "unknown gas model \"" + sc.gas_model + "\" (this build has: none)");
+  read_gas(r, sc);
 
   // Output.
   sc.output.snapshot_every =
@@ -332,6 +402,7 @@ DemSettings Scenario::dem_settings() const {
   d.dt = dt;
   d.gravity = {0, -g, 0};
   d.vibration = vibration;
+  d.box = box;
   d.skin = skin;
   return d;
 }

@@ -12,6 +12,7 @@
 #include "sim/dem/materials.hpp"
 #include "sim/dem/simulation.hpp"
 #include "sim/dem/walls.hpp"
+#include "sim/gas/gas_settings.hpp"
 
 namespace gd::sim {
 
@@ -77,7 +78,8 @@ struct Scenario {
   long steps = 0;          // duration / dt
   double skin = 0;         // [m]
   std::uint64_t seed = 1;
-  std::string gas_model = "none";
+  std::string gas_model = "none";  // = gas.model
+  GasSettings gas;
   PackingSpec packing;
   DropletSpec droplet;
   std::vector<ExplicitParticle> particles;

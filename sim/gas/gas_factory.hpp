@@ -1,0 +1,14 @@
+#pragma once
+// Picks the gas coupling a scenario's [gas] section asks for (ExaMiniMD-style module choice).
+#include <memory>
+
+#include "sim/dem/walls.hpp"
+#include "sim/gas/gas_coupling.hpp"
+#include "sim/gas/gas_settings.hpp"
+
+namespace gd::sim {
+
+// "none" → NoGas, "vans" → VansGas on a grid covering `box`.
+std::unique_ptr<GasCoupling> make_gas(const GasSettings& gs, const Box& box, double dem_dt);
+
+}  // namespace gd::sim

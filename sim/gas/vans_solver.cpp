@@ -1,0 +1,441 @@
+#include "sim/gas/vans_solver.hpp"
+
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/Sparse>
+#include <algorithm>
+#include <cmath>
+
+namespace gd::sim {
+
+namespace {
+
+using C3 = std::array<int, 3>;
+
+C3 cell_dims(const GasGrid& g) {
+  return {g.nx, g.ny, g.nz};
+}
+
+// van Leer's limiter ψ(r) = (r + |r|)/(1 + |r|): second order where the profile is smooth,
+// upwind at extrema, so the explicit advection stays bounded.
+double tvd_value(double uu, double u_up, double u_down) {
+  const double den = u_down - u_up;
+  if (std::abs(den) < 1e-300) return u_up;
+  const double r = (u_up - uu) / den;
+  const double psi = (r + std::abs(r)) / (1 + std::abs(r));
+  return u_up + 0.5 * psi * den;
+}
+
+}  // namespace
+
+// The pressure equation: a 7-point SPD matrix with a fixed pattern whose coefficients change
+// every step; the preconditioner's pattern is analysed once.
+struct VansSolver::Pressure {
+  using Matrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
+  Matrix a;
+  std::vector<std::array<int, 7>> slot;  // value index of the diagonal, then −x,+x,−y,+y,−z,+z
+  Eigen::ConjugateGradient<
+      Matrix, Eigen::Lower | Eigen::Upper,
+      Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>>
+      cg;
+  Eigen::VectorXd b, x;
+};
+
+VansSolver::VansSolver(GasGrid grid, FlowSettings settings)
+    : grid_(grid), settings_(settings), pressure_(std::make_unique<Pressure>()) {
+  const std::size_t n = grid_.cells();
+  eps.assign(n, 1.0);
+  eps_old.assign(n, 1.0);
+  ksl.assign(n, 0.0);
+  us.assign(n, Vec3{});
+  p.assign(n, 0.0);
+  for (int d = 0; d < 3; ++d) {
+    u[static_cast<std::size_t>(d)].assign(grid_.faces(d), 0.0);
+    visc_[static_cast<std::size_t>(d)].assign(grid_.faces(d), 0.0);
+  }
+  // Pattern: every cell couples to its face neighbours inside the grid.
+  const C3 n3 = cell_dims(grid_);
+  std::vector<Eigen::Triplet<double, int>> t;
+  t.reserve(n * 7);
+  for (int k = 0; k < n3[2]; ++k)
+    for (int j = 0; j < n3[1]; ++j)
+      for (int i = 0; i < n3[0]; ++i) {
+        const C3 c{i, j, k};
+        const auto r = static_cast<int>(grid_.index(i, j, k));
+        t.emplace_back(r, r, 1.0);
+        for (int d = 0; d < 3; ++d)
+          for (int s = -1; s <= 1; s += 2) {
+            C3 m = c;
+            m[static_cast<std::size_t>(d)] += s;
+            if (m[static_cast<std::size_t>(d)] < 0 ||
+                m[static_cast<std::size_t>(d)] >= n3[static_cast<std::size_t>(d)])
+              continue;
+            t.emplace_back(r, static_cast<int>(grid_.index(m[0], m[1], m[2])), 1.0);
+          }
+      }
+  Pressure& ps = *pressure_;
+  ps.a.resize(static_cast<int>(n), static_cast<int>(n));
+  ps.a.setFromTriplets(t.begin(), t.end());
+  ps.a.makeCompressed();
+  ps.slot.assign(n, {-1, -1, -1, -1, -1, -1, -1});
+  const int* outer = ps.a.outerIndexPtr();
+  const int* inner = ps.a.innerIndexPtr();
+  const std::array<long, 3> stride{1, n3[0], static_cast<long>(n3[0]) * n3[1]};
+  for (std::size_t r = 0; r < n; ++r)
+    for (int q = outer[r]; q < outer[r + 1]; ++q) {
+      const long delta = static_cast<long>(inner[q]) - static_cast<long>(r);
+      if (delta == 0) ps.slot[r][0] = q;
+      for (int d = 0; d < 3; ++d) {
+        if (delta == -stride[static_cast<std::size_t>(d)])
+          ps.slot[r][static_cast<std::size_t>(1 + 2 * d)] = q;
+        if (delta == stride[static_cast<std::size_t>(d)])
+          ps.slot[r][static_cast<std::size_t>(2 + 2 * d)] = q;
+      }
+    }
+  ps.cg.analyzePattern(ps.a);
+  ps.cg.setTolerance(settings_.tolerance);
+  ps.cg.setMaxIterations(settings_.max_iterations);
+  ps.b.setZero(static_cast<int>(n));
+  ps.x.setZero(static_cast<int>(n));
+}
+
+VansSolver::~VansSolver() = default;
+VansSolver::VansSolver(VansSolver&&) noexcept = default;
+VansSolver& VansSolver::operator=(VansSolver&&) noexcept = default;
+
+double VansSolver::face_eps(int d, int i, int j, int k) const {
+  C3 c{i, j, k};
+  const C3 n3 = cell_dims(grid_);
+  const auto du = static_cast<std::size_t>(d);
+  if (c[du] == 0) {
+    if (d == 1) return 1.0;  // inlet: ε = 1 (TABLE II), so U there is superficial
+    return eps[grid_.index(c[0], c[1], c[2])];
+  }
+  if (c[du] == n3[du]) {
+    --c[du];
+    return eps[grid_.index(c[0], c[1], c[2])];
+  }
+  const double hi = eps[grid_.index(c[0], c[1], c[2])];
+  --c[du];
+  return 0.5 * (hi + eps[grid_.index(c[0], c[1], c[2])]);
+}
+
+// Face velocity with the boundary ghosts: beyond a face normal to d, the boundary face's own
+// value; tangentially, the inlet is no-slip (fixed (0, U, 0): ghost = −interior), the outlet
+// zero-gradient and the full-slip walls mirror the interior (no shear).
+double VansSolver::get(int d, int i, int j, int k) const {
+  C3 c{i, j, k};
+  const C3 n = grid_.face_dims(d);
+  double sign = 1;
+  for (std::size_t e = 0; e < 3; ++e) {
+    if (c[e] < 0) {
+      c[e] = 0;
+      if (static_cast<int>(e) != d && e == 1) sign = -sign;
+    } else if (c[e] >= n[e]) {
+      c[e] = n[e] - 1;
+    }
+  }
+  return sign * u[static_cast<std::size_t>(d)][grid_.face_index(d, c[0], c[1], c[2])];
+}
+
+// e = −(εu·∇)u + ∇·(εν∇u) on the interior faces normal to d, both written as sums over the
+// faces of the face-centred control volume: advection as Σ F (u_f − u_P) (CFDEM's
+// div(φ,U) − U div(φ), with the previous step's divergence-free flux), viscosity as central
+// differences with the mean ε of the two velocity points.
+void VansSolver::explicit_terms(std::vector<double>& e, std::vector<double>& visc, int d) const {
+  const C3 n = grid_.face_dims(d);
+  const auto du = static_cast<std::size_t>(d);
+  const double h = grid_.h, S = grid_.face_area(), V = grid_.cell_volume();
+  const double nu = settings_.viscosity / settings_.density;
+  const auto flux_old = [&](int dd, const C3& f) {
+    // ε^n_f u^n_f S: the flux the last step left divergence-free.
+    const auto ddu = static_cast<std::size_t>(dd);
+    const C3 n3 = cell_dims(grid_);
+    double ef;
+    C3 c = f;
+    if (c[ddu] == 0)
+      ef = dd == 1 ? 1.0 : eps_old[grid_.index(c[0], c[1], c[2])];
+    else if (c[ddu] == n3[ddu]) {
+      --c[ddu];
+      ef = eps_old[grid_.index(c[0], c[1], c[2])];
+    } else {
+      const double hi = eps_old[grid_.index(c[0], c[1], c[2])];
+      --c[ddu];
+      ef = 0.5 * (hi + eps_old[grid_.index(c[0], c[1], c[2])]);
+    }
+    return ef * u[ddu][grid_.face_index(dd, f[0], f[1], f[2])] * S;
+  };
+  const long total = static_cast<long>(grid_.faces(d));
+#pragma omp parallel for schedule(static) if (total > 20000)
+  for (long q = 0; q < total; ++q) {
+    const C3 P{static_cast<int>(q % n[0]), static_cast<int>((q / n[0]) % n[1]),
+               static_cast<int>(q / (static_cast<long>(n[0]) * n[1]))};
+    if (P[du] == 0 || P[du] == n[du] - 1) {
+      e[static_cast<std::size_t>(q)] = 0;
+      visc[static_cast<std::size_t>(q)] = 0;
+      continue;
+    }
+    const double uP = u[du][static_cast<std::size_t>(q)];
+    const double epsP = face_eps(d, P[0], P[1], P[2]);
+    double adv = 0, vis = 0;
+    for (int ed = 0; ed < 3; ++ed) {
+      const auto eu = static_cast<std::size_t>(ed);
+      for (int s = -1; s <= 1; s += 2) {
+        double F;  // flux through the CV face in +e
+        if (ed == d) {
+          C3 lo = P, hi = P;
+          if (s > 0) {
+            ++hi[eu];
+          } else {
+            --lo[eu];
+          }
+          F = 0.5 * (flux_old(d, lo) + flux_old(d, hi));
+        } else {
+          C3 fa = P, fb = P;  // e-faces of the two cells beside face P
+          --fb[du];
+          if (s > 0) {
+            ++fa[eu];
+            ++fb[eu];
+          }
+          F = 0.5 * (flux_old(ed, fa) + flux_old(ed, fb));
+        }
+        C3 L = P;
+        if (s < 0) --L[eu];
+        C3 R = L;
+        ++R[eu];
+        double uf;
+        if (F >= 0) {
+          C3 LL = L;
+          --LL[eu];
+          uf = tvd_value(get(d, LL[0], LL[1], LL[2]), get(d, L[0], L[1], L[2]),
+                         get(d, R[0], R[1], R[2]));
+        } else {
+          C3 RR = R;
+          ++RR[eu];
+          uf = tvd_value(get(d, RR[0], RR[1], RR[2]), get(d, R[0], R[1], R[2]),
+                         get(d, L[0], L[1], L[2]));
+        }
+        adv += s * F * (uf - uP);
+        C3 N = P;
+        N[eu] += s;
+        const bool inside = N[eu] >= 0 && N[eu] < n[eu];
+        const double epsN = inside ? face_eps(d, N[0], N[1], N[2]) : epsP;
+        vis += nu * 0.5 * (epsP + epsN) * S * (get(d, N[0], N[1], N[2]) - uP) / h;
+      }
+    }
+    e[static_cast<std::size_t>(q)] = (vis - adv) / V;
+    visc[static_cast<std::size_t>(q)] = vis / V;
+  }
+}
+
+void VansSolver::initialize_plug_flow() {
+  for (auto& a : u) std::fill(a.begin(), a.end(), 0.0);
+  const C3 n = grid_.face_dims(1);
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = 0; i < n[0]; ++i)
+        u[1][grid_.face_index(1, i, j, k)] = settings_.inlet_velocity / face_eps(1, i, j, k);
+  std::fill(p.begin(), p.end(), 0.0);
+}
+
+FlowStepInfo VansSolver::step(double dt) {
+  const C3 n3 = cell_dims(grid_);
+  const double h = grid_.h, S = grid_.face_area();
+  const double inv_rho = 1 / settings_.density;
+  // Per face: û (the velocity without the pressure term), γ = ε_f/A_f (the correction's
+  // coefficient) and ε_f.
+  std::array<std::vector<double>, 3> uhat, gam, epsf;
+  for (int d = 0; d < 3; ++d) {
+    const auto du = static_cast<std::size_t>(d);
+    const C3 n = grid_.face_dims(d);
+    std::vector<double> e(grid_.faces(d), 0.0);
+    explicit_terms(e, visc_[du], d);
+    uhat[du].assign(grid_.faces(d), 0.0);
+    gam[du].assign(grid_.faces(d), 0.0);
+    epsf[du].assign(grid_.faces(d), 0.0);
+    for (int k = 0; k < n[2]; ++k)
+      for (int j = 0; j < n[1]; ++j)
+        for (int i = 0; i < n[0]; ++i) {
+          const std::size_t f = grid_.face_index(d, i, j, k);
+          C3 c{i, j, k};
+          epsf[du][f] = face_eps(d, i, j, k);
+          if (c[du] == 0 || c[du] == n3[du]) continue;  // boundary faces: below
+          const std::size_t hi = grid_.index(c[0], c[1], c[2]);
+          --c[du];
+          const std::size_t lo = grid_.index(c[0], c[1], c[2]);
+          const double eo = 0.5 * (eps_old[lo] + eps_old[hi]);
+          const double kr = 0.5 * (ksl[lo] + ksl[hi]) * inv_rho;
+          const Vec3 usf = 0.5 * (us[lo] + us[hi]);
+          const double usd = d == 0 ? usf.x : d == 1 ? usf.y : usf.z;
+          const double A = eo / dt + kr;
+          uhat[du][f] = (eo * u[du][f] / dt + e[f] + kr * usd) / A;
+          gam[du][f] = epsf[du][f] / A;
+        }
+  }
+  // Outlet faces: û by zero gradient from the face below, A from the top cell.
+  {
+    const int j = n3[1];
+    for (int k = 0; k < n3[2]; ++k)
+      for (int i = 0; i < n3[0]; ++i) {
+        const std::size_t f = grid_.face_index(1, i, j, k);
+        const std::size_t below = grid_.face_index(1, i, j - 1, k);
+        const std::size_t c = grid_.index(i, j - 1, k);
+        const double A = eps_old[c] / dt + ksl[c] * inv_rho;
+        uhat[1][f] = uhat[1][below];
+        gam[1][f] = epsf[1][f] / A;
+      }
+  }
+  // Assemble Σ a (p_P − p_N) = −Σ S ε_f û_out (+ S U at the inlet).
+  Pressure& ps = *pressure_;
+  double* val = ps.a.valuePtr();
+  const long ncell = static_cast<long>(grid_.cells());
+#pragma omp parallel for schedule(static) if (ncell > 20000)
+  for (long r = 0; r < ncell; ++r) {
+    const C3 c{static_cast<int>(r % n3[0]), static_cast<int>((r / n3[0]) % n3[1]),
+               static_cast<int>(r / (static_cast<long>(n3[0]) * n3[1]))};
+    const auto& sl = ps.slot[static_cast<std::size_t>(r)];
+    double diag = 0, rhs = 0;
+    for (int d = 0; d < 3; ++d) {
+      const auto du = static_cast<std::size_t>(d);
+      for (int s = -1; s <= 1; s += 2) {
+        C3 f = c;
+        if (s > 0) ++f[du];
+        const std::size_t fi = grid_.face_index(d, f[0], f[1], f[2]);
+        const bool boundary = f[du] == 0 || f[du] == n3[du];
+        const int q = sl[static_cast<std::size_t>(s < 0 ? 1 + 2 * d : 2 + 2 * d)];
+        if (!boundary) {
+          const double a = S * epsf[du][fi] * gam[du][fi] / h;
+          diag += a;
+          val[q] = -a;
+          rhs -= s * S * epsf[du][fi] * uhat[du][fi];
+        } else if (d == 1 && s > 0) {  // outlet, p = 0 at h/2
+          diag += 2 * S * epsf[du][fi] * gam[du][fi] / h;
+          rhs -= S * epsf[du][fi] * uhat[du][fi];
+        } else if (d == 1 && s < 0) {  // inlet, ε = 1
+          rhs += S * settings_.inlet_velocity;
+        }
+      }
+    }
+    val[sl[0]] = diag;
+    ps.b[r] = rhs;
+  }
+  for (std::size_t r = 0; r < grid_.cells(); ++r) ps.x[static_cast<long>(r)] = p[r];
+  ps.cg.factorize(ps.a);
+  ps.x = ps.cg.solveWithGuess(ps.b, ps.x);
+  FlowStepInfo info;
+  info.iterations = static_cast<int>(ps.cg.iterations());
+  info.solver_error = ps.cg.error();
+  for (std::size_t r = 0; r < grid_.cells(); ++r) p[r] = ps.x[static_cast<long>(r)];
+  // Correct: u = û − (ε_f/A_f) ∇p on every face that is not fixed.
+  for (int d = 0; d < 3; ++d) {
+    const auto du = static_cast<std::size_t>(d);
+    const C3 n = grid_.face_dims(d);
+    for (int k = 0; k < n[2]; ++k)
+      for (int j = 0; j < n[1]; ++j)
+        for (int i = 0; i < n[0]; ++i) {
+          C3 c{i, j, k};
+          const std::size_t f = grid_.face_index(d, i, j, k);
+          if (c[du] == 0) {
+            u[du][f] = d == 1 ? settings_.inlet_velocity : 0.0;
+            continue;
+          }
+          if (c[du] == n3[du]) {
+            if (d == 1) {
+              --c[du];
+              u[du][f] = uhat[du][f] + gam[du][f] * p[grid_.index(c[0], c[1], c[2])] / (0.5 * h);
+            } else {
+              u[du][f] = 0.0;
+            }
+            continue;
+          }
+          const double ph = p[grid_.index(c[0], c[1], c[2])];
+          --c[du];
+          const double pl = p[grid_.index(c[0], c[1], c[2])];
+          u[du][f] = uhat[du][f] - gam[du][f] * (ph - pl) / h;
+        }
+  }
+  info.continuity = continuity_residual(dt);
+  return info;
+}
+
+double VansSolver::face_flux(int d, std::size_t f) const {
+  const C3 n = grid_.face_dims(d);
+  const int i = static_cast<int>(f % static_cast<std::size_t>(n[0]));
+  const int j =
+      static_cast<int>((f / static_cast<std::size_t>(n[0])) % static_cast<std::size_t>(n[1]));
+  const int k =
+      static_cast<int>(f / (static_cast<std::size_t>(n[0]) * static_cast<std::size_t>(n[1])));
+  return face_eps(d, i, j, k) * u[static_cast<std::size_t>(d)][f] * grid_.face_area();
+}
+
+double VansSolver::continuity_residual(double dt) const {
+  double worst = 0;
+  for (int k = 0; k < grid_.nz; ++k)
+    for (int j = 0; j < grid_.ny; ++j)
+      for (int i = 0; i < grid_.nx; ++i) {
+        const double net = face_flux(0, grid_.face_index(0, i + 1, j, k)) -
+                           face_flux(0, grid_.face_index(0, i, j, k)) +
+                           face_flux(1, grid_.face_index(1, i, j + 1, k)) -
+                           face_flux(1, grid_.face_index(1, i, j, k)) +
+                           face_flux(2, grid_.face_index(2, i, j, k + 1)) -
+                           face_flux(2, grid_.face_index(2, i, j, k));
+        worst = std::max(worst, std::abs(net) * dt / grid_.cell_volume());
+      }
+  return worst;
+}
+
+Vec3 VansSolver::cell_velocity(std::size_t c) const {
+  const int i = static_cast<int>(c % static_cast<std::size_t>(grid_.nx));
+  const int j = static_cast<int>((c / static_cast<std::size_t>(grid_.nx)) %
+                                 static_cast<std::size_t>(grid_.ny));
+  const int k = static_cast<int>(
+      c / (static_cast<std::size_t>(grid_.nx) * static_cast<std::size_t>(grid_.ny)));
+  return {0.5 * (u[0][grid_.face_index(0, i, j, k)] + u[0][grid_.face_index(0, i + 1, j, k)]),
+          0.5 * (u[1][grid_.face_index(1, i, j, k)] + u[1][grid_.face_index(1, i, j + 1, k)]),
+          0.5 * (u[2][grid_.face_index(2, i, j, k)] + u[2][grid_.face_index(2, i, j, k + 1)])};
+}
+
+// Central difference where both neighbours exist (Gauss-linear on a uniform grid), one-sided
+// at the walls and the inlet, and towards p = 0 at h/2 under the outlet.
+Vec3 VansSolver::pressure_gradient(std::size_t c) const {
+  const C3 n3 = cell_dims(grid_);
+  const C3 ci{
+      static_cast<int>(c % static_cast<std::size_t>(n3[0])),
+      static_cast<int>((c / static_cast<std::size_t>(n3[0])) % static_cast<std::size_t>(n3[1])),
+      static_cast<int>(c / (static_cast<std::size_t>(n3[0]) * static_cast<std::size_t>(n3[1])))};
+  std::array<double, 3> g{};
+  for (std::size_t d = 0; d < 3; ++d) {
+    double sum = 0;
+    int count = 0;
+    if (ci[d] > 0) {
+      C3 m = ci;
+      --m[d];
+      sum += (p[c] - p[grid_.index(m[0], m[1], m[2])]) / grid_.h;
+      ++count;
+    }
+    if (ci[d] < n3[d] - 1) {
+      C3 m = ci;
+      ++m[d];
+      sum += (p[grid_.index(m[0], m[1], m[2])] - p[c]) / grid_.h;
+      ++count;
+    } else if (d == 1) {
+      sum += (0 - p[c]) / (0.5 * grid_.h);
+      ++count;
+    }
+    g[d] = count ? sum / count : 0.0;
+  }
+  return {g[0], g[1], g[2]};
+}
+
+Vec3 VansSolver::viscous_term(std::size_t c) const {
+  const int i = static_cast<int>(c % static_cast<std::size_t>(grid_.nx));
+  const int j = static_cast<int>((c / static_cast<std::size_t>(grid_.nx)) %
+                                 static_cast<std::size_t>(grid_.ny));
+  const int k = static_cast<int>(
+      c / (static_cast<std::size_t>(grid_.nx) * static_cast<std::size_t>(grid_.ny)));
+  return {
+      0.5 * (visc_[0][grid_.face_index(0, i, j, k)] + visc_[0][grid_.face_index(0, i + 1, j, k)]),
+      0.5 * (visc_[1][grid_.face_index(1, i, j, k)] + visc_[1][grid_.face_index(1, i, j + 1, k)]),
+      0.5 * (visc_[2][grid_.face_index(2, i, j, k)] + visc_[2][grid_.face_index(2, i, j, k + 1)])};
+}
+
+}  // namespace gd::sim

@@ -1,0 +1,59 @@
+#pragma once
+// How each particle's volume is shared among the gas cells, and the void fraction that
+// follows (eq. (2)'s ε). Two models, as in CFDEM: "divided" puts V_p/29 on each of 29 marker
+// points (the centre, and on two shells at 0.62392 R and 0.91790 R six axis points and eight
+// diagonal points each), "centre" puts all of V_p in the cell of the centre.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/dem/system.hpp"
+#include "sim/gas/gas_grid.hpp"
+
+namespace gd::sim {
+
+// Per particle (current order) up to `stride` (cell, fraction of V_p) pairs.
+struct ParticleCells {
+  int stride = 1;
+  std::vector<std::uint8_t> count;
+  std::vector<std::uint32_t> cell;
+  std::vector<double> weight;
+};
+
+class VoidFractionModel {
+ public:
+  virtual ~VoidFractionModel() = default;
+  virtual std::string name() const = 0;
+  virtual void weights(const System& s, const GasGrid& g, ParticleCells& out,
+                       int threads) const = 0;
+};
+
+class DividedVoidFraction : public VoidFractionModel {
+ public:
+  std::string name() const override { return "divided"; }
+  void weights(const System& s, const GasGrid& g, ParticleCells& out, int threads) const override;
+  // The 29 marker offsets for a unit radius.
+  static const std::vector<Vec3>& markers();
+};
+
+class CentreVoidFraction : public VoidFractionModel {
+ public:
+  std::string name() const override { return "centre"; }
+  void weights(const System& s, const GasGrid& g, ParticleCells& out, int threads) const override;
+};
+
+// "divided" or "centre"; anything else throws gd::Error at gas.void_fraction.
+std::unique_ptr<VoidFractionModel> make_void_fraction(const std::string& name);
+
+struct VoidFractionResult {
+  double lost_volume = 0;  // solid volume the alpha_min floor dropped [m³]
+  long floored_cells = 0;
+};
+
+// ε_c = max(1 − Σ_p w_pc V_p / V_c, alpha_min), summed in particle order (serially, so the
+// result does not depend on the thread count).
+VoidFractionResult void_fraction(const System& s, const GasGrid& g, const ParticleCells& pc,
+                                 double alpha_min, std::vector<double>& eps);
+
+}  // namespace gd::sim
