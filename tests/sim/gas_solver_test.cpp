@@ -85,27 +85,26 @@ TEST(GasSolver, CfdemKslEqualsTheDirectSumInAUniformBed) {
       run_couplings(gas, s, box, 5);
       gas.couple(s, context(box, 1, 1e-4));
       const auto& g = gas.grid();
-      const KochHillDrag kh;
       for (int j = 1; j < 5; ++j)
         for (int i = 0; i < g.nx; ++i) {
           const std::size_t c = g.index(i, j, 0);
           // Σ_p w V_p β_p / V_c over the particles of the cell (all wholly inside it).
-          double direct = 0;
+          double direct = 0, uf = 0;
           for (std::size_t q = 0; q < s.size(); ++q) {
             if (g.cell_index(s.x[q]) != c) continue;
             const auto id = static_cast<std::size_t>(s.id[q]);
             direct += gas.drag_coefficient()[id];
+            uf = gas.fluid_velocity()[id].y;  // the flow the forces saw (one step behind)
           }
           direct /= g.cell_volume();
-          EXPECT_NEAR(gas.ksl_next()[c], direct, 1e-9 * direct);
-          // and the coefficient is the closure's at the cell's ε and slip
-          const Vec3 u = gas.solver().cell_velocity(c);
-          const double vp = std::numbers::pi * d * d * d / 6;
-          (void)kh;
           EXPECT_GT(direct, 0);
+          EXPECT_NEAR(gas.ksl_next()[c], direct, 1e-9 * direct);
+          // Us is the particles' velocity, and K_p the closure's at the cell's ε and slip.
           EXPECT_NEAR(gas.us_next()[c].y, vy, 1e-12);
-          EXPECT_GT(u.y, 0);
-          EXPECT_GT(vp, 0);
+          const double vp = std::numbers::pi * d * d * d / 6;
+          const double slip = uf - vy;
+          const double beta = KochHillDrag().beta({eps, d, slip, 1.2, 1.8e-5});
+          EXPECT_NEAR(direct, 27 * vp * beta / g.cell_volume(), 1e-6 * direct);
         }
     }
 }

@@ -171,7 +171,7 @@ TEST(Scenario, TypeAndSyntaxErrorsNameTheKeyOrLine) {
   EXPECT_NE(error_of("[droplet]\ntype = \"sand\"\n")
                 .find("s.toml: droplet.type: no particle type 'sand'"),
             std::string::npos);
-  EXPECT_NE(error_of("[gas]\nmodel = \"vans\"\n").find("s.toml: gas.model:"), std::string::npos);
+  EXPECT_NE(error_of("[gas]\nmodel = \"lbm\"\n").find("s.toml: gas.model:"), std::string::npos);
   EXPECT_NE(error_of("[packing]\nheight = 0.7\n").find("s.toml: packing.height:"),
             std::string::npos);
 }
