@@ -103,8 +103,10 @@ TEST(GasSolver, CfdemKslEqualsTheDirectSumInAUniformBed) {
           EXPECT_NEAR(gas.us_next()[c].y, vy, 1e-12);
           const double vp = std::numbers::pi * d * d * d / 6;
           const double slip = uf - vy;
-          const double beta = KochHillDrag().beta({eps, d, slip, 1.2, 1.8e-5});
-          EXPECT_NEAR(direct, 27 * vp * beta / g.cell_volume(), 1e-6 * direct);
+          const double beta = KochHillDrag().beta({gas.eps_next()[c], d, slip, 1.2, 1.8e-5});
+          EXPECT_NEAR(direct, 27 * vp * beta / g.cell_volume(), 1e-6 * direct)
+              << "j " << j << " i " << i << " eps " << eps << " vy " << vy << " uf " << uf
+              << " cell eps " << gas.eps_next()[c];
         }
     }
 }
