@@ -1,7 +1,10 @@
 #include "sim/io/runner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <iostream>
 #include <string>
 
 #include "core/error.hpp"
@@ -30,6 +33,38 @@ void check_finite(const Simulation& sim) {
       throw Error("step " + std::to_string(sim.step_count()),
                   "particle " + std::to_string(s.id[i]) +
                       " has a non-finite position or velocity (the simulation blew up)");
+}
+
+// The LIGGGHTS-style thermo line printed with each snapshot: time, kinetic energy, contacts,
+// the largest overlap relative to the smaller diameter, the gas solver's state and the rate.
+void print_thermo(const Simulation& sim, const ContactStats& st, double rate) {
+  const System& s = sim.system();
+  double ke = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) ke += 0.5 * s.mass[i] * norm2(s.v[i]);
+  long contacts = 0;
+  double worst = 0;
+  const NeighborList& nl = sim.neighbors();
+  for (std::size_t i = 0; i < s.size() && i + 1 < nl.offset.size(); ++i)
+    for (auto k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      if (uk >= st.pair_touch.size() || !st.pair_touch[uk]) continue;
+      ++contacts;
+      const auto j = static_cast<std::size_t>(nl.partner[uk]);
+      const double d = s.radius[i] + s.radius[j] - norm(s.x[i] - s.x[j]);
+      worst = std::max(worst, d / (2 * std::min(s.radius[i], s.radius[j])));
+    }
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "sim: t %.4f s  KE %.4g J  contacts %ld  max overlap %.3g d  %.3g particle-steps/s",
+                sim.time(), ke, contacts, worst, rate);
+  std::string line = buf;
+  if (sim.gas().name() != "none") {
+    const GasStatus g = sim.gas().status();
+    std::snprintf(buf, sizeof buf, "  gas: cg %d it, continuity %.2g, mean eps %.4f, lost %.3g m3",
+                  g.iterations, g.continuity, g.mean_eps, g.lost_volume);
+    line += buf;
+  }
+  std::cerr << line << "\n";
 }
 
 Simulation make_simulation(const Scenario& sc, System s, ContactHistory h) {
@@ -63,6 +98,14 @@ RunReport advance(const Scenario& sc, Simulation& sim, RunStore& store, long sna
       sim.step(&st);
       check_finite(sim);
       write_snapshot(store.segment(), snapshots++, sim, st, so);
+      if (!opt.quiet) {
+        const double wall =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        print_thermo(sim, st,
+                     wall > 0 ? static_cast<double>(next - first) *
+                                    static_cast<double>(sim.system().size()) / wall
+                              : 0.0);
+      }
     } else {
       sim.step();
     }
