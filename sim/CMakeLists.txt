@@ -7,7 +7,8 @@ add_library(gd_sim
   gas/drag_law.cpp gas/gas_factory.cpp gas/koch_hill_drag.cpp gas/schiller_naumann_drag.cpp
   gas/vans_gas.cpp gas/vans_solver.cpp gas/void_fraction.cpp
   scene/lattice.cpp scene/packing.cpp scene/scenario.cpp scene/toml_reader.cpp
-  io/run_store.cpp io/runner.cpp io/snapshot.cpp io/state_io.cpp io/stop_signal.cpp io/xdmf.cpp)
+  io/run_store.cpp io/runner.cpp io/snapshot.cpp io/state_io.cpp io/stop_signal.cpp io/xdmf.cpp
+  io/umf_sweep.cpp)
 target_link_libraries(gd_sim PUBLIC gd_core)
 # No FMA contraction: the serial and threaded force loops must round identically so results do
 # not depend on the thread count (sim/dem/hertz_mindlin.hpp).

@@ -1,2 +1,4 @@
 add_executable(bench_sim_dem dem_bench.cpp)
 target_link_libraries(bench_sim_dem PRIVATE gd_sim)
+add_executable(bench_sim_gas gas_bench.cpp)
+target_link_libraries(bench_sim_gas PRIVATE gd_sim)

@@ -1,6 +1,6 @@
-// `sim`: the simulator of the vibro-fluidized bed (DEM core; the gas solver comes with its own
-// issue). Subcommands: run (a scenario to a run file, or --resume an interrupted one),
-// prepare (only the packing), check (validate a scenario and show what it resolves to).
+// `sim`: the simulator of the vibro-fluidized bed (CFD-DEM). Subcommands: run (a scenario to a
+// run file, or --resume an interrupted one), prepare (only the packing), check (validate a
+// scenario and show what it resolves to), umf (minimum fluidization velocity by a sweep).
 #include <omp.h>
 
 #include <cstdlib>
@@ -13,6 +13,7 @@
 #include "core/error.hpp"
 #include "sim/dem/materials.hpp"
 #include "sim/io/runner.hpp"
+#include "sim/io/umf_sweep.hpp"
 #include "sim/scene/packing.hpp"
 #include "sim/scene/scenario.hpp"
 
@@ -132,12 +133,48 @@ int main(int argc, char** argv) {
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 
+  CLI::App* umf = app.add_subcommand(
+      "umf", "minimum fluidization velocity of a scenario's bed by a defluidization sweep");
+  umf->add_option("scenario", scenario_path, "scenario TOML file (gas.model = \"vans\")")
+      ->required();
+  umf->add_option("-o,--output", output, "table of the sweep to write (.csv)")->required();
+  std::string umf_plot;
+  umf->add_option("--plot", umf_plot, "also plot Δp(U) to this PNG");
+  gd::sim::UmfOptions umf_opt;
+  umf->add_option("--u-max", umf_opt.u_max, "first (highest) superficial velocity [m/s]")
+      ->capture_default_str();
+  umf->add_option("--u-min", umf_opt.u_min, "last (lowest) superficial velocity [m/s]")
+      ->capture_default_str();
+  umf->add_option("--points", umf_opt.points, "number of velocities")->capture_default_str();
+  umf->add_option("--relax", umf_opt.relax, "seconds simulated at each velocity")
+      ->capture_default_str();
+  umf->add_option("--set", sets, "override a scenario key (repeatable)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  umf->add_option("--cache-dir", cli_cache, "folder of prepared packings");
+  umf->add_flag("--no-cache", no_cache, "prepare the packing afresh and do not store it");
+
   int exit_code = 0;
   const int rc = gd::run_cli("sim", app, argc, argv, [&] {
     if (threads > 0) omp_set_num_threads(threads);
     gd::Provenance prov = gd::Provenance::for_tool("sim", argc, argv);
     if (*check) {
       std::cout << summary(gd::sim::load_scenario(scenario_path, sets)).dump(2) << "\n";
+      return;
+    }
+    if (*umf) {
+      if (fs::path(output).extension() != ".csv")
+        throw gd::UsageError(output + ": the output must be a .csv table");
+      if (!umf_plot.empty() && fs::path(umf_plot).extension() != ".png")
+        throw gd::UsageError(umf_plot + ": the plot must be a .png");
+      const auto sc = gd::sim::load_scenario(scenario_path, sets);
+      umf_opt.cache_dir = cache_dir(sc, cli_cache, no_cache);
+      umf_opt.quiet = common.quiet;
+      const auto r = gd::sim::umf_sweep(sc, umf_opt);
+      gd::sim::write_umf_csv(output, r, prov);
+      if (!umf_plot.empty()) gd::sim::plot_umf(umf_plot, r);
+      std::cout << "Umf " << r.umf << " m/s (bed weight " << r.weight << " Pa, plateau "
+                << r.plateau << " Pa, " << r.particles << " particles)\n";
       return;
     }
     if (*prep) {
