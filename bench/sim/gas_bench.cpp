@@ -72,6 +72,7 @@ int main(int argc, char** argv) {
   omp_set_num_threads(threads);
   for (const double W : widths) {
     std::vector<double> dem_rate, gas_rate, share, gas_ms;
+    int cg_iterations = 0;
     std::size_t n = 0;
     for (int rep = 0; rep < repeat; ++rep)
       for (const bool gas : {false, true}) {
@@ -89,15 +90,17 @@ int main(int argc, char** argv) {
           gas_rate.push_back(rate);
           share.push_back(sim.phase_times().gas / sim.phase_times().total());
           gas_ms.push_back(1e3 * sim.phase_times().gas / (steps / sim.gas().interval()));
+          cg_iterations = sim.gas().status().iterations;
         } else {
           dem_rate.push_back(rate);
         }
       }
     std::printf(
         "width_m=%.3f particles=%zu cells=%d threads=%d dem_particle_steps_per_s=%.4g "
-        "cfd_dem_particle_steps_per_s=%.4g gas_share=%.4f gas_ms_per_coupling=%.3f\n",
+        "cfd_dem_particle_steps_per_s=%.4g gas_share=%.4f gas_ms_per_coupling=%.3f "
+        "cg_iterations=%d\n",
         W, n, static_cast<int>(std::lround(W / 0.005)) * 120 * 2, threads, median(dem_rate),
-        median(gas_rate), median(share), median(gas_ms));
+        median(gas_rate), median(share), median(gas_ms), cg_iterations);
     std::fflush(stdout);
   }
 }

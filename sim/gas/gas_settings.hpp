@@ -19,7 +19,7 @@ struct GasSettings {
   std::string void_fraction = "divided";
   double alpha_min = 0.1;
   double eps_clamp = 0.4;     // ε used by the drag law is max(ε, eps_clamp); 0 = none
-  double tolerance = 1e-10;   // pressure CG, relative residual
+  double tolerance = 1e-8;    // pressure CG, relative residual
   int max_iterations = 2000;  // pressure CG
   bool two_way = true;        // false: the gas does not feel the particles (Ksl = 0)
 };

@@ -103,6 +103,10 @@ VansSolver::VansSolver(VansSolver&&) noexcept = default;
 VansSolver& VansSolver::operator=(VansSolver&&) noexcept = default;
 
 double VansSolver::face_eps(int d, int i, int j, int k) const {
+  return face_eps_of(eps, d, i, j, k);
+}
+
+double VansSolver::face_eps_of(const std::vector<double>& eps, int d, int i, int j, int k) const {
   C3 c{i, j, k};
   const C3 n3 = cell_dims(grid_);
   const auto du = static_cast<std::size_t>(d);
@@ -147,23 +151,9 @@ void VansSolver::explicit_terms(std::vector<double>& e, std::vector<double>& vis
   const double h = grid_.h, S = grid_.face_area(), V = grid_.cell_volume();
   const double nu = settings_.viscosity / settings_.density;
   const auto flux_old = [&](int dd, const C3& f) {
-    // ε^n_f u^n_f S: the flux the last step left divergence-free.
-    const auto ddu = static_cast<std::size_t>(dd);
-    const C3 n3 = cell_dims(grid_);
-    double ef;
-    C3 c = f;
-    if (c[ddu] == 0)
-      ef = dd == 1 ? 1.0 : eps_old[grid_.index(c[0], c[1], c[2])];
-    else if (c[ddu] == n3[ddu]) {
-      --c[ddu];
-      ef = eps_old[grid_.index(c[0], c[1], c[2])];
-    } else {
-      const double hi = eps_old[grid_.index(c[0], c[1], c[2])];
-      --c[ddu];
-      ef = 0.5 * (hi + eps_old[grid_.index(c[0], c[1], c[2])]);
-    }
-    return ef * u[ddu][grid_.face_index(dd, f[0], f[1], f[2])] * S;
+    return flux_old_[static_cast<std::size_t>(dd)][grid_.face_index(dd, f[0], f[1], f[2])];
   };
+  const auto eps_at = [&](const C3& f) { return epsf_[du][grid_.face_index(d, f[0], f[1], f[2])]; };
   const long total = static_cast<long>(grid_.faces(d));
 #pragma omp parallel for schedule(static) if (total > 20000)
   for (long q = 0; q < total; ++q) {
@@ -175,7 +165,7 @@ void VansSolver::explicit_terms(std::vector<double>& e, std::vector<double>& vis
       continue;
     }
     const double uP = u[du][static_cast<std::size_t>(q)];
-    const double epsP = face_eps(d, P[0], P[1], P[2]);
+    const double epsP = eps_at(P);
     double adv = 0, vis = 0;
     for (int ed = 0; ed < 3; ++ed) {
       const auto eu = static_cast<std::size_t>(ed);
@@ -218,7 +208,7 @@ void VansSolver::explicit_terms(std::vector<double>& e, std::vector<double>& vis
         C3 N = P;
         N[eu] += s;
         const bool inside = N[eu] >= 0 && N[eu] < n[eu];
-        const double epsN = inside ? face_eps(d, N[0], N[1], N[2]) : epsP;
+        const double epsN = inside ? eps_at(N) : epsP;
         vis += nu * 0.5 * (epsP + epsN) * S * (get(d, N[0], N[1], N[2]) - uP) / h;
       }
     }
@@ -243,7 +233,22 @@ FlowStepInfo VansSolver::step(double dt) {
   const double inv_rho = 1 / settings_.density;
   // Per face: û (the velocity without the pressure term), γ = ε_f/A_f (the correction's
   // coefficient) and ε_f.
-  std::array<std::vector<double>, 3> uhat, gam, epsf;
+  std::array<std::vector<double>, 3> uhat, gam;
+  auto& epsf = epsf_;
+  // The previous step's fluxes ε^n_f u^n_f S (advecting) and the new face ε.
+  for (int d = 0; d < 3; ++d) {
+    const auto du = static_cast<std::size_t>(d);
+    const C3 n = grid_.face_dims(d);
+    flux_old_[du].resize(grid_.faces(d));
+    epsf[du].resize(grid_.faces(d));
+    for (int k = 0; k < n[2]; ++k)
+      for (int j = 0; j < n[1]; ++j)
+        for (int i = 0; i < n[0]; ++i) {
+          const std::size_t f = grid_.face_index(d, i, j, k);
+          flux_old_[du][f] = face_eps_of(eps_old, d, i, j, k) * u[du][f] * grid_.face_area();
+          epsf[du][f] = face_eps(d, i, j, k);
+        }
+  }
   for (int d = 0; d < 3; ++d) {
     const auto du = static_cast<std::size_t>(d);
     const C3 n = grid_.face_dims(d);
@@ -251,13 +256,11 @@ FlowStepInfo VansSolver::step(double dt) {
     explicit_terms(e, visc_[du], d);
     uhat[du].assign(grid_.faces(d), 0.0);
     gam[du].assign(grid_.faces(d), 0.0);
-    epsf[du].assign(grid_.faces(d), 0.0);
     for (int k = 0; k < n[2]; ++k)
       for (int j = 0; j < n[1]; ++j)
         for (int i = 0; i < n[0]; ++i) {
           const std::size_t f = grid_.face_index(d, i, j, k);
           C3 c{i, j, k};
-          epsf[du][f] = face_eps(d, i, j, k);
           if (c[du] == 0 || c[du] == n3[du]) continue;  // boundary faces: below
           const std::size_t hi = grid_.index(c[0], c[1], c[2]);
           --c[du];

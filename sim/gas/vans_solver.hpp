@@ -21,7 +21,7 @@ struct FlowSettings {
   double density = 1.2;       // ρ_f [kg/m³]
   double viscosity = 1.8e-5;  // μ_f [Pa s]
   double inlet_velocity = 0;  // U, superficial = interstitial at the inlet (ε = 1) [m/s]
-  double tolerance = 1e-10;   // CG: relative residual of the pressure equation
+  double tolerance = 1e-8;    // CG: relative residual of the pressure equation
   int max_iterations = 2000;  // CG
 };
 
@@ -69,11 +69,13 @@ class VansSolver {
  private:
   struct Pressure;
   double get(int d, int i, int j, int k) const;
+  double face_eps_of(const std::vector<double>& e, int d, int i, int j, int k) const;
   void explicit_terms(std::vector<double>& e, std::vector<double>& visc, int d) const;
 
   GasGrid grid_;
   FlowSettings settings_;
-  std::array<std::vector<double>, 3> visc_;  // ∇·(εν∇u) on faces, last step
+  std::array<std::vector<double>, 3> visc_;             // ∇·(εν∇u) on faces, last step
+  std::array<std::vector<double>, 3> flux_old_, epsf_;  // scratch of step()
   std::unique_ptr<Pressure> pressure_;
 };
 

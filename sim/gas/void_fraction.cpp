@@ -57,9 +57,19 @@ void DividedVoidFraction::weights(const System& s, const GasGrid& g, ParticleCel
       out.weight[base] = 1.0;
       continue;
     }
+    // A marker leaves the home cell only along the axes where the sphere crosses a face, and
+    // then by one cell: two comparisons per axis instead of a floor.
+    const double lo[3] = {home[0] * g.h, home[1] * g.h, home[2] * g.h};
+    const int n3[3] = {g.nx, g.ny, g.nz};
     int used = 0;
     for (const Vec3& m : mk) {
-      const auto c = static_cast<std::uint32_t>(g.cell_index(x + r * m));
+      const double p[3] = {xc[0] + r * m.x, xc[1] + r * m.y, xc[2] + r * m.z};
+      int c3[3];
+      for (std::size_t d = 0; d < 3; ++d) {
+        int c = home[d] + (p[d] >= lo[d] + g.h) - (p[d] < lo[d]);
+        c3[d] = std::clamp(c, 0, n3[d] - 1);
+      }
+      const auto c = static_cast<std::uint32_t>(g.index(c3[0], c3[1], c3[2]));
       int q = 0;
       while (q < used && out.cell[base + static_cast<std::size_t>(q)] != c) ++q;
       if (q == used) {
