@@ -3,6 +3,7 @@
 // scenario and show what it resolves to), umf (minimum fluidization velocity by a sweep).
 #include <omp.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -12,6 +13,7 @@
 #include "core/cli.hpp"
 #include "core/error.hpp"
 #include "sim/dem/materials.hpp"
+#include "sim/gas/gas_grid.hpp"
 #include "sim/io/runner.hpp"
 #include "sim/io/umf_sweep.hpp"
 #include "sim/scene/packing.hpp"
@@ -81,6 +83,19 @@ nlohmann::json summary(const gd::sim::Scenario& sc) {
                   {"size_m", sc.droplet.size},
                   {"bottom_m", sc.packing.height - sc.droplet.depth},
                   {"center_x_m", sc.droplet.center_x}};
+  j["gas"] = {{"model", sc.gas.model}};
+  if (sc.gas.model != "none") {
+    const GasGrid g =
+        grid_covering(sc.box.width, sc.box.height, sc.box.thickness, sc.gas.cell_size);
+    j["gas"]["U_m_s"] = sc.gas.U;
+    j["gas"]["cells"] = {g.nx, g.ny, g.nz};
+    j["gas"]["drag"] = sc.gas.drag;
+    j["gas"]["void_fraction"] = sc.gas.void_fraction;
+    j["gas"]["eps_clamp"] = sc.gas.eps_clamp;
+    j["gas"]["coupling_interval_steps"] = sc.gas.coupling_interval > 0
+                                              ? sc.gas.coupling_interval
+                                              : static_cast<int>(std::lround(sc.gas.dt / sc.dt));
+  }
   return j;
 }
 

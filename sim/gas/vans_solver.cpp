@@ -33,8 +33,11 @@ struct VansSolver::Pressure {
   using Matrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
   Matrix a;
   std::vector<std::array<int, 7>> slot;  // value index of the diagonal, then −x,+x,−y,+y,−z,+z
+  // Lower: the symmetric product from one triangle, which Eigen runs on one thread. Its
+  // threaded Lower|Upper product meets a barrier every iteration, and on a loaded machine a
+  // descheduled thread made each 90-iteration solve several times slower.
   Eigen::ConjugateGradient<
-      Matrix, Eigen::Lower | Eigen::Upper,
+      Matrix, Eigen::Lower,
       Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>>
       cg;
   Eigen::VectorXd b, x;
