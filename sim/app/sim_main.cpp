@@ -1,8 +1,9 @@
-// `sim`: the simulator of the vibro-fluidized bed (DEM core; the gas solver comes with its own
-// issue). Subcommands: run (a scenario to a run file, or --resume an interrupted one),
-// prepare (only the packing), check (validate a scenario and show what it resolves to).
+// `sim`: the simulator of the vibro-fluidized bed (CFD-DEM). Subcommands: run (a scenario to a
+// run file, or --resume an interrupted one), prepare (only the packing), check (validate a
+// scenario and show what it resolves to), umf (minimum fluidization velocity by a sweep).
 #include <omp.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -12,7 +13,9 @@
 #include "core/cli.hpp"
 #include "core/error.hpp"
 #include "sim/dem/materials.hpp"
+#include "sim/gas/gas_grid.hpp"
 #include "sim/io/runner.hpp"
+#include "sim/io/umf_sweep.hpp"
 #include "sim/scene/packing.hpp"
 #include "sim/scene/scenario.hpp"
 
@@ -80,6 +83,19 @@ nlohmann::json summary(const gd::sim::Scenario& sc) {
                   {"size_m", sc.droplet.size},
                   {"bottom_m", sc.packing.height - sc.droplet.depth},
                   {"center_x_m", sc.droplet.center_x}};
+  j["gas"] = {{"model", sc.gas.model}};
+  if (sc.gas.model != "none") {
+    const GasGrid g =
+        grid_covering(sc.box.width, sc.box.height, sc.box.thickness, sc.gas.cell_size);
+    j["gas"]["U_m_s"] = sc.gas.U;
+    j["gas"]["cells"] = {g.nx, g.ny, g.nz};
+    j["gas"]["drag"] = sc.gas.drag;
+    j["gas"]["void_fraction"] = sc.gas.void_fraction;
+    j["gas"]["eps_clamp"] = sc.gas.eps_clamp;
+    j["gas"]["coupling_interval_steps"] = sc.gas.coupling_interval > 0
+                                              ? sc.gas.coupling_interval
+                                              : static_cast<int>(std::lround(sc.gas.dt / sc.dt));
+  }
   return j;
 }
 
@@ -132,12 +148,48 @@ int main(int argc, char** argv) {
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 
+  CLI::App* umf = app.add_subcommand(
+      "umf", "minimum fluidization velocity of a scenario's bed by a defluidization sweep");
+  umf->add_option("scenario", scenario_path, "scenario TOML file (gas.model = \"vans\")")
+      ->required();
+  umf->add_option("-o,--output", output, "table of the sweep to write (.csv)")->required();
+  std::string umf_plot;
+  umf->add_option("--plot", umf_plot, "also plot Δp(U) to this PNG");
+  gd::sim::UmfOptions umf_opt;
+  umf->add_option("--u-max", umf_opt.u_max, "first (highest) superficial velocity [m/s]")
+      ->capture_default_str();
+  umf->add_option("--u-min", umf_opt.u_min, "last (lowest) superficial velocity [m/s]")
+      ->capture_default_str();
+  umf->add_option("--points", umf_opt.points, "number of velocities")->capture_default_str();
+  umf->add_option("--relax", umf_opt.relax, "seconds simulated at each velocity")
+      ->capture_default_str();
+  umf->add_option("--set", sets, "override a scenario key (repeatable)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  umf->add_option("--cache-dir", cli_cache, "folder of prepared packings");
+  umf->add_flag("--no-cache", no_cache, "prepare the packing afresh and do not store it");
+
   int exit_code = 0;
   const int rc = gd::run_cli("sim", app, argc, argv, [&] {
     if (threads > 0) omp_set_num_threads(threads);
     gd::Provenance prov = gd::Provenance::for_tool("sim", argc, argv);
     if (*check) {
       std::cout << summary(gd::sim::load_scenario(scenario_path, sets)).dump(2) << "\n";
+      return;
+    }
+    if (*umf) {
+      if (fs::path(output).extension() != ".csv")
+        throw gd::UsageError(output + ": the output must be a .csv table");
+      if (!umf_plot.empty() && fs::path(umf_plot).extension() != ".png")
+        throw gd::UsageError(umf_plot + ": the plot must be a .png");
+      const auto sc = gd::sim::load_scenario(scenario_path, sets);
+      umf_opt.cache_dir = cache_dir(sc, cli_cache, no_cache);
+      umf_opt.quiet = common.quiet;
+      const auto r = gd::sim::umf_sweep(sc, umf_opt);
+      gd::sim::write_umf_csv(output, r, prov);
+      if (!umf_plot.empty()) gd::sim::plot_umf(umf_plot, r);
+      std::cout << "Umf " << r.umf << " m/s (bed weight " << r.weight << " Pa, plateau "
+                << r.plateau << " Pa, " << r.particles << " particles)\n";
       return;
     }
     if (*prep) {
