@@ -26,33 +26,6 @@ ParticleImageGenerator::ParticleImageGenerator(const ParticleImageParams& p) : p
   }
 }
 
-void splat_gaussian(cv::Mat& img, cv::Point2d c, double d, double peak) {
-  // I(x, y) = peak * exp(-8 r^2 / d^2), i.e. sigma = d / 4; each pixel gets its area average.
-  const double sigma = d / 4.0, k = 1.0 / (sigma * std::sqrt(2.0));
-  const double norm = sigma * std::sqrt(M_PI / 2.0);
-  const int reach = static_cast<int>(std::ceil(3.0 * sigma)) + 1;
-  const int x0 = std::max(0, static_cast<int>(std::floor(c.x)) - reach);
-  const int x1 = std::min(img.cols - 1, static_cast<int>(std::floor(c.x)) + reach);
-  const int y0 = std::max(0, static_cast<int>(std::floor(c.y)) - reach);
-  const int y1 = std::min(img.rows - 1, static_cast<int>(std::floor(c.y)) + reach);
-  if (x0 > x1 || y0 > y1) return;
-  double wx[64], wy[64];
-  const int nx = std::min(64, x1 - x0 + 1), ny = std::min(64, y1 - y0 + 1);
-  // Pixel i covers [i - 0.5, i + 0.5] (pixel centres at integer coordinates).
-  for (int i = 0; i < nx; ++i) {
-    const double a = (x0 + i - 0.5 - c.x) * k, b = (x0 + i + 0.5 - c.x) * k;
-    wx[i] = norm * (std::erf(b) - std::erf(a));
-  }
-  for (int j = 0; j < ny; ++j) {
-    const double a = (y0 + j - 0.5 - c.y) * k, b = (y0 + j + 0.5 - c.y) * k;
-    wy[j] = norm * (std::erf(b) - std::erf(a));
-  }
-  for (int j = 0; j < ny; ++j) {
-    double* row = img.ptr<double>(y0 + j);
-    for (int i = 0; i < nx; ++i) row[x0 + i] += peak * wx[i] * wy[j];
-  }
-}
-
 cv::Mat ParticleImageGenerator::render() {
   cv::Mat acc(p_.size, CV_64F, cv::Scalar(p_.background));
   for (const auto& q : particles_) splat_gaussian(acc, q.pos, q.diameter, q.peak);

@@ -9,6 +9,8 @@
 
 #include <opencv2/core/mat.hpp>
 
+#include "core/bead_drawing.hpp"  // splat_gaussian
+
 namespace gd {
 
 // Displacement in px per frame at an image position (x right, y down).
@@ -55,8 +57,5 @@ class ParticleImageGenerator {
 // Convenience: n frames, frame k+1 = frame k advanced by the field.
 std::vector<cv::Mat> make_particle_clip(const ParticleImageParams& p, const DisplacementField& f,
                                         int n_frames);
-
-// Adds one Gaussian particle (pixel-integrated) to a CV_64F image.
-void splat_gaussian(cv::Mat& image64, cv::Point2d centre, double diameter, double peak);
 
 }  // namespace gd

@@ -8,32 +8,12 @@
 
 #include "core/error.hpp"
 #include "core/frame_sink.hpp"
-#include "core/synthetic_particles.hpp"
 
 namespace gd::samples {
 
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
-
-// A white sphere imaged as a disc whose edge ramps over 1.5 px (the optics' blur), written into
-// a CV_64F image; particles occlude each other rather than add up.
-void splat_disc(cv::Mat& img, cv::Point2d c, double d, double peak) {
-  const double r = d / 2.0, ramp = 1.5;
-  const int x0 = std::max(0, static_cast<int>(std::floor(c.x - r - ramp)));
-  const int x1 = std::min(img.cols - 1, static_cast<int>(std::ceil(c.x + r + ramp)));
-  const int y0 = std::max(0, static_cast<int>(std::floor(c.y - r - ramp)));
-  const int y1 = std::min(img.rows - 1, static_cast<int>(std::ceil(c.y + r + ramp)));
-  for (int y = y0; y <= y1; ++y) {
-    double* row = img.ptr<double>(y);
-    const double dy2 = (y - c.y) * (y - c.y);
-    for (int x = x0; x <= x1; ++x) {
-      const double rr = std::sqrt((x - c.x) * (x - c.x) + dy2);
-      const double v = peak * std::clamp(0.5 - (rr - r) / ramp, 0.0, 1.0);
-      row[x] = std::max(row[x], v);
-    }
-  }
-}
 
 }  // namespace
 
@@ -200,25 +180,19 @@ std::vector<cv::Point2d> SyntheticDropletClip::tracers(int frame) const {
 cv::Mat SyntheticDropletClip::render(int frame) const {
   const Shape s = shape(frame);
   const double db = p_.bulk_mm / p_.mm_per_px, dd = p_.droplet_mm / p_.mm_per_px;
-  cv::Mat acc(p_.size, CV_64F, cv::Scalar(p_.background));
+  const gd::Appearance& a = p_.look;
+  cv::Mat acc(p_.size, CV_64F, cv::Scalar(a.background));
   const std::vector<cv::Point2d> pos = bulk_positions(frame);
   for (std::size_t i = 0; i < bulk_.size(); ++i) {
     const cv::Point2d q = pos[i];
     if (inside(s, q)) continue;
-    if (tracer_[i])
-      splat_disc(acc, q, db, p_.tracer_peak);
-    else
-      gd::splat_gaussian(acc, q - cv::Point2d(0.2 * db, 0.2 * db), 0.3 * db, p_.highlight_peak);
+    gd::draw_bead_max(acc, q, db, tracer_[i] ? a.tracer : a.bulk, a);
   }
   for (const auto& q : lattice_)
-    if (inside(s, q)) splat_disc(acc, q, dd, p_.droplet_peak);
-  cv::Mat noise(acc.size(), CV_64F);
-  cv::RNG cvrng(p_.seed * 7919ULL + static_cast<std::uint64_t>(frame));
-  cvrng.fill(noise, cv::RNG::NORMAL, 0.0, p_.noise_sigma);
-  acc += noise;
-  cv::Mat out;
-  acc.convertTo(out, CV_8U);
-  return out;
+    if (inside(s, q)) gd::draw_bead_max(acc, q, dd, a.droplet, a);
+  gd::SensorModel sensor = p_.sensor;
+  sensor.seed = p_.seed * 7919ULL;
+  return gd::expose(acc, sensor, static_cast<std::uint64_t>(frame));
 }
 
 namespace {

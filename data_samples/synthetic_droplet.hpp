@@ -16,6 +16,7 @@
 
 #include <opencv2/core/mat.hpp>
 
+#include "core/bead_drawing.hpp"
 #include "core/frame_source.hpp"
 
 namespace gd::samples {
@@ -27,12 +28,13 @@ struct DropletClipParams {
   double mm_per_px = 0.39;
   double fps = 50.0;
   int frames = 160;
-  // Particles (TABLE I sizes), intensities in 8-bit counts.
+  // Particles (TABLE I sizes); their look and the sensor are core's (core/bead_drawing.hpp),
+  // shared with the simulator's camera.
   double bulk_mm = 1.7, droplet_mm = 1.1;
   double tracer_fraction = 0.1;
   double bulk_area_fraction = 0.5;  // of the visible layer (hard spheres)
-  double background = 15.0, highlight_peak = 35.0, tracer_peak = 200.0, droplet_peak = 215.0;
-  double noise_sigma = 8.0;
+  gd::Appearance look = gd::Appearance::flat_discs();
+  gd::SensorModel sensor{8.0, 0, 0};  // noise 8 counts, 8-bit; the seed is derived from `seed`
   // Motion.
   double alpha_asym_deg = 60.0, k2_per_mm = 0.08;  // k1 = 180° − α_asym
   double y_h_mm_per_frame = 0.5;

@@ -1,2 +1,5 @@
 add_executable(bench_sim_dem dem_bench.cpp)
 target_link_libraries(bench_sim_dem PRIVATE gd_sim)
+
+add_executable(bench_sim_render render_bench.cpp)
+target_link_libraries(bench_sim_render PRIVATE gd_sim_render)

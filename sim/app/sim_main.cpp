@@ -13,6 +13,8 @@
 #include "core/error.hpp"
 #include "sim/dem/materials.hpp"
 #include "sim/io/runner.hpp"
+#include "sim/render/camera_options.hpp"
+#include "sim/render/live_render.hpp"
 #include "sim/scene/packing.hpp"
 #include "sim/scene/scenario.hpp"
 
@@ -132,6 +134,22 @@ int main(int argc, char** argv) {
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 
+  // The camera (docs/rendering.md): `sim render run.h5 -o clip.avi`, `sim run ... --render`.
+  gd::sim::render::CameraCli cam_run, cam_render;
+  std::string render_out;
+  run->add_option("--render", render_out,
+                  "also film the run while it runs (.avi, .mp4, .tif or a folder); camera options "
+                  "as for `sim render`");
+  gd::sim::render::add_camera_options(run, cam_run);
+  std::string render_run_file;
+  CLI::App* rend =
+      app.add_subcommand("render", "film a run file like the lab camera (and its ground truth)");
+  rend->add_option("run", render_run_file, "run file (.h5)")->required();
+  rend->add_option("-o,--output", cam_render.clip.output,
+                   "clip to write: .avi (FFV1), .mp4, .tif stack, or a folder of PNGs")
+      ->required();
+  gd::sim::render::add_camera_options(rend, cam_render);
+
   int exit_code = 0;
   const int rc = gd::run_cli("sim", app, argc, argv, [&] {
     if (threads > 0) omp_set_num_threads(threads);
@@ -153,12 +171,22 @@ int main(int argc, char** argv) {
                   << p.surface << " m" << (p.from_cache ? " (from the cache)" : "") << "\n";
       return;
     }
+    if (*rend) {
+      gd::sim::render::finish_camera_options(cam_render);
+      cam_render.clip.quiet = common.quiet;
+      cam_render.clip.provenance = prov;
+      const auto r = gd::sim::render::render_run(render_run_file, cam_render.clip);
+      if (!common.quiet)
+        std::cerr << "sim: " << cam_render.clip.output.string() << ": " << r.frames << " frames, "
+                  << r.frames / std::max(1e-9, r.wall_seconds) << " frames/s\n";
+      return;
+    }
     gd::sim::RunOptions opt;
     opt.quiet = common.quiet;
     opt.provenance = prov;
     gd::sim::RunReport rep;
     if (!resume.empty()) {
-      if (!scenario_path.empty() || !sets.empty() || !output.empty())
+      if (!scenario_path.empty() || !sets.empty() || !output.empty() || !render_out.empty())
         throw gd::UsageError(
             "--resume continues a run exactly as it was started: give no scenario, -o or --set");
       check_h5_name(resume);
@@ -171,7 +199,21 @@ int main(int argc, char** argv) {
       const auto sc = gd::sim::load_scenario(scenario_path, sets);
       opt.output = output;
       opt.cache_dir = cache_dir(sc, cli_cache, no_cache);
+      std::unique_ptr<gd::sim::render::LiveRender> live;
+      if (!render_out.empty()) {
+        gd::sim::render::finish_camera_options(cam_run);
+        cam_run.clip.output = render_out;
+        cam_run.clip.quiet = true;
+        cam_run.clip.provenance = prov;
+        opt.on_step = [&](const gd::sim::Simulation& s) {
+          if (!live) live = std::make_unique<gd::sim::render::LiveRender>(cam_run.clip, sc, s);
+          live->observe(s);
+        };
+      } else if (!cam_run.clip.truth.empty()) {
+        throw gd::UsageError("run: --truth goes with --render");
+      }
       rep = gd::sim::run_scenario(sc, opt);
+      if (live && rep.completed) live->finish();
     }
     if (!rep.completed) {
       std::cerr << "sim: stopped by signal " << rep.signal << " at step " << rep.step

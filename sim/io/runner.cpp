@@ -65,6 +65,7 @@ RunReport advance(const Scenario& sc, Simulation& sim, RunStore& store, long sna
     } else {
       sim.step();
     }
+    if (opt.on_step) opt.on_step(sim);
     progress.advance();
     const int sig = stop_requested();
     if (sig && next < sc.steps) {
@@ -113,6 +114,7 @@ RunReport run_scenario(const Scenario& sc, const RunOptions& opt) {
     write_particle_constants(seg, sim.system());
     write_snapshot(seg, snapshots++, sim, st, snapshot_options(sc));
     store.checkpoint(sim, snapshots);  // step 0: a run can always be resumed
+    if (opt.on_step) opt.on_step(sim);
   } catch (...) {
     store.discard();
     throw;

@@ -3,8 +3,10 @@
 // output.snapshot_interval, checkpoints every output.checkpoint_interval and on SIGINT/SIGTERM,
 // and resumption of an interrupted run (sim/io/run_store.hpp).
 #include <filesystem>
+#include <functional>
 
 #include "core/provenance.hpp"
+#include "sim/dem/simulation.hpp"
 #include "sim/scene/scenario.hpp"
 
 namespace gd::sim {
@@ -14,6 +16,8 @@ struct RunOptions {
   std::filesystem::path cache_dir;  // prepared packings ("" = no cache)
   bool quiet = false;
   Provenance provenance;
+  // Called after setup and after every step (`sim run --render` watches the run through it).
+  std::function<void(const Simulation&)> on_step;
 };
 
 struct RunReport {

@@ -1,11 +1,11 @@
-#include "piv/window_grid.hpp"
+#include "core/piv_grid.hpp"
 
 #include <cmath>
 #include <string>
 
 #include "core/error.hpp"
 
-namespace gd::piv {
+namespace gd {
 
 std::vector<double> WindowGrid::xs() const {
   std::vector<double> v(nx);
@@ -37,4 +37,4 @@ WindowGrid make_grid(cv::Rect roi, int window, double overlap) {
   return g;
 }
 
-}  // namespace gd::piv
+}  // namespace gd

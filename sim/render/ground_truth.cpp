@@ -1,0 +1,234 @@
+#include "sim/render/ground_truth.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include <opencv2/imgproc.hpp>
+
+#include "core/error.hpp"
+#include "tracking/leading_edges.hpp"
+#include "tracking/settings.hpp"
+
+namespace gd::sim::render {
+
+namespace tn = truth_names;
+
+std::string truth_frame_group(long frame) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "frames/%06ld", frame);
+  return buf;
+}
+
+TruthSettings TruthSettings::from_tools() {
+  const tracking::TrackerSettings t;
+  TruthSettings s;
+  s.slice_px = t.edges.slice_px;
+  s.inset_slices = t.edges.inset_slices;
+  s.anchored_slices = t.edges.anchored_slices;
+  s.droplet_mm = t.segmentation.droplet_particle_mm;
+  s.min_area_mm2 = t.segmentation.min_area_mm2;
+  return s;
+}
+
+TruthBuilder::TruthBuilder(const FrameRenderer& r, const TruthSettings& s)
+    : r_(r),
+      s_(s),
+      grid_(make_grid(cv::Rect(0, 0, r.view().size().width, r.view().size().height), s.window,
+                      s.overlap)) {}
+
+FrameTruth TruthBuilder::build(long frame, double t, double delta, const cv::Mat& ids,
+                               std::span<const double> now, std::span<const double> next,
+                               double delta_next) const {
+  const CameraView& v = r_.view();
+  const auto& kinds = r_.kinds();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  FrameTruth f;
+  f.frame = frame;
+  f.time = t;
+  f.delta = delta;
+  const cv::Size sz = v.size();
+  f.droplet_mask = cv::Mat(sz, CV_8U, cv::Scalar(0));
+  // Per pixel: whether a bulk bead is seen, and its displacement to the next frame.
+  cv::Mat bulk(sz, CV_64F, cv::Scalar(0)), du(sz, CV_64F, cv::Scalar(0)),
+      dv(sz, CV_64F, cv::Scalar(0));
+  std::vector<char> seen(kinds.size(), 0);
+  const bool has_next = next.size() == now.size() && !next.empty();
+  for (int y = 0; y < sz.height; ++y) {
+    const std::int32_t* r = ids.ptr<std::int32_t>(y);
+    for (int x = 0; x < sz.width; ++x) {
+      if (r[x] < 0) continue;
+      const auto i = static_cast<std::size_t>(r[x]);
+      seen[i] = 1;
+      if (kinds[i] == BeadKind::Droplet) {
+        f.droplet_mask.at<std::uint8_t>(y, x) = 255;
+      } else if (has_next) {
+        bulk.at<double>(y, x) = 1;
+        du.at<double>(y, x) = v.x_px(next[3 * i]) - v.x_px(now[3 * i]);
+        dv.at<double>(y, x) = v.y_px(next[3 * i + 1] + delta_next) - v.y_px(now[3 * i + 1] + delta);
+      }
+    }
+  }
+  for (std::size_t i = 0; i < kinds.size(); ++i)
+    if (seen[i] && kinds[i] == BeadKind::Droplet) {
+      f.droplet_px.push_back(v.x_px(now[3 * i]));
+      f.droplet_px.push_back(v.y_px(now[3 * i + 1] + delta));
+      f.droplet_ids.push_back(static_cast<std::int32_t>(i));
+    }
+  // Window means through integral images.
+  cv::Mat sb, su, sv;
+  cv::integral(bulk, sb, CV_64F);
+  cv::integral(du, su, CV_64F);
+  cv::integral(dv, sv, CV_64F);
+  f.u = cv::Mat(grid_.ny, grid_.nx, CV_64F, cv::Scalar(nan));
+  f.v = cv::Mat(grid_.ny, grid_.nx, CV_64F, cv::Scalar(nan));
+  f.bulk_pixels = cv::Mat(grid_.ny, grid_.nx, CV_32S, cv::Scalar(0));
+  const auto box = [&](const cv::Mat& s, int x0, int y0) {
+    const int x1 = x0 + grid_.size, y1 = y0 + grid_.size;
+    return s.at<double>(y1, x1) - s.at<double>(y0, x1) - s.at<double>(y1, x0) +
+           s.at<double>(y0, x0);
+  };
+  for (int j = 0; j < grid_.ny; ++j)
+    for (int i = 0; i < grid_.nx; ++i) {
+      const double n = box(sb, grid_.x0(i), grid_.y0(j));
+      f.bulk_pixels.at<std::int32_t>(j, i) = static_cast<std::int32_t>(std::lround(n));
+      if (n < 0.5) continue;
+      f.u.at<double>(j, i) = box(su, grid_.x0(i), grid_.y0(j)) / n;
+      f.v.at<double>(j, i) = box(sv, grid_.x0(i), grid_.y0(j)) / n;
+    }
+  // Leading edges: the droplet region the seen beads form, then the tracker's slices.
+  for (double& e : f.edges) e = nan;
+  const double mm_per_px = 1e3 / v.px_per_m();
+  const int dd =
+      std::max(1, 2 * static_cast<int>(std::lround(s_.droplet_mm / mm_per_px / 2.0)) + 1);
+  cv::Mat region;
+  cv::morphologyEx(f.droplet_mask, region, cv::MORPH_CLOSE,
+                   cv::getStructuringElement(cv::MORPH_ELLIPSE, {dd, dd}));
+  cv::Mat lab, stats, cent;
+  const int n = cv::connectedComponentsWithStats(region, lab, stats, cent, 8, CV_32S);
+  std::vector<int> keep;
+  const double min_px = s_.min_area_mm2 / (mm_per_px * mm_per_px);
+  for (int l = 1; l < n; ++l)
+    if (stats.at<int>(l, cv::CC_STAT_AREA) >= min_px) keep.push_back(l);
+  if (!keep.empty()) {
+    const auto prof = tracking::bottom_profile(lab, keep);
+    const auto e = tracking::leading_edges(
+        prof, s_.slice_px, s_.inset_slices,
+        s_.anchored_slices ? tracking::SliceGrid::Anchored : tracking::SliceGrid::Fixed);
+    if (e.left.valid() && e.right.valid()) {
+      f.edges[0] = e.left.px.x;
+      f.edges[1] = e.left.px.y;
+      f.edges[2] = e.right.px.x;
+      f.edges[3] = e.right.px.y;
+    }
+  }
+  return f;
+}
+
+TruthWriter::TruthWriter(const std::filesystem::path& path, const Provenance& prov,
+                         const WindowGrid& grid, const TruthSettings& s,
+                         const std::vector<BeadKind>& kinds)
+    : w_(path, prov) {
+  w_.write(tn::kGridX, grid.xs(), "px");
+  w_.write(tn::kGridY, grid.ys(), "px");
+  w_.attribute(tn::kGridX, "window", static_cast<double>(grid.size));
+  w_.attribute(tn::kGridX, "overlap", s.overlap);
+  std::vector<std::uint8_t> k(kinds.size());
+  for (std::size_t i = 0; i < kinds.size(); ++i) k[i] = static_cast<std::uint8_t>(kinds[i]);
+  w_.write(tn::kKind, k, "1");
+  w_.attribute("/", "slice_px", static_cast<double>(s.slice_px));
+  w_.attribute("/", "inset_slices", static_cast<double>(s.inset_slices));
+  w_.attribute("/", "slice_grid", std::string(s.anchored_slices ? "anchored" : "fixed"));
+}
+
+void TruthWriter::write(const FrameTruth& f) {
+  const std::string g = truth_frame_group(f.frame);
+  const auto mat_dims = [](const cv::Mat& m) {
+    return H5Dims{static_cast<unsigned long long>(m.rows), static_cast<unsigned long long>(m.cols)};
+  };
+  w_.write<std::uint8_t>(g + "/" + tn::kMask,
+                         {f.droplet_mask.ptr<std::uint8_t>(), f.droplet_mask.total()},
+                         mat_dims(f.droplet_mask), "1");
+  w_.write<double>(g + "/" + tn::kDropletPx, f.droplet_px, {f.droplet_px.size() / 2, 2}, "px");
+  w_.write(g + "/" + tn::kDropletIds, f.droplet_ids, "1");
+  w_.write<double>(g + "/" + tn::kU, {f.u.ptr<double>(), f.u.total()}, mat_dims(f.u), "px/frame");
+  w_.write<double>(g + "/" + tn::kV, {f.v.ptr<double>(), f.v.total()}, mat_dims(f.v), "px/frame");
+  w_.write<std::int32_t>(g + "/" + tn::kBulkPixels,
+                         {f.bulk_pixels.ptr<std::int32_t>(), f.bulk_pixels.total()},
+                         mat_dims(f.bulk_pixels), "px");
+  w_.attribute(g, "time", f.time);
+  w_.attribute(g, "container_displacement", f.delta);
+  edges_.insert(edges_.end(), std::begin(f.edges), std::end(f.edges));
+  time_.push_back(f.time);
+}
+
+void TruthWriter::commit() {
+  w_.write<double>(tn::kEdges, edges_, {time_.size(), 4}, "px");
+  w_.write(tn::kTime, time_, "s");
+  w_.commit();
+}
+
+TruthReader::TruthReader(const std::filesystem::path& path) : r_(path) {
+  if (!r_.has(tn::kTime) || !r_.has(tn::kEdges))
+    throw Error(path.string(), "not a granudrop ground-truth file (no /time)");
+  time_ = r_.read<double>(tn::kTime);
+  edges_ = r_.read<double>(tn::kEdges);
+}
+
+std::array<double, 4> TruthReader::edges(long k) const {
+  const auto i = 4 * static_cast<std::size_t>(k);
+  return {edges_.at(i), edges_.at(i + 1), edges_.at(i + 2), edges_.at(i + 3)};
+}
+
+cv::Mat TruthReader::grid_field(long k, const char* name, int type) const {
+  const std::string n = truth_frame_group(k) + "/" + name;
+  const H5Dims d = r_.dims(n);
+  cv::Mat m(static_cast<int>(d.at(0)), static_cast<int>(d.at(1)), type);
+  if (type == CV_8U) {
+    const auto v = r_.read<std::uint8_t>(n);
+    std::copy(v.begin(), v.end(), m.ptr<std::uint8_t>());
+  } else if (type == CV_32S) {
+    const auto v = r_.read<std::int32_t>(n);
+    std::copy(v.begin(), v.end(), m.ptr<std::int32_t>());
+  } else {
+    const auto v = r_.read<double>(n);
+    std::copy(v.begin(), v.end(), m.ptr<double>());
+  }
+  return m;
+}
+
+cv::Mat TruthReader::droplet_mask(long k) const {
+  return grid_field(k, tn::kMask, CV_8U);
+}
+cv::Mat TruthReader::bulk_u(long k) const {
+  return grid_field(k, tn::kU, CV_64F);
+}
+cv::Mat TruthReader::bulk_v(long k) const {
+  return grid_field(k, tn::kV, CV_64F);
+}
+cv::Mat TruthReader::bulk_pixels(long k) const {
+  return grid_field(k, tn::kBulkPixels, CV_32S);
+}
+
+std::vector<cv::Point2d> TruthReader::droplet_px(long k) const {
+  const auto v = r_.read<double>(truth_frame_group(k) + "/" + tn::kDropletPx);
+  std::vector<cv::Point2d> out;
+  for (std::size_t i = 0; i + 1 < v.size(); i += 2) out.emplace_back(v[i], v[i + 1]);
+  return out;
+}
+
+std::vector<double> TruthReader::grid_x() const {
+  return r_.read<double>(tn::kGridX);
+}
+std::vector<double> TruthReader::grid_y() const {
+  return r_.read<double>(tn::kGridY);
+}
+
+std::vector<BeadKind> TruthReader::kinds() const {
+  const auto k = r_.read<std::uint8_t>(tn::kKind);
+  std::vector<BeadKind> out(k.size());
+  for (std::size_t i = 0; i < k.size(); ++i) out[i] = static_cast<BeadKind>(k[i]);
+  return out;
+}
+
+}  // namespace gd::sim::render

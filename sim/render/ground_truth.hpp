@@ -1,0 +1,121 @@
+#pragma once
+// Ground truth beside a rendered clip (truth.h5), one group per frame k:
+//   /frames/<k:06d>/droplet_mask  (H, W) uint8  255 where a droplet bead is what the camera sees
+//   /frames/<k:06d>/droplet_px    (M, 2) [px]   centres (x, y) of the droplet beads seen
+//   /frames/<k:06d>/droplet_ids   (M) int32     their particle ids
+//   /frames/<k:06d>/bulk_u, bulk_v (ny, nx) [px/frame] mean displacement from frame k to k+1 of
+//                                  the bulk beads seen in each window of piv's final grid
+//                                  (NaN where a window sees no bulk bead, and in the last frame)
+//   /frames/<k:06d>/bulk_pixels   (ny, nx) int32 pixels of bulk beads each window averaged
+//   attributes: time [s], container_displacement [m]
+//   /edges (F, 4) [px]  left x, y, right x, y: the droplet's leading edges (NaN: none)
+//   /time (F) [s]; /grid/x (nx), /grid/y (ny) [px] window centres, attributes window, overlap
+//   /particles/kind (N) uint8  0 bulk, 1 tracer, 2 droplet (by particle id)
+// Leading edges follow the tracker's definition (SM S1, tracking/leading_edges.hpp): its slice
+// width, inset and slice grid, applied to the droplet region the beads seen form (the mask
+// closed over one droplet-bead diameter, components below the tracker's minimum area dropped).
+#include <array>
+#include <filesystem>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <opencv2/core/mat.hpp>
+
+#include "core/h5_file.hpp"
+#include "core/piv_grid.hpp"
+#include "sim/render/frame_renderer.hpp"
+
+namespace gd::sim::render {
+
+// Dataset names shared by the writer and the reader.
+namespace truth_names {
+inline constexpr const char* kMask = "droplet_mask";
+inline constexpr const char* kDropletPx = "droplet_px";
+inline constexpr const char* kDropletIds = "droplet_ids";
+inline constexpr const char* kU = "bulk_u";
+inline constexpr const char* kV = "bulk_v";
+inline constexpr const char* kBulkPixels = "bulk_pixels";
+inline constexpr const char* kEdges = "edges";
+inline constexpr const char* kTime = "time";
+inline constexpr const char* kGridX = "grid/x";
+inline constexpr const char* kGridY = "grid/y";
+inline constexpr const char* kKind = "particles/kind";
+}  // namespace truth_names
+std::string truth_frame_group(long frame);
+
+struct TruthSettings {
+  int window = 32;  // piv's final pass (64,64,32,32 at 50 % overlap by default)
+  double overlap = 0.5;
+  int slice_px = 5;  // tracking's EdgeSettings defaults
+  int inset_slices = 2;
+  bool anchored_slices = true;
+  double droplet_mm = 1.1;
+  double min_area_mm2 = 25.0;
+  static TruthSettings from_tools();  // the defaults of piv and track themselves
+};
+
+struct FrameTruth {
+  long frame = 0;
+  double time = 0, delta = 0;
+  cv::Mat droplet_mask;  // CV_8U
+  std::vector<double> droplet_px;
+  std::vector<std::int32_t> droplet_ids;
+  cv::Mat u, v;         // CV_64F (ny, nx)
+  cv::Mat bulk_pixels;  // CV_32S
+  double edges[4];      // left x, y, right x, y
+};
+
+class TruthBuilder {
+ public:
+  TruthBuilder(const FrameRenderer& r, const TruthSettings& s);
+  const WindowGrid& grid() const { return grid_; }
+  // ids: the renderer's id image at the frame; xyz_now, xyz_next: positions (3N) at the frame
+  // and at the next one (empty: no next frame), with their container displacements.
+  FrameTruth build(long frame, double t, double delta, const cv::Mat& ids,
+                   std::span<const double> xyz_now, std::span<const double> xyz_next,
+                   double delta_next) const;
+
+ private:
+  const FrameRenderer& r_;
+  TruthSettings s_;
+  WindowGrid grid_;
+};
+
+class TruthWriter {
+ public:
+  TruthWriter(const std::filesystem::path& path, const Provenance& prov, const WindowGrid& grid,
+              const TruthSettings& s, const std::vector<BeadKind>& kinds);
+  void write(const FrameTruth& f);
+  void commit();
+
+ private:
+  H5Writer w_;
+  std::vector<double> edges_, time_;
+};
+
+class TruthReader {
+ public:
+  explicit TruthReader(const std::filesystem::path& path);
+  long frames() const { return static_cast<long>(time_.size()); }
+  double time(long k) const { return time_[static_cast<std::size_t>(k)]; }
+  // Left x, y, right x, y [px] of frame k.
+  std::array<double, 4> edges(long k) const;
+  cv::Mat droplet_mask(long k) const;
+  std::vector<cv::Point2d> droplet_px(long k) const;
+  cv::Mat bulk_u(long k) const;
+  cv::Mat bulk_v(long k) const;
+  cv::Mat bulk_pixels(long k) const;
+  std::vector<double> grid_x() const;
+  std::vector<double> grid_y() const;
+  std::vector<BeadKind> kinds() const;
+  const H5Reader& h5() const { return r_; }
+
+ private:
+  cv::Mat grid_field(long k, const char* name, int type) const;
+  H5Reader r_;
+  std::vector<double> time_, edges_;
+};
+
+}  // namespace gd::sim::render
