@@ -165,10 +165,32 @@ namespace {
 inline void split_centre(double c, int& base, int& phase) {
   const double f = std::floor(c);
   base = static_cast<int>(f);
-  phase = static_cast<int>(std::lround((c - f) * BeadSprites::kPhases));
+  phase = static_cast<int>((c - f) * BeadSprites::kPhases + 0.5);
   if (phase == BeadSprites::kPhases) {
     phase = 0;
     ++base;
+  }
+}
+}  // namespace
+
+namespace {
+// The "over" blend of sprite rows; N > 0 fixes the row length at compile time (unrolled).
+template <int N>
+void blend_rows(cv::Mat& img, const float* v, const float* al, int side, int y0, int y1, int by,
+                int reach, int bx, int x0, int x1) {
+  for (int y = y0; y <= y1; ++y) {
+    float* row = img.ptr<float>(y);
+    const int j = (y - by + reach) * side;
+    if (N > 0 && x0 == bx - reach && x1 == bx + reach) {
+      float* r = row + x0;
+      const float* vr = v + j;
+      const float* ar = al + j;
+      for (int i = 0; i < N; ++i) r[i] += ar[i] * (vr[i] - r[i]);
+      continue;
+    }
+    const float* vr = v + j - bx + reach;
+    const float* ar = al + j - bx + reach;
+    for (int x = x0; x <= x1; ++x) row[x] += ar[x] * (vr[x] - row[x]);
   }
 }
 }  // namespace
@@ -181,12 +203,17 @@ void BeadSprites::draw_over(cv::Mat& img, cv::Point2d c, int row0, int row1) con
   const float* al = alpha(phx, phy);
   const int y0 = std::max(row0, by - reach_), y1 = std::min(row1 - 1, by + reach_);
   const int x0 = std::max(0, bx - reach_), x1 = std::min(img.cols - 1, bx + reach_);
-  for (int y = y0; y <= y1; ++y) {
-    float* row = img.ptr<float>(y);
-    const int j = y - by + reach_;
-    const float* vr = v + j * side_ - bx + reach_;
-    const float* ar = al + j * side_ - bx + reach_;
-    for (int x = x0; x <= x1; ++x) row[x] += ar[x] * (vr[x] - row[x]);
+  switch (side_) {
+    case 7:
+      return blend_rows<7>(img, v, al, side_, y0, y1, by, reach_, bx, x0, x1);
+    case 9:
+      return blend_rows<9>(img, v, al, side_, y0, y1, by, reach_, bx, x0, x1);
+    case 11:
+      return blend_rows<11>(img, v, al, side_, y0, y1, by, reach_, bx, x0, x1);
+    case 13:
+      return blend_rows<13>(img, v, al, side_, y0, y1, by, reach_, bx, x0, x1);
+    default:
+      return blend_rows<0>(img, v, al, side_, y0, y1, by, reach_, bx, x0, x1);
   }
 }
 
@@ -205,45 +232,81 @@ void BeadSprites::mark_ids(cv::Mat& ids, cv::Point2d c, int row0, int row1, std:
   }
 }
 
+namespace {
+
+// One row of the sensor: gain, noise, quantisation. Split into simple loops the compiler can
+// vectorise (the noise hash is per pixel).
+template <class In, class Out>
+void expose_row(const In* in, Out* out, int w, float gain0, float gain_dx, std::uint64_t key,
+                float nscale, float scale, float* buf) {
+  if (nscale > 0) {
+    for (int x = 0; x < w; ++x) {
+      const std::uint64_t r = splitmix(key + static_cast<std::uint64_t>(x));
+      const std::uint32_t a =
+          static_cast<std::uint32_t>(r & 0xffff) + static_cast<std::uint32_t>((r >> 16) & 0xffff) +
+          static_cast<std::uint32_t>((r >> 32) & 0xffff) + static_cast<std::uint32_t>(r >> 48);
+      buf[x] = (static_cast<float>(a) - 2.0f * 65535.0f) * nscale;
+    }
+  } else {
+    for (int x = 0; x < w; ++x) buf[x] = 0.0f;
+  }
+  const float hi = scale > 1 ? 65535.0f : 255.0f;
+  for (int x = 0; x < w; ++x) {
+    const float v =
+        (static_cast<float>(in[x]) * (gain0 + gain_dx * static_cast<float>(x)) + buf[x]) * scale;
+    // Round half away from zero is irrelevant here: v ≥ 0 after the clamp.
+    out[x] = static_cast<Out>(std::min(hi, std::max(0.0f, v)) + 0.5f);
+  }
+}
+
+}  // namespace
+
 cv::Mat expose(const cv::Mat& in, const SensorModel& s, std::uint64_t frame) {
+  cv::Mat out;
+  expose(in, s, frame, out);
+  return out;
+}
+
+void expose(const cv::Mat& in, const SensorModel& s, std::uint64_t frame, cv::Mat& out) {
   if (in.type() != CV_32FC1 && in.type() != CV_64FC1)
     throw Error("expose", "expected a CV_32F or CV_64F exposure");
   if (s.depth != CV_8U && s.depth != CV_16U) throw Error("expose", "depth must be 8 or 16 bit");
   const int w = in.cols, h = in.rows;
-  cv::Mat out(in.size(), s.depth);
+  out.create(in.size(), s.depth);
   // Gain along the gradient direction, u in [0, 1] over the image's extent along it.
   const double th = s.gradient_angle_deg * M_PI / 180.0, cx = std::cos(th), cy = std::sin(th);
   const double lo = std::min(0.0, cx * w) + std::min(0.0, cy * h);
   const double span = std::abs(cx * w) + std::abs(cy * h);
-  const double g0 = 1.0 - 0.5 * s.gradient + s.gradient * (-lo) / span;
+  const double g0 = 1.0 - 0.5 * s.gradient - s.gradient * lo / span;
   const double gx = s.gradient * cx / span, gy = s.gradient * cy / span;
-  const double scale = s.depth == CV_16U ? 257.0 : 1.0;
+  const float scale = s.depth == CV_16U ? 257.0f : 1.0f;
   // Irwin–Hall sum of four 16-bit uniforms: variance 4/12, scaled to unit variance.
-  const double nscale = s.noise_sigma * std::sqrt(3.0) / 65536.0;
+  const float nscale = static_cast<float>(s.noise_sigma * std::sqrt(3.0) / 65536.0);
   const std::uint64_t key = splitmix(s.seed ^ splitmix(frame + 0x5851f42d4c957f2dULL));
-#pragma omp parallel for schedule(static)
-  for (int y = 0; y < h; ++y) {
-    const bool f32 = in.type() == CV_32FC1;
-    const float* rf = f32 ? in.ptr<float>(y) : nullptr;
-    const double* rd = f32 ? nullptr : in.ptr<double>(y);
-    for (int x = 0; x < w; ++x) {
-      double v = f32 ? rf[x] : rd[x];
-      if (s.gradient != 0) v *= g0 + gx * (x + 0.5) + gy * (y + 0.5);
-      if (s.noise_sigma > 0) {
-        const std::uint64_t r =
-            splitmix(key + static_cast<std::uint64_t>(y) * static_cast<std::uint64_t>(w) + x);
-        const double sum = static_cast<double>(r & 0xffff) +
-                           static_cast<double>((r >> 16) & 0xffff) +
-                           static_cast<double>((r >> 32) & 0xffff) + static_cast<double>(r >> 48);
-        v += (sum - 2.0 * 65535.0) * nscale;
+#pragma omp parallel
+  {
+    std::vector<float> buf(static_cast<std::size_t>(w));
+#pragma omp for schedule(static)
+    for (int y = 0; y < h; ++y) {
+      const float gain0 = static_cast<float>(g0 + gx * 0.5 + gy * (y + 0.5));
+      const float gdx = static_cast<float>(gx);
+      const std::uint64_t k = key + static_cast<std::uint64_t>(y) * static_cast<std::uint64_t>(w);
+      const bool f32 = in.type() == CV_32FC1;
+      if (s.depth == CV_16U) {
+        auto* o = out.ptr<std::uint16_t>(y);
+        if (f32)
+          expose_row(in.ptr<float>(y), o, w, gain0, gdx, k, nscale, scale, buf.data());
+        else
+          expose_row(in.ptr<double>(y), o, w, gain0, gdx, k, nscale, scale, buf.data());
+      } else {
+        auto* o = out.ptr<std::uint8_t>(y);
+        if (f32)
+          expose_row(in.ptr<float>(y), o, w, gain0, gdx, k, nscale, scale, buf.data());
+        else
+          expose_row(in.ptr<double>(y), o, w, gain0, gdx, k, nscale, scale, buf.data());
       }
-      if (s.depth == CV_16U)
-        out.ptr<std::uint16_t>(y)[x] = cv::saturate_cast<std::uint16_t>(v * scale);
-      else
-        out.ptr<std::uint8_t>(y)[x] = cv::saturate_cast<std::uint8_t>(v);
     }
   }
-  return out;
 }
 
 }  // namespace gd

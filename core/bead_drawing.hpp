@@ -98,5 +98,7 @@ struct SensorModel {
 // noise of pixel (x, y) depends only on (seed, frame, x, y), so the result does not depend on
 // how many threads compute it.
 cv::Mat expose(const cv::Mat& exposure, const SensorModel& s, std::uint64_t frame);
+// The same into `out`, reusing its buffer.
+void expose(const cv::Mat& exposure, const SensorModel& s, std::uint64_t frame, cv::Mat& out);
 
 }  // namespace gd

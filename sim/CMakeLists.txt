@@ -20,3 +20,4 @@ target_link_libraries(gd_sim_render PUBLIC gd_sim gd_tracking)
 
 add_executable(sim app/sim_main.cpp)
 target_link_libraries(sim PRIVATE gd_sim gd_sim_render)
+target_compile_definitions(sim PRIVATE GD_PRESETS_DIR="${PROJECT_SOURCE_DIR}/sim/scene/presets")

@@ -71,6 +71,8 @@ int main(int argc, char** argv) {
   int reps = 15, max_threads = 2;
   app.add_option("--repeats", reps, "timed frames per measurement (median)");
   app.add_option("--threads", max_threads, "largest thread count");
+  bool render_only = false;
+  app.add_flag("--render-only", render_only, "time only drawing and exposing (for profiling)");
   CLI11_PARSE(app, argc, argv);
 
   const Bed bed = paper_bed();
@@ -83,8 +85,8 @@ int main(int argc, char** argv) {
   for (std::size_t i = 0; i < bed.radius.size(); ++i) seen += bed.xyz[3 * i + 2] <= r.layer_depth();
   std::printf("paper_bed particles=%zu in_camera_layer=%zu image=%dx%d\n", bed.radius.size(), seen,
               r.view().size().width, r.view().size().height);
-  const TruthBuilder tb(r, TruthSettings::from_tools());
-  cv::Mat img, ids;
+  TruthBuilder tb(r, TruthSettings::from_tools());
+  cv::Mat img, ids, frame_out;
   const auto tmp = std::filesystem::temp_directory_path() / "gd_render_bench.avi";
   for (int th = 1; th <= max_threads; ++th) {
     omp_set_num_threads(th);
@@ -92,9 +94,14 @@ int main(int argc, char** argv) {
     const double t_frame = time_per_call(
         [&] {
           r.draw(img, bed.xyz, 1e-4 * static_cast<double>(frame % 7));
-          const cv::Mat out = gd::expose(img, c.sensor, static_cast<std::uint64_t>(frame++));
+          gd::expose(img, c.sensor, static_cast<std::uint64_t>(frame++), frame_out);
         },
         reps);
+    if (render_only) {
+      std::printf("render frames_per_s=%.1f threads=%d (draw+expose %.2f ms)\n", 1.0 / t_frame, th,
+                  1e3 * t_frame);
+      continue;
+    }
     const double t_truth = time_per_call(
         [&] {
           r.ids(ids, bed.xyz, 0.0);

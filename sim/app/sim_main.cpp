@@ -3,8 +3,10 @@
 // prepare (only the packing), check (validate a scenario and show what it resolves to).
 #include <omp.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include <nlohmann/json.hpp>
@@ -85,6 +87,34 @@ nlohmann::json summary(const gd::sim::Scenario& sc) {
   return j;
 }
 
+// The preset folder: $GD_PRESETS_DIR, else the source tree's sim/scene/presets.
+fs::path presets_dir() {
+  if (const char* d = std::getenv("GD_PRESETS_DIR"); d && *d) return d;
+  return GD_PRESETS_DIR;
+}
+
+// One line per preset: its name and the first line of its leading comment.
+void list_presets(std::ostream& out) {
+  const fs::path dir = presets_dir();
+  if (!fs::is_directory(dir)) throw gd::Error(dir.string(), "no preset folder here");
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().extension() == ".toml") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files) {
+    std::ifstream in(f);
+    std::string line, title;
+    while (std::getline(in, line) && line.rfind("#", 0) == 0)
+      if (title.empty())
+        title = line.substr(line.find_first_not_of("# ") == std::string::npos
+                                ? line.size()
+                                : line.find_first_not_of("# "));
+    out << f.stem().string()
+        << std::string(f.stem().string().size() < 12 ? 12 - f.stem().string().size() : 1, ' ')
+        << title << "  (" << f.string() << ")\n";
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -150,6 +180,9 @@ int main(int argc, char** argv) {
       ->required();
   gd::sim::render::add_camera_options(rend, cam_render);
 
+  CLI::App* presets = app.add_subcommand(
+      "presets", "list the scenario presets (the paper's figures) with one line each");
+
   int exit_code = 0;
   const int rc = gd::run_cli("sim", app, argc, argv, [&] {
     if (threads > 0) omp_set_num_threads(threads);
@@ -169,6 +202,10 @@ int main(int argc, char** argv) {
       if (!common.quiet)
         std::cerr << "sim: " << output << ": " << p.particles.size() << " particles, surface at "
                   << p.surface << " m" << (p.from_cache ? " (from the cache)" : "") << "\n";
+      return;
+    }
+    if (*presets) {
+      list_presets(std::cout);
       return;
     }
     if (*rend) {

@@ -68,7 +68,7 @@ void ClipRecorder::plan(double max_speed) {
   if (s <= 0) {
     const double vib = vib_.amplitude * 2 * M_PI * vib_.frequency;
     const double blur_px = (max_speed + vib) * e * renderer_.view().px_per_m();
-    s = std::clamp(static_cast<int>(std::ceil(blur_px / cam_.max_substep_px)), 1, 64);
+    s = std::clamp(static_cast<int>(std::ceil(blur_px / cam_.max_substep_px - 1e-9)), 1, 64);
   }
   substeps_ = s;
   plan_.clear();
@@ -78,7 +78,8 @@ void ClipRecorder::plan(double max_speed) {
                    [](const Sample& a, const Sample& b) { return a.t < b.t; });
   step_ = 0;
   next_ = plan_[0].t;
-  acc_ = cv::Mat::zeros(renderer_.view().size(), CV_32F);
+  acc_.create(renderer_.view().size(), CV_32F);
+  if (s > 1) acc_.setTo(cv::Scalar(0));
 }
 
 void ClipRecorder::supply(std::span<const double> xyz) {
@@ -86,8 +87,12 @@ void ClipRecorder::supply(std::span<const double> xyz) {
   const Sample& s = plan_[step_];
   const double delta = vib_.displacement(s.t);
   if (s.role >= 0) {
-    renderer_.draw(img_, xyz, delta);
-    acc_ += img_;
+    if (substeps_ == 1) {
+      renderer_.draw(acc_, xyz, delta);
+    } else {
+      renderer_.draw(img_, xyz, delta);
+      acc_ += img_;
+    }
   } else {
     // Truth at the frame time; the previous frame's truth needed these positions.
     now_xyz_.assign(xyz.begin(), xyz.end());
@@ -98,7 +103,7 @@ void ClipRecorder::supply(std::span<const double> xyz) {
       pending_ = false;
     }
     renderer_.ids(ids_, xyz, delta);
-    pending_ids_ = ids_.clone();
+    ids_.copyTo(pending_ids_);
     pending_xyz_ = now_xyz_;
     pending_t_ = s.t;
     pending_delta_ = delta;
@@ -112,9 +117,10 @@ void ClipRecorder::supply(std::span<const double> xyz) {
 }
 
 void ClipRecorder::end_frame() {
-  acc_ *= 1.0 / substeps_;
+  if (substeps_ > 1) acc_ *= 1.0 / substeps_;
   SensorModel sensor = cam_.sensor;
-  sink_->write(expose(acc_, sensor, static_cast<std::uint64_t>(frame_)));
+  expose(acc_, sensor, static_cast<std::uint64_t>(frame_), out_);
+  sink_->write(out_);
   ++frame_;
   plan_.clear();
   next_ = std::numeric_limits<double>::infinity();

@@ -73,7 +73,7 @@ class ClipRecorder {
   std::size_t step_ = 0;
   double next_ = 0;
   int substeps_ = 1;
-  cv::Mat acc_, img_, ids_;
+  cv::Mat acc_, img_, ids_, out_;
   // Truth of the previous frame, waiting for the positions at this frame.
   bool pending_ = false;
   cv::Mat pending_ids_;

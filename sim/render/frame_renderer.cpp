@@ -87,8 +87,8 @@ void FrameRenderer::background_rows(cv::Mat& img, int row0, int row1, double del
   }
 }
 
-std::vector<std::vector<std::int32_t>> FrameRenderer::bin(std::span<const double> xyz, double delta,
-                                                          std::vector<Item>& items) const {
+void FrameRenderer::bin(std::span<const double> xyz, double delta) const {
+  std::vector<Item>& items = items_;
   if (xyz.size() != 3 * kinds_.size())
     throw Error("renderer", "position array does not match the particle count");
   const cv::Size sz = view_.size();
@@ -103,7 +103,9 @@ std::vector<std::vector<std::int32_t>> FrameRenderer::bin(std::span<const double
     items.push_back({static_cast<float>(px), static_cast<float>(py), static_cast<float>(z),
                      static_cast<std::int32_t>(i)});
   }
-  std::vector<std::vector<std::int32_t>> band(static_cast<std::size_t>(bands));
+  std::vector<std::vector<std::int32_t>>& band = band_;
+  band.resize(static_cast<std::size_t>(bands));
+  for (auto& b : band) b.clear();
   for (std::size_t k = 0; k < items.size(); ++k) {
     const int r = sprites_[sprite_of_[static_cast<std::size_t>(items[k].id)]].reach() + 1;
     const int b0 = std::max(0, (static_cast<int>(std::floor(items[k].py)) - r) / kBand);
@@ -111,13 +113,13 @@ std::vector<std::vector<std::int32_t>> FrameRenderer::bin(std::span<const double
     for (int b = b0; b <= b1; ++b)
       band[static_cast<std::size_t>(b)].push_back(static_cast<std::int32_t>(k));
   }
-  return band;
 }
 
 void FrameRenderer::draw(cv::Mat& img, std::span<const double> xyz, double delta) const {
   img.create(view_.size(), CV_32F);
-  std::vector<Item> items;
-  auto band = bin(xyz, delta, items);
+  bin(xyz, delta);
+  const std::vector<Item>& items = items_;
+  auto& band = band_;
   const int nb = static_cast<int>(band.size());
 #pragma omp parallel for schedule(dynamic, 1)
   for (int b = 0; b < nb; ++b) {
@@ -140,8 +142,9 @@ void FrameRenderer::draw(cv::Mat& img, std::span<const double> xyz, double delta
 void FrameRenderer::ids(cv::Mat& out, std::span<const double> xyz, double delta) const {
   out.create(view_.size(), CV_32S);
   out.setTo(cv::Scalar(-1));
-  std::vector<Item> items;
-  auto band = bin(xyz, delta, items);
+  bin(xyz, delta);
+  const std::vector<Item>& items = items_;
+  auto& band = band_;
   const int nb = static_cast<int>(band.size());
 #pragma omp parallel for schedule(dynamic, 1)
   for (int b = 0; b < nb; ++b) {

@@ -42,8 +42,8 @@ class FrameRenderer {
     float px, py, z;
     std::int32_t id;
   };
-  std::vector<std::vector<std::int32_t>> bin(std::span<const double> xyz, double delta,
-                                             std::vector<Item>& items) const;
+  // Fills items_ and band_ (scratch kept between calls: fresh memory costs page faults).
+  void bin(std::span<const double> xyz, double delta) const;
   void background_rows(cv::Mat& image, int row0, int row1, double delta) const;
   CameraSettings cam_;
   CameraView view_;
@@ -55,6 +55,8 @@ class FrameRenderer {
   double layer_depth_m_ = 0;
   int max_reach_ = 0;
   static constexpr int kBand = 32;
+  mutable std::vector<Item> items_;
+  mutable std::vector<std::vector<std::int32_t>> band_;
 };
 
 }  // namespace gd::sim::render

@@ -37,35 +37,44 @@ TruthBuilder::TruthBuilder(const FrameRenderer& r, const TruthSettings& s)
       grid_(make_grid(cv::Rect(0, 0, r.view().size().width, r.view().size().height), s.window,
                       s.overlap)) {}
 
-FrameTruth TruthBuilder::build(long frame, double t, double delta, const cv::Mat& ids,
-                               std::span<const double> now, std::span<const double> next,
-                               double delta_next) const {
+const FrameTruth& TruthBuilder::build(long frame, double t, double delta, const cv::Mat& ids,
+                                      std::span<const double> now, std::span<const double> next,
+                                      double delta_next) {
   const CameraView& v = r_.view();
   const auto& kinds = r_.kinds();
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  FrameTruth f;
+  FrameTruth& f = f_;
+  f.droplet_px.clear();
+  f.droplet_ids.clear();
   f.frame = frame;
   f.time = t;
   f.delta = delta;
   const cv::Size sz = v.size();
-  f.droplet_mask = cv::Mat(sz, CV_8U, cv::Scalar(0));
+  f.droplet_mask.create(sz, CV_8U);
+  f.droplet_mask.setTo(cv::Scalar(0));
   // Per pixel: whether a bulk bead is seen, and its displacement to the next frame.
-  cv::Mat bulk(sz, CV_64F, cv::Scalar(0)), du(sz, CV_64F, cv::Scalar(0)),
-      dv(sz, CV_64F, cv::Scalar(0));
-  std::vector<char> seen(kinds.size(), 0);
+  bulk_.create(sz, CV_32F);
+  du_.create(sz, CV_32F);
+  dv_.create(sz, CV_32F);
+  seen_.assign(kinds.size(), 0);
+  std::vector<char>& seen = seen_;
   const bool has_next = next.size() == now.size() && !next.empty();
   for (int y = 0; y < sz.height; ++y) {
     const std::int32_t* r = ids.ptr<std::int32_t>(y);
+    std::uint8_t* m = f.droplet_mask.ptr<std::uint8_t>(y);
+    float *b = bulk_.ptr<float>(y), *pu = du_.ptr<float>(y), *pv = dv_.ptr<float>(y);
     for (int x = 0; x < sz.width; ++x) {
+      b[x] = pu[x] = pv[x] = 0.0f;
       if (r[x] < 0) continue;
       const auto i = static_cast<std::size_t>(r[x]);
       seen[i] = 1;
       if (kinds[i] == BeadKind::Droplet) {
-        f.droplet_mask.at<std::uint8_t>(y, x) = 255;
+        m[x] = 255;
       } else if (has_next) {
-        bulk.at<double>(y, x) = 1;
-        du.at<double>(y, x) = v.x_px(next[3 * i]) - v.x_px(now[3 * i]);
-        dv.at<double>(y, x) = v.y_px(next[3 * i + 1] + delta_next) - v.y_px(now[3 * i + 1] + delta);
+        b[x] = 1.0f;
+        pu[x] = static_cast<float>(v.x_px(next[3 * i]) - v.x_px(now[3 * i]));
+        pv[x] = static_cast<float>(v.y_px(next[3 * i + 1] + delta_next) -
+                                   v.y_px(now[3 * i + 1] + delta));
       }
     }
   }
@@ -76,10 +85,10 @@ FrameTruth TruthBuilder::build(long frame, double t, double delta, const cv::Mat
       f.droplet_ids.push_back(static_cast<std::int32_t>(i));
     }
   // Window means through integral images.
-  cv::Mat sb, su, sv;
-  cv::integral(bulk, sb, CV_64F);
-  cv::integral(du, su, CV_64F);
-  cv::integral(dv, sv, CV_64F);
+  cv::Mat &sb = sb_, &su = su_, &sv = sv_;
+  cv::integral(bulk_, sb, CV_64F);
+  cv::integral(du_, su, CV_64F);
+  cv::integral(dv_, sv, CV_64F);
   f.u = cv::Mat(grid_.ny, grid_.nx, CV_64F, cv::Scalar(nan));
   f.v = cv::Mat(grid_.ny, grid_.nx, CV_64F, cv::Scalar(nan));
   f.bulk_pixels = cv::Mat(grid_.ny, grid_.nx, CV_32S, cv::Scalar(0));
@@ -101,10 +110,26 @@ FrameTruth TruthBuilder::build(long frame, double t, double delta, const cv::Mat
   const double mm_per_px = 1e3 / v.px_per_m();
   const int dd =
       std::max(1, 2 * static_cast<int>(std::lround(s_.droplet_mm / mm_per_px / 2.0)) + 1);
-  cv::Mat region;
-  cv::morphologyEx(f.droplet_mask, region, cv::MORPH_CLOSE,
+  // Only around the droplet beads seen (a slice-aligned box, so fixed slice grids keep their
+  // phase): the rest of the frame holds no droplet.
+  if (f.droplet_ids.empty()) return f;
+  double bx0 = 1e300, bx1 = -1e300, by0 = 1e300, by1 = -1e300;
+  for (std::size_t k = 0; k + 1 < f.droplet_px.size(); k += 2) {
+    bx0 = std::min(bx0, f.droplet_px[k]), bx1 = std::max(bx1, f.droplet_px[k]);
+    by0 = std::min(by0, f.droplet_px[k + 1]), by1 = std::max(by1, f.droplet_px[k + 1]);
+  }
+  const int pad = 2 * dd + 8, w = std::max(1, s_.slice_px);
+  int rx0 = std::max(0, static_cast<int>(bx0) - pad);
+  rx0 -= rx0 % w;
+  const int ry0 = std::max(0, static_cast<int>(by0) - pad);
+  const int rx1 = std::min(sz.width, static_cast<int>(bx1) + pad + 1);
+  const int ry1 = std::min(sz.height, static_cast<int>(by1) + pad + 1);
+  if (rx1 <= rx0 || ry1 <= ry0) return f;
+  const cv::Rect roi(rx0, ry0, rx1 - rx0, ry1 - ry0);
+  cv::Mat& region = region_;
+  cv::morphologyEx(f.droplet_mask(roi), region, cv::MORPH_CLOSE,
                    cv::getStructuringElement(cv::MORPH_ELLIPSE, {dd, dd}));
-  cv::Mat lab, stats, cent;
+  cv::Mat &lab = lab_, &stats = stats_, &cent = cent_;
   const int n = cv::connectedComponentsWithStats(region, lab, stats, cent, 8, CV_32S);
   std::vector<int> keep;
   const double min_px = s_.min_area_mm2 / (mm_per_px * mm_per_px);
@@ -116,10 +141,10 @@ FrameTruth TruthBuilder::build(long frame, double t, double delta, const cv::Mat
         prof, s_.slice_px, s_.inset_slices,
         s_.anchored_slices ? tracking::SliceGrid::Anchored : tracking::SliceGrid::Fixed);
     if (e.left.valid() && e.right.valid()) {
-      f.edges[0] = e.left.px.x;
-      f.edges[1] = e.left.px.y;
-      f.edges[2] = e.right.px.x;
-      f.edges[3] = e.right.px.y;
+      f.edges[0] = e.left.px.x + roi.x;
+      f.edges[1] = e.left.px.y + roi.y;
+      f.edges[2] = e.right.px.x + roi.x;
+      f.edges[3] = e.right.px.y + roi.y;
     }
   }
   return f;

@@ -73,14 +73,19 @@ class TruthBuilder {
   const WindowGrid& grid() const { return grid_; }
   // ids: the renderer's id image at the frame; xyz_now, xyz_next: positions (3N) at the frame
   // and at the next one (empty: no next frame), with their container displacements.
-  FrameTruth build(long frame, double t, double delta, const cv::Mat& ids,
-                   std::span<const double> xyz_now, std::span<const double> xyz_next,
-                   double delta_next) const;
+  // The result lives in the builder until the next call.
+  const FrameTruth& build(long frame, double t, double delta, const cv::Mat& ids,
+                          std::span<const double> xyz_now, std::span<const double> xyz_next,
+                          double delta_next);
 
  private:
   const FrameRenderer& r_;
   TruthSettings s_;
   WindowGrid grid_;
+  // Scratch kept between frames (fresh memory costs page faults).
+  cv::Mat bulk_, du_, dv_, sb_, su_, sv_, region_, lab_, stats_, cent_;
+  std::vector<char> seen_;
+  FrameTruth f_;
 };
 
 class TruthWriter {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <numeric>
 
 #include <gtest/gtest.h>
@@ -193,6 +194,99 @@ TEST(RenderCamera, VibratingEmptyBedMovesTheWallsByASin2PiFt) {
       ++k;
     }
     EXPECT_EQ(k, 21);
+  }
+}
+
+// One white bead in an empty front layer; returns the first frame rendered at time t (or the
+// frame nearest t at the given exposure).
+cv::Mat single_bead_frame(
+    const fs::path& dir, double exposure, double t_frame,
+    const std::function<void(double, double&, double&, double&, double&)>& path) {
+  FakeRun r;
+  r.width = 0.02;
+  r.height = 0.02;
+  r.radius = {kDropR};
+  r.type = {1};
+  for (int k = 0; k <= 2; ++k) {
+    double x, y, vx, vy;
+    path(0.02 * k, x, y, vx, vy);
+    r.times.push_back(0.02 * k);
+    r.x.push_back({x, y, kDropR});
+    r.v.push_back({vx, vy, 0});
+  }
+  write_run(dir / "run.h5", r);
+  ClipOptions o = options(dir, 0.1);
+  o.truth.clear();
+  o.output = dir / "one.tif";
+  o.camera.sensor.noise_sigma = 0;
+  o.camera.sensor.depth = CV_16U;  // rounding to 8 bit would cut the streak's faint tails
+  o.camera.exposure_s = exposure;
+  o.camera.t_start = t_frame;
+  o.camera.max_frames = 1;
+  render_run(dir / "run.h5", o);
+  auto src = open_frames(o.output.string());
+  cv::Mat img;
+  src->next()->image.convertTo(img, CV_64F, 1.0 / 257.0);
+  return img - Appearance::front_light().background;
+}
+
+cv::Point2d centroid(const cv::Mat& m, double& var_x) {
+  const cv::Moments mo = cv::moments(m);
+  const cv::Point2d c(mo.m10 / mo.m00, mo.m01 / mo.m00);
+  var_x = mo.mu20 / mo.m00;
+  return c;
+}
+
+// Motion blur integrates the motion over the exposure: a bead moving L px during the exposure
+// keeps its centroid and gains the variance of the S sub-step positions, L²(1 − 1/S²)/12.
+TEST(RenderCamera, MotionBlurIntegratesTheMotionOverTheExposure) {
+  for (const double v : {0.1, 0.25, 0.6}) {
+    SCOPED_TRACE("speed " + std::to_string(v) + " m/s");
+    const auto line = [v](double t, double& x, double& y, double& vx, double& vy) {
+      x = 0.006 + v * t;
+      y = 0.01;
+      vx = v;
+      vy = 0;
+    };
+    TempDir a, b;
+    const double e = 0.004, t = 0.02;
+    double var_sharp = 0, var_blur = 0;
+    const cv::Point2d cs = centroid(single_bead_frame(a.path(), 0, t, line), var_sharp);
+    const cv::Point2d cb = centroid(single_bead_frame(b.path(), e, t, line), var_blur);
+    const double L = v * e / 1e-4;  // px
+    const int S = static_cast<int>(std::ceil(L / 0.5 - 1e-9));
+    EXPECT_NEAR(cb.x, cs.x, 0.02);
+    EXPECT_NEAR(cb.y, cs.y, 0.02);
+    // A sampled bead's own second moment changes with its sub-pixel phase by a few 0.01 px²,
+    // hence the absolute part of the tolerance.
+    EXPECT_NEAR(var_blur - var_sharp, L * L * (1 - 1.0 / (S * S)) / 12, 0.03 * L * L / 12 + 0.06);
+  }
+}
+
+// Between snapshots the beads follow their paths (cubic Hermite through positions and
+// velocities), not the chord: a bead falling freely is where it really is halfway between two
+// snapshots (the chord would put it a·Δt²/8 = 2.5 px off).
+TEST(RenderCamera, PositionsBetweenSnapshotsFollowThePath) {
+  const double g = 5.0;
+  const auto fall = [g](double t, double& x, double& y, double& vx, double& vy) {
+    x = 0.006 + 0.1 * t;
+    y = 0.015 - 0.5 * g * t * t;
+    vx = 0.1;
+    vy = -g * t;
+  };
+  for (const double t : {0.01, 0.025, 0.033}) {
+    SCOPED_TRACE("t " + std::to_string(t));
+    double x, y, vx, vy;
+    fall(t, x, y, vx, vy);
+    const auto still = [&](double, double& px, double& py, double& pvx, double& pvy) {
+      px = x, py = y, pvx = 0, pvy = 0;
+    };
+    TempDir a, b;
+    double va = 0, vb = 0;
+    const cv::Point2d moving = centroid(single_bead_frame(a.path(), 0, t, fall), va);
+    const cv::Point2d ref = centroid(single_bead_frame(b.path(), 0, t, still), vb);
+    EXPECT_NEAR(moving.x, ref.x, 0.03);
+    EXPECT_NEAR(moving.y, ref.y, 0.03);
   }
 }
 
