@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <random>
 
@@ -53,14 +54,25 @@ Bed paper_bed() {
   return b;
 }
 
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// Median wall time per call; `cpu` receives the median process CPU time per call (all threads),
+// which a loaded machine inflates far less than the wall time.
 template <class F>
-double time_per_call(F&& f, int reps) {
-  std::vector<double> t;
+double time_per_call(F&& f, int reps, double* cpu = nullptr) {
+  std::vector<double> t, c;
   for (int r = 0; r < reps; ++r) {
+    const double c0 = cpu_seconds();
     const auto t0 = std::chrono::steady_clock::now();
     f();
     t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    c.push_back(cpu_seconds() - c0);
   }
+  if (cpu) *cpu = median(c);
   return median(t);
 }
 
@@ -91,12 +103,13 @@ int main(int argc, char** argv) {
   for (int th = 1; th <= max_threads; ++th) {
     omp_set_num_threads(th);
     long frame = 0;
+    double cpu_frame = 0;
     const double t_frame = time_per_call(
         [&] {
           r.draw(img, bed.xyz, 1e-4 * static_cast<double>(frame % 7));
           gd::expose(img, c.sensor, static_cast<std::uint64_t>(frame++), frame_out);
         },
-        reps);
+        reps, &cpu_frame);
     if (render_only) {
       std::printf("render frames_per_s=%.1f threads=%d (draw+expose %.2f ms)\n", 1.0 / t_frame, th,
                   1e3 * t_frame);
@@ -116,8 +129,8 @@ int main(int argc, char** argv) {
       t_encode = time_per_call([&] { sink->write(out); }, std::max(3, reps / 3));
     }
     std::filesystem::remove(tmp);
-    std::printf("render frames_per_s=%.1f threads=%d (draw+expose %.2f ms)\n", 1.0 / t_frame, th,
-                1e3 * t_frame);
+    std::printf("render frames_per_s=%.1f threads=%d (draw+expose %.2f ms wall, %.2f ms cpu)\n",
+                1.0 / t_frame, th, 1e3 * t_frame, 1e3 * cpu_frame);
     std::printf("truth frames_per_s=%.1f threads=%d (%.2f ms)\n", 1.0 / t_truth, th, 1e3 * t_truth);
     std::printf("ffv1_encode frames_per_s=%.1f threads=%d (%.2f ms)\n", 1.0 / t_encode, th,
                 1e3 * t_encode);
