@@ -14,8 +14,16 @@ target_link_libraries(gd_sim PUBLIC gd_core)
 # not depend on the thread count (sim/dem/hertz_mindlin.hpp).
 target_compile_options(gd_sim PRIVATE -ffp-contract=off -fno-math-errno)
 
+# The camera (render/): synthetic footage of a run and its ground truth (docs/rendering.md). A
+# library of its own because the ground truth uses the tracker's leading-edge definition.
+add_library(gd_sim_render
+  render/camera.cpp render/camera_options.cpp render/clip_recorder.cpp render/frame_renderer.cpp render/ground_truth.cpp
+  render/live_render.cpp render/run_timeline.cpp)
+target_link_libraries(gd_sim_render PUBLIC gd_sim gd_tracking)
+
 add_executable(sim app/sim_main.cpp)
-target_link_libraries(sim PRIVATE gd_sim)
 # GCC 12 reports a false maybe-uninitialized inside Eigen's ConjugateGradient when it inlines the
 # AVX-512 packet code; the warning is in Eigen, not in the solver.
 set_source_files_properties(gas/vans_solver.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+target_link_libraries(sim PRIVATE gd_sim gd_sim_render)
+target_compile_definitions(sim PRIVATE GD_PRESETS_DIR="${PROJECT_SOURCE_DIR}/sim/scene/presets")
