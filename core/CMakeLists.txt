@@ -15,7 +15,7 @@ add_library(gd_video_runtime INTERFACE)
 add_dependencies(gd_video_runtime gd_video)
 
 add_library(gd_core
-  calibration.cpp cli.cpp csv_writer.cpp frame_sink.cpp frame_source.cpp gnuplot.cpp h5_file.cpp
+  calibration.cpp cli.cpp csv_reader.cpp csv_writer.cpp frame_sink.cpp frame_source.cpp gnuplot.cpp h5_file.cpp
   image_list_source.cpp json_writer.cpp progress.cpp provenance.cpp synthetic_particles.cpp
   tiff_stack_source.cpp video_backend.cpp ${GD_VERSION_CPP})
 add_dependencies(gd_core gd_version_gen)

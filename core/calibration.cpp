@@ -54,6 +54,22 @@ nlohmann::json Calibration::to_json() const {
   return j;
 }
 
+Calibration Calibration::from_json(const nlohmann::json& j, const std::string& where) {
+  Calibration c;
+  try {
+    if (!j.is_object()) throw Error(where, "calibration is not a JSON object");
+    if (j.contains("mm_per_px") && !j["mm_per_px"].is_null())
+      c.mm_per_px = j["mm_per_px"].get<double>();
+    if (j.contains("fps") && !j["fps"].is_null()) c.fps = j["fps"].get<double>();
+    if (j.contains("origin_px"))
+      c.origin_px = {j["origin_px"].at(0).get<double>(), j["origin_px"].at(1).get<double>()};
+    if (j.contains("y_direction")) c.y_up = j["y_direction"].get<std::string>() == "up";
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(where, std::string("calibration: ") + e.what());
+  }
+  return c;
+}
+
 std::string Calibration::summary() const {
   std::ostringstream s;
   s << "mm_per_px=" << (has_scale() ? std::to_string(mm_per_px) : "unknown")

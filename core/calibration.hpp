@@ -33,6 +33,8 @@ struct Calibration {
   // Reads `mm_per_px`, `fps`, `origin_px = [x, y]`, `y_direction = "down"|"up"` from a TOML
   // file (top level or a [calibration] table). Unknown keys are errors naming the key.
   static Calibration from_toml(const std::string& path);
+  // Reads what to_json() writes (outputs carry it); errors name `where`.
+  static Calibration from_json(const nlohmann::json& j, const std::string& where);
   void validate(const std::string& where) const;
 };
 

@@ -48,21 +48,32 @@ GnuplotFigure& GnuplotFigure::operator<<(const std::string& command) {
   return *this;
 }
 
-std::string GnuplotFigure::script(const std::filesystem::path& output) const {
+std::string GnuplotFigure::script(const std::filesystem::path& output, bool svg) const {
   std::ostringstream s;
-  s << "set terminal pngcairo size " << width_ << "," << height_ << " enhanced font 'Sans,11'\n"
-    << "set output " << gnuplot_quote(output.string()) << "\n"
+  if (svg)
+    s << "set terminal svg size " << width_ << "," << height_
+      << " enhanced font 'Sans,11' background rgb 'white'\n";
+  else
+    s << "set terminal pngcairo size " << width_ << "," << height_ << " enhanced font 'Sans,11'\n";
+  s << "set output " << gnuplot_quote(output.string()) << "\n"
     << data_ << commands_ << "unset output\n";
   return s.str();
 }
 
 void GnuplotFigure::render_png(const std::filesystem::path& png) const {
+  render(png, false);
+}
+void GnuplotFigure::render_svg(const std::filesystem::path& svg) const {
+  render(svg, true);
+}
+
+void GnuplotFigure::render(const std::filesystem::path& png, bool svg) const {
   AtomicPath out(png, AtomicPath::Kind::File, true);
   const std::filesystem::path script_file = out.partial().string() + ".gp";
   {
     std::ofstream f(script_file);
     if (!f) throw Error(png.string(), "cannot write the gnuplot script");
-    f << script(out.partial());
+    f << script(out.partial(), svg);
   }
   const std::string cmd = "gnuplot " + gnuplot_quote(script_file.string()) + " 2>&1";
   std::string messages;

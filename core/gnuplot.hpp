@@ -17,9 +17,12 @@ class GnuplotFigure {
   GnuplotFigure& operator<<(const std::string& command);
   // Runs gnuplot; errors name the output file and carry gnuplot's message.
   void render_png(const std::filesystem::path& png) const;
-  std::string script(const std::filesystem::path& output) const;
+  // The same figure as SVG (gnuplot's svg terminal), for reports that scale.
+  void render_svg(const std::filesystem::path& svg) const;
+  std::string script(const std::filesystem::path& output, bool svg = false) const;
 
  private:
+  void render(const std::filesystem::path& out, bool svg) const;
   int width_, height_;
   std::string data_, commands_;
 };

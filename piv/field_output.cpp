@@ -8,6 +8,7 @@
 #include "core/csv_writer.hpp"
 #include "core/error.hpp"
 #include "core/h5_file.hpp"
+#include "piv/field_names.hpp"
 
 namespace gd::piv {
 
@@ -32,16 +33,16 @@ struct FieldH5Output::Impl {
       : h5(path, prov),
         x(f.x),
         y(f.y),
-        frame_a(h5.appender<std::int64_t>("frame_a", {}, "frame")),
-        frame_b(h5.appender<std::int64_t>("frame_b", {}, "frame")),
-        t(h5.appender<double>("t", {}, "s")),
-        u(h5.appender<double>("u", grid(f), "px/frame")),
-        v(h5.appender<double>("v", grid(f), "px/frame")),
-        u_mm(h5.appender<double>("u_mm_s", grid(f), "mm/s")),
-        v_mm(h5.appender<double>("v_mm_s", grid(f), "mm/s")),
-        snr(h5.appender<double>("snr", grid(f), "1")),
-        peak(h5.appender<double>("peak", grid(f), "1")),
-        flag(h5.appender<std::uint8_t>("flag", grid(f), "1")) {}
+        frame_a(h5.appender<std::int64_t>(names::kFrameA, {}, "frame")),
+        frame_b(h5.appender<std::int64_t>(names::kFrameB, {}, "frame")),
+        t(h5.appender<double>(names::kT, {}, "s")),
+        u(h5.appender<double>(names::kU, grid(f), "px/frame")),
+        v(h5.appender<double>(names::kV, grid(f), "px/frame")),
+        u_mm(h5.appender<double>(names::kUmm, grid(f), "mm/s")),
+        v_mm(h5.appender<double>(names::kVmm, grid(f), "mm/s")),
+        snr(h5.appender<double>(names::kSnr, grid(f), "1")),
+        peak(h5.appender<double>(names::kPeak, grid(f), "1")),
+        flag(h5.appender<std::uint8_t>(names::kFlag, grid(f), "1")) {}
   static H5Dims grid(const VectorField& f) {
     return {static_cast<unsigned long long>(f.ny()), static_cast<unsigned long long>(f.nx())};
   }
@@ -51,21 +52,21 @@ FieldH5Output::FieldH5Output(const std::filesystem::path& path, const Provenance
                              const VectorField& first, const nlohmann::json& settings)
     : impl_(std::make_unique<Impl>(path, prov, first)) {
   auto& h5 = impl_->h5;
-  h5.write("x", first.x, "px");
-  h5.write("y", first.y, "px");
+  h5.write(names::kX, first.x, "px");
+  h5.write(names::kY, first.y, "px");
   std::vector<double> xmm(first.x.size()), ymm(first.y.size());
   for (std::size_t i = 0; i < xmm.size(); ++i)
     xmm[i] = first.calibration.to_mm({first.x[i], first.y.empty() ? 0.0 : first.y[0]}).x;
   for (std::size_t j = 0; j < ymm.size(); ++j)
     ymm[j] = first.calibration.to_mm({first.x.empty() ? 0.0 : first.x[0], first.y[j]}).y;
-  h5.write("x_mm", xmm, "mm");
-  h5.write("y_mm", ymm, "mm");
-  h5.attribute("/", "piv_settings", settings.dump());
-  h5.attribute("/", "frame_separation", first.frame_separation);
-  h5.attribute("/", "coordinates",
+  h5.write(names::kXmm, xmm, "mm");
+  h5.write(names::kYmm, ymm, "mm");
+  h5.attribute("/", names::kAttrSettings, settings.dump());
+  h5.attribute("/", names::kAttrFrameSeparation, first.frame_separation);
+  h5.attribute("/", names::kAttrCoordinates,
                "x, y: image pixels, origin top-left, x right, y down, pixel centres at integer "
                "coordinates; u, v: displacement per source frame (+v downwards)");
-  h5.attribute("flag", "legend", flag_legend());
+  h5.attribute(names::kFlag, names::kAttrLegend, flag_legend());
 }
 
 FieldH5Output::~FieldH5Output() = default;
@@ -101,8 +102,8 @@ struct FieldCsvOutput::Impl {
   long rows = 0;
   Impl(const std::filesystem::path& path, const Provenance& prov)
       : csv(path, prov,
-            {"frame", "t_s", "x_px", "y_px", "u_px", "v_px", "x_mm", "y_mm", "u_mm_s", "v_mm_s",
-             "snr", "peak", "flag"}) {}
+            std::vector<std::string>(std::begin(names::kCsvColumns),
+                                     std::end(names::kCsvColumns))) {}
 };
 
 FieldCsvOutput::FieldCsvOutput(const std::filesystem::path& path, const Provenance& prov)

@@ -8,6 +8,7 @@
 
 #include "core/csv_writer.hpp"
 #include "core/gnuplot.hpp"
+#include "tracking/track_names.hpp"
 
 namespace gd::tracking {
 
@@ -94,10 +95,9 @@ std::string fmt(double v, int prec = 3) {
 
 void write_edges_csv(const fs::path& path, const TrackReport& rep, const Provenance& prov) {
   const Calibration& cal = prov.calibration;
-  CsvWriter csv(path, prov,
-                {"run", "frame", "t_s", "left_x_px", "left_y_px", "right_x_px", "right_y_px",
-                 "left_x_mm", "left_y_mm", "right_x_mm", "right_y_mm", "y_h_mm", "alpha_deg",
-                 "n_fragments", "droplet_area_mm2", "n_tracers", "edge_flag"});
+  CsvWriter csv(
+      path, prov,
+      std::vector<std::string>(std::begin(names::kEdgeColumns), std::end(names::kEdgeColumns)));
   for (std::size_t i = 0; i < rep.runs.size(); ++i)
     for (const auto& r : rep.runs[i].records) {
       const cv::Point2d lm = cal.to_mm(r.left.px), rm = cal.to_mm(r.right.px);
@@ -111,7 +111,9 @@ void write_edges_csv(const fs::path& path, const TrackReport& rep, const Provena
 }
 
 void write_alpha_mean_csv(const fs::path& path, const TrackReport& rep, const Provenance& prov) {
-  CsvWriter csv(path, prov, {"y_h_mm", "alpha_mean_deg", "alpha_std_deg", "runs"});
+  CsvWriter csv(path, prov,
+                std::vector<std::string>(std::begin(names::kAlphaMeanColumns),
+                                         std::end(names::kAlphaMeanColumns)));
   for (std::size_t i = 0; i < rep.mean.y_mm.size(); ++i)
     csv.row({rep.mean.y_mm[i], rep.mean.mean_deg[i], rep.mean.std_deg[i],
              static_cast<double>(rep.mean.runs[i])});
@@ -123,51 +125,51 @@ json summary_json(const TrackReport& rep, const TrackerSettings& s, const Calibr
   const FitResult& f = rep.fit;
   const bool ok = f.converged;
   // The headline numbers (the keys), null when there is no converged fit.
-  j["alpha_asym_deg"] = ok ? num(f.alpha_asym_deg) : json();
-  j["alpha_asym_se_deg"] = ok ? num(f.alpha_asym_se) : json();
-  j["k1_deg"] = ok ? num(f.k1_deg) : json();
-  j["k1_se_deg"] = ok ? num(f.k1_se) : json();
-  j["k2_per_mm"] = ok ? num(f.k2_per_mm) : json();
-  j["k2_se_per_mm"] = ok ? num(f.k2_se) : json();
-  j["r2"] = ok ? num(f.r2) : json();
-  j["fit_range_mm"] = {num(f.y_min_mm), num(f.y_max_mm)};
-  j["fit_converged"] = ok;
-  j["fit_status"] = f.status;
+  j[names::summary::kAlphaAsym] = ok ? num(f.alpha_asym_deg) : json();
+  j[names::summary::kAlphaAsymSe] = ok ? num(f.alpha_asym_se) : json();
+  j[names::summary::kK1] = ok ? num(f.k1_deg) : json();
+  j[names::summary::kK1Se] = ok ? num(f.k1_se) : json();
+  j[names::summary::kK2] = ok ? num(f.k2_per_mm) : json();
+  j[names::summary::kK2Se] = ok ? num(f.k2_se) : json();
+  j[names::summary::kR2] = ok ? num(f.r2) : json();
+  j[names::summary::kFitRange] = {num(f.y_min_mm), num(f.y_max_mm)};
+  j[names::summary::kFitConverged] = ok;
+  j[names::summary::kFitStatus] = f.status;
   j["fit_of"] = rep.runs.size() > 1 ? "mean of the runs on a common y_h grid" : "the run's frames";
-  j["fit"] = fit_json(f);
+  j[names::summary::kFit] = fit_json(f);
   const VelocitySummary& v = rep.velocities;
-  j["v_vert_mm_s"] = num(v.v_vert_mm_s);
-  j["v_hor_mm_s"] = num(v.v_hor_mm_s);
-  j["v_vert_sd_mm_s"] = num(v.v_vert_sd);
-  j["v_hor_sd_mm_s"] = num(v.v_hor_sd);
-  j["alpha_velocity_deg"] = num(v.alpha_velocity_deg);
+  j[names::summary::kVVert] = num(v.v_vert_mm_s);
+  j[names::summary::kVHor] = num(v.v_hor_mm_s);
+  j[names::summary::kVVertSd] = num(v.v_vert_sd);
+  j[names::summary::kVHorSd] = num(v.v_hor_sd);
+  j[names::summary::kAlphaVelocity] = num(v.alpha_velocity_deg);
   j["alpha_velocity_sd_deg"] = num(v.alpha_velocity_sd);
-  j["velocity_status"] = v.status;
-  j["no_split"] = rep.no_split;
+  j[names::summary::kVelocityStatus] = v.status;
+  j[names::summary::kNoSplit] = rep.no_split;
   const bool many = rep.runs.size() > 1;
   json splits = json::array();
   for (std::size_t i = 0; i < rep.runs.size(); ++i)
     for (auto& e : splits_json(rep.runs[i].splits, static_cast<int>(i), many)) splits.push_back(e);
-  j["splits"] = splits;
-  j["n_runs"] = rep.runs.size();
+  j[names::summary::kSplits] = splits;
+  j[names::summary::kNRuns] = rep.runs.size();
   json runs = json::array();
   for (std::size_t i = 0; i < rep.runs.size(); ++i) {
     const RunResult& r = rep.runs[i];
     int max_frag = 0;
     for (const auto& rec : r.records) max_frag = std::max(max_frag, rec.n_fragments);
     runs.push_back(
-        {{"input", r.input},
+        {{names::summary::kInput, r.input},
          {"frames", r.frames_read},
          {"first_frame", r.records.empty() ? json() : json(r.records.front().frame)},
          {"last_frame", r.records.empty() ? json() : json(r.records.back().frame)},
-         {"width_px", r.frame_size.width},
-         {"height_px", r.frame_size.height},
-         {"stop_reason", r.stop_reason.empty() ? json() : json(r.stop_reason)},
-         {"origin_px", point_json(r.origin_px)},
+         {names::summary::kWidthPx, r.frame_size.width},
+         {names::summary::kHeightPx, r.frame_size.height},
+         {names::summary::kStopReason, r.stop_reason.empty() ? json() : json(r.stop_reason)},
+         {names::summary::kOriginPx, point_json(r.origin_px)},
          {"origin_mode", to_string(s.origin)},
          {"initial_left_edge_px", point_json(r.left0.px)},
          {"initial_right_edge_px", point_json(r.right0.px)},
-         {"initial_centroid_px", point_json(r.centroid0_px)},
+         {names::summary::kInitialCentroidPx, point_json(r.centroid0_px)},
          {"initial_area_mm2", r.initial_area_px * cal.mm_per_px * cal.mm_per_px},
          {"white_threshold",
           {{"method", s.segmentation.white.otsu ? "otsu" : "fixed"}, {"value", r.white_threshold}}},
@@ -183,9 +185,9 @@ json summary_json(const TrackReport& rep, const TrackerSettings& s, const Calibr
          {"splits", splits_json(r.splits, static_cast<int>(i), false)},
          {"fragments", fragments_json(r.fragments)}});
   }
-  j["runs"] = runs;
-  j["calibration"] = cal.to_json();
-  j["settings"] = s.to_json();
+  j[names::summary::kRuns] = runs;
+  j[names::summary::kCalibration] = cal.to_json();
+  j[names::summary::kSettings] = s.to_json();
   const PixelSettings p = pixels(s, cal.mm_per_px);
   j["settings_px"] = {{"bulk_particle_px", p.bulk_px},
                       {"droplet_particle_px", p.droplet_px},
@@ -306,20 +308,21 @@ void plot_trajectories(const fs::path& png, const TrackReport& rep, const Calibr
 
 MaskWriter::MaskWriter(const fs::path& path, const Provenance& prov, int subsample, int stride)
     : h5_(path, prov), subsample_(std::max(1, subsample)), stride_(std::max(1, stride)) {
-  h5_.attribute("/", "mask_subsample", static_cast<double>(subsample_));
-  h5_.attribute("/", "mask_frame_stride", static_cast<double>(stride_));
+  h5_.attribute("/", names::kAttrMaskSubsample, static_cast<double>(subsample_));
+  h5_.attribute("/", names::kAttrMaskStride, static_cast<double>(stride_));
 }
 
 MaskWriter::~MaskWriter() = default;
 
 void MaskWriter::begin_run(int run, cv::Size size) {
   size_ = {(size.width + subsample_ - 1) / subsample_, (size.height + subsample_ - 1) / subsample_};
-  const std::string g = "run" + std::to_string(run);
+  const std::string g = names::kMaskRunPrefix + std::to_string(run);
   masks_ = std::make_unique<H5Appender>(h5_.appender<std::uint8_t>(
-      g + "/masks",
+      g + "/" + names::kMaskMasks,
       {static_cast<unsigned long long>(size_.height), static_cast<unsigned long long>(size_.width)},
       "1"));
-  frames_ = std::make_unique<H5Appender>(h5_.appender<std::int64_t>(g + "/frame", {}, "frame"));
+  frames_ = std::make_unique<H5Appender>(
+      h5_.appender<std::int64_t>(g + "/" + names::kMaskFrame, {}, "frame"));
 }
 
 void MaskWriter::add(long frame, const cv::Mat& mask) {

@@ -3,3 +3,4 @@ gd_add_test_suite(test_piv
   synthetic_accuracy_test.cpp)
 target_link_libraries(test_piv PRIVATE gd_piv gd_samples)
 add_dependencies(test_piv piv synthclip)
+target_sources(test_piv PRIVATE field_reader_test.cpp)

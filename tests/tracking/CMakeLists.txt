@@ -3,3 +3,4 @@ gd_add_test_suite(test_tracking
   synthetic_tracking_test.cpp track_cli_test.cpp)
 target_link_libraries(test_tracking PRIVATE gd_tracking gd_samples)
 add_dependencies(test_tracking track)
+target_sources(test_tracking PRIVATE track_reader_test.cpp)

@@ -1,57 +1,19 @@
 // `track`: leading-edge tracker and splitting-angle fit (Metzger et al., II.A, Figs. 6-7, SM S1).
 // Each input is one repetition of an experiment; several are averaged on a common y_h grid.
-#include <sys/resource.h>
-
-#include <filesystem>
 #include <iostream>
-#include <memory>
 
-#include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-
-#include "core/atomic_path.hpp"
 #include "core/calibration.hpp"
 #include "core/cli.hpp"
 #include "core/error.hpp"
-#include "core/frame_sink.hpp"
-#include "core/frame_source.hpp"
-#include "core/json_writer.hpp"
 #include "tracking/leading_edges.hpp"
-#include "tracking/track_outputs.hpp"
-#include "tracking/track_report.hpp"
-#include "tracking/tracker.hpp"
+#include "tracking/track_job.hpp"
 
-namespace fs = std::filesystem;
 using namespace gd::tracking;
 
 namespace {
 
 // Exit status when the footage was tracked and written but α(y_h) could not be fitted.
 constexpr int kExitNoFit = 3;
-
-cv::Mat read_mask(const std::string& file, bool excludes) {
-  cv::Mat m = cv::imread(file, cv::IMREAD_UNCHANGED);
-  if (m.empty()) throw gd::Error(file, "cannot read the mask image");
-  if (m.channels() > 1)
-    cv::cvtColor(m, m, m.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
-  cv::Mat roi = excludes ? (m == 0) : (m != 0);
-  if (cv::countNonZero(roi) == 0) throw gd::Error(file, "the mask leaves no pixel to analyse");
-  return roi;
-}
-
-cv::Mat read_background(const std::string& file) {
-  auto src = gd::open_frames(file);
-  auto f = src->next();
-  if (!f) throw gd::Error(file, "the background holds no frame");
-  return f->image;
-}
-
-double peak_rss_mb() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_maxrss) / 1024.0;  // Linux: kB
-}
 
 }  // namespace
 
@@ -77,6 +39,7 @@ int main(int argc, char** argv) {
   bool mask_excludes = false, overlay = false, fit_without_split = false;
   std::vector<double> fit_range;
   gd::tracking::RunOptions ropt;
+  TrackJob job;
 
   app.add_option("input", inputs,
                  "footage: video, image folder, pattern (%05d), glob or TIFF stack; "
@@ -209,60 +172,29 @@ int main(int argc, char** argv) {
       s.fit.y_min_mm = fit_range[0];
       s.fit.y_max_mm = fit_range[1];
     }
+    job.settings = s;
+    job.calibration = cal;
+    job.inputs = inputs;
+    job.output = output;
+    job.roi_mask = mask_file;
+    job.roi_mask_excludes = mask_excludes;
+    job.background = background_file;
+    job.overlay = overlay;
+    ropt.quiet = common.quiet;
+    job.run = ropt;
     s.validate();
+    // A missing scale or frame rate is a usage error of this front end: name its flags.
     if (!cal.has_scale())
       throw gd::UsageError("--scale (mm per px) is required: particle sizes are in mm");
-    ropt.quiet = common.quiet;
-    std::vector<std::unique_ptr<gd::FrameSource>> sources;
-    for (const auto& in : inputs) sources.push_back(gd::open_frames(in, {cal.fps}));
-    if (!cal.has_fps()) {
-      if (sources.front()->fps() > 0)
-        cal.fps = sources.front()->fps();
-      else
+    TrackJobResult result;
+    try {
+      result = run_track_job(job, prov);
+    } catch (const gd::Error& e) {
+      if (e.where() == kSettingFps)
         throw gd::UsageError("--fps is required: " + inputs.front() + " carries no frame rate");
+      throw;
     }
-    prov.calibration = cal;
-    const cv::Mat roi = mask_file.empty() ? cv::Mat() : read_mask(mask_file, mask_excludes);
-    const cv::Mat background =
-        background_file.empty() ? cv::Mat() : read_background(background_file);
-    const Tracker tracker(s, cal, roi, background);
-
-    gd::AtomicPath out(output, gd::AtomicPath::Kind::Directory);
-    const fs::path dir = out.partial();
-    MaskWriter masks(dir / "masks.h5", prov, s.mask_subsample, s.mask_stride);
-    std::vector<RunResult> runs;
-    for (std::size_t i = 0; i < sources.size(); ++i) {
-      masks.begin_run(static_cast<int>(i), sources[i]->frame_size());
-      std::unique_ptr<gd::FrameSink> sink;
-      if (overlay) {
-        gd::FrameSinkOptions so;
-        so.fps = cal.fps;
-        so.codec = "mjpg";  // a picture to look at: lossy is fine and ~10x smaller than FFV1
-        sink = gd::create_frame_sink(
-            dir / (sources.size() > 1 ? "overlay_run" + std::to_string(i) + ".avi" : "overlay.avi"),
-            so);
-      }
-      RunSinks sinks;
-      sinks.mask = [&](long frame, const cv::Mat& m) { masks.add(frame, m); };
-      sinks.overlay = sink.get();
-      runs.push_back(tracker.run(*sources[i], sinks, ropt));
-      if (sink) sink->commit();
-      if (!runs.back().stop_reason.empty())  // a warning, not progress: --quiet keeps it
-        std::cerr << "track: warning: " << inputs[i] << ": " << runs.back().stop_reason << "\n";
-      sources[i].reset();  // close the footage before the next run
-    }
-    const TrackReport report = make_report(std::move(runs), s, cal);
-    nlohmann::json summary = summary_json(report, s, cal);
-    summary["inputs"] = inputs;
-    summary["resources"] = {{"peak_rss_mb", peak_rss_mb()}};
-    write_edges_csv(dir / "edges.csv", report, prov);
-    if (report.runs.size() > 1) write_alpha_mean_csv(dir / "alpha_mean.csv", report, prov);
-    plot_alpha(dir / "alpha.png", report);
-    plot_trajectories(dir / "trajectories.png", report, cal);
-    masks.commit();
-    gd::write_json(dir / "summary.json", summary, prov);
-    out.commit();
-
+    const TrackReport& report = result.report;
     const FitResult& fit = report.fit;
     if (fit.converged) {
       std::cout << "alpha_asym = " << fit.alpha_asym_deg << " +- " << fit.alpha_asym_se

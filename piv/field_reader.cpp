@@ -1,0 +1,161 @@
+#include "piv/field_reader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <sstream>
+
+#include "core/csv_reader.hpp"
+#include "core/error.hpp"
+#include "core/h5_file.hpp"
+#include "piv/field_names.hpp"
+
+namespace gd::piv {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string lower_ext(const fs::path& p) {
+  std::string e = p.extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
+  return e;
+}
+
+// "mm_per_px=0.390000 fps=50.000000 origin_px=0,0 y_direction=down" (Calibration::summary).
+Calibration parse_summary(const std::string& text) {
+  Calibration c;
+  std::istringstream in(text);
+  std::string item;
+  while (in >> item) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos) continue;
+    const std::string k = item.substr(0, eq), v = item.substr(eq + 1);
+    if (v == "unknown") continue;
+    if (k == "mm_per_px") c.mm_per_px = std::stod(v);
+    if (k == "fps") c.fps = std::stod(v);
+    if (k == "origin_px") {
+      const auto comma = v.find(',');
+      c.origin_px = {std::stod(v.substr(0, comma)), std::stod(v.substr(comma + 1))};
+    }
+    if (k == "y_direction") c.y_up = v == "up";
+  }
+  return c;
+}
+
+}  // namespace
+
+FieldSeries read_field_h5(const fs::path& path) {
+  if (!fs::exists(path)) throw Error(path.string(), "no such file");
+  const H5Reader h5(path);
+  for (const char* n : {names::kX, names::kY, names::kFrameA, names::kFrameB, names::kT, names::kU,
+                        names::kV, names::kSnr, names::kPeak, names::kFlag})
+    if (!h5.has(n)) throw Error(path.string(), std::string("no dataset '") + n + "'");
+  FieldSeries s;
+  s.tool = h5.has_attribute("/", kAttrTool) ? h5.string_attribute("/", kAttrTool) : "";
+  s.version = h5.has_attribute("/", kAttrVersion) ? h5.string_attribute("/", kAttrVersion) : "";
+  s.command_line =
+      h5.has_attribute("/", kAttrCommand) ? h5.string_attribute("/", kAttrCommand) : "";
+  if (h5.has_attribute("/", kAttrCalibration))
+    s.calibration = Calibration::from_json(
+        nlohmann::json::parse(h5.string_attribute("/", kAttrCalibration), nullptr, false),
+        path.string());
+  if (h5.has_attribute("/", names::kAttrSettings))
+    s.settings =
+        nlohmann::json::parse(h5.string_attribute("/", names::kAttrSettings), nullptr, false);
+  const double separation = h5.has_attribute("/", names::kAttrFrameSeparation)
+                                ? h5.number_attribute("/", names::kAttrFrameSeparation)
+                                : 1.0;
+  const auto x = h5.read<double>(names::kX), y = h5.read<double>(names::kY);
+  const auto fa = h5.read<std::int64_t>(names::kFrameA), fb = h5.read<std::int64_t>(names::kFrameB);
+  const auto t = h5.read<double>(names::kT);
+  const auto u = h5.read<double>(names::kU), v = h5.read<double>(names::kV);
+  const auto snr = h5.read<double>(names::kSnr), peak = h5.read<double>(names::kPeak);
+  const auto flag = h5.read<std::uint8_t>(names::kFlag);
+  const std::size_t nt = fa.size(), n = x.size() * y.size();
+  if (fb.size() != nt || t.size() != nt)
+    throw Error(path.string(), "frame_a, frame_b and t differ in length (a truncated file?)");
+  for (const auto* d : {&u, &v, &snr, &peak})
+    if (d->size() != nt * n)
+      throw Error(path.string(), "a per-vector dataset does not hold " + std::to_string(nt) +
+                                     " fields of " + std::to_string(n) + " vectors");
+  if (flag.size() != nt * n) throw Error(path.string(), "flag does not match the grid");
+  if (nt == 0) throw Error(path.string(), "holds no vector field");
+  for (std::size_t k = 0; k < nt; ++k) {
+    VectorField f(x, y);
+    const auto b = static_cast<std::ptrdiff_t>(k * n), e = b + static_cast<std::ptrdiff_t>(n);
+    f.u.assign(u.begin() + b, u.begin() + e);
+    f.v.assign(v.begin() + b, v.begin() + e);
+    f.snr.assign(snr.begin() + b, snr.begin() + e);
+    f.peak.assign(peak.begin() + b, peak.begin() + e);
+    for (std::size_t i = 0; i < n; ++i) f.flag[i] = static_cast<VectorFlag>(flag[k * n + i]);
+    f.calibration = s.calibration;
+    f.frame_a = fa[k];
+    f.frame_b = fb[k];
+    f.frame_separation = separation;
+    s.fields.push_back(std::move(f));
+    s.t_s.push_back(t[k]);
+  }
+  return s;
+}
+
+FieldSeries read_field_csv(const fs::path& path) {
+  const CsvTable csv = CsvTable::read(path);
+  for (const char* c : names::kCsvColumns)
+    if (!csv.has(c)) throw Error(path.string(), std::string("no column '") + c + "'");
+  FieldSeries s;
+  s.calibration = parse_summary(csv.comment("calibration"));
+  const std::string tool = csv.comment("tool");
+  s.tool = tool.substr(0, tool.find(' '));
+  if (tool.find(' ') != std::string::npos) s.version = tool.substr(tool.find(' ') + 1);
+  s.command_line = csv.comment("command");
+  const auto& frame = csv.column("frame");
+  const auto& t = csv.column("t_s");
+  const auto& xs = csv.column("x_px");
+  const auto& ys = csv.column("y_px");
+  // Fields are written one after another; a new field starts where `frame` changes.
+  std::size_t start = 0;
+  while (start < csv.rows()) {
+    std::size_t end = start;
+    while (end < csv.rows() && frame[end] == frame[start]) ++end;
+    std::vector<double> gx, gy;
+    for (std::size_t r = start; r < end; ++r) {
+      if (std::find(gx.begin(), gx.end(), xs[r]) == gx.end()) gx.push_back(xs[r]);
+      if (std::find(gy.begin(), gy.end(), ys[r]) == gy.end()) gy.push_back(ys[r]);
+    }
+    if (gx.size() * gy.size() != end - start)
+      throw Error(path.string(), "field of frame " +
+                                     std::to_string(static_cast<long>(frame[start])) +
+                                     " is not a full grid (a half-written file?)");
+    if (!s.fields.empty() && (gx != s.fields.front().x || gy != s.fields.front().y))
+      throw Error(path.string(), "field of frame " +
+                                     std::to_string(static_cast<long>(frame[start])) +
+                                     " has another grid than the first (a half-written file?)");
+    VectorField f(gx, gy);
+    for (std::size_t r = start; r < end; ++r) {
+      const std::size_t k = r - start;
+      f.u[k] = csv.column("u_px")[r];
+      f.v[k] = csv.column("v_px")[r];
+      f.snr[k] = csv.column("snr")[r];
+      f.peak[k] = csv.column("peak")[r];
+      f.flag[k] = static_cast<VectorFlag>(static_cast<int>(csv.column("flag")[r]));
+    }
+    f.calibration = s.calibration;
+    f.frame_a = static_cast<long>(frame[start]);
+    f.frame_b = f.frame_a + 1;
+    s.t_s.push_back(t[start]);
+    s.fields.push_back(std::move(f));
+    start = end;
+  }
+  if (s.fields.empty()) throw Error(path.string(), "holds no vector field");
+  return s;
+}
+
+FieldSeries read_field(const fs::path& path) {
+  const std::string e = lower_ext(path);
+  if (e == ".csv") return read_field_csv(path);
+  return read_field_h5(path);
+}
+
+}  // namespace gd::piv

@@ -1,0 +1,32 @@
+#pragma once
+// Readers for the files FieldH5Output and FieldCsvOutput write (README, `piv` section), so
+// `validate` and scripts read what `piv` wrote through the same names (piv/field_names.hpp).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/calibration.hpp"
+#include "piv/vector_field.hpp"
+
+namespace gd::piv {
+
+struct FieldSeries {
+  std::vector<VectorField> fields;  // in file order, each with the file's calibration
+  std::vector<double> t_s;          // time of each field [s] (NaN without fps)
+  Calibration calibration;
+  nlohmann::json settings;  // piv_settings (HDF5 only; null from CSV)
+  std::string tool, version, command_line;
+};
+
+// HDF5 (.h5/.hdf5). gd::Error naming the file and the dataset when one is missing or its size
+// does not match the grid (a truncated file).
+FieldSeries read_field_h5(const std::filesystem::path& path);
+// CSV: rows grouped into fields by `frame`; the calibration is read from the `# calibration:`
+// line (6 decimals) and frame_b is not stored, so it is frame_a + the nominal separation 1.
+FieldSeries read_field_csv(const std::filesystem::path& path);
+// By extension.
+FieldSeries read_field(const std::filesystem::path& path);
+
+}  // namespace gd::piv
