@@ -1,0 +1,3 @@
+gd_add_test_suite(test_validate case_factory.cpp validate_test.cpp)
+target_link_libraries(test_validate PRIVATE gd_validate gd_samples)
+add_dependencies(test_validate validate)

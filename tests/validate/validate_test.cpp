@@ -1,0 +1,360 @@
+// `validate` on analysed synthetic droplet cases (data_samples): a case against itself agrees on
+// every metric; copies with one known change disagree on exactly the matching metric, by the
+// known amount; another calibration gives the same verdicts; bad input is a one-line error with
+// nothing left under the report's name; the report opens in a headless browser.
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <regex>
+
+#include "core/error.hpp"
+#include "core/json_writer.hpp"
+#include "tests/support/test_support.hpp"
+#include "tests/validate/case_factory.hpp"
+#include "tracking/track_names.hpp"
+#include "validate/tolerances.hpp"
+#include "validate/validate_job.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace gd::validate;
+using nlohmann::json;
+
+// One analysed case shared by the tests: a split at frame 44, a second-generation split of each
+// daughter from frame 80 (apart at 95), 130 frames at 50 Hz.
+class ValidateCases : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    tmp_ = new gd::test::TempDir();
+    gd::samples::DropletClipParams p;
+    p.frames = 130;
+    p.second_split_start = 80;
+    p.second_split_frame = 95;
+    make_case_ = tmp_->path() / "base";
+    gd::validate::test::make_case(make_case_, p);
+  }
+  static void TearDownTestSuite() {
+    delete tmp_;
+    tmp_ = nullptr;
+  }
+  static fs::path base() { return make_case_; }
+  // A fresh copy of the base case.
+  fs::path copy(const std::string& name) {
+    const fs::path to = dir_.path() / name;
+    gd::validate::test::copy_case(base(), to);
+    return to;
+  }
+  ValidateResult validate(const fs::path& sim, const fs::path& exp, const std::string& report,
+                          ValidateJob job = {}) {
+    job.simulation.inputs = {sim.string()};
+    job.experiment.inputs = {exp.string()};
+    job.output = (dir_.path() / report).string();
+    job.quiet = true;
+    gd::Provenance p;
+    p.tool = "validate";
+    p.version = "test";
+    p.command_line = "validate (test)";
+    return run_validate_job(job, p);
+  }
+  static std::map<std::string, Metric> by_id(const ValidateResult& r) {
+    std::map<std::string, Metric> m;
+    for (const auto& x : r.metrics) m[x.id] = x;
+    return m;
+  }
+  // Every metric agrees except `which`, which disagrees.
+  static void expect_only(const ValidateResult& r, const std::string& which) {
+    for (const auto& m : r.metrics) {
+      if (m.id == which)
+        EXPECT_EQ(m.verdict, Verdict::Disagree) << m.id << " " << m.value << " " << m.reason;
+      else
+        EXPECT_EQ(m.verdict, Verdict::Agree)
+            << m.id << " " << m.value << " tol " << m.tolerance << " " << m.reason;
+    }
+  }
+  gd::test::TempDir dir_;
+  static gd::test::TempDir* tmp_;
+  static fs::path make_case_;
+};
+gd::test::TempDir* ValidateCases::tmp_ = nullptr;
+fs::path ValidateCases::make_case_;
+
+const std::vector<std::string> kAllMetrics = {
+    "mask_iou", "trajectory_rms", "alpha_rms", "alpha_asym",     "split_count", "split_times",
+    "v_vert",   "v_hor",          "piv_rms",   "vortex_centres", "circle_speed"};
+
+TEST_F(ValidateCases, ACaseAgainstItselfAgreesOnEveryMetric) {
+  const auto r = validate(base(), base(), "self");
+  std::vector<std::string> ids;
+  for (const auto& m : r.metrics) ids.push_back(m.id);
+  EXPECT_EQ(ids, kAllMetrics);
+  for (const auto& m : r.metrics) {
+    EXPECT_EQ(m.verdict, Verdict::Agree) << m.id << ": " << m.reason;
+    if (m.id == "mask_iou") {
+      EXPECT_DOUBLE_EQ(m.value, 1.0);
+    } else if (m.id != "piv_rms") {
+      EXPECT_NEAR(m.value, 0.0, 1e-12) << m.id;
+    }
+  }
+  const auto m = by_id(r);
+  EXPECT_GE(m.at("mask_iou").detail["matched_times"].get<int>(), 20);
+  EXPECT_DOUBLE_EQ(m.at("split_count").simulation, 3.0);  // the first split and two more
+  // The fit stops at the second split (y_h ≈ 40 mm): the tracker gives 62.7° for the 60° law.
+  EXPECT_NEAR(m.at("alpha_asym").simulation, 60.0, 4.0);
+  for (const char* f : {"index.html", "metrics.json", "plots/trajectories.png",
+                        "plots/trajectories.svg", "plots/alpha.png", "plots/alpha.svg",
+                        "plots/piv_simulation.png", "plots/piv_experiment.svg"})
+    EXPECT_TRUE(fs::exists(dir_.path() / "self" / f)) << f;
+  EXPECT_FALSE(fs::exists(dir_.path() / "self.partial"));
+}
+
+TEST_F(ValidateCases, AShiftedTrajectoryDisagreesOnTheTrajectoryOnlyByTheShift) {
+  for (double d : {2.5, 4.0, 7.0}) {
+    const fs::path b = copy("shift" + std::to_string(d));
+    gd::validate::test::shift_edges(b / "track", 0.6 * d, 0.8 * d);  // |shift| = d
+    const auto r = validate(b, base(), "r_shift" + std::to_string(d));
+    expect_only(r, "trajectory_rms");
+    EXPECT_NEAR(by_id(r).at("trajectory_rms").value, d, 1e-6);
+  }
+}
+
+TEST_F(ValidateCases, ADifferentAlphaAsymDisagreesOnAlphaAsymOnly) {
+  for (double d : {3.0, -6.0}) {
+    const fs::path b = copy("asym" + std::to_string(d));
+    gd::validate::test::edit_summary(b / "track", [&](json& j) {
+      j["alpha_asym_deg"] = j["alpha_asym_deg"].get<double>() + d;
+      j["fit"]["alpha_asym_deg"] = j["fit"]["alpha_asym_deg"].get<double>() + d;
+    });
+    const auto r = validate(b, base(), "r_asym" + std::to_string(d));
+    expect_only(r, "alpha_asym");
+    const auto m = by_id(r).at("alpha_asym");
+    EXPECT_NEAR(m.value, std::abs(d), 1e-9);
+    EXPECT_NEAR(m.simulation - m.experiment, d, 1e-9);
+  }
+}
+
+TEST_F(ValidateCases, OneSplitFewerDisagreesOnTheSplitCountOnly) {
+  const fs::path b = copy("fewer");
+  gd::validate::test::edit_summary(b / "track", [](json& j) {
+    j["splits"].erase(j["splits"].size() - 1);
+    auto& s = j["runs"][0]["splits"];
+    s.erase(s.size() - 1);
+  });
+  const auto r = validate(b, base(), "r_fewer");
+  expect_only(r, "split_count");
+  const auto m = by_id(r).at("split_count");
+  EXPECT_DOUBLE_EQ(m.value, 1.0);
+  EXPECT_DOUBLE_EQ(m.simulation, 2.0);
+}
+
+TEST_F(ValidateCases, AnotherCalibrationGivesTheSameVerdictsAfterConversion) {
+  // Matched: the shifted copy against the base. Mismatched: the same copy at 2× and 3× the
+  // resolution (mm per px / 2, / 3), PIV and masks included.
+  const fs::path b = copy("shifted");
+  gd::validate::test::shift_edges(b / "track", 0.0, 3.0);
+  const auto matched = validate(b, base(), "r_matched");
+  for (int factor : {2, 3}) {
+    const fs::path c = copy("rescaled" + std::to_string(factor));
+    gd::validate::test::shift_edges(c / "track", 0.0, 3.0);
+    gd::validate::test::rescale(c, factor);
+    const auto mism = validate(c, base(), "r_mism" + std::to_string(factor));
+    ASSERT_EQ(mism.metrics.size(), matched.metrics.size());
+    for (std::size_t i = 0; i < mism.metrics.size(); ++i) {
+      const auto& a = matched.metrics[i];
+      const auto& m = mism.metrics[i];
+      EXPECT_EQ(m.verdict, a.verdict) << m.id;
+      // Masks and PIV are resampled at another resolution: equal to a grid cell's rounding.
+      const double tol = m.id == "mask_iou" ? 0.02 : m.id.rfind("piv", 0) == 0 ? 0.05 : 1e-6;
+      if (std::isfinite(a.value)) {
+        EXPECT_NEAR(m.value, a.value, tol * std::max(1.0, std::abs(a.value))) << m.id;
+      }
+    }
+  }
+}
+
+TEST_F(ValidateCases, TimeOriginsAndAReTimedCase) {
+  // The clip played at half speed: with the footage's clock the split times differ by the
+  // factor, and the velocities halve.
+  const fs::path b = copy("slow");
+  gd::validate::test::retime(b, 2.0);
+  const auto r = by_id(validate(b, base(), "r_slow"));
+  EXPECT_EQ(r.at("split_times").verdict, Verdict::Disagree);
+  EXPECT_NEAR(r.at("split_times").simulation, 2.0 * r.at("split_times").experiment, 1e-9);
+  EXPECT_EQ(r.at("v_vert").verdict, Verdict::Disagree);
+  EXPECT_NEAR(r.at("v_vert").simulation, 0.5 * r.at("v_vert").experiment, 1e-9);
+  EXPECT_EQ(r.at("piv_rms").verdict, Verdict::NotComparable);
+  EXPECT_NE(r.at("piv_rms").reason.find("no PIV on the simulation side"), std::string::npos);
+  // First motion as the time origin: the base against itself still agrees everywhere.
+  ValidateJob job;
+  job.align.time = TimeOrigin::Motion;
+  const auto m = validate(base(), base(), "r_motion", job);
+  for (const auto& x : m.metrics) EXPECT_EQ(x.verdict, Verdict::Agree) << x.id;
+}
+
+TEST_F(ValidateCases, PaperFactsOfFig1) {
+  // At 50 Hz the synthetic droplet splits at 0.88 s: not the paper's timeline. Played 5× slower
+  // (split at 4.4 s, second split at ~9.6 s, 26 s long) it is.
+  ValidateJob job;
+  job.paper_preset = "paper_bed";
+  job.simulation.inputs = {base().string()};
+  job.output = (dir_.path() / "paper_fast").string();
+  job.quiet = true;
+  gd::Provenance p;
+  p.tool = "validate";
+  auto verdicts = [](const ValidateResult& r) {
+    std::map<std::string, Verdict> v;
+    for (const auto& f : r.facts) v[f.id] = f.verdict;
+    return v;
+  };
+  auto fast = verdicts(run_validate_job(job, p));
+  EXPECT_EQ(fast["fig1_cap_1.7s"], Verdict::Disagree);
+  EXPECT_EQ(fast["fig1_joined_3.7s"], Verdict::NotComparable);  // the clip ends at 2.6 s
+  EXPECT_EQ(fast["fig1_detached_7.5s"], Verdict::Agree);
+  EXPECT_EQ(fast["fig1b_vortices"], Verdict::Disagree);  // the synthetic bulk only jitters
+  const fs::path slow = copy("paper_slow");
+  gd::validate::test::retime(slow, 5.0);
+  job.simulation.inputs = {slow.string()};
+  job.output = (dir_.path() / "paper_slow_report").string();
+  auto s = verdicts(run_validate_job(job, p));
+  for (const char* f :
+       {"fig1_cap_1.7s", "fig1_joined_3.7s", "fig1_detached_7.5s", "fig1_second_split_11.2s"})
+    EXPECT_EQ(s[f], Verdict::Agree) << f;
+  EXPECT_EQ(s["fig1b_speed_20mm_s"], Verdict::NotComparable);  // no PIV
+  EXPECT_TRUE(fs::exists(dir_.path() / "paper_slow_report" / "index.html"));
+  job.paper_preset = "fig9";
+  try {
+    run_validate_job(job, p);
+    FAIL() << "unknown preset accepted";
+  } catch (const gd::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean"), std::string::npos) << e.what();
+  }
+}
+
+// ------------------------------------------------------------------- the CLI and bad input
+
+std::string validate_cmd(const std::string& args) {
+  return gd::test::tool("validate").string() + " -q " + args;
+}
+
+TEST_F(ValidateCases, BadInputIsAOneLineErrorAndLeavesNothing) {
+  const fs::path out = dir_.path() / "report";
+  auto expect_error = [&](const std::string& args, const std::string& message) {
+    const auto r = gd::test::run(validate_cmd(args + " -o " + out.string()));
+    EXPECT_EQ(r.exit_code, 1) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find("validate: error: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "one line: " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << args;
+    EXPECT_FALSE(fs::exists(dir_.path() / "report.partial")) << args;
+  };
+  const std::string b = base().string();
+  {  // Time origin footage: a case whose frames start 100 s after the other's.
+    const fs::path late = copy("late2");
+    gd::validate::test::offset_time(late / "track", 100.0);
+    expect_error(late.string() + " " + b + " --time-origin footage", "do not overlap in time");
+  }
+  {  // Missing and half-written outputs.
+    const fs::path c = copy("nomasks");
+    fs::remove(c / "track" / "masks.h5");
+    expect_error(c.string() + " " + b, "masks.h5: missing");
+    const fs::path h = copy("half");
+    fs::rename(h, dir_.path() / "half.partial");
+    expect_error((dir_.path() / "half").string() + " " + b, "half-written");
+    const fs::path cut = copy("cut");
+    std::ifstream in(cut / "track" / "edges.csv");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    in.close();
+    std::ofstream(cut / "track" / "edges.csv") << text.substr(0, text.size() - 7);
+    expect_error(cut.string() + " " + b, "edges.csv");
+  }
+  {  // A tolerance file with an unknown metric.
+    std::ofstream(dir_.path() / "tol.toml") << "alpha_rms = 3\n";
+    expect_error(b + " " + b + " --tolerances " + (dir_.path() / "tol.toml").string(),
+                 "alpha_rms: unknown metric tolerance (did you mean 'alpha_rms_deg'?)");
+  }
+  {  // Footage without its calibration.
+    expect_error(b + " " + (base() / "clip.avi").string(), "experiment.calibration: missing");
+  }
+  {  // Something that exists under the report's name is not touched by a failing run.
+    fs::create_directory(out);
+    std::ofstream(out / "mine.txt") << "keep";
+    const auto r = gd::test::run(validate_cmd(b + " /nonexistent -o " + out.string()));
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_TRUE(fs::exists(out / "mine.txt"));
+    fs::remove_all(out);
+  }
+}
+
+TEST_F(ValidateCases, TheCliWritesAReportThatRendersOffline) {
+  const fs::path out = dir_.path() / "cli_report";
+  const auto r = gd::test::run(
+      validate_cmd(base().string() + " " + base().string() + " --paper fig1 -o " + out.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("trajectory_rms: agree"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("report: " + out.string() + "/index.html"), std::string::npos) << r.out;
+  const json doc = gd::read_json(out / "metrics.json");
+  EXPECT_EQ(doc["summary"]["agree"], 11);
+  EXPECT_EQ(doc["paper"]["preset"], "fig1");
+  EXPECT_TRUE(doc["provenance"]["command_line"].get<std::string>().find("--paper fig1") !=
+              std::string::npos);
+  // Every image and link of the page exists, and none leaves the folder (no network).
+  std::ifstream in(out / "index.html");
+  const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::regex ref("(src|href)=\"([^\"]+)\"");
+  int images = 0;
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), ref); it != std::sregex_iterator();
+       ++it) {
+    const std::string target = (*it)[2];
+    EXPECT_EQ(target.find("://"), std::string::npos) << target;
+    EXPECT_TRUE(fs::exists(out / target)) << target;
+    images += (*it)[1] == "src";
+  }
+  EXPECT_GE(images, 6);
+  // Headless Chromium renders it.
+  if (gd::test::run("command -v chromium").exit_code != 0)
+    GTEST_SKIP()
+        << "chromium not installed (scripts/install-deps installs it): render check skipped";
+  const auto c = gd::test::run(
+      "timeout 120 chromium --headless --no-sandbox --disable-gpu --disable-dev-shm-usage "
+      "--user-data-dir=" +
+      (dir_.path() / "chromium").string() + " --dump-dom file://" + (out / "index.html").string() +
+      " 2>/dev/null");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  EXPECT_NE(c.out.find("<h2>Metrics</h2>"), std::string::npos) << c.out.substr(0, 500);
+  const auto shot = gd::test::run(
+      "timeout 120 chromium --headless --no-sandbox --disable-gpu --disable-dev-shm-usage "
+      "--user-data-dir=" +
+      (dir_.path() / "chromium").string() +
+      " --window-size=1300,3000 "
+      "--screenshot=" +
+      (dir_.path() / "shot.png").string() + " file://" + (out / "index.html").string() +
+      " >/dev/null 2>&1");
+  EXPECT_EQ(shot.exit_code, 0);
+  EXPECT_GT(fs::file_size(dir_.path() / "shot.png"), 20000u);
+}
+
+TEST(Tolerances, ShippedFileIsTheDefaultsAndUnknownKeysAreNamed) {
+  const auto shipped =
+      Tolerances::from_toml((gd::test::source_dir() / "validate/default_tolerances.toml").string());
+  EXPECT_EQ(shipped.to_json(), Tolerances{}.to_json());
+  EXPECT_EQ(shipped.to_json().size(), Tolerances::keys().size());
+  gd::test::TempDir tmp;
+  for (auto [text, message] : std::vector<std::pair<std::string, std::string>>{
+           {"trajectory_rms_mm = 1.5\nmask_iou = 0.5\n", "did you mean 'mask_iou_min'"},
+           {"[tolerances]\nvelocity_relativ = 0.2\n", "did you mean 'velocity_relative'"},
+           {"split_time_s = -1\n", "split_time_s: must be a number"},
+           {"mask_iou_min = 2\n", "mask_iou_min: must be within 0..1"}}) {
+    std::ofstream(tmp / "t.toml") << text;
+    try {
+      (void)Tolerances::from_toml((tmp / "t.toml").string());
+      FAIL() << text;
+    } catch (const gd::Error& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  }
+  std::ofstream(tmp / "ok.toml") << "trajectory_rms_mm = 1.5\n";
+  EXPECT_DOUBLE_EQ(Tolerances::from_toml((tmp / "ok.toml").string()).trajectory_rms_mm, 1.5);
+  EXPECT_DOUBLE_EQ(Tolerances::from_toml((tmp / "ok.toml").string()).alpha_rms_deg, 5.0);
+}
+
+}  // namespace

@@ -1,0 +1,339 @@
+#include "validate/paper_facts.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.hpp"
+#include "validate/piv_compare.hpp"
+
+namespace gd::validate {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string fmt(double v, int prec = 2) {
+  if (!std::isfinite(v)) return "n/a";
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(prec);
+  s << v;
+  return s.str();
+}
+
+const std::map<std::string, std::string>& aliases() {
+  static const std::map<std::string, std::string> a = {
+      {"fig1", "fig1"},         {"paper_bed", "fig1"},
+      {"demo", "fig1"},         {"ci", "fig1"},
+      {"fig3", "fig3"},         {"fig4_mu0.3", "fig4_mu0.3"},
+      {"fig4_mu0", "fig4_mu0"}, {"fig5a", "fig5a"},
+      {"fig5b", "fig5b"},       {"fig5c", "fig5c"},
+      {"fig5d", "fig5d"},       {"fig5e", "fig5e"},
+      {"fig5f", "fig5f"},       {"small_droplet", "small_droplet"}};
+  return a;
+}
+
+// What one case shows, over its repetitions.
+struct CaseView {
+  const SideCurves& c;
+  double t_end() const { return c.t_end; }
+  // Mean fragment count at aligned time t (NaN beyond the footage).
+  double fragments_at(double t) const {
+    std::vector<double> v;
+    for (const auto& r : c.reps) {
+      if (t < r.t_begin() || t > r.t_end()) continue;
+      std::size_t best = 0;
+      for (std::size_t i = 0; i < r.t.size(); ++i)
+        if (std::abs(r.t[i] - t) < std::abs(r.t[best] - t)) best = i;
+      v.push_back(r.n_fragments[best]);
+    }
+    if (v.empty()) return kNaN;
+    double m = 0, s = 0;
+    mean_std(v, m, s);
+    return m;
+  }
+  double y_h_at(double t) const {
+    std::vector<double> v;
+    for (const auto& r : c.reps) v.push_back(interpolate(r.t, r.y_h, t, 5 * r.frame_dt));
+    double m = 0, s = 0;
+    mean_std(v, m, s);
+    return m;
+  }
+  double final_y_h() const {
+    std::vector<double> v;
+    for (const auto& r : c.reps)
+      for (std::size_t i = r.y_h.size(); i-- > 0;)
+        if (std::isfinite(r.y_h[i])) {
+          v.push_back(r.y_h[i]);
+          break;
+        }
+    double m = kNaN, s = 0;
+    mean_std(v, m, s);
+    return m;
+  }
+  // Mean over repetitions of the first split of a generation (NaN when none has one).
+  double first_split(int generation, int* reps_with = nullptr) const {
+    std::vector<double> v;
+    for (const auto& r : c.reps) {
+      double best = kNaN;
+      for (std::size_t k = 0; k < r.split_t.size(); ++k)
+        if (r.split_generation[k] == generation && !(r.split_t[k] >= best)) best = r.split_t[k];
+      if (std::isfinite(best)) v.push_back(best);
+    }
+    if (reps_with) *reps_with = static_cast<int>(v.size());
+    double m = kNaN, s = 0;
+    mean_std(v, m, s);
+    return m;
+  }
+  int splits() const {
+    std::size_t n = 0;
+    for (const auto& r : c.reps) n += r.split_t.size();
+    return static_cast<int>(n);
+  }
+};
+
+Fact make(std::string id, std::string source, std::string statement) {
+  Fact f;
+  f.id = std::move(id);
+  f.source = std::move(source);
+  f.statement = std::move(statement);
+  return f;
+}
+
+void set(Fact& f, bool ok, std::string observed) {
+  f.observed = std::move(observed);
+  f.verdict = ok ? Verdict::Agree : Verdict::Disagree;
+}
+
+void beyond(Fact& f, double t, const CaseView& v) {
+  f.verdict = Verdict::NotComparable;
+  f.reason = "the footage ends at " + fmt(v.t_end()) + " s, before " + fmt(t, 1) + " s";
+}
+
+Fact sinks_and_splits(const CaseView& v, const Tolerances& tol, const std::string& fig) {
+  Fact f = make(fig + "_sinks_splits", fig, "the droplet sinks and splits");
+  const double y = v.final_y_h();
+  const int n = v.splits();
+  set(f, y > tol.paper_motion_mm && n > 0,
+      "travels " + fmt(y, 1) + " mm down, " + std::to_string(n) + " split(s)");
+  return f;
+}
+
+Fact rises(const CaseView& v, const Tolerances& tol, const std::string& fig,
+           const std::string& how) {
+  Fact f = make(fig + "_rises", fig, "the droplet rises" + how);
+  const double y = v.final_y_h();
+  set(f, y < -tol.paper_motion_mm, "y_h at the end " + fmt(y, 1) + " mm (negative: up)");
+  return f;
+}
+
+}  // namespace
+
+nlohmann::json Fact::to_json() const {
+  return {{"id", id},
+          {"source", source},
+          {"statement", statement},
+          {"observed", observed},
+          {"verdict", to_string(verdict)},
+          {"reason", reason}};
+}
+
+std::vector<std::string> paper_presets() {
+  std::vector<std::string> n;
+  for (const auto& [k, v] : aliases()) n.push_back(k);
+  return n;
+}
+
+std::string canonical_preset(const std::string& name) {
+  std::string key = name;
+  std::replace(key.begin(), key.end(), '-', '_');
+  std::transform(key.begin(), key.end(), key.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  const auto it = aliases().find(key);
+  if (it == aliases().end())
+    throw Error("paper", "'" + name + "': unknown preset (did you mean '" +
+                             closest_name(key, paper_presets()) + "'?)");
+  return it->second;
+}
+
+std::vector<Fact> check_paper_facts(const std::string& preset_name, const Side& side,
+                                    const SideCurves& curves, const Tolerances& tol) {
+  const std::string preset = canonical_preset(preset_name);
+  const CaseView v{curves};
+  const double dt = tol.paper_time_s;
+  std::vector<Fact> facts;
+  if (preset == "fig1") {
+    {
+      Fact f = make("fig1_cap_1.7s", "Fig. 1a", "cap-shaped, one droplet, sinking at 1.7 s");
+      const double n = v.fragments_at(1.7), y = v.y_h_at(1.7);
+      if (!std::isfinite(n))
+        beyond(f, 1.7, v);
+      else
+        set(f, std::lround(n) == 1 && y > 0,
+            fmt(n, 1) + " fragment(s), y_h " + fmt(y, 1) + " mm at 1.7 s");
+      facts.push_back(f);
+    }
+    const double s1 = v.first_split(1);
+    {
+      Fact f = make("fig1_joined_3.7s", "Fig. 1a",
+                    "the two daughters are still joined by a band at 3.7 s (no split yet)");
+      if (v.t_end() < 3.7)
+        beyond(f, 3.7, v);
+      else
+        set(f, !(s1 < 3.7 - dt),
+            std::isfinite(s1) ? "first split at " + fmt(s1) + " s" : "no split");
+      facts.push_back(f);
+    }
+    {
+      Fact f = make("fig1_detached_7.5s", "Fig. 1a", "the daughters are fully detached by 7.5 s");
+      if (v.t_end() < 7.5 && !std::isfinite(s1))
+        beyond(f, 7.5, v);
+      else
+        set(f, s1 <= 7.5 + dt, std::isfinite(s1) ? "first split at " + fmt(s1) + " s" : "no split");
+      facts.push_back(f);
+    }
+    {
+      Fact f = make("fig1_second_split_11.2s", "Fig. 1a",
+                    "each daughter thins and starts a second split by 11.2 s "
+                    "(checked: a second-generation split)");
+      const double s2 = v.first_split(2);
+      if (v.t_end() < 11.2 && !std::isfinite(s2))
+        beyond(f, 11.2, v);
+      else
+        set(f, s2 <= 11.2 + dt,
+            std::isfinite(s2) ? "second-generation split at " + fmt(s2) + " s" : "none");
+      facts.push_back(f);
+    }
+    // PIV at 1.7 s (Fig. 1b).
+    bool piv = false;
+    for (const auto& r : side.reps) piv = piv || r.piv;
+    Fact vort = make("fig1b_vortices", "Fig. 1b", "one vortex each side of the droplet at 1.7 s");
+    Fact speed = make("fig1b_speed_20mm_s", "Fig. 1b",
+                      "bulk speeds up to ~20 mm/s on a circle of radius 20 mm around each vortex");
+    Fact zone = make("fig1b_immobile_zone", "Fig. 1b", "an immobile zone under the droplet");
+    if (!piv) {
+      for (auto* f : {&vort, &speed, &zone}) f->reason = "the case has no PIV";
+    } else {
+      std::vector<double> times;
+      for (double t = curves.t_begin; t <= curves.t_end; t += 0.02) times.push_back(t);
+      SideCurves c = curves;
+      // Edge curves at these times, for the droplet centre.
+      c.lx.clear();
+      c.rx.clear();
+      c.ly.clear();
+      c.ry.clear();
+      for (double t : times) {
+        std::vector<double> a, b, e, d;
+        for (const auto& r : c.reps) {
+          a.push_back(interpolate(r.t, r.lx, t, 5 * r.frame_dt));
+          b.push_back(interpolate(r.t, r.rx, t, 5 * r.frame_dt));
+          e.push_back(interpolate(r.t, r.ly, t, 5 * r.frame_dt));
+          d.push_back(interpolate(r.t, r.ry, t, 5 * r.frame_dt));
+        }
+        double m = 0, s = 0;
+        mean_std(a, m, s);
+        c.lx.push_back(m);
+        mean_std(b, m, s);
+        c.rx.push_back(m);
+        mean_std(e, m, s);
+        c.ly.push_back(m);
+        mean_std(d, m, s);
+        c.ry.push_back(m);
+      }
+      double spacing = 0;
+      for (const auto& r : side.reps)
+        if (r.piv) spacing = std::max(spacing, field_spacing_mm(*r.piv));
+      const PivSnapshot snap = side_snapshot(side, curves, 1.7, droplet_centre(c, times, 1.7),
+                                             tol.piv_region_mm, spacing);
+      if (snap.empty()) {
+        for (auto* f : {&vort, &speed, &zone}) f->reason = "no PIV field near 1.7 s";
+      } else {
+        const VortexPair p = find_vortices(snap, tol.circle_radius_mm);
+        if (!p.found) {
+          for (auto* f : {&vort, &speed, &zone}) f->reason = "no vorticity extremes found";
+        } else {
+          set(vort, p.w_left * p.w_right < 0,
+              "vorticity " + fmt(p.w_left) + " /s left at (" + fmt(p.left.x, 0) + ", " +
+                  fmt(p.left.y, 0) + ") mm, " + fmt(p.w_right) + " /s right at (" +
+                  fmt(p.right.x, 0) + ", " + fmt(p.right.y, 0) + ") mm");
+          const double sp = 0.5 * (p.speed_left + p.speed_right);
+          set(speed, std::abs(sp - 20.0) <= tol.paper_speed_relative * 20.0,
+              "peak " + fmt(p.speed_left, 1) + " / " + fmt(p.speed_right, 1) +
+                  " mm/s (left / right)");
+          set(zone, p.below_speed < 0.25 * sp,
+              "mean speed under the droplet " + fmt(p.below_speed, 1) + " mm/s against peak " +
+                  fmt(sp, 1) + " mm/s (immobile: below a quarter)");
+        }
+      }
+    }
+    facts.push_back(vort);
+    facts.push_back(speed);
+    facts.push_back(zone);
+  } else if (preset == "fig3") {
+    Fact f = make("fig3_second_split", "Fig. 3",
+                  "with a thin band (U/Umf 0.92) each daughter splits again");
+    const double s2 = v.first_split(2);
+    set(f, std::isfinite(s2),
+        std::isfinite(s2) ? "second-generation split at " + fmt(s2) + " s" : "no second split");
+    facts.push_back(f);
+  } else if (preset == "fig4_mu0.3") {
+    Fact f = make("fig4_binary_split", "Fig. 4 (mu = 0.3)", "cap, thinning band, binary split");
+    int children = 0;
+    for (const auto& r : side.reps)
+      for (const auto& e : r.data().splits)
+        if (e.generation == 1)
+          children = std::max<int>(children, static_cast<int>(e.children.size()));
+    set(f, children == 2,
+        children ? "first split into " + std::to_string(children) + " parts" : "no split");
+    facts.push_back(f);
+  } else if (preset == "fig4_mu0") {
+    Fact f = make("fig4_no_split", "Fig. 4 (mu = 0)", "U-shaped, sinks unimpeded, no split");
+    const double y = v.final_y_h();
+    set(f, v.splits() == 0 && y > tol.paper_motion_mm,
+        std::to_string(v.splits()) + " split(s), travels " + fmt(y, 1) + " mm");
+    facts.push_back(f);
+    Fact g = make("fig4_bottom_1.1s", "Fig. 4 (mu = 0)", "reaches the bottom after 1.1 s");
+    std::string stop;
+    for (const auto& r : side.reps)
+      if (!r.data().stop_reason.empty()) stop = r.data().stop_reason;
+    if (stop.empty()) {
+      g.reason = "the tracking never reached a border (the footage may not show the bottom)";
+    } else {
+      set(g, std::abs(v.t_end() - 1.1) <= dt, "tracking ends at " + fmt(v.t_end()) + " s: " + stop);
+    }
+    facts.push_back(g);
+  } else if (preset == "fig5a" || preset == "fig5c") {
+    facts.push_back(sinks_and_splits(v, tol, preset));
+  } else if (preset == "fig5e") {
+    facts.push_back(sinks_and_splits(v, tol, preset));
+    Fact f = make("fig5e_faster", preset, "sinks faster than (a) and (c)");
+    f.reason = "needs the cases (a) and (c) beside it";
+    facts.push_back(f);
+  } else if (preset == "fig5b") {
+    facts.push_back(rises(v, tol, preset, ""));
+  } else if (preset == "fig5f") {
+    facts.push_back(rises(v, tol, preset, " as a plume"));
+  } else if (preset == "fig5d") {
+    Fact f = make("fig5d_diffuses", preset, "no coherent motion over 15 s, only diffusion");
+    const double y = v.final_y_h();
+    set(f, std::abs(y) < tol.paper_motion_mm && v.splits() == 0,
+        "y_h at the end " + fmt(y, 1) + " mm, " + std::to_string(v.splits()) + " split(s)");
+    facts.push_back(f);
+  } else if (preset == "small_droplet") {
+    Fact f = make("small_droplet_no_split", "Figs. 6-7 (experiments)",
+                  "a droplet of D <= 10 mm sinks without splitting");
+    const double y = v.final_y_h();
+    set(f, y > tol.paper_motion_mm && v.splits() == 0,
+        "travels " + fmt(y, 1) + " mm, " + std::to_string(v.splits()) + " split(s)");
+    facts.push_back(f);
+  }
+  return facts;
+}
+
+}  // namespace gd::validate

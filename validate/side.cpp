@@ -1,0 +1,113 @@
+#include "validate/side.hpp"
+
+#include "core/error.hpp"
+#include "core/version.hpp"
+#include "piv/piv_job.hpp"
+#include "tracking/track_job.hpp"
+#include "tracking/track_names.hpp"
+
+namespace gd::validate {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+bool is_track_folder(const fs::path& p) {
+  return fs::is_directory(p) && fs::exists(p / tracking::names::kSummaryJson);
+}
+
+fs::path piv_beside(const fs::path& dir) {
+  for (const char* n : {"field.h5", "piv/field.h5", "../field.h5", "../piv/field.h5"})
+    if (fs::exists(dir / n)) return fs::weakly_canonical(dir / n);
+  return {};
+}
+
+Provenance job_provenance(const std::string& tool, const std::string& side) {
+  Provenance p;
+  p.tool = tool;
+  p.version = std::string(gd::version());
+  p.command_line = "validate (" + side + " footage)";
+  return p;
+}
+
+}  // namespace
+
+Side load_side(const SideSpec& spec, const AnalysisSettings& settings, const fs::path& work_dir,
+               bool quiet) {
+  Side side;
+  side.name = spec.name;
+  if (spec.inputs.empty()) throw Error(spec.name, "no input given");
+  for (std::size_t i = 0; i < spec.inputs.size(); ++i) {
+    const fs::path in = spec.inputs[i];
+    fs::path track_dir, piv_file;
+    std::string footage;
+    bool analysed = false;
+    if (!fs::exists(in) && fs::exists(in.string() + ".partial"))
+      throw Error(in.string(), "only a half-written output (" + in.string() + ".partial) is there");
+    if (is_track_folder(in)) {
+      track_dir = in;
+      piv_file = piv_beside(in);
+    } else if (is_track_folder(in / "track")) {
+      track_dir = in / "track";
+      piv_file = piv_beside(track_dir);
+    } else if (fs::is_directory(in) &&
+               (fs::exists(in / tracking::names::kEdgesCsv) ||
+                fs::exists(in / tracking::names::kMasksH5) || fs::exists(in / "track"))) {
+      throw Error(in.string(), "incomplete track output: no summary.json (a half-written output?)");
+    } else {
+      // Footage: analyse it here.
+      if (!spec.calibration || !spec.calibration->has_scale())
+        throw Error(in.string(), spec.name +
+                                     ".calibration: missing: footage needs its mm per px (give "
+                                     "the side's calibration)");
+      const fs::path rep_dir = work_dir / spec.name / ("rep" + std::to_string(i));
+      fs::create_directories(rep_dir);
+      tracking::TrackJob tj;
+      tj.inputs = {in.string()};
+      tj.output = (rep_dir / "track").string();
+      tj.settings = settings.tracker;
+      tj.calibration = *spec.calibration;
+      tj.run.quiet = quiet;
+      tj.log_name = "validate";
+      const auto res = tracking::run_track_job(tj, job_provenance("track", spec.name));
+      track_dir = tj.output;
+      if (settings.run_piv) {
+        piv::PivJob pj;
+        pj.inputs = {in.string()};
+        pj.settings = settings.piv;
+        pj.selection.stride = settings.piv_stride;
+        pj.average = settings.piv_average;
+        pj.calibration = res.calibration;
+        pj.outputs = {(rep_dir / "field.h5").string()};
+        pj.quiet = quiet;
+        piv::check_job(pj);
+        piv::run_piv_job(pj, job_provenance("piv", spec.name));
+        piv_file = rep_dir / "field.h5";
+      }
+      footage = in.string();
+      analysed = true;
+    }
+    if (i < spec.piv_files.size() && !spec.piv_files[i].empty()) piv_file = spec.piv_files[i];
+    auto track =
+        std::make_shared<const tracking::TrackOutput>(tracking::read_track_output(track_dir));
+    std::shared_ptr<const piv::FieldSeries> field;
+    if (!piv_file.empty())
+      field = std::make_shared<const piv::FieldSeries>(piv::read_field(piv_file));
+    for (std::size_t r = 0; r < track->runs.size(); ++r) {
+      Repetition rep;
+      rep.track = track;
+      rep.run = static_cast<int>(r);
+      // One PIV file per input: it belongs to the input's first run.
+      rep.piv = r == 0 ? field : nullptr;
+      rep.piv_file = r == 0 ? piv_file : fs::path();
+      rep.footage = analysed ? footage : track->runs[r].input;
+      rep.analysed_here = analysed;
+      side.reps.push_back(std::move(rep));
+    }
+  }
+  for (std::size_t i = 0; i < side.reps.size(); ++i)
+    side.reps[i].label = side.name + " " + std::to_string(i + 1);
+  return side;
+}
+
+}  // namespace gd::validate

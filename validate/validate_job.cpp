@@ -1,0 +1,53 @@
+#include "validate/validate_job.hpp"
+
+#include "core/atomic_path.hpp"
+#include "core/error.hpp"
+#include "validate/report.hpp"
+
+namespace gd::validate {
+
+namespace fs = std::filesystem;
+
+ValidateResult run_validate_job(const ValidateJob& job, const Provenance& prov) {
+  if (job.output.empty()) throw Error("output", "no report folder given");
+  if (job.simulation.inputs.empty()) throw Error("simulation", "no input given");
+  const bool compare = !job.experiment.inputs.empty();
+  if (!compare && job.paper_preset.empty())
+    throw Error("experiment", "no input given (or check one case against the paper)");
+  // Checked before any work.
+  const std::string preset = job.paper_preset.empty() ? "" : canonical_preset(job.paper_preset);
+  AtomicPath out(job.output, AtomicPath::Kind::Directory);
+  const fs::path dir = out.partial();
+  const Side sim = load_side(job.simulation, job.analysis, dir / "analysis", job.quiet);
+  Side exp;
+  if (compare) exp = load_side(job.experiment, job.analysis, dir / "analysis", job.quiet);
+
+  ValidateResult res;
+  ReportInput in;
+  in.simulation = &sim;
+  in.tolerances = job.tolerances;
+  in.align = job.align;
+  in.provenance = prov;
+  in.partial = dir;
+  in.final = out.final_path();
+  Comparison cmp;
+  SideCurves curves;
+  if (compare) {
+    cmp = compare_sides(sim, exp, job.align, job.tolerances);
+    in.experiment = &exp;
+    in.comparison = &cmp;
+    res.metrics = cmp.metrics;
+  }
+  if (!preset.empty()) {
+    curves = compare ? cmp.sim : side_curves(sim, job.align);
+    res.facts = check_paper_facts(preset, sim, curves, job.tolerances);
+    in.paper_preset = preset;
+    in.facts = res.facts;
+    in.paper_curves = &curves;
+  }
+  res.document = write_report(dir, in);
+  out.commit();
+  return res;
+}
+
+}  // namespace gd::validate
