@@ -16,6 +16,13 @@ ValidateResult run_validate_job(const ValidateJob& job, const Provenance& prov) 
     throw Error("experiment", "no input given (or check one case against the paper)");
   // Checked before any work.
   const std::string preset = job.paper_preset.empty() ? "" : canonical_preset(job.paper_preset);
+  // A complete report replaces an earlier report of the same name, never anything else.
+  const fs::path final_dir = fs::path(job.output).filename().empty()
+                                 ? fs::path(job.output).parent_path()
+                                 : fs::path(job.output);
+  if (fs::exists(final_dir) &&
+      !(fs::is_directory(final_dir) && fs::exists(final_dir / "metrics.json")))
+    throw Error(final_dir.string(), "exists and is not a validate report: not replacing it");
   AtomicPath out(job.output, AtomicPath::Kind::Directory);
   const fs::path dir = out.partial();
   const Side sim = load_side(job.simulation, job.analysis, dir / "analysis", job.quiet);

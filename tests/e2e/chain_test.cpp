@@ -45,7 +45,7 @@ const std::vector<Chain> kChains = {
       {"fig1_detached_7.5s", "agree"}}},
     {"synthetic_other_angle",
      {"{bin}/synthclip -q --droplet split --frames 120 --seed 3 -o {out}/sim.avi",
-      "{bin}/synthclip -q --droplet split --frames 120 --seed 4 --alpha-asym 40 -o {out}/exp.avi"},
+      "{bin}/synthclip -q --droplet split --frames 120 --seed 4 --alpha-asym 50 -o {out}/exp.avi"},
      "--simulation {out}/sim.avi --simulation-scale 0.39 --experiment {out}/exp.avi "
      "--experiment-scale 0.39 --no-piv",
      {{"alpha_asym", "disagree"},
@@ -61,6 +61,10 @@ std::string expand(std::string s, const fs::path& out) {
   for (const auto& [k, v] : vars)
     for (std::size_t p; (p = s.find(k)) != std::string::npos;) s.replace(p, k.size(), v);
   return s;
+}
+
+void PrintTo(const Chain& c, std::ostream* os) {
+  *os << c.name;
 }
 
 class ChainTest : public ::testing::TestWithParam<Chain> {};

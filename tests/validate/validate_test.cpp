@@ -147,6 +147,29 @@ TEST_F(ValidateCases, OneSplitFewerDisagreesOnTheSplitCountOnly) {
   EXPECT_DOUBLE_EQ(m.simulation, 2.0);
 }
 
+TEST_F(ValidateCases, RepetitionsAreAveragedWithBands) {
+  // Three repetitions whose edges lie 1.5 mm above, on and below the base's: their mean is the
+  // base, so every metric agrees with it, and the band is the spread.
+  ValidateJob job;
+  for (double d : {-1.5, 0.0, 1.5}) {
+    const fs::path c = copy("rep" + std::to_string(d));
+    gd::validate::test::shift_edges(c / "track", 0.0, d);
+    job.simulation.inputs.push_back(c.string());
+  }
+  job.experiment.inputs = {base().string()};
+  job.output = (dir_.path() / "r_reps").string();
+  job.quiet = true;
+  const auto r = run_validate_job(job, gd::Provenance{});
+  for (const auto& m : r.metrics) EXPECT_EQ(m.verdict, Verdict::Agree) << m.id << " " << m.value;
+  const auto m = by_id(r);
+  EXPECT_NEAR(m.at("trajectory_rms").value, 0.0, 1e-6);
+  // Three folders: the side's α_asym is a fit of its mean curve, close to the tracker's own.
+  EXPECT_NEAR(m.at("alpha_asym").simulation, m.at("alpha_asym").experiment, 0.5);
+  EXPECT_EQ(r.document["sides"]["simulation"].size(), 3u);
+  const auto doc = gd::read_json(dir_.path() / "r_reps" / "metrics.json");
+  EXPECT_EQ(doc["sides"]["simulation"][2]["label"], "simulation 3");
+}
+
 TEST_F(ValidateCases, AnotherCalibrationGivesTheSameVerdictsAfterConversion) {
   // Matched: the shifted copy against the base. Mismatched: the same copy at 2× and 3× the
   // resolution (mm per px / 2, / 3), PIV and masks included.
@@ -280,6 +303,11 @@ TEST_F(ValidateCases, BadInputIsAOneLineErrorAndLeavesNothing) {
     std::ofstream(out / "mine.txt") << "keep";
     const auto r = gd::test::run(validate_cmd(b + " /nonexistent -o " + out.string()));
     EXPECT_EQ(r.exit_code, 1);
+    EXPECT_TRUE(fs::exists(out / "mine.txt"));
+    // Nor by a run that would succeed: only an earlier report is replaced.
+    const auto ok = gd::test::run(validate_cmd(b + " " + b + " -o " + out.string()));
+    EXPECT_EQ(ok.exit_code, 1);
+    EXPECT_NE(ok.err.find("is not a validate report"), std::string::npos) << ok.err;
     EXPECT_TRUE(fs::exists(out / "mine.txt"));
     fs::remove_all(out);
   }

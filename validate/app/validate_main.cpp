@@ -150,14 +150,16 @@ int main(int argc, char** argv) {
     for (const auto& m : res.metrics) {
       ++n[static_cast<int>(m.verdict)];
       std::cout << m.id << ": " << to_string(m.verdict);
-      if (std::isfinite(m.value)) std::cout << " (" << m.value << " " << m.unit << ")";
+      if (std::isfinite(m.value))
+        std::cout << " (" << m.value << (m.unit == "1" ? "" : " " + m.unit) << ", tolerance "
+                  << m.tolerance << ")";
       if (m.verdict == Verdict::NotComparable) std::cout << ": " << m.reason;
       std::cout << "\n";
     }
     for (const auto& f : res.facts) {
       ++n[static_cast<int>(f.verdict)];
-      std::cout << f.id << ": " << to_string(f.verdict) << " (" << f.observed
-                << (f.reason.empty() ? "" : "; " + f.reason) << ")\n";
+      std::cout << f.id << ": " << to_string(f.verdict) << " ("
+                << (f.observed.empty() ? f.reason : f.observed) << ")\n";
     }
     std::cout << n[0] << " agree, " << n[1] << " disagree, " << n[2]
               << " not comparable; report: " << job.output << "/index.html\n";
