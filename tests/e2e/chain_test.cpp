@@ -43,6 +43,21 @@ const std::vector<Chain> kChains = {
      {{"fig1_cap_1.7s", "disagree"},           // the synthetic droplet splits at 0.88 s
       {"fig1_joined_3.7s", "not comparable"},  // the clip ends at 2.4 s
       {"fig1_detached_7.5s", "agree"}}},
+    {"synthetic_other_scale",  // the simulation filmed at 0.26 mm/px, the experiment at 0.39
+     {"{bin}/synthclip -q --droplet split --frames 120 --seed 3 --mm-per-px 0.26 --size 384,384 "
+      "-o {out}/sim.avi",
+      "{bin}/synthclip -q --droplet split --frames 120 --seed 4 -o {out}/exp.avi"},
+     "--simulation {out}/sim.avi --simulation-scale 0.26 --experiment {out}/exp.avi "
+     "--experiment-scale 0.39 --no-piv",
+     {{"mask_iou", "agree"},
+      {"trajectory_rms", "agree"},
+      {"alpha_rms", "agree"},
+      {"alpha_asym", "agree"},
+      {"split_count", "agree"},
+      {"split_times", "agree"},
+      {"v_vert", "agree"},
+      {"v_hor", "agree"}},
+     {}},
     {"synthetic_other_angle",
      {"{bin}/synthclip -q --droplet split --frames 120 --seed 3 -o {out}/sim.avi",
       "{bin}/synthclip -q --droplet split --frames 120 --seed 4 --alpha-asym 50 -o {out}/exp.avi"},
