@@ -50,18 +50,29 @@ GnuplotFigure& GnuplotFigure::operator<<(const std::string& command) {
   return *this;
 }
 
-std::string GnuplotFigure::script(const std::filesystem::path& output) const {
+std::string GnuplotFigure::script(const std::filesystem::path& output, bool svg) const {
   std::ostringstream s;
-  s << "set terminal pngcairo size " << width_ << "," << height_ << " enhanced font 'Sans,11'\n"
-    << "set output " << gnuplot_quote(output.string()) << "\n"
+  if (svg)
+    s << "set terminal svg size " << width_ << "," << height_
+      << " enhanced font 'Sans,11' background rgb 'white'\n";
+  else
+    s << "set terminal pngcairo size " << width_ << "," << height_ << " enhanced font 'Sans,11'\n";
+  s << "set output " << gnuplot_quote(output.string()) << "\n"
     << data_ << commands_ << "unset output\n";
   return s.str();
 }
 
 void GnuplotFigure::render_png(const std::filesystem::path& png, OutputSet* outputs) const {
+  render(png, false, outputs);
+}
+void GnuplotFigure::render_svg(const std::filesystem::path& svg, OutputSet* outputs) const {
+  render(svg, true, outputs);
+}
+
+void GnuplotFigure::render(const std::filesystem::path& png, bool svg, OutputSet* outputs) const {
   AtomicPath out(png, AtomicPath::Kind::File, true, outputs);
   const std::filesystem::path script_file = out.partial().string() + ".gp";
-  write_file_checked(script_file, script(out.partial()), png.string());
+  write_file_checked(script_file, script(out.partial(), svg), png.string());
   const std::string cmd = "gnuplot " + gnuplot_quote(script_file.string()) + " 2>&1";
   std::string messages;
   int status = -1;
@@ -79,12 +90,12 @@ void GnuplotFigure::render_png(const std::filesystem::path& png, OutputSet* outp
     throw Error(png.string(),
                 "gnuplot failed: " + messages.substr(0, nl == std::string::npos ? 0 : nl + 1));
   }
-  // gnuplot exits 0 on a full disk with a short PNG.
+  // gnuplot exits 0 on a full disk with a short file.
   std::error_code sec;
   if (const auto why = diagnose_write_failure(out.partial()); !why.empty())
     throw Error(png.string(), why);
   if (std::filesystem::file_size(out.partial(), sec) < 8 || sec)
-    throw Error(png.string(), "gnuplot wrote an empty PNG");
+    throw Error(png.string(), "gnuplot wrote an empty file");
   sync_file_checked(out.partial(), png.string());
   out.commit();
 }

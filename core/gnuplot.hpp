@@ -20,9 +20,12 @@ class GnuplotFigure {
   // Runs gnuplot; errors name the output file and carry gnuplot's message.
   // `outputs`: the run's output set, to commit with the others (core/output_set.hpp).
   void render_png(const std::filesystem::path& png, OutputSet* outputs = nullptr) const;
-  std::string script(const std::filesystem::path& output) const;
+  // The same figure as SVG (gnuplot's svg terminal), for reports that scale.
+  void render_svg(const std::filesystem::path& svg, OutputSet* outputs = nullptr) const;
+  std::string script(const std::filesystem::path& output, bool svg = false) const;
 
  private:
+  void render(const std::filesystem::path& out, bool svg, OutputSet* outputs) const;
   int width_, height_;
   std::string data_, commands_;
 };
