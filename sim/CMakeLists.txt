@@ -5,7 +5,7 @@ add_library(gd_sim
   dem/integrator.cpp dem/materials.cpp dem/neighbor_list.cpp dem/simulation.cpp dem/system.cpp
   dem/vibration.cpp dem/walls.cpp
   scene/lattice.cpp scene/packing.cpp scene/scenario.cpp scene/toml_reader.cpp
-  io/run_store.cpp io/runner.cpp io/snapshot.cpp io/state_io.cpp io/stop_signal.cpp io/xdmf.cpp)
+  io/run_lock.cpp io/run_store.cpp io/runner.cpp io/snapshot.cpp io/state_io.cpp io/stop_signal.cpp io/xdmf.cpp)
 target_link_libraries(gd_sim PUBLIC gd_core)
 # No FMA contraction: the serial and threaded force loops must round identically so results do
 # not depend on the thread count (sim/dem/hertz_mindlin.hpp).

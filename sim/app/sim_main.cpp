@@ -83,6 +83,17 @@ nlohmann::json summary(const gd::sim::Scenario& sc) {
   return j;
 }
 
+// Γ = A(2πf)²/g (II.A): below 1 the container never pulls the bed off its floor, and without
+// gas nothing else moves it, so the run would only show a bed at rest.
+void warn_if_still(const gd::sim::Scenario& sc) {
+  if (sc.gas_model != "none" || !(sc.g > 0)) return;
+  const double gamma = sc.vibration.gamma(sc.g);
+  if (gamma < 1)
+    std::cerr << "sim: warning: " << sc.file << ": vibration strength Γ = A(2πf)²/g = " << gamma
+              << " < 1 and no gas (gas.model = \"none\"): the bed will show no motion once "
+                 "settled\n";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -97,7 +108,7 @@ int main(int argc, char** argv) {
   int threads = 0;
   app.add_option("--threads", threads,
                  "OpenMP threads (default: all cores); results do not depend on it")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, 4096));
 
   std::string scenario_path, output, resume, cli_cache;
   std::vector<std::string> sets;
@@ -137,7 +148,9 @@ int main(int argc, char** argv) {
     if (threads > 0) omp_set_num_threads(threads);
     gd::Provenance prov = gd::Provenance::for_tool("sim", argc, argv);
     if (*check) {
-      std::cout << summary(gd::sim::load_scenario(scenario_path, sets)).dump(2) << "\n";
+      const auto sc = gd::sim::load_scenario(scenario_path, sets);
+      warn_if_still(sc);
+      std::cout << summary(sc).dump(2) << "\n";
       return;
     }
     if (*prep) {
@@ -169,6 +182,7 @@ int main(int argc, char** argv) {
       if (output.empty()) throw gd::UsageError("run: give the output file with -o run.h5");
       check_h5_name(output);
       const auto sc = gd::sim::load_scenario(scenario_path, sets);
+      warn_if_still(sc);
       opt.output = output;
       opt.cache_dir = cache_dir(sc, cli_cache, no_cache);
       rep = gd::sim::run_scenario(sc, opt);

@@ -131,15 +131,18 @@ inline void wall_law(Batch& b, std::size_t count, const PairCoefficients* table,
 
 // Turns pair slots, visited in order, into batch lanes: each touching pair becomes a lane, and
 // every full batch (and the last, partial one) is completed and handed to flush(batch, lanes).
-// add() tests the contact itself, resetting the history of pairs apart (as LIGGGHTS does when
-// a pair separates), branch-free: about half the candidates touch, so a branch would be
-// mispredicted all the time. add_given() takes a slot computed elsewhere with its result index
-// and whether it touched.
+// add() tests the contact itself, records it in nl.touching and (contact.history_reset =
+// "separation", the default) resets the history of pairs apart, branch-free: about half the
+// candidates touch, so a branch would be mispredicted all the time. LIGGGHTS instead keeps a
+// separated pair's history until the next neighbour-list rebuild ("rebuild": Simulation drops
+// it there); docs/contact-history.md says why ours is the default. add_given() takes a slot
+// computed elsewhere with its result index and whether it touched.
 template <class Flush>
 class PairScanner {
  public:
-  PairScanner(const System& s, NeighborList& nl, int nt, Batch& b, Flush& flush)
-      : s_(s), nl_(nl), nt_(nt), b_(b), flush_(flush) {}
+  PairScanner(const System& s, NeighborList& nl, int nt, Batch& b, Flush& flush,
+              bool reset_on_separation)
+      : s_(s), nl_(nl), nt_(nt), b_(b), flush_(flush), reset_(reset_on_separation) {}
 
   // `tag` is kept in the lane's `pre` (phase 1 stores its result index there).
   void add(std::size_t k, std::int32_t tag = -1) {
@@ -148,9 +151,11 @@ class PairScanner {
     const double d2 = lane(k, i, j, tag);
     const double rs = s_.radius[i] + s_.radius[j];
     const bool touch = d2 < rs * rs;
+    nl_.touching[k] = touch;
     // A pair apart gets its history reset (a select, not a branch).
+    const bool keep = touch || !reset_;
     Vec3& h = nl_.history[k];
-    h = {keep_if(h.x, touch), keep_if(h.y, touch), keep_if(h.z, touch)};
+    h = {keep_if(h.x, keep), keep_if(h.y, keep), keep_if(h.z, keep)};
     advance(touch);
   }
   void add_given(std::size_t k, std::int32_t pre, bool touch) {
@@ -178,6 +183,13 @@ class PairScanner {
     lane_ += touch;
     if (lane_ == kBatch) flush();
   }
+  // A frozen particle (inv_mass 0, packing preparation) counts as immovable, as in LIGGGHTS'
+  // freeze: m* = m_i m_j / (m_i + m_j) then rounds to the moving partner's mass (2^64 times
+  // heavier is exactly that within the rounding), so damping is that of a wall, not of a pair
+  // of equals (which would make the effective e √2 too close to 1 during fill and top-up).
+  double contact_mass(std::size_t i) const {
+    return s_.inv_mass[i] == 0 ? s_.mass[i] * 0x1p64 : s_.mass[i];
+  }
   // The rest of each lane's inputs, the geometry, then the caller's flush.
   void flush() {
     for (std::size_t l = 0; l < lane_; ++l) {
@@ -198,8 +210,8 @@ class PairScanner {
       b_.hx[l] = h.x;
       b_.hy[l] = h.y;
       b_.hz[l] = h.z;
-      b_.mi[l] = s_.mass[i];
-      b_.mj[l] = s_.mass[j];
+      b_.mi[l] = contact_mass(i);
+      b_.mj[l] = contact_mass(j);
       b_.pair[l] = s_.type[i] * nt_ + s_.type[j];
     }
     flush_(b_, lane_);
@@ -210,6 +222,7 @@ class PairScanner {
   int nt_;
   Batch& b_;
   Flush& flush_;
+  bool reset_;
   std::size_t lane_ = 0;
 };
 
@@ -339,7 +352,7 @@ void HertzMindlinHistory::cross_pairs(System& s, NeighborList& nl, const Materia
         nl.history[k] = {bb.hx[l], bb.hy[l], bb.hz[l]};
       }
     };
-    PairScanner<decltype(keep)> scan(s, nl, nt, b, keep);
+    PairScanner<decltype(keep)> scan(s, nl, nt, b, keep, reset_on_separation_);
     for (std::size_t c = 0; c < cross.size(); ++c)
       scan.add(static_cast<std::size_t>(cross[c]), static_cast<std::int32_t>(c));
     scan.finish();
@@ -427,7 +440,7 @@ void HertzMindlinHistory::chunk(System& s, NeighborList& nl, const WallSet& wall
         }
       }
     };
-    PairScanner<decltype(add)> scan(s, nl, nt, b, add);
+    PairScanner<decltype(add)> scan(s, nl, nt, b, add, reset_on_separation_);
     std::size_t k = k0;
     for (std::size_t ci = 0; ci < cross.size(); ++ci) {
       const auto c = static_cast<std::size_t>(cross[ci]);
@@ -487,6 +500,7 @@ void HertzMindlinHistory::compute_chunked(System& s, NeighborList& nl, const Wal
 void HertzMindlinHistory::compute(System& s, NeighborList& nl, const WallSet& walls,
                                   const Materials& m, double dt, ContactStats* stats, int threads) {
   if (stats) prepare_stats(stats, s, nl);
+  if (nl.touching.size() != nl.pair_count()) nl.touching.assign(nl.pair_count(), 0);
   threads = std::max(1, threads);
   if (stats)
     compute_chunked<true>(s, nl, walls, m, dt, stats, threads);
@@ -494,7 +508,8 @@ void HertzMindlinHistory::compute(System& s, NeighborList& nl, const WallSet& wa
     compute_chunked<false>(s, nl, walls, m, dt, stats, threads);
 }
 
-HertzMindlinHistory::HertzMindlinHistory() = default;
+HertzMindlinHistory::HertzMindlinHistory(bool reset_on_separation)
+    : reset_on_separation_(reset_on_separation) {}
 HertzMindlinHistory::~HertzMindlinHistory() = default;
 
 std::size_t HertzMindlinHistory::bytes() const {

@@ -23,7 +23,9 @@ struct ContactBatch;  // the vectorized kernel's lanes (hertz_mindlin.cpp)
 
 class HertzMindlinHistory : public ContactModel {
  public:
-  HertzMindlinHistory();
+  // `reset_on_separation`: a pair apart loses its history at once (contact.history_reset =
+  // "separation"); otherwise it keeps it until the next rebuild, as LIGGGHTS does.
+  explicit HertzMindlinHistory(bool reset_on_separation = true);
   ~HertzMindlinHistory() override;
   void compute(System& s, NeighborList& nl, const WallSet& walls, const Materials& materials,
                double dt, ContactStats* stats, int threads = 1) override;
@@ -44,6 +46,7 @@ class HertzMindlinHistory : public ContactModel {
     double fn = 0;
     std::uint8_t touch = 0;
   };
+  bool reset_on_separation_ = true;
   std::vector<ContactBatch> batches_;                   // one per thread
   std::vector<std::vector<std::int32_t>> cross_slots_;  // per thread, ascending
   std::vector<std::vector<CrossResult>> cross_results_;

@@ -25,6 +25,23 @@ ContactHistory NeighborList::export_history(const System& s) const {
   return h;
 }
 
+void NeighborList::mark_touching(const System& s) {
+  touching.assign(partner.size(), 0);
+  for (std::size_t k = 0; k < partner.size() && k < owner.size(); ++k) {
+    const auto i = static_cast<std::size_t>(owner[k]), j = static_cast<std::size_t>(partner[k]);
+    // The force loop's expression, so the flag is bit-for-bit the one it would set.
+    const Vec3 d = s.x[i] - s.x[j];
+    const double rs = s.radius[i] + s.radius[j];
+    touching[k] = dot(d, d) < rs * rs;
+  }
+}
+
+void NeighborList::forget_separated() {
+  if (touching.size() != history.size()) return;
+  for (std::size_t k = 0; k < history.size(); ++k)
+    if (!touching[k]) history[k] = {};
+}
+
 void NeighborList::build_transposed(std::size_t n) {
   owner.resize(partner.size());
   wall_owner.resize(wall_index.size());
@@ -48,7 +65,7 @@ std::size_t NeighborList::bytes() const {
   const auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   return cap(offset) + cap(partner) + cap(owner) + cap(wall_owner) + cap(history) +
          cap(wall_offset) + cap(wall_index) + cap(wall_history) + cap(t_offset) + cap(t_slot) +
-         cap(x_ref);
+         cap(x_ref) + cap(touching);
 }
 
 }  // namespace gd::sim

@@ -22,6 +22,9 @@ struct NeighborList {
   // For particle j: the pair slots naming j as partner, ascending.
   std::vector<std::int32_t> t_offset, t_slot;
   std::vector<Vec3> x_ref;  // positions at the last build
+  // Per pair slot: 1 when the pair touched at the last force computation (what a rebuild with
+  // contact.history_reset = "rebuild" keeps the history of; docs/contact-history.md).
+  std::vector<std::uint8_t> touching;
   double skin = 0;
   long builds = 0;
 
@@ -29,6 +32,10 @@ struct NeighborList {
   std::size_t pair_count() const { return partner.size(); }
   // The non-zero histories, keyed by id (for the next build, checkpoints and packings).
   ContactHistory export_history(const System& s) const;
+  // Sets `touching` from the positions, as the force loop does (after a restore).
+  void mark_touching(const System& s);
+  // Zeroes the history of every pair that did not touch at the last force computation.
+  void forget_separated();
   // Rebuilds owner and t_offset/t_slot from offset/partner.
   void build_transposed(std::size_t n);
   // Bytes held (for the memory report).

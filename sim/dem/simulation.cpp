@@ -38,7 +38,8 @@ Simulation::Simulation(System s, Materials materials, WallSet walls, DemSettings
       walls_(std::move(walls)),
       settings_(settings),
       search_(std::make_unique<CellVerletSearch>(settings.skin)),
-      contacts_(std::make_unique<HertzMindlinHistory>()),
+      contacts_(std::make_unique<HertzMindlinHistory>(settings.history_reset ==
+                                                      HistoryReset::Separation)),
       gas_(gas ? std::move(gas) : std::make_unique<NoGas>()),
       pending_history_(std::move(history)) {}
 
@@ -57,6 +58,9 @@ int Simulation::threads() const {
 }
 
 void Simulation::rebuild() {
+  // "rebuild": separated pairs kept their history until now; it goes here, as in LIGGGHTS.
+  if (settings_.history_reset == HistoryReset::Rebuild && nl_.built_for(sys_))
+    nl_.forget_separated();
   ContactHistory h = nl_.built_for(sys_) ? nl_.export_history(sys_) : std::move(pending_history_);
   search_->build(sys_, walls_, h, nl_, threads());
   pending_history_ = {};
@@ -73,7 +77,12 @@ void Simulation::forces(double history_dt, ContactStats* stats) {
 void Simulation::setup(ContactStats* stats) {
   rebuild();
   gas_->couple(sys_, time());
+  // The force call projects and caps ξ as in any step; LIGGGHTS' setup writes no history
+  // back, so the stored ξ are put back as they were.
+  std::vector<Vec3> pairs = nl_.history, walls = nl_.wall_history;
   forces(0.0, stats);
+  nl_.history = std::move(pairs);
+  nl_.wall_history = std::move(walls);
   ready_ = true;
 }
 
@@ -105,6 +114,7 @@ void Simulation::restore(System s, NeighborList nl, long step) {
   sys_ = std::move(s);
   nl_ = std::move(nl);
   nl_.build_transposed(sys_.size());
+  nl_.mark_touching(sys_);
   step_ = step;
   pending_history_ = {};
   ready_ = true;

@@ -23,11 +23,18 @@ struct PhaseTimes {
   double total() const { return integrate + neighbors + gas + contacts + body; }
 };
 
+// When a separated pair loses its tangential history (docs/contact-history.md).
+enum class HistoryReset {
+  Separation,  // at once (default)
+  Rebuild      // at the next neighbour-list rebuild, as LIGGGHTS
+};
+
 struct DemSettings {
   double dt = 1e-5;           // [s]
   Vec3 gravity{0, -9.81, 0};  // lab gravity [m/s²], y up
   Vibration vibration;        // of the container
   double skin = 0.34e-3;      // Verlet skin [m]
+  HistoryReset history_reset = HistoryReset::Separation;
   // Threads are used only with at least this many particles each (smaller systems run faster
   // on one); results are the same either way.
   long min_particles_per_thread = 2000;
@@ -42,9 +49,9 @@ class Simulation {
   Simulation(Simulation&&) noexcept;
   Simulation& operator=(Simulation&&) noexcept;
 
-  // Builds the neighbor list and the forces of the initial state (histories not advanced),
-  // as LIGGGHTS' setup does (with `stats`, their contact figures). Called by the first step()
-  // if not called before.
+  // Builds the neighbor list and the forces of the initial state, as LIGGGHTS' setup does:
+  // the stored histories are neither advanced, projected nor Coulomb-capped (with `stats`,
+  // the contact figures). Called by the first step() if not called before.
   void setup(ContactStats* stats = nullptr);
   // One DEM step; with `stats`, also the per-contact figures of the new state.
   void step(ContactStats* stats = nullptr);

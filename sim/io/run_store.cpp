@@ -1,6 +1,12 @@
 #include "sim/io/run_store.hpp"
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <map>
 
 #include "core/error.hpp"
 #include "core/progress.hpp"
@@ -13,12 +19,107 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kCheckpoint = "checkpoint.h5";
-
 Provenance part_provenance(const Provenance& p) {
   Provenance q = p;
   q.extra.clear();
   return q;
+}
+
+bool is_partial(const std::string& name) {
+  return name.find(".partial") != std::string::npos || name.find(".damaged") != std::string::npos;
+}
+
+// The numbers k of the files `<prefix>-k.h5` in `dir`, newest (largest) first.
+std::vector<long> numbered(const fs::path& dir, const char* prefix) {
+  std::vector<long> v;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return v;
+  const std::string pattern = std::string(prefix) + "-%ld.h5%n";
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    long k = 0;
+    int end = 0;
+    if (is_partial(name)) continue;
+    if (std::sscanf(name.c_str(), pattern.c_str(), &k, &end) == 1 &&
+        static_cast<std::size_t>(end) == name.size())
+      v.push_back(k);
+  }
+  std::sort(v.rbegin(), v.rend());
+  return v;
+}
+
+bool has_checkpoint(const fs::path& dir) {
+  return !numbered(dir, "checkpoint").empty();
+}
+
+// Sets a damaged file aside (it is not ours to delete: it may be all that is left of a result).
+fs::path set_aside(const fs::path& p) {
+  fs::path q = p;
+  q += ".damaged";
+  for (int i = 2; fs::exists(q); ++i) {
+    q = p;
+    q += ".damaged-" + std::to_string(i);
+  }
+  fs::rename(p, q);
+  return q;
+}
+
+// A segment whose snapshots are all there and readable, starting at snapshot `first`; returns
+// how many it holds. The last snapshot's positions are read in full: a truncated file fails
+// there even when its metadata survived.
+long check_segment(const fs::path& p, long first) {
+  try {
+    const H5Reader in(p);
+    const auto f = static_cast<long>(in.number_attribute("/", "first_snapshot"));
+    const auto n = static_cast<long>(in.number_attribute("/", "snapshots"));
+    if (f != first)
+      throw Error(p.string(), "starts at snapshot " + std::to_string(f) + ", expected " +
+                                  std::to_string(first));
+    if (n < 0) throw Error(p.string(), "a negative snapshot count");
+    for (long s = f; s < f + n; ++s)
+      if (!in.has(snapshot_group(s) + "/x"))
+        throw Error(p.string(), "snapshot " + std::to_string(s) + " is missing");
+    if (n > 0) (void)in.read<double>(snapshot_group(f + n - 1) + "/x");
+    return n;
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw Error(p.string(), e.what());
+  }
+}
+
+// The header of a checkpoint, after checking that its state arrays can be read.
+CheckpointInfo read_checkpoint_header(const fs::path& p) {
+  try {
+    const H5Reader r(p);
+    CheckpointInfo i;
+    i.step = static_cast<long>(r.number_attribute("/", "step"));
+    i.snapshots = static_cast<long>(r.number_attribute("/", "snapshots"));
+    i.segments = static_cast<long>(r.number_attribute("/", "segments"));
+    i.scenario = r.string_attribute("/", "scenario");
+    i.overrides = r.string_attribute("/", "scenario_overrides");
+    i.command_line = r.string_attribute("/", "run_command_line");
+    i.resumes = r.string_attribute("/", "resumes");
+    for (const char* a : {"state/x", "state/v", "state/omega", "state/f", "state/torque"})
+      (void)r.read<double>(a);
+    return i;
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw Error(p.string(), e.what());
+  }
+}
+
+// What `output` is, for a --resume that finds no parts.
+std::string describe_output(const fs::path& output) {
+  try {
+    const H5Reader r(output);
+    if (r.has("snapshots/time") && r.has("particles/radius"))
+      return "this run is complete; there is nothing to resume";
+    return "an HDF5 file but not a run file of `sim run`; there is nothing to resume";
+  } catch (const Error& e) {
+    return "not a run file of `sim run` (" + e.reason() + "); there is nothing to resume";
+  }
 }
 
 }  // namespace
@@ -40,12 +141,28 @@ fs::path RunStore::segment_path(long k) const {
   return dir_ / name;
 }
 
+fs::path RunStore::checkpoint_path(long segments) const {
+  char name[40];
+  std::snprintf(name, sizeof name, "checkpoint-%06ld.h5", segments);
+  return dir_ / name;
+}
+
 void RunStore::check_fresh(const fs::path& output) {
-  if (!output.parent_path().empty() && !fs::is_directory(output.parent_path()))
-    throw Error(output.string(), "no such folder: " + output.parent_path().string());
+  const fs::path parent = output.parent_path().empty() ? fs::path(".") : output.parent_path();
+  if (!fs::is_directory(parent)) throw Error(output.string(), "no such folder: " + parent.string());
+  if (fs::is_directory(output))
+    throw Error(output.string(),
+                "is a folder: give the run file to write, e.g. " + (output / "run.h5").string());
+  if (access(parent.c_str(), W_OK | X_OK) != 0)
+    throw Error(output.string(),
+                "cannot write in " + parent.string() + ": " + std::strerror(errno));
   const fs::path dir = parts_dir(output);
+  if (fs::exists(dir) && !fs::is_directory(dir))
+    throw Error(dir.string(), "exists and is not a folder");
+  // Throws at once when a live run holds the folder.
+  const RunLock probe = RunLock::acquire(dir, false);
   // A run killed before its step-0 checkpoint left nothing to resume: start afresh.
-  if (fs::is_directory(dir) && !fs::exists(dir / kCheckpoint)) fs::remove_all(dir);
+  if (fs::is_directory(dir) && !has_checkpoint(dir)) fs::remove_all(dir);
   if (fs::exists(dir))
     throw Error(dir.string(), "an interrupted run is here: continue it with `sim run --resume " +
                                   output.string() + "`, or delete the folder to start afresh");
@@ -54,7 +171,11 @@ void RunStore::check_fresh(const fs::path& output) {
 RunStore RunStore::create(const fs::path& output, const Scenario& sc, const Provenance& prov) {
   check_fresh(output);
   RunStore s(output, prov);
-  fs::create_directory(s.dir_);
+  s.lock_ = RunLock::acquire(s.dir_, true);
+  // Another run may have started between the check and the lock.
+  if (has_checkpoint(s.dir_))
+    throw Error(s.dir_.string(), "an interrupted run is here: continue it with `sim run --resume " +
+                                     output.string() + "`");
   s.info_.scenario = sc.text;
   s.info_.overrides = sc.overrides_text();
   s.info_.command_line = prov.command_line;
@@ -63,38 +184,101 @@ RunStore RunStore::create(const fs::path& output, const Scenario& sc, const Prov
 
 RunStore RunStore::open(const fs::path& output, const Provenance& prov) {
   RunStore s(output, prov);
-  const fs::path ck = s.dir_ / kCheckpoint;
-  if (!fs::exists(ck)) {
-    if (fs::exists(output))
-      throw Error(output.string(), "this run is complete; there is nothing to resume");
-    throw Error(output.string(), "no interrupted run to resume (no " + ck.string() + ")");
+  s.lock_ = RunLock::acquire(s.dir_, false);
+  const std::vector<long> cks = numbered(s.dir_, "checkpoint");
+  if (!s.lock_.held() || cks.empty()) {
+    if (fs::exists(output)) throw Error(output.string(), describe_output(output));
+    throw Error(output.string(),
+                "no interrupted run to resume (no checkpoint in " + s.dir_.string() + ")");
   }
-  const H5Reader r(ck);
-  CheckpointInfo& i = s.info_;
-  i.step = static_cast<long>(r.number_attribute("/", "step"));
-  i.snapshots = static_cast<long>(r.number_attribute("/", "snapshots"));
-  i.segments = static_cast<long>(r.number_attribute("/", "segments"));
-  i.scenario = r.string_attribute("/", "scenario");
-  i.overrides = r.string_attribute("/", "scenario_overrides");
-  i.command_line = r.string_attribute("/", "run_command_line");
-  i.resumes = r.string_attribute("/", "resumes");
-  i.resumes += prov.command_line + "\n";
-  // What was written after the checkpoint is redone.
+  // The run file is written at the end: a place it cannot go is named now, not after the run.
+  const fs::path parent = output.parent_path().empty() ? fs::path(".") : output.parent_path();
+  if (fs::is_directory(output))
+    throw Error(output.string(), "is a folder: the run file cannot be written there");
+  if (access(parent.c_str(), W_OK | X_OK) != 0)
+    throw Error(output.string(),
+                "cannot write in " + parent.string() + ": " + std::strerror(errno));
+  // The newest checkpoint that can be read and whose segments all can.
+  std::map<long, std::string> bad_segments;  // k -> reason
+  std::map<long, long> segment_counts;       // k -> snapshots in it
+  std::vector<std::pair<fs::path, std::string>> damaged;
+  long chosen = -1;
+  std::string why_not;
+  for (const long k : cks) {
+    const fs::path ck = s.checkpoint_path(k);
+    CheckpointInfo i;
+    try {
+      i = read_checkpoint_header(ck);
+    } catch (const Error& e) {
+      damaged.emplace_back(ck, e.reason());
+      why_not = ck.string() + ": " + e.reason();
+      continue;
+    }
+    long first = 0;
+    std::string bad;
+    for (long j = 1; j <= i.segments && bad.empty(); ++j) {
+      if (const auto b = bad_segments.find(j); b != bad_segments.end()) {
+        bad = b->second;
+        break;
+      }
+      try {
+        if (!segment_counts.count(j)) segment_counts[j] = check_segment(s.segment_path(j), first);
+        first += segment_counts[j];
+      } catch (const Error& e) {
+        bad_segments[j] = e.reason();
+        damaged.emplace_back(s.segment_path(j), e.reason());
+        bad = s.segment_path(j).string() + ": " + e.reason();
+      }
+    }
+    if (bad.empty() && first != i.snapshots)
+      bad = ck.string() + ": refers to " + std::to_string(i.snapshots) +
+            " snapshots, the segments hold " + std::to_string(first);
+    if (!bad.empty()) {
+      why_not = bad;
+      continue;
+    }
+    chosen = k;
+    s.info_ = i;
+    break;
+  }
+  if (chosen < 0)
+    throw Error(s.dir_.string(),
+                "no usable checkpoint (" + why_not +
+                    "); nothing was changed: start the run afresh after moving the folder away");
+  for (const auto& [p, reason] : damaged) {
+    if (!fs::exists(p)) continue;
+    const fs::path q = set_aside(p);
+    s.repairs_.push_back(p.string() + ": " + reason + "; set aside as " + q.filename().string() +
+                         ", re-simulated from step " + std::to_string(s.info_.step) + " (" +
+                         s.checkpoint_path(chosen).filename().string() + ")");
+  }
+  s.info_.resumes += prov.command_line + "\n";
+  // What was written after the chosen checkpoint is redone.
   for (const auto& e : fs::directory_iterator(s.dir_)) {
     const std::string name = e.path().filename().string();
-    const bool partial = name.find(".partial") != std::string::npos;
+    if (name.find(".damaged") != std::string::npos) continue;
     long k = 0;
-    const bool seg = std::sscanf(name.c_str(), "segment-%ld.h5", &k) == 1;
-    if (partial || (seg && k > i.segments)) fs::remove(e.path());
+    int end = 0;
+    const bool partial = name.find(".partial") != std::string::npos;
+    const bool seg = std::sscanf(name.c_str(), "segment-%ld.h5%n", &k, &end) == 1;
+    const bool ck = !seg && std::sscanf(name.c_str(), "checkpoint-%ld.h5%n", &k, &end) == 1;
+    if (partial || (seg && k > s.info_.segments) || (ck && k > chosen)) fs::remove(e.path());
   }
+  s.checkpoints_ = 1;
+  s.ck_segments_ = s.info_.segments;
+  s.current_ck_ = s.checkpoint_path(chosen);
+  for (const long k : cks)
+    if (k < chosen && fs::exists(s.checkpoint_path(k))) {
+      s.previous_ck_ = s.checkpoint_path(k);
+      break;
+    }
   return s;
 }
 
 void RunStore::restore(Simulation& sim) const {
-  const fs::path ck = dir_ / kCheckpoint;
-  const H5Reader r(ck);
-  System sys = read_system(r, "state", sim.materials(), ck.string());
-  NeighborList nl = read_neighbors(r, "neighbors", sys.size(), ck.string());
+  const H5Reader r(current_ck_);
+  System sys = read_system(r, "state", sim.materials(), current_ck_.string());
+  NeighborList nl = read_neighbors(r, "neighbors", sys.size(), current_ck_.string());
   sim.gas().load(r, "gas");
   sim.restore(std::move(sys), std::move(nl), info_.step);
 }
@@ -122,7 +306,10 @@ void RunStore::checkpoint(const Simulation& sim, long snapshots) {
   commit_segment(snapshots);
   info_.step = sim.step_count();
 
-  H5Writer w(dir_ / kCheckpoint, part_provenance(prov_));
+  // A new name each time, never a replacement: a crash at any point leaves the previous
+  // checkpoint whole.
+  const fs::path path = checkpoint_path(info_.segments);
+  H5Writer w(path, part_provenance(prov_));
   write_system(w, "state", sim.system(), true);
   write_neighbors(w, "neighbors", sim.neighbors());
   sim.gas().save(w, "gas");
@@ -134,6 +321,15 @@ void RunStore::checkpoint(const Simulation& sim, long snapshots) {
   w.attribute("/", "run_command_line", info_.command_line);
   w.attribute("/", "resumes", info_.resumes);
   w.commit();
+  ++checkpoints_;
+  ck_segments_ = info_.segments;
+  // Two generations: the one before stays in case the newest (or its last segment) is damaged.
+  if (!previous_ck_.empty()) {
+    std::error_code ec;
+    fs::remove(previous_ck_, ec);
+  }
+  previous_ck_ = current_ck_;
+  current_ck_ = path;
 }
 
 void RunStore::finish(const Simulation& sim, long snapshots, const SnapshotOptions& opt,
@@ -178,12 +374,19 @@ void RunStore::finish(const Simulation& sim, long snapshots, const SnapshotOptio
   const fs::path xdmf = fs::path(output_).replace_extension(".xdmf");
   write_xdmf(xdmf, output_.filename().string(), sim.system().size(), index, opt.double_precision);
   fs::remove_all(dir_);
+  checkpoints_ = 0;
 }
 
 void RunStore::discard() {
   segment_.reset();
   std::error_code ec;
-  fs::remove_all(dir_, ec);
+  if (checkpoints_ == 0) {
+    // Nothing to resume: the folder holds only what this process put there.
+    if (lock_.created_folder() || !has_checkpoint(dir_)) fs::remove_all(dir_, ec);
+    return;
+  }
+  // Segments committed after the newest checkpoint (by finish()) are redone by a resumption.
+  for (long k = ck_segments_ + 1; k <= info_.segments; ++k) fs::remove(segment_path(k), ec);
 }
 
 }  // namespace gd::sim

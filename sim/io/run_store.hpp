@@ -1,14 +1,19 @@
 #pragma once
 // Where a run keeps its output while it runs, so that it can be resumed after a crash, a
-// SIGKILL or a SIGINT/SIGTERM (DESIGN.md: no partial outputs; checkpoints):
-//   <run.h5>.parts/segment-000001.h5 …  the snapshots taken between two checkpoints, each
-//                                       segment written atomically when its checkpoint is
-//   <run.h5>.parts/checkpoint.h5        the complete state at the last checkpoint (particles in
-//                                       their internal order, the Verlet list with its contact
-//                                       histories, forces), atomically replaced each time
-// A resumed run drops what came after the checkpoint and continues from it bit-identically.
-// When the run completes, the segments are assembled into <run.h5> (and <run.xdmf>) and the
-// folder is removed.
+// SIGKILL or a SIGINT/SIGTERM (docs/architecture.md: no partial outputs; checkpoints):
+//   <run.h5>.parts/lock                  held (flock) by the one process running it (run_lock.hpp)
+//   <run.h5>.parts/segment-000001.h5 …   the snapshots taken between two checkpoints, each
+//                                        segment written atomically when its checkpoint is
+//   <run.h5>.parts/checkpoint-000003.h5  the complete state after segment 3 (particles in their
+//                                        internal order, the Verlet list with its contact
+//                                        histories, forces); the newest two are kept, so a
+//                                        damaged newest segment or checkpoint can be redone
+//                                        from the one before
+// A resumed run checks the segments and checkpoints, sets damaged ones aside (renamed
+// *.damaged, reported), drops what came after the newest good checkpoint and continues from it
+// bit-identically. When the run completes, the segments are assembled into <run.h5> (and
+// <run.xdmf>) and the folder is removed. A run that fails keeps its checkpoints: nothing that
+// can be resumed is ever deleted.
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -18,6 +23,7 @@
 #include "core/h5_file.hpp"
 #include "core/provenance.hpp"
 #include "sim/dem/simulation.hpp"
+#include "sim/io/run_lock.hpp"
 #include "sim/io/snapshot.hpp"
 #include "sim/io/xdmf.hpp"
 #include "sim/scene/scenario.hpp"
@@ -36,7 +42,7 @@ struct CheckpointInfo {
 
 class RunStore {
  public:
-  // A fresh run: refuses to overwrite the parts of an interrupted one.
+  // A fresh run: takes the run's lock and refuses to overwrite the parts of an interrupted one.
   static RunStore create(const std::filesystem::path& output, const Scenario& sc,
                          const Provenance& prov);
   // An interrupted run: reads the checkpoint (into `sim`, which must have been built from the
@@ -47,9 +53,12 @@ class RunStore {
   ~RunStore();
 
   static std::filesystem::path parts_dir(const std::filesystem::path& output);
-  // Throws when an interrupted run writes to `output` (its parts would be lost).
+  // Throws when `output` cannot be written (a folder, no such folder, not writable) or when a
+  // live or interrupted run writes to it (its parts would be lost).
   static void check_fresh(const std::filesystem::path& output);
   const CheckpointInfo& info() const { return info_; }
+  // The checkpoint restore() reads.
+  const std::filesystem::path& checkpoint_file() const { return current_ck_; }
   void restore(Simulation& sim) const;
 
   // The segment the next snapshots go to.
@@ -59,16 +68,27 @@ class RunStore {
   // Assembles the output file and its XDMF sidecar (`snapshots` written in all), removes the
   // parts.
   void finish(const Simulation& sim, long snapshots, const SnapshotOptions& opt, bool quiet);
-  // Removes the parts (a run that failed with an error has nothing to resume).
+  // After a failure: removes what this process wrote after its last checkpoint (all of the
+  // folder when no checkpoint was written yet); the checkpoints stay so the run can be resumed.
   void discard();
+  // Whether a checkpoint is on disk (a failed run can then be resumed).
+  bool resumable() const { return checkpoints_ > 0; }
+  // What open() found damaged and set aside, one line each (for the user).
+  const std::vector<std::string>& repairs() const { return repairs_; }
 
  private:
   RunStore(std::filesystem::path output, Provenance prov);
   std::filesystem::path segment_path(long k) const;
+  std::filesystem::path checkpoint_path(long segments) const;
   void commit_segment(long snapshots);
   std::filesystem::path output_, dir_;
   Provenance prov_;
+  RunLock lock_;
   CheckpointInfo info_;
+  long checkpoints_ = 0;  // checkpoint files in the folder
+  long ck_segments_ = 0;  // segments the newest checkpoint refers to
+  std::filesystem::path current_ck_, previous_ck_;
+  std::vector<std::string> repairs_;
   std::unique_ptr<H5Writer> segment_;
   long segment_first_ = 0;
 };

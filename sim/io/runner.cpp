@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <iostream>
+#include <optional>
 #include <string>
 
 #include "core/error.hpp"
@@ -36,59 +38,67 @@ Simulation make_simulation(const Scenario& sc, System s, ContactHistory h) {
                     std::move(h));
 }
 
-// The time loop. A failure (an exception) removes the parts: nothing is left to resume.
+// A failure after a checkpoint keeps it (RunStore::discard): the error says how to go on.
+[[noreturn]] void rethrow_resumable(const RunStore& store, const RunOptions& opt) {
+  try {
+    throw;
+  } catch (const Error& e) {
+    if (!store.resumable()) throw;
+    throw Error(e.where(), e.reason() + "; the checkpoints are kept in " +
+                               RunStore::parts_dir(opt.output).string() +
+                               ": continue with `sim run --resume " + opt.output.string() + "`");
+  }
+}
+
+// The time loop. A failure (an exception) removes only what came after the last checkpoint.
 RunReport advance(const Scenario& sc, Simulation& sim, RunStore& store, long snapshots,
                   const RunOptions& opt) {
-  struct Guard {
-    RunStore& store;
-    bool armed = true;
-    ~Guard() {
-      if (armed) store.discard();
-    }
-  } guard{store};
   install_stop_handlers();
   const SnapshotOptions so = snapshot_options(sc);
   const long every = sc.output.snapshot_every, ck = sc.output.checkpoint_every;
   RunReport rep;
   rep.particles = sim.system().size();
-  Progress progress("sim", sc.steps - sim.step_count(), opt.quiet, "steps");
-  const auto t0 = std::chrono::steady_clock::now();
-  const long first = sim.step_count();
-  while (sim.step_count() < sc.steps) {
-    const long next = sim.step_count() + 1;
-    const bool snap = next % every == 0 || next == sc.steps;
-    if (snap) {
-      ContactStats st;
-      sim.step(&st);
-      check_finite(sim);
-      write_snapshot(store.segment(), snapshots++, sim, st, so);
-    } else {
-      sim.step();
+  try {
+    Progress progress("sim", sc.steps - sim.step_count(), opt.quiet, "steps");
+    const auto t0 = std::chrono::steady_clock::now();
+    const long first = sim.step_count();
+    while (sim.step_count() < sc.steps) {
+      const long next = sim.step_count() + 1;
+      const bool snap = next % every == 0 || next == sc.steps;
+      if (snap) {
+        ContactStats st;
+        sim.step(&st);
+        check_finite(sim);
+        write_snapshot(store.segment(), snapshots++, sim, st, so);
+      } else {
+        sim.step();
+      }
+      progress.advance();
+      const int sig = stop_requested();
+      if (sig && next < sc.steps) {
+        store.checkpoint(sim, snapshots);
+        rep.signal = sig;
+        break;
+      }
+      if (ck > 0 && next % ck == 0 && next < sc.steps) store.checkpoint(sim, snapshots);
     }
-    progress.advance();
-    const int sig = stop_requested();
-    if (sig && next < sc.steps) {
-      store.checkpoint(sim, snapshots);
-      guard.armed = false;
-      rep.signal = sig;
-      break;
-    }
-    if (ck > 0 && next % ck == 0 && next < sc.steps) store.checkpoint(sim, snapshots);
+    rep.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const long done = sim.step_count() - first;
+    rep.particle_steps_per_s =
+        rep.wall_seconds > 0
+            ? static_cast<double>(done) * static_cast<double>(rep.particles) / rep.wall_seconds
+            : 0;
+    rep.step = sim.step_count();
+    rep.time = sim.time();
+    rep.snapshots = snapshots;
+    if (rep.signal) return rep;
+    progress.finish();
+    store.finish(sim, snapshots, so, opt.quiet);
+    rep.completed = true;
+  } catch (...) {
+    store.discard();
+    rethrow_resumable(store, opt);
   }
-  rep.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const long done = sim.step_count() - first;
-  rep.particle_steps_per_s =
-      rep.wall_seconds > 0
-          ? static_cast<double>(done) * static_cast<double>(rep.particles) / rep.wall_seconds
-          : 0;
-  rep.step = sim.step_count();
-  rep.time = sim.time();
-  rep.snapshots = snapshots;
-  if (rep.signal) return rep;
-  progress.finish();
-  store.finish(sim, snapshots, so, opt.quiet);
-  guard.armed = false;
-  rep.completed = true;
   return rep;
 }
 
@@ -98,15 +108,18 @@ RunReport run_scenario(const Scenario& sc, const RunOptions& opt) {
   Provenance prov = opt.provenance;
   prov.extra["scenario"] = sc.text;
   prov.extra["scenario_overrides"] = sc.overrides_text();
-  // Refuse to clobber an interrupted run before spending time on the packing.
-  RunStore::check_fresh(opt.output);
-  Packing packing = prepare_packing(sc, {opt.cache_dir, opt.quiet});
+  // Lock the run and refuse to clobber an interrupted one before spending time on the packing.
   RunStore store = RunStore::create(opt.output, sc, prov);
-  // Moved, not copied: the packing's arrays would otherwise stay allocated for the whole run.
-  Simulation sim = make_simulation(sc, system_from_packing(std::move(packing.particles), sc),
-                                   std::move(packing.history));
   long snapshots = 0;
+  std::optional<Simulation> simulation;
+  bool from_cache = false;
   try {
+    Packing packing = prepare_packing(sc, {opt.cache_dir, opt.quiet});
+    from_cache = packing.from_cache;
+    // Moved, not copied: the packing's arrays would otherwise stay allocated for the whole run.
+    simulation.emplace(make_simulation(sc, system_from_packing(std::move(packing.particles), sc),
+                                       std::move(packing.history)));
+    Simulation& sim = *simulation;
     ContactStats st;
     sim.setup(&st);
     H5Writer& seg = store.segment();
@@ -117,14 +130,15 @@ RunReport run_scenario(const Scenario& sc, const RunOptions& opt) {
     store.discard();
     throw;
   }
-  RunReport rep = advance(sc, sim, store, snapshots, opt);
-  rep.packing_from_cache = packing.from_cache;
+  RunReport rep = advance(sc, *simulation, store, snapshots, opt);
+  rep.packing_from_cache = from_cache;
   return rep;
 }
 
 RunReport resume_run(const RunOptions& opt) {
   RunStore store = RunStore::open(opt.output, opt.provenance);
-  const std::string where = RunStore::parts_dir(opt.output).string() + "/checkpoint.h5 (scenario)";
+  for (const auto& line : store.repairs()) std::cerr << "sim: warning: " << line << "\n";
+  const std::string where = store.checkpoint_file().string() + " (scenario)";
   const Scenario sc =
       parse_scenario(store.info().scenario, where, split_overrides(store.info().overrides));
   Simulation sim = make_simulation(sc, System{}, {});

@@ -26,16 +26,25 @@ std::vector<ParticleType> table_one() {
           {"droplet", 1.1e-3, 6000, 5e6, 0.3, 0.7, 0.38}};
 }
 
-ParticleType read_type(TomlReader& r, const std::string& name, const ParticleType& base) {
+// `base` null: a new type, which must give every property (a missing one is named).
+ParticleType read_type(TomlReader& r, const std::string& name, const ParticleType* base) {
   const std::string p = "types." + name + ".";
-  ParticleType t = base;
+  ParticleType t = base ? *base : ParticleType{};
   t.name = name;
-  t.diameter = r.number(p + "diameter", base.diameter);
-  t.density = r.number(p + "density", base.density);
-  t.youngs_modulus = r.number(p + "youngs_modulus", base.youngs_modulus);
-  t.poisson_ratio = r.number(p + "poisson_ratio", base.poisson_ratio);
-  t.restitution = r.number(p + "restitution", base.restitution);
-  t.friction = r.number(p + "friction", base.friction);
+  const auto get = [&](const char* key, double fallback) {
+    if (base) return r.number(p + key, fallback);
+    if (!r.has(p + key))
+      r.fail(p + key, "missing: a new type '" + name +
+                          "' gives diameter, density, youngs_modulus, poisson_ratio, "
+                          "restitution and friction");
+    return r.number(p + key);
+  };
+  t.diameter = get("diameter", t.diameter);
+  t.density = get("density", t.density);
+  t.youngs_modulus = get("youngs_modulus", t.youngs_modulus);
+  t.poisson_ratio = get("poisson_ratio", t.poisson_ratio);
+  t.restitution = get("restitution", t.restitution);
+  t.friction = get("friction", t.friction);
   if (!(t.diameter > 0)) r.fail(p + "diameter", "must be > 0 (got " + fmt(t.diameter) + " m)");
   if (!(t.density > 0)) r.fail(p + "density", "must be > 0");
   if (!(t.youngs_modulus > 0)) r.fail(p + "youngs_modulus", "must be > 0");
@@ -55,8 +64,19 @@ int type_index(const TomlReader& r, const std::vector<ParticleType>& types, cons
   r.fail(key, "no particle type '" + name + "' (types: " + known + ")");
 }
 
+// The most steps a run may take: far beyond any run (10^12 steps of the smallest bed take
+// years) and far inside int64, so step counts and their products never overflow.
+constexpr double kMaxSteps = 1e12;
+
+void check_step_count(const TomlReader& r, const std::string& key, double seconds, double dt) {
+  if (!(seconds / dt <= kMaxSteps))
+    r.fail(key, fmt(seconds) + " s is " + fmt(seconds / dt) + " steps of " + fmt(dt) +
+                    " s, more than the " + fmt(kMaxSteps) + " a run may take");
+}
+
 long to_steps(TomlReader& r, const std::string& key, double seconds, double dt) {
   if (!(seconds > 0)) r.fail(key, "must be > 0");
+  check_step_count(r, key, seconds, dt);
   const double n = std::round(seconds / dt);
   if (n < 1) r.fail(key, fmt(seconds) + " s is shorter than one time step (" + fmt(dt) + " s)");
   return static_cast<long>(n);
@@ -123,9 +143,9 @@ Scenario read(TomlReader& r, const std::string& name, std::string text) {
     const auto it = std::find_if(sc.types.begin(), sc.types.end(),
                                  [&](const ParticleType& t) { return t.name == n; });
     if (it != sc.types.end())
-      *it = read_type(r, n, *it);
+      *it = read_type(r, n, &*it);
     else
-      sc.types.push_back(read_type(r, n, ParticleType{}));
+      sc.types.push_back(read_type(r, n, nullptr));
   }
 
   sc.box.width = r.number("box.width", sc.box.width);
@@ -141,6 +161,9 @@ Scenario read(TomlReader& r, const std::string& name, std::string text) {
   sc.vibration.frequency = r.number("vibration.frequency", sc.vibration.frequency);
   if (!(sc.vibration.amplitude >= 0)) r.fail("vibration.amplitude", "must be >= 0");
   if (!(sc.vibration.frequency >= 0)) r.fail("vibration.frequency", "must be >= 0");
+  if (!(sc.vibration.amplitude <= sc.box.height))
+    r.fail("vibration.amplitude", fmt(sc.vibration.amplitude) + " m is more than the box height (" +
+                                      fmt(sc.box.height) + " m)");
 
   // Contact law.
   const std::string mixing = r.string("contact.mixing", "min");
@@ -170,6 +193,14 @@ Scenario read(TomlReader& r, const std::string& name, std::string text) {
   for (const auto& t : sc.types) d_max = std::max(d_max, t.diameter);
   sc.skin = r.number("contact.skin", 0.2 * d_max);
   if (!(sc.skin > 0)) r.fail("contact.skin", "must be > 0");
+  const std::string reset = r.string("contact.history_reset", "separation");
+  if (reset == "separation")
+    sc.history_reset = HistoryReset::Separation;
+  else if (reset == "rebuild")
+    sc.history_reset = HistoryReset::Rebuild;
+  else
+    r.fail("contact.history_reset",
+           "expected \"separation\" or \"rebuild\", got \"" + reset + "\"");
   sc.rayleigh_fraction = r.number("contact.rayleigh_fraction", sc.rayleigh_fraction);
   if (!(sc.rayleigh_fraction > 0 && sc.rayleigh_fraction <= 1))
     r.fail("contact.rayleigh_fraction", "must be in (0, 1]");
@@ -177,8 +208,15 @@ Scenario read(TomlReader& r, const std::string& name, std::string text) {
   // Time.
   sc.dt = r.number("run.dt", sc.dt);
   if (!(sc.dt > 0)) r.fail("run.dt", "must be > 0");
+  if (!(sc.dt >= 1e-12)) r.fail("run.dt", fmt(sc.dt) + " s is below the smallest step, 1e-12 s");
   sc.duration = r.number("run.duration", sc.duration);
   if (!(sc.duration >= 0)) r.fail("run.duration", "must be >= 0");
+  check_step_count(r, "run.duration", sc.duration, sc.dt);
+  // δ = A sin(2πft) (II.A) needs a few tens of steps per period to be a vibration at all.
+  if (sc.vibration.frequency * sc.dt > 1.0 / 20)
+    r.fail("vibration.frequency", fmt(sc.vibration.frequency) +
+                                      " Hz leaves fewer than 20 steps of " + fmt(sc.dt) +
+                                      " s per period: at most " + fmt(1.0 / (20 * sc.dt)) + " Hz");
   sc.steps = static_cast<long>(std::llround(sc.duration / sc.dt));
   const long seed = r.integer("run.seed", 1);
   if (seed < 0) r.fail("run.seed", "must be >= 0");
@@ -333,6 +371,7 @@ DemSettings Scenario::dem_settings() const {
   d.gravity = {0, -g, 0};
   d.vibration = vibration;
   d.skin = skin;
+  d.history_reset = history_reset;
   return d;
 }
 
@@ -359,7 +398,13 @@ Scenario load_scenario(const std::filesystem::path& path,
   if (!f) throw Error(path.string(), "cannot read the scenario file");
   std::stringstream s;
   s << f.rdbuf();
-  return parse_scenario(s.str(), path.string(), overrides);
+  Scenario sc = parse_scenario(s.str(), path.string(), overrides);
+  // Checked here and not in parse_scenario: a resumed run re-parses the stored scenario and
+  // needs no packing file any more.
+  if (sc.packing.method == PackingMethod::File &&
+      !std::filesystem::is_regular_file(sc.packing.file))
+    throw Error::at_key(sc.file, "packing.file", "no such file: " + sc.packing.file.string());
+  return sc;
 }
 
 }  // namespace gd::sim

@@ -76,6 +76,7 @@ struct Scenario {
   double duration = 15.0;  // [s]
   long steps = 0;          // duration / dt
   double skin = 0;         // [m]
+  HistoryReset history_reset = HistoryReset::Separation;  // contact.history_reset
   std::uint64_t seed = 1;
   std::string gas_model = "none";
   PackingSpec packing;

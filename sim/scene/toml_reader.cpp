@@ -1,6 +1,7 @@
 #include "sim/scene/toml_reader.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -48,6 +49,15 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
     prev.swap(cur);
   }
   return prev[b.size()];
+}
+
+std::string readable(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  std::ostringstream s;
+  s.precision(4);
+  s << v;
+  return s.str();
 }
 
 std::string type_name(const toml::node& n) {
@@ -125,9 +135,14 @@ std::optional<double> TomlReader::optional_number(const std::string& key) {
   const toml::node* n = find(key);
   if (!n) return std::nullopt;
   mark(key);
-  if (const auto v = n->value<double>(); v && (n->is_floating_point() || n->is_integer()))
-    return *v;
-  fail(key, "expected a number, got " + type_name(*n));
+  const auto v = n->value<double>();
+  if (!v || !(n->is_floating_point() || n->is_integer()))
+    fail(key, "expected a number, got " + type_name(*n));
+  if (!std::isfinite(*v)) fail(key, "must be a finite number (got " + readable(*v) + ")");
+  if (std::abs(*v) > kMaxMagnitude)
+    fail(key, readable(*v) + " is beyond any physical value of this key (at most " +
+                  readable(kMaxMagnitude) + " in SI units)");
+  return *v;
 }
 
 double TomlReader::number(const std::string& key, double fallback) {
@@ -176,6 +191,9 @@ std::optional<std::array<double, 3>> TomlReader::vector3(const std::string& key)
     if (!e || !(e->is_floating_point() || e->is_integer()))
       fail(key, "expected an array of 3 numbers");
     v[i] = *e->value<double>();
+    if (!std::isfinite(v[i]) || std::abs(v[i]) > kMaxMagnitude)
+      fail(key, "expected an array of 3 finite numbers within ±" + readable(kMaxMagnitude) +
+                    " (got " + readable(v[i]) + ")");
   }
   return v;
 }

@@ -14,11 +14,15 @@ namespace gd::sim {
 
 class TomlReader {
  public:
+  static constexpr double kMaxMagnitude = 1e15;
+
   // `file` names the source in errors.
   TomlReader(const toml::table& root, std::string file);
 
   // Dotted keys ("types.bulk.diameter"). A present key of the wrong type is an error; an
-  // absent one gives the default (or, for the required forms, an error).
+  // absent one gives the default (or, for the required forms, an error). Every number is
+  // finite and within ±kMaxMagnitude (no SI quantity of a run comes near it), so nothing
+  // downstream divides by, rounds or multiplies an inf, a NaN or a 1e300.
   double number(const std::string& key, double fallback);
   double number(const std::string& key);
   std::optional<double> optional_number(const std::string& key);

@@ -1,4 +1,6 @@
 // Scenario files: defaults from the paper, overrides, and bad input named by file and key.
+#include <fstream>
+
 #include <gtest/gtest.h>
 
 #include "core/error.hpp"
@@ -94,9 +96,14 @@ TEST(Scenario, DeclaringOneTypeKeepsTheOther) {
   EXPECT_EQ(more.types[static_cast<std::size_t>(more.packing.bulk_type)].name, "bulk");
   EXPECT_EQ(more.types[static_cast<std::size_t>(more.wall_type)].name, "bulk");
   EXPECT_EQ(more.types[static_cast<std::size_t>(more.droplet.type)].name, "droplet");
-  // A new type gives its properties.
-  EXPECT_NE(error_of("[types.sand]\ndensity = 2600\n").find("s.toml: types.sand.diameter: must"),
+  // A new type gives its properties; the first missing one is named, not reported as "<= 0".
+  EXPECT_NE(error_of("[types.sand]\ndensity = 2600\n").find("s.toml: types.sand.diameter: missing"),
             std::string::npos);
+  const std::string partial =
+      error_of("[types.sand]\ndiameter = 2e-3\ndensity = 2600\nyoungs_modulus = 5e6\n");
+  EXPECT_NE(partial.find("s.toml: types.sand.poisson_ratio: missing"), std::string::npos)
+      << partial;
+  EXPECT_EQ(partial.find("must be"), std::string::npos) << partial;
 }
 
 TEST(Scenario, UnknownKeyIsNamedWithASuggestion) {
@@ -174,6 +181,68 @@ TEST(Scenario, TypeAndSyntaxErrorsNameTheKeyOrLine) {
   EXPECT_NE(error_of("[gas]\nmodel = \"vans\"\n").find("s.toml: gas.model:"), std::string::npos);
   EXPECT_NE(error_of("[packing]\nheight = 0.7\n").find("s.toml: packing.height:"),
             std::string::npos);
+}
+
+// Issue 9, defect 7: no key takes a non-finite or overflowing value, in the file or from --set;
+// the errors name file and key and print readable numbers.
+TEST(Scenario, NonFiniteAndOverflowingValuesAreRejected) {
+  struct Case {
+    std::string text, key;
+  };
+  const std::vector<Case> cases = {
+      {"[run]\nduration = inf\n", "run.duration"},
+      {"[run]\nduration = nan\n", "run.duration"},
+      {"[run]\nduration = 1e30\n", "run.duration"},
+      {"[run]\nduration = 1e9\n", "run.duration"},  // finite, but 1e14 steps
+      {"[run]\ndt = 1e-320\n", "run.dt"},
+      {"[run]\ndt = -inf\n", "run.dt"},
+      {"[output]\nsnapshot_interval = inf\n", "output.snapshot_interval"},
+      {"[output]\ncheckpoint_interval = inf\n", "output.checkpoint_interval"},
+      {"[output]\ncheckpoint_interval = 1e20\n", "output.checkpoint_interval"},
+      {"[vibration]\namplitude = inf\n", "vibration.amplitude"},
+      {"[vibration]\namplitude = 1e30\n", "vibration.amplitude"},
+      {"[vibration]\namplitude = 5\n", "vibration.amplitude"},  // more than the box height
+      {"[vibration]\nfrequency = 1e6\n", "vibration.frequency"},
+      {"[gravity]\ng = inf\n", "gravity.g"},
+      {"[box]\nwidth = inf\n", "box.width"},
+      {"[types.bulk]\ndensity = nan\n", "types.bulk.density"},
+      {"[types.bulk]\nyoungs_modulus = 1e300\n", "types.bulk.youngs_modulus"},
+      {"[contact]\nskin = inf\n", "contact.skin"},
+      {"[packing]\nsettle_speed = inf\n", "packing.settle_speed"},
+      {"[droplet]\ncenter_x = -inf\n", "droplet.center_x"},
+  };
+  for (const auto& c : cases) {
+    const std::string e = error_of(c.text);
+    EXPECT_NE(e.find("s.toml: " + c.key + ": "), std::string::npos) << c.text << " -> " << e;
+    EXPECT_LT(e.size(), 300u) << e;  // no 309-digit numbers
+  }
+  for (const char* set : {"run.duration=inf", "run.duration=1e30", "run.dt=1e-320",
+                          "vibration.amplitude=inf", "output.snapshot_interval=nan"}) {
+    const std::string e = error_of("", {set});
+    const std::string key = std::string(set).substr(0, std::string(set).find('='));
+    EXPECT_NE(e.find("s.toml: " + key + ": "), std::string::npos) << set << " -> " << e;
+  }
+  EXPECT_NE(error_of("[run]\nduration = inf\n").find("finite"), std::string::npos);
+  EXPECT_NE(error_of("[run]\nduration = 1e30\n").find("1e+30"), std::string::npos);
+  // The range still admits every real run: 20 s of the paper's bed, a 1 µs step, 100 Hz.
+  EXPECT_EQ(error_of("[run]\nduration = 20\ndt = 1e-6\n[vibration]\nfrequency = 100\n"), "");
+  const Scenario sc = parse_scenario("[run]\nduration = 1000\ndt = 1e-6\n", "s.toml");
+  EXPECT_EQ(sc.steps, 1000000000L);
+}
+
+TEST(Scenario, AMissingPackingFileIsNamedByLoad) {
+  gd::test::TempDir tmp;
+  std::ofstream(tmp / "s.toml") << "[packing]\nmethod = \"file\"\nfile = \"nowhere.h5\"\n"
+                                   "[droplet]\nenabled = false\n";
+  try {
+    load_scenario(tmp / "s.toml");
+    FAIL() << "a missing packing file was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(
+        std::string(e.what()).find((tmp / "s.toml").string() + ": packing.file: no such file"),
+        std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Scenario, PresetsParse) {

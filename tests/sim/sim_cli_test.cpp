@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -237,7 +238,11 @@ TEST(SimCli, SigintWritesACheckpointAndResumes) {
   std::ifstream log(tmp / "log");
   const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("sim run --resume"), std::string::npos) << text;
-  EXPECT_TRUE(fs::exists(tmp / "part.h5.parts" / "checkpoint.h5"));
+  EXPECT_FALSE(gd::test::list_files(tmp / "part.h5.parts").empty());
+  bool has_checkpoint = false;
+  for (const auto& f : gd::test::list_files(tmp / "part.h5.parts"))
+    has_checkpoint |= f.rfind("checkpoint-", 0) == 0;
+  EXPECT_TRUE(has_checkpoint);
   // A fresh run must not overwrite the interrupted one.
   const auto clobber = gd::test::run(run_cmd("run " + s + " -q -o " + part.string()));
   EXPECT_EQ(clobber.exit_code, 1);
@@ -267,6 +272,126 @@ TEST(SimCli, PrepareCachesThePackingForLaterRuns) {
               " --set packing.method=file --set packing.file=pk.h5 --set droplet.enabled=false"));
   ASSERT_EQ(r2.exit_code, 0) << r2.err;
   expect_same_snapshots(tmp / "a.h5", tmp / "b.h5");
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream f(p);
+  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+}
+
+// Issue 9, defect 6: one process per run. A second `sim run` or `--resume` on a live run fails
+// at once naming the folder and the holder's pid, and the live run completes unharmed.
+TEST(SimCli, ASecondProcessOnALiveRunFailsAtOnceAndTouchesNothing) {
+  TempDir tmp;
+  write_scenario(tmp / "s.toml");
+  const fs::path full = tmp / "full.h5", part = tmp / "part.h5";
+  ASSERT_EQ(gd::test::run(run_cmd("run " + (tmp / "s.toml").string() + " -q -o " + full.string()))
+                .exit_code,
+            0);
+  const pid_t pid =
+      spawn({sim_tool(), "run", (tmp / "s.toml").string(), "-q", "-o", part.string()}, tmp / "log");
+  ASSERT_GT(pid, 0);
+  ASSERT_TRUE(wait_for(tmp / "part.h5.parts" / "checkpoint-000001.h5"));
+  const std::string dir = (tmp / "part.h5.parts").string();
+  for (const std::string args : {"run " + (tmp / "s.toml").string() + " -q -o " + part.string(),
+                                 "run -q --resume " + part.string()}) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto r = gd::test::run(run_cmd(args));
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_EQ(r.exit_code, 1) << args;
+    EXPECT_NE(r.err.find("sim: error: " + dir + ": a run is in progress here (pid " +
+                         std::to_string(pid) + ")"),
+              std::string::npos)
+        << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_LT(s, 5.0) << "the second process must fail at once";
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << read_text(tmp / "log");
+  EXPECT_FALSE(fs::exists(tmp / "part.h5.parts"));
+  expect_same_snapshots(full, part);
+}
+
+// A segment damaged on disk (a truncated file) is reported, set aside and re-simulated from the
+// last good checkpoint; the run still comes out bit-identical.
+TEST(SimCli, ResumeRedoesADamagedSegmentFromTheCheckpointBefore) {
+  TempDir tmp;
+  write_scenario(tmp / "s.toml");
+  const fs::path full = tmp / "full.h5", part = tmp / "part.h5";
+  ASSERT_EQ(gd::test::run(run_cmd("run " + (tmp / "s.toml").string() + " -q -o " + full.string()))
+                .exit_code,
+            0);
+  const pid_t pid =
+      spawn({sim_tool(), "run", (tmp / "s.toml").string(), "-q", "-o", part.string()}, tmp / "log");
+  ASSERT_GT(pid, 0);
+  const fs::path dir = tmp / "part.h5.parts";
+  ASSERT_TRUE(wait_for(dir / "checkpoint-000004.h5"));
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be killed";
+  ASSERT_TRUE(fs::exists(dir / "checkpoint-000003.h5"));  // the generation before is kept
+  fs::resize_file(dir / "segment-000004.h5", fs::file_size(dir / "segment-000004.h5") / 2);
+  const auto r = gd::test::run(run_cmd("run -q --resume " + part.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("sim: warning: " + (dir / "segment-000004.h5").string()), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("re-simulated from step"), std::string::npos) << r.err;
+  expect_same_snapshots(full, part);
+}
+
+// A run that fails after its first checkpoint keeps the checkpoints (it can be resumed once the
+// cause is fixed) and says so; nothing that could be resumed is deleted.
+TEST(SimCli, AFailedRunKeepsItsCheckpointsAndResumes) {
+  TempDir tmp;
+  write_scenario(tmp / "s.toml");
+  const fs::path full = tmp / "full.h5", part = tmp / "part.h5";
+  const std::string s = (tmp / "s.toml").string() + " --set run.duration=0.05";
+  ASSERT_EQ(gd::test::run(run_cmd("run " + s + " -q -o " + full.string())).exit_code, 0);
+  const pid_t pid = spawn({sim_tool(), "run", (tmp / "s.toml").string(), "--set",
+                           "run.duration=0.05", "-q", "-o", part.string()},
+                          tmp / "log");
+  ASSERT_GT(pid, 0);
+  ASSERT_TRUE(wait_for(tmp / "part.h5.parts" / "checkpoint-000001.h5"));
+  // A folder where the run file should go: the assembly at the end cannot write it.
+  fs::create_directory(part);
+  std::ofstream(part / "keep.txt") << "mine";
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  const std::string log = read_text(tmp / "log");
+  EXPECT_NE(log.find("the checkpoints are kept"), std::string::npos) << log;
+  EXPECT_NE(log.find("sim run --resume " + part.string()), std::string::npos) << log;
+  EXPECT_EQ(read_text(part / "keep.txt"), "mine");
+  ASSERT_TRUE(fs::is_directory(tmp / "part.h5.parts"));
+  fs::remove_all(part);
+  const auto r = gd::test::run(run_cmd("run -q --resume " + part.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expect_same_snapshots(full, part);
+}
+
+// Issue 9, weak messages: unusable outputs and resumptions are named before the first step.
+TEST(SimCli, UnusableOutputsAndResumptionsAreNamedUpFront) {
+  TempDir tmp;
+  write_scenario(tmp / "s.toml");
+  fs::create_directory(tmp / "d.h5");
+  const auto d = gd::test::run(
+      run_cmd("run " + (tmp / "s.toml").string() + " -q -o " + (tmp / "d.h5").string()));
+  EXPECT_EQ(d.exit_code, 1);
+  EXPECT_NE(d.err.find((tmp / "d.h5").string() + ": is a folder"), std::string::npos) << d.err;
+  EXPECT_FALSE(fs::exists(tmp / "d.h5.parts"));
+  std::ofstream(tmp / "text.h5") << "not hdf5\n";
+  const auto t = gd::test::run(run_cmd("run -q --resume " + (tmp / "text.h5").string()));
+  EXPECT_EQ(t.exit_code, 1);
+  EXPECT_NE(t.err.find("not a run file"), std::string::npos) << t.err;
+  EXPECT_EQ(t.err.find("complete"), std::string::npos) << t.err;
+  EXPECT_EQ(read_text(tmp / "text.h5"), "not hdf5\n");
+  const auto n = gd::test::run(run_cmd("run -q --resume " + (tmp / "none.h5").string()));
+  EXPECT_EQ(n.exit_code, 1);
+  EXPECT_NE(n.err.find("no interrupted run"), std::string::npos) << n.err;
 }
 
 }  // namespace
