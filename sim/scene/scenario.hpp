@@ -76,7 +76,8 @@ struct Scenario {
   double duration = 15.0;  // [s]
   long steps = 0;          // duration / dt
   double skin = 0;         // [m]
-  HistoryReset history_reset = HistoryReset::Separation;  // contact.history_reset
+  // contact.history_reset (docs/contact-history.md)
+  HistoryReset history_reset = HistoryReset::Separation;
   std::uint64_t seed = 1;
   std::string gas_model = "none";
   PackingSpec packing;
