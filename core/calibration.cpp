@@ -85,9 +85,12 @@ Calibration Calibration::from_toml(const std::string& path) {
   Calibration c;
   for (const auto& [key, node] : *t) {
     const std::string k(key.str());
+    const toml::node& value = node;  // clang 14 cannot capture a structured binding
     auto number = [&]() {
-      if (auto v = node.value<double>()) return *v;
-      throw Error::at_key(path, k, "must be a number");
+      const auto v = value.value<double>();
+      if (!v) throw Error::at_key(path, k, "must be a number");
+      if (!std::isfinite(*v)) throw Error::at_key(path, k, "must be a finite number");
+      return *v;
     };
     if (k == "mm_per_px" || k == "scale") {
       c.mm_per_px = number();
@@ -101,6 +104,8 @@ Calibration Calibration::from_toml(const std::string& path) {
           !arr->get(1)->value<double>())
         throw Error::at_key(path, k, "must be [x, y]");
       c.origin_px = {*arr->get(0)->value<double>(), *arr->get(1)->value<double>()};
+      if (!std::isfinite(c.origin_px.x) || !std::isfinite(c.origin_px.y))
+        throw Error::at_key(path, k, "must be [x, y] with finite numbers");
     } else if (k == "y_direction") {
       auto v = node.value<std::string>();
       if (!v || (*v != "up" && *v != "down"))

@@ -89,7 +89,8 @@ std::vector<std::string> expand_glob(const std::string& pattern) {
 // printf patterns (frame_%05d.png): every file in the pattern's folder whose name matches,
 // with the digits read as the frame number, in numeric order — whatever the first number is
 // (camera sequences often start at a large index). %d takes any number of digits, %0Nd exactly N.
-std::vector<std::string> expand_printf(const std::string& pattern) {
+// `numbers` gets each file's number less the first's: its frame index, gaps included.
+std::vector<std::string> expand_printf(const std::string& pattern, std::vector<long>& numbers) {
   const fs::path pat(pattern);
   const std::string name = pat.filename().string();
   const auto pct = name.find('%');
@@ -121,7 +122,15 @@ std::vector<std::string> expand_printf(const std::string& pattern) {
   if (found.empty()) throw Error(pattern, "empty sequence: no file matches the pattern");
   std::sort(found.begin(), found.end());
   std::vector<std::string> files;
-  for (auto& f : found) files.push_back(std::move(f.second));
+  numbers.clear();
+  for (std::size_t i = 0; i < found.size(); ++i) {
+    // img01 and img001 under %d: one frame number, two files.
+    if (i > 0 && found[i].first == found[i - 1].first)
+      throw Error(pattern, "two files have frame number " + std::to_string(found[i].first) + ": " +
+                               found[i - 1].second + " and " + found[i].second);
+    numbers.push_back(static_cast<long>(found[i].first - found.front().first));
+    files.push_back(std::move(found[i].second));
+  }
   return files;
 }
 
@@ -131,8 +140,11 @@ std::unique_ptr<FrameSource> open_frames(const std::string& spec, const FrameSou
   if (spec.empty()) throw Error("input", "empty input name");
   std::error_code ec;
   if (fs::is_directory(spec, ec)) return open_image_list(list_directory(spec), spec, opt);
-  if (spec.find('%') != std::string::npos && !fs::exists(spec))
-    return open_image_list(expand_printf(spec), spec, opt);
+  if (spec.find('%') != std::string::npos && !fs::exists(spec)) {
+    std::vector<long> numbers;
+    std::vector<std::string> files = expand_printf(spec, numbers);
+    return open_image_list(std::move(files), spec, opt, std::move(numbers));
+  }
   if (spec.find_first_of("*?[") != std::string::npos && !fs::exists(spec))
     return open_image_list(expand_glob(spec), spec, opt);
   if (!fs::exists(spec, ec)) throw Error(spec, "no such file or folder");

@@ -52,9 +52,14 @@ std::unique_ptr<FrameSource> open_frames(const std::string& spec, const FrameSou
 std::unique_ptr<FrameSource> open_frames(const std::vector<std::string>& specs,
                                          const FrameSourceOptions& = {});
 
-// Sources, for code that knows what it holds.
+// Sources, for code that knows what it holds. `numbers` (one per file, increasing) are the
+// frames' indices when the names number them (a printf pattern: the number in the name less
+// the first one), so a missing file leaves a gap in index and time instead of giving every
+// later frame the time of the one before it; empty: the files' positions. at() still takes
+// the position in the list.
 std::unique_ptr<FrameSource> open_image_list(std::vector<std::string> files, std::string name,
-                                             const FrameSourceOptions& = {});
+                                             const FrameSourceOptions& = {},
+                                             std::vector<long> numbers = {});
 std::unique_ptr<FrameSource> open_tiff_stack(const std::string& file,
                                              const FrameSourceOptions& = {});
 std::unique_ptr<FrameSource> open_video(const std::string& file, const FrameSourceOptions& = {});

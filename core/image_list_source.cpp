@@ -10,9 +10,14 @@ namespace {
 
 class ImageListSource final : public FrameSource {
  public:
-  ImageListSource(std::vector<std::string> files, std::string name, const FrameSourceOptions& opt)
-      : FrameSource(std::move(name), opt.fps), files_(std::move(files)) {
+  ImageListSource(std::vector<std::string> files, std::string name, const FrameSourceOptions& opt,
+                  std::vector<long> numbers)
+      : FrameSource(std::move(name), opt.fps),
+        files_(std::move(files)),
+        numbers_(std::move(numbers)) {
     if (files_.empty()) throw Error(name_, "empty sequence");
+    if (!numbers_.empty() && numbers_.size() != files_.size())
+      throw Error(name_, "internal: one frame number per file is needed");
     first_ = load(0);  // fixes the sequence's size and depth, fails early on a bad first file
   }
 
@@ -42,12 +47,14 @@ class ImageListSource final : public FrameSource {
     try {
       m = cv::imread(file, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
     } catch (const cv::Exception& e) {
-      throw Error::at_frame(file, i, "cannot decode: " + e.msg);
+      throw Error::at_frame(file, numbers_.empty() ? i : numbers_[static_cast<std::size_t>(i)],
+                            "cannot decode: " + e.msg);
     }
-    return make_frame(m, i, file);
+    return make_frame(m, numbers_.empty() ? i : numbers_[static_cast<std::size_t>(i)], file);
   }
 
   std::vector<std::string> files_;
+  std::vector<long> numbers_;
   std::optional<Frame> first_;
   long next_ = 0;
 };
@@ -55,8 +62,10 @@ class ImageListSource final : public FrameSource {
 }  // namespace
 
 std::unique_ptr<FrameSource> open_image_list(std::vector<std::string> files, std::string name,
-                                             const FrameSourceOptions& opt) {
-  return std::make_unique<ImageListSource>(std::move(files), std::move(name), opt);
+                                             const FrameSourceOptions& opt,
+                                             std::vector<long> numbers) {
+  return std::make_unique<ImageListSource>(std::move(files), std::move(name), opt,
+                                           std::move(numbers));
 }
 
 }  // namespace gd

@@ -1,5 +1,8 @@
 // `synthclip`: synthetic particle footage with a known displacement field, and its ground
 // truth on a grid, so PIV can be scored without any download.
+#include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -17,9 +20,50 @@ cv::Point2d parse_pair(const std::string& s, const char* key) {
   std::istringstream in(s);
   double a = 0, b = 0;
   char c = 0;
-  if (!(in >> a >> c >> b) || c != ',')
+  if (!(in >> a >> c >> b) || c != ',' || !(in >> std::ws).eof())
     throw gd::Error::at_key("", key, "expected 'a,b', got '" + s + "'");
+  if (!std::isfinite(a) || !std::isfinite(b))
+    throw gd::Error::at_key("", key, "expected two finite numbers, got '" + s + "'");
   return {a, b};
+}
+
+std::string readable(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+void check_range(const char* key, double v, double lo, double hi, bool lo_open, const char* unit) {
+  if (std::isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi) return;
+  throw gd::Error::at_key("", key,
+                          std::string("must be in ") + (lo_open ? "(" : "[") + readable(lo) + ", " +
+                              readable(hi) + "] " + unit + " (got " + readable(v) + ")");
+}
+
+// The frame size, checked before anything is rendered: a frame too large for memory would
+// otherwise be found out minutes and gigabytes later.
+cv::Size checked_size(const std::string& text, double ppp, int margin_px) {
+  const cv::Point2d wh = parse_pair(text, "--size");
+  constexpr double kMaxSide = 16384;  // beyond what the video writers and viewers take
+  if (!(wh.x >= 16 && wh.y >= 16 && wh.x <= kMaxSide && wh.y <= kMaxSide) ||
+      wh.x != std::floor(wh.x) || wh.y != std::floor(wh.y))
+    throw gd::Error::at_key("", "--size",
+                            "width and height must be whole numbers in [16, " + readable(kMaxSide) +
+                                "] px (got " + text + ")");
+  // Per pixel: the float64 accumulator and its noise (8 + 8 bytes), the frame (up to 2) and
+  // the encoder's copy (up to 2); per particle about 40 bytes.
+  const double px = wh.x * wh.y;
+  const double particles = ppp * (wh.x + 2 * margin_px) * (wh.y + 2 * margin_px);
+  const double bytes = 20 * px + 40 * particles;
+  const double ram =
+      static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+  if (ram > 0 && bytes > 0.5 * ram)
+    throw gd::Error::at_key("", "--size",
+                            text + " px needs about " + readable(bytes / 1e9) +
+                                " GB of memory per frame, more than half of this machine's " +
+                                readable(ram / 1e9) + " GB");
+  return {static_cast<int>(wh.x), static_cast<int>(wh.y)};
 }
 // The droplet clip and its truth: the leading edges and α(y_h) the tracker should find.
 void write_droplet_clip(const std::string& mode, gd::samples::DropletClipParams dp,
@@ -28,8 +72,10 @@ void write_droplet_clip(const std::string& mode, gd::samples::DropletClipParams 
                         bool quiet) {
   using Mode = gd::samples::DropletClipParams::Mode;
   dp.mode = mode == "straight" ? Mode::Straight : Mode::Split;
-  const cv::Point2d wh = parse_pair(size, "--size");
-  dp.size = cv::Size(static_cast<int>(wh.x), static_cast<int>(wh.y));
+  check_range("--mm-per-px", dp.mm_per_px, 0, 100, true, "mm/px");
+  check_range("--alpha-asym", dp.alpha_asym_deg, 0, 90, true, "deg");
+  check_range("--k2", dp.k2_per_mm, 0, 100, false, "1/mm");
+  dp.size = checked_size(size, 0, 0);
   dp.origin_px = {dp.size.width / 2.0, dp.size.height * 0.26};
   dp.frames = frames;
   dp.fps = fps;
@@ -113,6 +159,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
 
   return gd::run_cli("synthclip", app, argc, argv, [&] {
+    check_range("--fps", fps, 0, 1e6, true, "frames/s");
     gd::Provenance prov = gd::Provenance::for_tool("synthclip", argc, argv);
     prov.calibration.fps = fps;
     if (!droplet.empty()) {
@@ -120,10 +167,20 @@ int main(int argc, char** argv) {
       return;
     }
     field.shift = parse_pair(shift, "--shift");
-    const cv::Point2d wh = parse_pair(size, "--size");
-    p.size = cv::Size(static_cast<int>(wh.x), static_cast<int>(wh.y));
-    if (p.size.width < 16 || p.size.height < 16)
-      throw gd::Error::at_key("", "--size", "at least 16x16");
+    check_range("--ppp", p.density_ppp, 0, 1, true, "particles per pixel");
+    check_range("--diameter", p.diameter_px, 0, 64, true, "px");
+    check_range("--noise", p.noise_sigma, 0, 1e4, false, "counts");
+    check_range("--shear", field.shear, -100, 100, false, "1/frame");
+    check_range("--circulation", field.circulation, -1e9, 1e9, false, "px^2/frame");
+    check_range("--core", field.core_px, 0, 1e6, true, "px");
+    check_range("--omega", field.omega, -10, 10, false, "rad/frame");
+    p.size = checked_size(size, p.density_ppp, p.margin_px);
+    // A grid of 0 (or less) never advances: the truth table would grow without end.
+    if (grid < 1 || grid > std::max(p.size.width, p.size.height))
+      throw gd::Error::at_key("", "--grid",
+                              "must be a whole number of px in [1, " +
+                                  std::to_string(std::max(p.size.width, p.size.height)) +
+                                  "] (got " + std::to_string(grid) + ")");
     p.depth = bits == 16 ? CV_16U : CV_8U;
     const auto f = gd::samples::make_field(field, p.size);
 

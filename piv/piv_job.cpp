@@ -125,11 +125,15 @@ PivJobSummary run_piv_job(const PivJob& job, Provenance prov) {
     f.calibration = cal;
     f.frame_a = pair->a.index;
     f.frame_b = pair->b.index;
-    f.frame_separation = sep;
-    if (sep != 1.0)
+    // The frames' own indices, not the selection's nominal gap: a sequence with a missing
+    // file (img00001, img00003) pairs frames two apart (issue 9, defect 9).
+    const double pair_sep =
+        pair->b.index > pair->a.index ? static_cast<double>(pair->b.index - pair->a.index) : sep;
+    f.frame_separation = pair_sep;
+    if (pair_sep != 1.0)
       for (std::size_t k = 0; k < f.size(); ++k) {
-        f.u[k] /= sep;
-        f.v[k] /= sep;
+        f.u[k] /= pair_sep;
+        f.v[k] /= pair_sep;
       }
     if (block.empty()) block_frame = pair->a.image;
     block.push_back(std::move(f));

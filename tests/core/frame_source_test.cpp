@@ -75,6 +75,31 @@ TEST(FrameSource, PrintfPatternAndGlobSelectTheSameSequence) {
   expect_identical(*b, frames);
 }
 
+// Issue 9, defect 9: a printf pattern's numbers are the frames' indices, so a missing file
+// leaves a gap in index and time; a sequence starting at 1000 still starts at index 0.
+TEST(FrameSource, PrintfPatternNumbersAreTheIndicesGapsIncluded) {
+  TempDir tmp;
+  const auto frames = clip(CV_8U, 3, {32, 24});
+  std::filesystem::create_directory(tmp / "gap");
+  const long numbers[] = {1000, 1001, 1003};
+  for (std::size_t k = 0; k < 3; ++k)
+    cv::imwrite((tmp / "gap" / ("img" + std::to_string(numbers[k]) + ".png")).string(), frames[k]);
+  for (const double fps : {0.0, 50.0}) {
+    auto src = gd::open_frames((tmp / "gap/img%d.png").string(), {fps});
+    std::vector<long> idx;
+    std::vector<double> t;
+    while (auto f = src->next()) idx.push_back(f->index), t.push_back(f->time_s);
+    EXPECT_EQ(idx, (std::vector<long>{0, 1, 3}));
+    if (fps > 0) EXPECT_EQ(t, (std::vector<double>{0.0, 1 / 50.0, 3 / 50.0}));
+    EXPECT_EQ(src->at(2).index, 3);  // at() takes the position in the list
+  }
+  // A folder or a glob has no numbering to go by: positions, as before.
+  auto folder = gd::open_frames((tmp / "gap").string());
+  folder->next();
+  folder->next();
+  EXPECT_EQ(folder->next()->index, 2);
+}
+
 TEST(FrameSource, NaturalSortOrdersNumbersByValue) {
   TempDir tmp;
   const auto frames = clip(CV_8U, 12);

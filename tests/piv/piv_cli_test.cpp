@@ -110,6 +110,38 @@ TEST(PivCli, VideoWithStrideGapAndAverage) {
   EXPECT_NEAR(median(mm), 37.5, 0.5);
 }
 
+// Issue 9, defect 9: a printf sequence with a missing file (frame 2 of 0..4) pairs frames 1
+// and 3; their displacement is two frames' worth, so the speed must not double there.
+TEST(PivCli, GappedSequenceReportsTheTrueSpeed) {
+  TempDir d;
+  const auto made =
+      run(gd::test::tool("synthclip").string() +
+          " --field uniform --shift 2,1 --size 256,192 --frames 5 -q -o " + q(d / "seq") + "/");
+  ASSERT_EQ(made.exit_code, 0) << made.err;
+  ASSERT_TRUE(std::filesystem::remove(d / "seq" / "frame_00002.png"));
+  const auto r = run(piv() + " " + q(d / "seq" / "frame_%05d.png") +
+                     " --scale 0.5 --fps 50 -q -o " + q(d / "out.h5"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  H5Reader h5(d / "out.h5");
+  EXPECT_EQ(h5.read<long>("frame_a"), (std::vector<long>{0, 1, 3}));
+  EXPECT_EQ(h5.read<long>("frame_b"), (std::vector<long>{1, 3, 4}));
+  const auto t = h5.read<double>("t");
+  ASSERT_EQ(t.size(), 3u);
+  EXPECT_DOUBLE_EQ(t[1], 2.0 / 50);  // midway between frames 1 and 3
+  const auto u = h5.read<double>("u"), v = h5.read<double>("v"), umm = h5.read<double>("u_mm_s");
+  const auto flag = h5.read<int>("flag");
+  const std::size_t per = u.size() / 3;
+  for (std::size_t field = 0; field < 3; ++field) {
+    std::vector<double> uu, vv, mm;
+    for (std::size_t k = field * per; k < (field + 1) * per; ++k)
+      if (flag[k] == 0) uu.push_back(u[k]), vv.push_back(v[k]), mm.push_back(umm[k]);
+    ASSERT_FALSE(uu.empty());
+    EXPECT_NEAR(median(uu), 2.0, 0.03) << "field " << field;
+    EXPECT_NEAR(median(vv), 1.0, 0.03) << "field " << field;
+    EXPECT_NEAR(median(mm), 50.0, 1.0) << "field " << field;  // 2 px/frame · 0.5 mm · 50 /s
+  }
+}
+
 TEST(PivCli, RoiPolygonMaskAndOverlayVideo) {
   TempDir d;
   write_pair(d, {1.0, 2.0});
