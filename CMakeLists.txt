@@ -13,6 +13,7 @@ option(GD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" 
 option(GD_NATIVE "Optimise for the build machine (-march=native)" ON)
 option(GD_BUILD_TESTS "Build the test suite" ON)
 option(GD_BUILD_BENCH "Build benchmark programs under bench/" ON)
+option(GD_FUZZ "Build the libFuzzer targets under fuzz/ (clang; `make fuzz`)" OFF)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
@@ -64,4 +65,7 @@ endif()
 if(GD_BUILD_BENCH AND NOT GD_SANITIZE)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+if(GD_FUZZ)
+  add_subdirectory(fuzz)
 endif()

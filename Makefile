@@ -4,7 +4,7 @@ BUILD ?= build
 SAN_BUILD ?= build-sanitize
 JOBS ?= $(shell nproc)
 
-.PHONY: all deps build test test-sanitize ci demo bench format clean
+.PHONY: all deps build test test-sanitize ci demo bench format clean fuzz
 
 all: build
 
@@ -30,6 +30,20 @@ test-sanitize: deps
 
 ci: test test-sanitize
 
+# libFuzzer targets (fuzz/) built with clang and AddressSanitizer, each run FUZZ_SECONDS on its
+# seed corpus; not part of `make test`. FUZZ_TARGETS picks some (default: all).
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS ?=
+fuzz:
+	./scripts/install-deps --fuzz
+	cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
+	  -DCMAKE_CXX_COMPILER=clang++ -DGD_FUZZ=ON -DGD_BUILD_TESTS=OFF -DGD_BUILD_BENCH=OFF \
+	  -DGD_NATIVE=OFF -DCMAKE_CXX_FLAGS="-fsanitize=address,fuzzer-no-link -fno-omit-frame-pointer" \
+	  -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address -DCMAKE_MODULE_LINKER_FLAGS=-fsanitize=address
+	cmake --build $(FUZZ_BUILD) -j$(JOBS) --target gd_fuzz gd_video
+	./fuzz/run-all $(FUZZ_BUILD)/bin $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+
 demo: build
 	./scripts/demo
 
@@ -40,4 +54,4 @@ format:
 	find core sim piv tracking validate tests bench data_samples -name '*.[ch]pp' | xargs clang-format -i
 
 clean:
-	rm -rf $(BUILD) $(SAN_BUILD)
+	rm -rf $(BUILD) $(SAN_BUILD) $(FUZZ_BUILD)
