@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <optional>
 
 #include <nlohmann/json.hpp>
@@ -42,6 +43,8 @@ void check_job(const PivJob& job) {
     throw Error(job.plot, "the plot is written as PNG: name it .png");
   if (job.average < 1) throw Error("--average", "must be >= 1");
   if (job.plot_field < 0) throw Error("--plot-field", "must be >= 0");
+  if (!(job.speed_max >= 0 && std::isfinite(job.speed_max)))
+    throw Error("--speed-max", "must be a finite number >= 0 (0: automatic)");
   validate(job.settings);
   job.calibration.validate("calibration");
 }

@@ -90,7 +90,9 @@ TEST(FrameSource, PrintfPatternNumbersAreTheIndicesGapsIncluded) {
     std::vector<double> t;
     while (auto f = src->next()) idx.push_back(f->index), t.push_back(f->time_s);
     EXPECT_EQ(idx, (std::vector<long>{0, 1, 3}));
-    if (fps > 0) EXPECT_EQ(t, (std::vector<double>{0.0, 1 / 50.0, 3 / 50.0}));
+    if (fps > 0) {
+      EXPECT_EQ(t, (std::vector<double>{0.0, 1 / 50.0, 3 / 50.0}));
+    }
     EXPECT_EQ(src->at(2).index, 3);  // at() takes the position in the list
   }
   // A folder or a glob has no numbering to go by: positions, as before.

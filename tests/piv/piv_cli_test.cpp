@@ -271,6 +271,7 @@ TEST(PivCli, BadInputFailsClearlyAndWritesNothing) {
       {ab + " --gap 0" + out, 2, "--gap"},
       {ab + " --threads 0" + out, 2, "--threads"},
       {ab + " --average 3" + out, 1, "fewer than --average"},
+      {ab + " --plot " + q(d / "p.png") + " --speed-max -1", 1, "--speed-max: must be"},
   };
   const auto before = list_files(d.path());
   for (const auto& c : cases) {

@@ -293,8 +293,8 @@ TEST(SimCli, ASecondProcessOnALiveRunFailsAtOnceAndTouchesNothing) {
   ASSERT_GT(pid, 0);
   ASSERT_TRUE(wait_for(tmp / "part.h5.parts" / "checkpoint-000001.h5"));
   const std::string dir = (tmp / "part.h5.parts").string();
-  for (const std::string args : {"run " + (tmp / "s.toml").string() + " -q -o " + part.string(),
-                                 "run -q --resume " + part.string()}) {
+  for (const std::string& args : {"run " + (tmp / "s.toml").string() + " -q -o " + part.string(),
+                                  "run -q --resume " + part.string()}) {
     const auto t0 = std::chrono::steady_clock::now();
     const auto r = gd::test::run(run_cmd(args));
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
