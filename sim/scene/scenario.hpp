@@ -77,6 +77,8 @@ struct Scenario {
   double duration = 15.0;  // [s]
   long steps = 0;          // duration / dt
   double skin = 0;         // [m]
+  // contact.history_reset (docs/contact-history.md)
+  HistoryReset history_reset = HistoryReset::Separation;
   std::uint64_t seed = 1;
   std::string gas_model = "none";  // = gas.model
   GasSettings gas;
