@@ -1,6 +1,6 @@
 #pragma once
 // The project's one exception type: every failure says what went wrong and where (file, frame,
-// key), so each CLI can print `tool: error: <where>: <reason>` (DESIGN.md, Conventions).
+// key), so each CLI can print `tool: error: <where>: <reason>` (docs/architecture.md, Conventions).
 #include <stdexcept>
 #include <string>
 

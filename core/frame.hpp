@@ -1,5 +1,5 @@
 #pragma once
-// The image-analysis data currency (DESIGN.md): one grey frame, its index and time.
+// The image-analysis data currency (docs/architecture.md): one grey frame, its index and time.
 #include <limits>
 
 #include <opencv2/core/mat.hpp>

@@ -1,5 +1,5 @@
 #pragma once
-// Plots through gnuplot (DESIGN.md names it): a script with inline data blocks, rendered to
+// Plots through gnuplot (docs/architecture.md names it): a script with inline data blocks, rendered to
 // PNG with the pngcairo terminal, atomically.
 #include <filesystem>
 #include <span>

@@ -1,5 +1,5 @@
 #pragma once
-// What every output records about how it was made (DESIGN.md, Conventions: Provenance).
+// What every output records about how it was made (docs/architecture.md, Conventions: Provenance).
 #include <map>
 #include <memory>
 #include <string>

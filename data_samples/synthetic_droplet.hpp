@@ -1,7 +1,7 @@
 #pragma once
 // Synthetic footage of a granular droplet with known leading edges (tracker tests, demo): white
 // droplet particles packed inside a known shape, a black bulk with small specular highlights and 10
-// % white tracers (Metzger et al., II.A; DESIGN.md, Renderer), sensor noise.
+// % white tracers (Metzger et al., II.A; docs/architecture.md, Renderer), sensor noise.
 //
 // Split mode: two daughter discs whose S1 leading-edge points E_L, E_R follow the splitting
 // angle law exactly, α(y_h) = k1·e^(−k2·y_h) + α_asym with α(0) = 180°: with the origin O
@@ -16,6 +16,7 @@
 
 #include <opencv2/core/mat.hpp>
 
+#include "core/table_one.hpp"
 #include "core/bead_drawing.hpp"
 #include "core/frame_source.hpp"
 
@@ -30,7 +31,8 @@ struct DropletClipParams {
   int frames = 160;
   // Particles (TABLE I sizes); their look and the sensor are core's (core/bead_drawing.hpp),
   // shared with the simulator's camera.
-  double bulk_mm = 1.7, droplet_mm = 1.1;
+  double bulk_mm = 1e3 * table_one::kExperimentBulk.diameter_m;
+  double droplet_mm = 1e3 * table_one::kExperimentDroplet.diameter_m;
   double tracer_fraction = 0.1;
   double bulk_area_fraction = 0.5;  // of the visible layer (hard spheres)
   gd::Appearance look = gd::Appearance::flat_discs();

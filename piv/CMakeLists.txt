@@ -1,5 +1,5 @@
 # Particle image velocimetry: MATPIV 1.6.1 'multin' multipass on FFTW3, with window
-# deformation, filters, masks, sequences and their outputs (DESIGN.md, PIV).
+# deformation, filters, masks, sequences and their outputs (docs/architecture.md, PIV).
 pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
 
 add_library(gd_piv

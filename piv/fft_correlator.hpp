@@ -1,5 +1,5 @@
 #pragma once
-// Normalised cross-correlation of two interrogation windows through FFTW3 (DESIGN.md, PIV:
+// Normalised cross-correlation of two interrogation windows through FFTW3 (docs/architecture.md, PIV:
 // "correlation of mean-subtracted windows via zero-padded FFT (linear, not circular),
 // normalised" as MATPIV's xcorrf2 divided by N·M·σ_A·σ_B).
 //

@@ -1,6 +1,6 @@
 #pragma once
 // Frame pairs from footage, streamed: only the frames the current pair needs are held, so
-// memory stays flat however long the video is. Selection (DESIGN.md, PIV: phase-locked
+// memory stays flat however long the video is. Selection (docs/architecture.md, PIV: phase-locked
 // sequences): take every `stride`-th frame from `first` on; pair each taken frame with the one
 // `gap` taken frames later. The paper's 50 Hz footage shaken at 10 Hz: --stride 5 pairs frames
 // 0–5, 5–10, ... (A and B at the same vibration phase, 0.1 s apart).

@@ -1,4 +1,4 @@
-# Leading-edge tracker and splitting-angle fit (DESIGN.md, Tracker).
+# Leading-edge tracker and splitting-angle fit (docs/architecture.md, Tracker).
 add_library(gd_tracking
   components.cpp edge_velocity.cpp exp_fit.cpp fragment_tracker.cpp leading_edges.cpp
   light_particles.cpp overlay.cpp repetition_average.cpp segmentation.cpp settings.cpp

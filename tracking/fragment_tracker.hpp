@@ -1,6 +1,6 @@
 #pragma once
 // Follows the droplet and its fragments from frame to frame by the overlap of their
-// components, and records split events as a tree of generations (DESIGN.md, Tracker:
+// components, and records split events as a tree of generations (docs/architecture.md, Tracker:
 // "first split, second split, ..."). Only components that descend from the initial droplet
 // belong to it, so a tracer cluster or a foreign blob elsewhere never becomes an edge.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// Droplet segmentation (DESIGN.md, Tracker; Metzger et al. SM S1): the white droplet particles
+// Droplet segmentation (docs/architecture.md, Tracker; Metzger et al. SM S1): the white droplet particles
 // form a dense white region, the 10 % white tracers in the black bulk are sparse. Pixels above
 // a white threshold are counted over a box a few bulk-particle diameters wide; where the local
 // white fraction is high the pixel belongs to the droplet. Isolated tracers found by the

@@ -7,6 +7,7 @@
 #include <string>
 
 #include <nlohmann/json_fwd.hpp>
+#include "core/table_one.hpp"
 
 namespace gd::tracking {
 
@@ -28,8 +29,8 @@ struct Threshold {
 };
 
 struct SegmentationSettings {
-  double droplet_particle_mm = 1.1;
-  double bulk_particle_mm = 1.7;  // the tracers are white bulk particles: this is their size
+  double droplet_particle_mm = 1e3 * table_one::kExperimentDroplet.diameter_m;
+  double bulk_particle_mm = 1e3 * table_one::kExperimentBulk.diameter_m;  // the tracers are white bulk particles: this is their size
   // Side of the box filter that turns white pixels into a local white fraction, in bulk
   // particle diameters: large enough that a few tracers never fill it, small enough to keep
   // the droplet's outline.

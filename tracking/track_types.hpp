@@ -1,5 +1,5 @@
 #pragma once
-// The Track currency (DESIGN.md, Data currencies): per frame the leading edges (left, right) in
+// The Track currency (docs/architecture.md, Data currencies): per frame the leading edges (left, right) in
 // px, the fragments and α; per run the α(y_h) fit, the leading-edge velocities and the split
 // events. Everything here is small per frame, so a run over any length of video keeps only this.
 #include <limits>

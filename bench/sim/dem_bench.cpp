@@ -17,6 +17,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "core/table_one.hpp"
 #include "core/h5_file.hpp"
 #include "sim/dem/simulation.hpp"
 #include "sim/io/state_io.hpp"
@@ -29,7 +30,9 @@ namespace {
 using namespace gd::sim;
 
 ParticleType bulk() {
-  return {"bulk", 1.7e-3, 2500, 5e6, 0.2, 0.88, 0.47};
+  const auto& t = gd::table_one::kSimulationBulk;  // TABLE I
+  return {t.name,          t.diameter_m,  t.density_kg_m3, t.youngs_modulus_pa,
+          t.poisson_ratio, t.restitution, t.friction};
 }
 
 double median(std::vector<double> v) {

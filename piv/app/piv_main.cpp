@@ -1,5 +1,5 @@
 // `piv`: particle image velocimetry on an image pair or on footage — MATPIV 1.6.1 'multin'
-// multipass by default (DESIGN.md, PIV), window deformation on request.
+// multipass by default (docs/architecture.md, PIV), window deformation on request.
 #include <iostream>
 #include <sstream>
 

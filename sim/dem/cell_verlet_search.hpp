@@ -1,5 +1,5 @@
 #pragma once
-// Linked cells + Verlet list with a skin (DESIGN.md, Layout: dem/neighbor). On each build the
+// Linked cells + Verlet list with a skin (docs/architecture.md, Layout: dem/neighbor). On each build the
 // particles are binned into cells of edge ≥ 2 R_max + skin and re-sorted by cell (thin axis
 // fastest, vertical slowest), so that neighbors sit close in memory; pairs within
 // R_i + R_j + skin enter the half list. The build is deterministic: particles within a cell

@@ -1,7 +1,7 @@
 #pragma once
 // Walls: planes n·x = offset, acting on the side n points to. The container's faces are six of
 // them; the contact law treats a wall as a particle of the wall type with R* = R_i, m* = m_i
-// (DESIGN.md). The problem is solved in the container's frame, so walls never move: the
+// (docs/architecture.md). The problem is solved in the container's frame, so walls never move: the
 // vibration enters as the effective gravity of sim/dem/vibration.hpp instead.
 #include <string>
 #include <vector>

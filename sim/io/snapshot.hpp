@@ -1,5 +1,5 @@
 #pragma once
-// Snapshots in a run file (DESIGN.md, Data currencies: Snapshot). Per snapshot k:
+// Snapshots in a run file (docs/architecture.md, Data currencies: Snapshot). Per snapshot k:
 //   /snapshots/<k:06d>/x, v, omega      (N, 3) [m, m/s, rad/s], container frame
 //   /snapshots/<k:06d>/coordination     (N) int32   particle–particle contacts
 //   /snapshots/<k:06d>/fn               (N) [N]     Σ |F_n| over the particle's contacts

@@ -1,3 +1,4 @@
+#include "core/table_one.hpp"
 #include "sim/scene/scenario.hpp"
 
 #include <algorithm>
@@ -22,9 +23,14 @@ std::string fmt(double v) {
 }
 
 // TABLE I, simulation column: used when the scenario declares no types.
+ParticleType from_table(const gd::table_one::Particles& p) {
+  return {p.name,        p.diameter_m,  p.density_kg_m3, p.youngs_modulus_pa,
+          p.poisson_ratio, p.restitution, p.friction};
+}
+
 std::vector<ParticleType> table_one() {
-  return {{"bulk", 1.7e-3, 2500, 5e6, 0.2, 0.88, 0.47},
-          {"droplet", 1.1e-3, 6000, 5e6, 0.3, 0.7, 0.38}};
+  return {from_table(gd::table_one::kSimulationBulk),
+          from_table(gd::table_one::kSimulationDroplet)};
 }
 
 // `base` null: a new type, which must give every property (a missing one is named).

@@ -1,4 +1,4 @@
-// The Hertz–Mindlin law of DESIGN.md against theory: restitution, contact time, Coulomb.
+// The Hertz–Mindlin law of docs/architecture.md against theory: restitution, contact time, Coulomb.
 #include <cmath>
 
 #include <gtest/gtest.h>

@@ -2,18 +2,19 @@
 // Small DEM set-ups shared by the physics tests.
 #include <vector>
 
+#include "core/table_one.hpp"
 #include "sim/dem/materials.hpp"
 #include "sim/dem/simulation.hpp"
 
 namespace gd::sim::test {
 
-// TABLE I, simulation column.
-inline ParticleType bulk_type() {
-  return {"bulk", 1.7e-3, 2500, 5e6, 0.2, 0.88, 0.47};
+// TABLE I, simulation column (core/table_one.hpp).
+inline ParticleType type_from(const gd::table_one::Particles& p) {
+  return {p.name,          p.diameter_m,  p.density_kg_m3, p.youngs_modulus_pa,
+          p.poisson_ratio, p.restitution, p.friction};
 }
-inline ParticleType droplet_type() {
-  return {"droplet", 1.1e-3, 6000, 5e6, 0.3, 0.7, 0.38};
-}
+inline ParticleType bulk_type() { return type_from(gd::table_one::kSimulationBulk); }
+inline ParticleType droplet_type() { return type_from(gd::table_one::kSimulationDroplet); }
 
 inline Materials materials(std::vector<ParticleType> types, int wall_type = 0) {
   return Materials(std::move(types), wall_type, Mixing::Min, {});
