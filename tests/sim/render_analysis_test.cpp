@@ -1,6 +1,7 @@
 // The analysis tools on rendered clips: `piv` recovers a rigid translation of the packing,
 // `track` the ground-truth leading edges; the CLI end to end (a DEM run filmed while it runs and
 // afterwards, 16-bit footage through `frames`).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -196,6 +197,63 @@ TEST(RenderAnalysis, TrackRecoversTheTruthLeadingEdgesWithinOneSlice) {
                 compared);
     EXPECT_GE(compared, 20);
   }
+}
+
+// data_samples/sim_clip (a DEM run filmed while it ran, data_samples/sim_clip/regenerate.sh):
+// `track` finds its truth edges within one slice, `piv` its truth displacement.
+TEST(RenderAnalysis, DataSampleClipAgreesWithItsTruth) {
+  const fs::path dir = gd::test::source_dir() / "data_samples/sim_clip";
+  const TruthReader t(dir / "truth.h5");
+  Calibration cal;
+  cal.mm_per_px = 0.13;
+  cal.fps = 50;
+  const tracking::Tracker tracker(tracking::TrackerSettings{}, cal);
+  auto src = open_frames((dir / "clip.avi").string());
+  tracking::RunOptions ro;
+  ro.quiet = true;
+  const auto res = tracker.run(*src, {}, ro);
+  ASSERT_EQ(static_cast<long>(res.records.size()), t.frames());
+  double worst = 0, worst_left_y = 0;
+  int compared = 0;
+  for (const auto& rec : res.records) {
+    if (!rec.usable()) continue;
+    const auto e = t.edges(rec.frame);
+    worst = std::max({worst, std::abs(rec.left.px.x - e[0]), std::abs(rec.right.px.x - e[2]),
+                      std::abs(rec.right.px.y - e[3])});
+    // A white tracer touches this droplet's lower left edge: the tracker's region takes it in
+    // (its opening does not remove it at 0.13 mm/px), so its left edge lies one tracer lower
+    // than the droplet beads' (13 px = one 1.7 mm bead). The truth is the particles'.
+    worst_left_y = std::max(worst_left_y, std::abs(rec.left.px.y - e[1]));
+    ++compared;
+  }
+  std::printf(
+      "data sample: track against truth, worst %.2f px (left edge's y: %.2f px) over %d "
+      "frames\n",
+      worst, worst_left_y, compared);
+  EXPECT_GE(compared, t.frames() - 2);
+  EXPECT_LE(worst, 5.0);
+  EXPECT_LE(worst_left_y, 1.7 / 0.13 + 5.0);
+  // PIV of the first pair against the truth where a window sees mostly bulk beads.
+  auto frames = open_frames((dir / "clip.avi").string());
+  const auto a = frames->next(), b = frames->next();
+  ASSERT_TRUE(a && b);
+  const piv::PivEngine piv(a->image.size(), piv::PivSettings{});
+  const piv::VectorField f = piv.process(a->image, b->image);
+  const cv::Mat tu = t.bulk_u(0), tv = t.bulk_v(0), np = t.bulk_pixels(0);
+  std::vector<double> err;
+  for (int j = 0; j < f.ny(); ++j)
+    for (int i = 0; i < f.nx(); ++i) {
+      const std::size_t k = f.index(i, j);
+      if (f.flag[k] != piv::VectorFlag::Valid || np.at<std::int32_t>(j, i) < 0.8 * 32 * 32)
+        continue;
+      err.push_back(std::hypot(f.u[k] - tu.at<double>(j, i), f.v[k] - tv.at<double>(j, i)));
+    }
+  ASSERT_GT(err.size(), 20u);
+  std::sort(err.begin(), err.end());
+  const double med = err[err.size() / 2];
+  std::printf("data sample: piv against truth, median error %.3f px over %zu windows\n", med,
+              err.size());
+  EXPECT_LT(med, 0.3);
 }
 
 std::string sim_tool() {
