@@ -73,4 +73,24 @@ TEST(Calibration, BadFilesNameTheKey) {
   }
 }
 
+// Issue 9: non-finite values are errors naming the key (`fps = inf` used to pass `> 0`).
+TEST(Calibration, NonFiniteValuesAreRejected) {
+  TempDir tmp;
+  const char* cases[][2] = {{"fps = inf\n", "fps"},
+                            {"fps = nan\n", "fps"},
+                            {"mm_per_px = inf\n", "mm_per_px"},
+                            {"origin_px = [nan, 3]\n", "origin_px"},
+                            {"origin_px = [1, -inf]\n", "origin_px"}};
+  for (const auto& c : cases) {
+    std::ofstream(tmp / "n.toml") << c[0];
+    try {
+      gd::Calibration::from_toml((tmp / "n.toml").string());
+      ADD_FAILURE() << c[0] << " was accepted";
+    } catch (const gd::Error& e) {
+      EXPECT_NE(e.where().find(c[1]), std::string::npos) << e.what();
+      EXPECT_NE(e.reason().find("finite"), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
