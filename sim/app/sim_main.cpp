@@ -221,6 +221,9 @@ int main(int argc, char** argv) {
       if (output.empty()) throw gd::UsageError("run: give the output file with -o run.h5");
       check_h5_name(output);
       const auto sc = gd::sim::load_scenario(scenario_path, sets);
+      if (!common.quiet && sc.gas.model == "none" && sc.g > 0 && sc.vibration.gamma(sc.g) < 1)
+        std::cerr << "sim: warning: " << scenario_path << ": Γ = " << sc.vibration.gamma(sc.g)
+                  << " < 1 and no gas: the bed will barely move\n";
       opt.output = output;
       opt.cache_dir = cache_dir(sc, cli_cache, no_cache);
       rep = gd::sim::run_scenario(sc, opt);
