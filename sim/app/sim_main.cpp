@@ -298,7 +298,7 @@ int main(int argc, char** argv) {
       if (output.empty()) throw gd::UsageError("run: give the output file with -o run.h5");
       check_h5_name(output);
       const auto sc = gd::sim::load_scenario(scenario_path, sets);
-      warn_if_still(sc);
+      if (!common.quiet) warn_if_still(sc);
       opt.output = output;
       opt.cache_dir = cache_dir(sc, cli_cache, no_cache);
       std::unique_ptr<gd::sim::render::LiveRender> live;
