@@ -140,7 +140,7 @@ int main(int argc, char** argv) {
   app.add_option("--omega", field.omega, "rotation rate [rad/frame]")->capture_default_str();
   app.add_option("--size", size, "width,height [px]")->capture_default_str();
   app.add_option("--frames", frames, "number of frames")
-      ->check(CLI::PositiveNumber)
+      ->check(gd::positive_number())
       ->capture_default_str();
   app.add_option("--diameter", p.diameter_px, "particle image diameter [px]")
       ->capture_default_str();

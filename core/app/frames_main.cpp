@@ -78,9 +78,9 @@ int main(int argc, char** argv) {
   app.add_option("--convert", convert,
                  "write the frames to a video (.avi/.mkv/.mp4), .tif stack or PNG folder");
   app.add_option("--codec", codec, "video codec for --convert: ffv1 (lossless), mjpg, mp4v");
-  app.add_option("--first", first, "first frame index")->check(CLI::NonNegativeNumber);
-  app.add_option("--count", count, "number of frames (default: all)")->check(CLI::PositiveNumber);
-  app.add_option("--stride", stride, "take every n-th frame")->check(CLI::PositiveNumber);
+  app.add_option("--first", first, "first frame index")->check(gd::non_negative_number());
+  app.add_option("--count", count, "number of frames (default: all)")->check(gd::positive_number());
+  app.add_option("--stride", stride, "take every n-th frame")->check(gd::positive_number());
 
   return gd::run_cli("frames", app, argc, argv, [&] {
     gd::Provenance prov = gd::Provenance::for_tool("frames", argc, argv);

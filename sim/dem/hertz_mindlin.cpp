@@ -140,9 +140,9 @@ inline void wall_law(Batch& b, std::size_t count, const PairCoefficients* table,
 template <class Flush>
 class PairScanner {
  public:
-  PairScanner(const System& s, NeighborList& nl, int nt, Batch& b, Flush& flush,
+  PairScanner(const System& s, NeighborList& nl, int ntypes, Batch& b, Flush& flush,
               bool reset_on_separation)
-      : s_(s), nl_(nl), nt_(nt), b_(b), flush_(flush), reset_(reset_on_separation) {}
+      : s_(s), nl_(nl), ntypes_(ntypes), b_(b), flush_(flush), reset_(reset_on_separation) {}
 
   // `tag` is kept in the lane's `pre` (phase 1 stores its result index there).
   void add(std::size_t k, std::int32_t tag = -1) {
@@ -212,14 +212,14 @@ class PairScanner {
       b_.hz[l] = h.z;
       b_.mi[l] = contact_mass(i);
       b_.mj[l] = contact_mass(j);
-      b_.pair[l] = s_.type[i] * nt_ + s_.type[j];
+      b_.pair[l] = s_.type[i] * ntypes_ + s_.type[j];
     }
     flush_(b_, lane_);
     lane_ = 0;
   }
   const System& s_;
   NeighborList& nl_;
-  int nt_;
+  int ntypes_;
   Batch& b_;
   Flush& flush_;
   bool reset_;
@@ -324,7 +324,7 @@ void prepare_stats(ContactStats* stats, const System& s, const NeighborList& nl)
 // Phase 1 (several threads only): chunk th's pairs whose partner lies in a later chunk.
 void HertzMindlinHistory::cross_pairs(System& s, NeighborList& nl, const Materials& m, double dt,
                                       std::size_t th, std::size_t nth) {
-  const int nt = m.count();
+  const int ntypes = m.count();
   const PairCoefficients* table = m.table().data();
   const Chunk chunk(s.size(), nl, th, nth);
   const std::size_t e = chunk.e, k0 = chunk.k0, k1 = chunk.k1;
@@ -352,7 +352,7 @@ void HertzMindlinHistory::cross_pairs(System& s, NeighborList& nl, const Materia
         nl.history[k] = {bb.hx[l], bb.hy[l], bb.hz[l]};
       }
     };
-    PairScanner<decltype(keep)> scan(s, nl, nt, b, keep, reset_on_separation_);
+    PairScanner<decltype(keep)> scan(s, nl, ntypes, b, keep, reset_on_separation_);
     for (std::size_t c = 0; c < cross.size(); ++c)
       scan.add(static_cast<std::size_t>(cross[c]), static_cast<std::int32_t>(c));
     scan.finish();
@@ -364,7 +364,7 @@ template <bool kStats>
 void HertzMindlinHistory::chunk(System& s, NeighborList& nl, const WallSet& walls,
                                 const Materials& m, double dt, ContactStats* stats, std::size_t th,
                                 std::size_t nth) {
-  const int nt = m.count();
+  const int ntypes = m.count();
   const PairCoefficients* table = m.table().data();
   const Chunk chunk(s.size(), nl, th, nth);
   const std::size_t a = chunk.a, e = chunk.e, k0 = chunk.k0, k1 = chunk.k1;
@@ -440,7 +440,7 @@ void HertzMindlinHistory::chunk(System& s, NeighborList& nl, const WallSet& wall
         }
       }
     };
-    PairScanner<decltype(add)> scan(s, nl, nt, b, add, reset_on_separation_);
+    PairScanner<decltype(add)> scan(s, nl, ntypes, b, add, reset_on_separation_);
     std::size_t k = k0;
     for (std::size_t ci = 0; ci < cross.size(); ++ci) {
       const auto c = static_cast<std::size_t>(cross[ci]);
@@ -467,7 +467,7 @@ void HertzMindlinHistory::chunk(System& s, NeighborList& nl, const WallSet& wall
         }
       }
     };
-    WallScanner<decltype(add)> scan(s, nl, walls, m.wall_type() * nt, b, add);
+    WallScanner<decltype(add)> scan(s, nl, walls, m.wall_type() * ntypes, b, add);
     const auto w1 = static_cast<std::size_t>(nl.wall_offset[e]);
     for (auto k = static_cast<std::size_t>(nl.wall_offset[a]); k < w1; ++k) scan.add(k);
     scan.finish();

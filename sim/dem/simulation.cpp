@@ -80,11 +80,11 @@ void Simulation::rebuild() {
 
 // F_i = F_c,i + F_fp,i + m_i g_eff(t): the right-hand side of eq. (1).
 void Simulation::forces(double history_dt, ContactStats* stats) {
-  const int nt = threads();
+  const int nthreads = threads();
   timed(times_.contacts,
-        [&] { contacts_->compute(sys_, nl_, walls_, materials_, history_dt, stats, nt); });
-  timed(times_.gas, [&] { gas_->apply(sys_, nt); });
-  timed(times_.body, [&] { add_body_forces(sys_, effective_gravity(time()), nt); });
+        [&] { contacts_->compute(sys_, nl_, walls_, materials_, history_dt, stats, nthreads); });
+  timed(times_.gas, [&] { gas_->apply(sys_, nthreads); });
+  timed(times_.body, [&] { add_body_forces(sys_, effective_gravity(time()), nthreads); });
 }
 
 void Simulation::setup(ContactStats* stats) {
@@ -103,13 +103,13 @@ void Simulation::setup(ContactStats* stats) {
 void Simulation::step(ContactStats* stats) {
   if (!ready_) setup();
   const double dt = settings_.dt;
-  const int nt = threads();
+  const int nthreads = threads();
   // Half kick with F(t), drift to x(t + dt),
-  timed(times_.integrate, [&] { VelocityVerlet::initial(sys_, dt, nt); });
+  timed(times_.integrate, [&] { VelocityVerlet::initial(sys_, dt, nthreads); });
   ++step_;
   // the neighbours of the new positions,
   timed(times_.neighbors, [&] {
-    if (search_->needs_rebuild(sys_, nl_, nt)) rebuild();
+    if (search_->needs_rebuild(sys_, nl_, nthreads)) rebuild();
   });
   // the gas's F_fp every coupling interval,
   if (step_ % gas_->interval() == 0)
@@ -118,7 +118,7 @@ void Simulation::step(ContactStats* stats) {
   // F(t + dt),
   forces(dt, stats);
   // and the second half kick.
-  timed(times_.integrate, [&] { VelocityVerlet::final(sys_, dt, nt); });
+  timed(times_.integrate, [&] { VelocityVerlet::final(sys_, dt, nthreads); });
 }
 
 void Simulation::run(long steps) {
