@@ -7,6 +7,8 @@
 #include <map>
 #include <regex>
 
+#include <unistd.h>
+
 #include "core/error.hpp"
 #include "core/json_writer.hpp"
 #include "tests/support/test_support.hpp"
@@ -31,8 +33,26 @@ class ValidateCases : public ::testing::Test {
     p.frames = 130;
     p.second_split_start = 80;
     p.second_split_frame = 95;
-    make_case_ = tmp_->path() / "base";
-    gd::validate::test::make_case(make_case_, p);
+    // CTest runs every test in its own process: the case is made once per build of this
+    // binary (its modification time names the cache), atomically, and then only read.
+    const fs::path exe = fs::read_symlink("/proc/self/exe");
+    const auto stamp = fs::last_write_time(exe).time_since_epoch().count();
+    make_case_ = exe.parent_path() / "test_validate_cache" / ("base-" + std::to_string(stamp));
+    if (!fs::exists(make_case_ / "track" / "summary.json")) {
+      const fs::path work = tmp_->path() / "base";
+      gd::validate::test::make_case(work, p);
+      fs::create_directories(make_case_.parent_path());
+      const fs::path staged = make_case_.string() + ".tmp" + std::to_string(::getpid());
+      fs::copy(work, staged, fs::copy_options::recursive);
+      std::error_code ec;
+      fs::rename(staged, make_case_, ec);  // fails when another process got there first
+      if (ec) fs::remove_all(staged);
+      // Cases of earlier builds are stale.
+      for (const auto& e : fs::directory_iterator(make_case_.parent_path()))
+        if (e.path() != make_case_ &&
+            e.path().filename().string().find(".tmp") == std::string::npos)
+          fs::remove_all(e.path(), ec);
+    }
   }
   static void TearDownTestSuite() {
     delete tmp_;
