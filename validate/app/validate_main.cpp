@@ -75,7 +75,8 @@ int main(int argc, char** argv) {
   bool fail_on_disagree = false, no_piv = false;
   app.add_option("sides", positional,
                  "SIMULATION [EXPERIMENT]: one input of each side (as --simulation, --experiment)")
-      ->expected(0, 2);
+      ->expected(0, 2)
+      ->type_name("PATH");
   sim.add(app, "simulation");
   exp.add(app, "experiment");
   app.add_option("-o,--output", job.output, "report folder")->required();
