@@ -4,8 +4,8 @@ pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
 
 add_library(gd_piv
   correlation_peak.cpp fft_correlator.cpp field_average.cpp field_output.cpp field_render.cpp
-  field_resample.cpp image_deform.cpp multipass.cpp nan_fill.cpp pair_stream.cpp piv_job.cpp
-  piv_mask.cpp vector_field.cpp vector_filters.cpp window_grid.cpp)
+  correlation_uncertainty.cpp field_resample.cpp image_deform.cpp multipass.cpp nan_fill.cpp pair_stream.cpp piv_job.cpp
+  particle_image_stats.cpp piv_mask.cpp vector_field.cpp vector_filters.cpp window_grid.cpp)
 target_link_libraries(gd_piv PUBLIC gd_core PRIVATE PkgConfig::FFTW3F)
 
 add_executable(piv app/piv_main.cpp)

@@ -20,7 +20,7 @@ VectorField average_fields(std::span<const VectorField> fields) {
   for (const auto& f : fields) out.averaged += f.averaged;
   for (std::size_t k = 0; k < out.size(); ++k) {
     for (VectorFlag want : {VectorFlag::Valid, VectorFlag::Replaced}) {
-      double su = 0, sv = 0, ss = 0, sp = 0;
+      double su = 0, sv = 0, ss = 0, sp = 0, qu = 0, qv = 0;
       int n = 0, ns = 0, np = 0;
       for (const auto& f : fields) {
         if (f.flag[k] != want) continue;
@@ -28,6 +28,9 @@ VectorField average_fields(std::span<const VectorField> fields) {
         sv += f.v[k];
         if (std::isfinite(f.snr[k])) ss += f.snr[k], ++ns;
         if (std::isfinite(f.peak[k])) sp += f.peak[k], ++np;
+        // Independent pairs: the mean's σ is sqrt(Σσ²)/n (NaN if any is unknown).
+        qu += f.u_sigma[k] * f.u_sigma[k];
+        qv += f.v_sigma[k] * f.v_sigma[k];
         ++n;
       }
       if (!n) continue;
@@ -35,6 +38,8 @@ VectorField average_fields(std::span<const VectorField> fields) {
       out.v[k] = sv / n;
       out.snr[k] = ns ? ss / ns : VectorField::kNaN;
       out.peak[k] = np ? sp / np : VectorField::kNaN;
+      out.u_sigma[k] = std::sqrt(qu) / n;
+      out.v_sigma[k] = std::sqrt(qv) / n;
       out.flag[k] = want;
       break;
     }

@@ -27,7 +27,7 @@ std::vector<double> calibrated_velocity(const VectorField& f, bool x_component) 
 struct FieldH5Output::Impl {
   H5Writer h5;
   std::vector<double> x, y;
-  H5Appender frame_a, frame_b, t, u, v, u_mm, v_mm, snr, peak, flag;
+  H5Appender frame_a, frame_b, t, u, v, u_mm, v_mm, snr, peak, flag, u_sigma, v_sigma;
   Impl(const std::filesystem::path& path, const Provenance& prov, const VectorField& f)
       : h5(path, prov),
         x(f.x),
@@ -41,7 +41,9 @@ struct FieldH5Output::Impl {
         v_mm(h5.appender<double>("v_mm_s", grid(f), "mm/s")),
         snr(h5.appender<double>("snr", grid(f), "1")),
         peak(h5.appender<double>("peak", grid(f), "1")),
-        flag(h5.appender<std::uint8_t>("flag", grid(f), "1")) {}
+        flag(h5.appender<std::uint8_t>("flag", grid(f), "1")),
+        u_sigma(h5.appender<double>("u_sigma", grid(f), "px/frame")),
+        v_sigma(h5.appender<double>("v_sigma", grid(f), "px/frame")) {}
   static H5Dims grid(const VectorField& f) {
     return {static_cast<unsigned long long>(f.ny()), static_cast<unsigned long long>(f.nx())};
   }
@@ -88,6 +90,8 @@ void FieldH5Output::append(const VectorField& f) {
   std::vector<std::uint8_t> fl(f.size());
   for (std::size_t k = 0; k < f.size(); ++k) fl[k] = static_cast<std::uint8_t>(f.flag[k]);
   m.flag.append(std::span<const std::uint8_t>(fl));
+  m.u_sigma.append(std::span<const double>(f.u_sigma));
+  m.v_sigma.append(std::span<const double>(f.v_sigma));
   ++fields_;
 }
 
@@ -102,7 +106,7 @@ struct FieldCsvOutput::Impl {
   Impl(const std::filesystem::path& path, const Provenance& prov)
       : csv(path, prov,
             {"frame", "t_s", "x_px", "y_px", "u_px", "v_px", "x_mm", "y_mm", "u_mm_s", "v_mm_s",
-             "snr", "peak", "flag"}) {}
+             "snr", "peak", "flag", "u_sigma_px", "v_sigma_px"}) {}
 };
 
 FieldCsvOutput::FieldCsvOutput(const std::filesystem::path& path, const Provenance& prov)
@@ -117,7 +121,8 @@ void FieldCsvOutput::append(const VectorField& f) {
       const cv::Point2d mm = f.calibration.to_mm({f.x[i], f.y[j]});
       const cv::Point2d w = f.calibration.velocity_mm_s({f.u[k], f.v[k]});
       impl_->csv.row({static_cast<double>(f.frame_a), t, f.x[i], f.y[j], f.u[k], f.v[k], mm.x, mm.y,
-                      w.x, w.y, f.snr[k], f.peak[k], static_cast<double>(f.flag[k])});
+                      w.x, w.y, f.snr[k], f.peak[k], static_cast<double>(f.flag[k]), f.u_sigma[k],
+                      f.v_sigma[k]});
       ++impl_->rows;
     }
 }

@@ -30,4 +30,30 @@ class GridSampler {
   const std::vector<double>& v_;
 };
 
+// The deformation predictor (docs/piv.md, "Where the accuracy went"): the vectors of a pass are
+// window averages, and the corrector of the next pass measures the window average of what the
+// predictor left. A bilinear predictor is piecewise flat in its gradient, so inside a vortex core
+// its window average differs from its value at the window centre by a few tenths of a pixel;
+// this interpolant is cubic (Catmull–Rom, third-order) and continues the field linearly beyond
+// the outermost centres (two ghost nodes each side), so shear reaches the image edges. Written
+// out rather than cv::remap(INTER_CUBIC) because remap quantises positions to 1/32 of a cell,
+// i.e. half a pixel at a 16 px step. Missing vectors must have been filled before.
+class CubicGridField {
+ public:
+  CubicGridField(const WindowGrid& g, const std::vector<double>& u, const std::vector<double>& v);
+  cv::Point2d at(double x, double y) const;
+  void dense(cv::Size size, cv::Mat& dx, cv::Mat& dy, int threads) const;
+
+ private:
+  static constexpr int kGhost = 4;
+  struct Tap {
+    int i0;  // first of the four nodes (padded index)
+    double w[4];
+  };
+  Tap tap(double p, double c0, int n) const;
+  int nx_, ny_;  // padded
+  double cx0_, cy0_, step_;
+  std::vector<double> u_, v_;  // padded, row-major
+};
+
 }  // namespace gd::piv

@@ -7,8 +7,10 @@
 #include <string>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "core/error.hpp"
+#include "piv/correlation_uncertainty.hpp"
 #include "piv/field_resample.hpp"
 #include "piv/nan_fill.hpp"
 #include "piv/vector_filters.hpp"
@@ -36,7 +38,9 @@ const char* name(SubpixelMethod m) {
   return "?";
 }
 const char* name(ImageInterpolation m) {
-  return m == ImageInterpolation::Bilinear ? "bilinear" : "bspline";
+  return m == ImageInterpolation::Bilinear   ? "bilinear"
+         : m == ImageInterpolation::BSpline5 ? "bspline5"
+                                             : "bspline";
 }
 
 cv::Mat to_float(const cv::Mat& m, const char* which, cv::Size size) {
@@ -62,9 +66,32 @@ void fill_or_zero(int nx, int ny, std::vector<double>& u, std::vector<double>& v
 }  // namespace
 
 struct PivEngine::PassOutput {
-  std::vector<double> u, v, snr, peak;
+  std::vector<double> u, v, snr, peak, su, sv;
   std::vector<VectorFlag> flag;
 };
+
+PivSettings deformation_settings() {
+  PivSettings s;
+  s.deform = true;
+  s.cubic_predictor = true;
+  s.window_mean_predictor = true;
+  s.refine = 1;
+  s.deform_interpolation = ImageInterpolation::BSpline5;
+  s.predictor_interpolation = ImageInterpolation::Bilinear;
+  s.pass_global = 0;
+  s.pass_local = 0;
+  s.pass_normalized_median = 3.0;
+  s.post.global = 0;
+  return s;
+}
+
+void apply_matpiv_filters(PivSettings& s) {
+  const PivSettings m;
+  s.pass_global = m.pass_global;
+  s.pass_local = m.pass_local;
+  s.pass_normalized_median = m.pass_normalized_median;
+  s.post.global = m.post.global;
+}
 
 void validate(const PivSettings& s) {
   if (s.windows.empty()) throw Error("--windows", "give at least one window size");
@@ -73,9 +100,10 @@ void validate(const PivSettings& s) {
   if (!(s.overlap >= 0.0 && s.overlap < 1.0))
     throw Error("--overlap", "must be at least 0 and below 1, got " + std::to_string(s.overlap));
   if (s.threads < 0) throw Error("--threads", "must be 0 (automatic) or positive");
+  if (s.refine < 0 || s.refine > 10) throw Error("--refine", "must be 0 to 10");
   const PostFilterSettings& p = s.post;
   for (double t : {p.snr, p.peak, p.global, p.local_median, p.normalized_median, p.nm_epsilon,
-                   s.pass_global, s.pass_local})
+                   s.pass_global, s.pass_local, s.pass_normalized_median})
     if (!(t >= 0.0) || !std::isfinite(t))
       throw Error("filters", "thresholds must be finite and >= 0");
 }
@@ -89,7 +117,9 @@ PivEngine::PivEngine(cv::Size frame_size, PivSettings settings, cv::Mat mask, cv
   if (!mask.empty() && (mask.size() != size_ || mask.type() != CV_8U))
     throw Error("mask", "mask must be an 8-bit image of the frame size");
   threads_ = s_.threads > 0 ? s_.threads : std::max(1, omp_get_max_threads());
-  for (int w : s_.windows) {
+  std::vector<int> schedule = s_.windows;
+  if (s_.deform) schedule.insert(schedule.end(), s_.refine, s_.windows.back());
+  for (int w : schedule) {
     grids_.push_back(make_grid(roi_, w, s_.overlap));
     const WindowGrid& g = grids_.back();
     std::vector<char> m(g.count(), 0);
@@ -117,8 +147,16 @@ nlohmann::json PivEngine::describe() const {
   j["subpixel"] = name(s_.subpixel);
   j["overlap_weight_correction"] = s_.overlap_weight_correction;
   j["offset"] = s_.deform ? "symmetric window deformation" : "integer offset of window B (MATPIV)";
-  if (s_.deform) j["deform_interpolation"] = name(s_.deform_interpolation);
-  j["between_passes"] = {{"global_sigma", s_.pass_global}, {"local_median_sigma", s_.pass_local}};
+  if (s_.deform) {
+    j["deform_interpolation"] = name(s_.deform_interpolation);
+    j["deform_interpolation_before_last"] = name(s_.predictor_interpolation);
+    j["deform_predictor"] = s_.cubic_predictor ? "cubic" : "bilinear";
+    j["deform_refine_passes"] = s_.refine;
+    j["predictor_at_vector"] = s_.window_mean_predictor ? "window mean" : "window centre";
+  }
+  j["between_passes"] = {{"global_sigma", s_.pass_global},
+                         {"local_median_sigma", s_.pass_local},
+                         {"normalized_median", s_.pass_normalized_median}};
   j["post_filters"] = {{"snr_min", s_.post.snr},
                        {"peak_min", s_.post.peak},
                        {"global_sigma", s_.post.global},
@@ -147,6 +185,8 @@ void PivEngine::run_pass(int pass, const cv::Mat& a, const cv::Mat& b,
   out.v.assign(n, kNaN);
   out.snr.assign(n, kNaN);
   out.peak.assign(n, kNaN);
+  out.su.assign(n, kNaN);
+  out.sv.assign(n, kNaN);
   out.flag.assign(n, VectorFlag::Failed);
   const int max_x = size_.width - g.size, max_y = size_.height - g.size;
   const long count = static_cast<long>(n);
@@ -179,6 +219,11 @@ void PivEngine::run_pass(int pass, const cv::Mat& a, const cv::Mat& b,
       out.v[k] = (s_.deform ? pred_y[k] : yb - ya) + pk.dy;
       out.snr[k] = pk.snr;
       out.peak[k] = pk.height;
+      if (last) {
+        const cv::Point2d sig = correlation_uncertainty(a, b, xa, ya, xb, yb, g.size, pk.ix, pk.iy);
+        out.su[k] = sig.x;
+        out.sv[k] = sig.y;
+      }
       out.flag[k] = VectorFlag::Valid;
     }
   }
@@ -190,11 +235,15 @@ VectorField PivEngine::process(const cv::Mat& a8, const cv::Mat& b8) const {
   std::vector<int> off_x(grids_[0].count(), 0), off_y(grids_[0].count(), 0);
   std::vector<double> pred_x(grids_[0].count(), 0.0), pred_y(grids_[0].count(), 0.0);
   cv::Mat a = a0, b = b0;
-  cv::Mat coef_a, coef_b;
-  if (s_.deform && passes > 1 && s_.deform_interpolation == ImageInterpolation::BSpline) {
-    coef_a = bspline_coefficients(a0, threads_);
-    coef_b = bspline_coefficients(b0, threads_);
-  }
+  // B-spline coefficients per interpolation, made when a pass first needs them.
+  std::map<ImageInterpolation, std::pair<cv::Mat, cv::Mat>> coefs;
+  auto source = [&](ImageInterpolation interp) -> const std::pair<cv::Mat, cv::Mat>& {
+    auto it = coefs.find(interp);
+    if (it != coefs.end()) return it->second;
+    if (interp == ImageInterpolation::Bilinear) return coefs[interp] = {a0, b0};
+    return coefs[interp] = {bspline_coefficients(a0, threads_, interp),
+                            bspline_coefficients(b0, threads_, interp)};
+  };
   PassOutput out;
   for (int p = 0; p < passes; ++p) {
     run_pass(p, a, b, off_x, off_y, pred_x, pred_y, out);
@@ -205,6 +254,10 @@ VectorField PivEngine::process(const cv::Mat& a8, const cv::Mat& b8) const {
     std::vector<double> u = out.u, v = out.v;
     if (s_.pass_global > 0) remove(global_outliers(u, v, s_.pass_global), u, v);
     if (s_.pass_local > 0) remove(local_median_outliers(g.nx, g.ny, u, v, s_.pass_local), u, v);
+    if (s_.pass_normalized_median > 0)
+      remove(normalized_median_outliers(g.nx, g.ny, u, v, s_.pass_normalized_median,
+                                        s_.post.nm_epsilon),
+             u, v);
     fill_missing(g.nx, g.ny, u, v, masked_[p]);
     const std::size_t nn = next.count();
     if (!s_.deform) {
@@ -231,20 +284,54 @@ VectorField PivEngine::process(const cv::Mat& a8, const cv::Mat& b8) const {
     } else {
       // The predictor everywhere (masked vectors filled too, so the dense field is smooth).
       fill_or_zero(g.nx, g.ny, u, v, {});
-      const GridSampler sampler(g, u, v);
       pred_x.resize(nn);
       pred_y.resize(nn);
-      for (int j = 0; j < next.ny; ++j)
-        for (int i = 0; i < next.nx; ++i) {
-          const cv::Point2d d = sampler.at(next.cx(i), next.cy(j));
-          pred_x[next.nx * static_cast<std::size_t>(j) + i] = d.x;
-          pred_y[next.nx * static_cast<std::size_t>(j) + i] = d.y;
-        }
       cv::Mat dx, dy;
-      sampler.dense(size_, dx, dy);
-      const bool bs = s_.deform_interpolation == ImageInterpolation::BSpline;
-      a = deform_half(bs ? coef_a : a0, dx, dy, -1.0, s_.deform_interpolation, threads_);
-      b = deform_half(bs ? coef_b : b0, dx, dy, +1.0, s_.deform_interpolation, threads_);
+      auto predict = [&](const auto& field) {
+        for (int j = 0; j < next.ny; ++j)
+          for (int i = 0; i < next.nx; ++i) {
+            const cv::Point2d d = field.at(next.cx(i), next.cy(j));
+            pred_x[next.nx * static_cast<std::size_t>(j) + i] = d.x;
+            pred_y[next.nx * static_cast<std::size_t>(j) + i] = d.y;
+          }
+      };
+      if (s_.cubic_predictor) {
+        const CubicGridField field(g, u, v);
+        predict(field);
+        field.dense(size_, dx, dy, threads_);
+      } else {
+        const GridSampler field(g, u, v);
+        predict(field);
+        field.dense(size_, dx, dy);
+      }
+      if (s_.window_mean_predictor) {
+        // The correlation of the deformed windows measures the window mean of what the
+        // predictor left; adding the predictor's own window mean (not its value at the centre)
+        // makes the vector the window mean of the displacement, the quantity a PIV vector
+        // stands for, without the curvature term (N²/24)∇²u the centre value leaves in vortex
+        // cores and rings (docs/piv.md, "Where the accuracy went").
+        cv::Mat sx, sy;
+        cv::integral(dx, sx, CV_64F);
+        cv::integral(dy, sy, CV_64F);
+        const int w = next.size;
+        const double inv = 1.0 / (static_cast<double>(w) * w);
+        auto box = [&](const cv::Mat& s, int x0, int y0) {
+          return (s.at<double>(y0 + w, x0 + w) - s.at<double>(y0, x0 + w) -
+                  s.at<double>(y0 + w, x0) + s.at<double>(y0, x0)) *
+                 inv;
+        };
+        for (int j = 0; j < next.ny; ++j)
+          for (int i = 0; i < next.nx; ++i) {
+            const std::size_t k = next.nx * static_cast<std::size_t>(j) + i;
+            pred_x[k] = box(sx, next.x0(i), next.y0(j));
+            pred_y[k] = box(sy, next.x0(i), next.y0(j));
+          }
+      }
+      const ImageInterpolation interp =
+          p + 2 == passes ? s_.deform_interpolation : s_.predictor_interpolation;
+      const auto& src = source(interp);
+      a = deform_half(src.first, dx, dy, -1.0, interp, threads_);
+      b = deform_half(src.second, dx, dy, +1.0, interp, threads_);
     }
   }
   const WindowGrid& g = final_grid();
@@ -278,6 +365,8 @@ void PivEngine::post_process(PassOutput& out, VectorField& f) const {
       f.flag[k] = VectorFlag::Masked;
     } else if (!missing[k]) {
       f.flag[k] = VectorFlag::Valid;
+      f.u_sigma[k] = out.su[k];
+      f.v_sigma[k] = out.sv[k];
       f.u[k] = u[k];
       f.v[k] = v[k];
     } else if (!std::isnan(u[k]) && !std::isnan(v[k])) {

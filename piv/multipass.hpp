@@ -39,12 +39,28 @@ struct PivSettings {
   SubpixelMethod subpixel = SubpixelMethod::Gaussian;
   bool overlap_weight_correction = true;  // see PeakOptions
   bool deform = false;
-  ImageInterpolation deform_interpolation = ImageInterpolation::BSpline;
-  double pass_global = 3.0;  // validation between passes (MATPIV: globfilt 3,
-  double pass_local = 3.0;   //   localfilt with validvec = 3)
+  ImageInterpolation deform_interpolation = ImageInterpolation::BSpline;  // for the last pass
+  // For the deformations before the last pass, which only improve the predictor the last pass
+  // corrects: the last pass's interpolation bias is what reaches the vectors (docs/piv.md).
+  ImageInterpolation predictor_interpolation = ImageInterpolation::BSpline;
+  bool cubic_predictor = true;  // deformation predictor: cubic (true) or bilinear between centres
+  int refine = 0;               // extra deformation passes at the last window size
+  bool window_mean_predictor = true;    // add the predictor's window mean, not its centre value
+  double pass_global = 3.0;             // validation between passes (MATPIV: globfilt 3,
+  double pass_local = 3.0;              //   localfilt with validvec = 3)
+  double pass_normalized_median = 0.0;  // between passes too (ε from post.nm_epsilon)
   PostFilterSettings post;
   int threads = 0;  // 0: OpenMP's default
 };
+
+// The `piv` tool's default (docs/piv.md, "Decision"): symmetric window deformation with a cubic
+// spline predictor added as its window mean, one refining pass at the last window size, the
+// normalised median test between passes and after the last (no global σ filter: a vortex's
+// strongest vectors lie beyond mean ± 3σ of a mostly quiet field, so globfilt removes exactly
+// them). PivSettings{} itself stays MATPIV 1.6.1 'multin', the paper's method.
+PivSettings deformation_settings();
+// What `--offset integer` restores for the options the user did not give.
+void apply_matpiv_filters(PivSettings& s);
 
 // Checks the settings against a frame size; gd::Error naming the option otherwise.
 void validate(const PivSettings& s);

@@ -1,5 +1,8 @@
 #include "piv/piv_job.hpp"
 
+#include <iomanip>
+#include <sstream>
+
 #include <algorithm>
 #include <chrono>
 #include <optional>
@@ -120,7 +123,10 @@ PivJobSummary run_piv_job(const PivJob& job, Provenance prov) {
     ++sum.fields;
   };
 
+  bool first_pair = true;
   while (auto pair = pairs.next()) {
+    if (first_pair) sum.particles = estimate_particle_images(pair->a.image, mask);
+    first_pair = false;
     VectorField f = engine.process(pair->a.image, pair->b.image);
     f.calibration = cal;
     f.frame_a = pair->a.index;
@@ -130,6 +136,8 @@ PivJobSummary run_piv_job(const PivJob& job, Provenance prov) {
       for (std::size_t k = 0; k < f.size(); ++k) {
         f.u[k] /= sep;
         f.v[k] /= sep;
+        f.u_sigma[k] /= sep;
+        f.v_sigma[k] /= sep;
       }
     if (block.empty()) block_frame = pair->a.image;
     block.push_back(std::move(f));
@@ -153,7 +161,34 @@ PivJobSummary run_piv_job(const PivJob& job, Provenance prov) {
   for (auto& w : csv) w->commit();
   if (video) video->commit();
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  sum.warning = piv_warning(sum, job.settings);
   return sum;
+}
+
+std::string piv_warning(const PivJobSummary& sum, const PivSettings& s) {
+  const double unmasked = static_cast<double>(sum.valid + sum.replaced + sum.failed);
+  const double replaced = unmasked > 0 ? (sum.replaced + sum.failed) / unmasked : 0.0;
+  const double d = sum.particles.diameter_px;
+  const int last = s.windows.back();
+  // Particle images beyond ~last/4 px (a 32 px window holds only a few 10 px images) make the peak
+  // broad: MATPIV's SNR box (7x7) then sees the peak's own flank, and windows need to hold several
+  // particles.
+  const bool big = d > std::max(7.0, last / 4.0);
+  if (replaced <= 0.2 && !big) return {};
+  std::ostringstream w;
+  w.precision(2);
+  w << "piv: warning: ";
+  if (replaced > 0.2) w << std::lround(100 * replaced) << " % of the vectors replaced or failed; ";
+  w << "particle images ~" << std::fixed << std::setprecision(1) << d << " px, "
+    << std::defaultfloat << std::setprecision(2) << sum.particles.density_ppp << " per px";
+  if (big) {
+    w << " (large for " << last << " px windows): try --preset granular (--windows 128,64,64 "
+      << "--snr 0)";
+  } else {
+    w << ": try larger windows (--windows " << 2 * s.windows.front() << "," << s.windows.front()
+      << "," << s.windows.front() << "), --snr 0, or a --mask over regions without particles";
+  }
+  return w.str();
 }
 
 }  // namespace gd::piv

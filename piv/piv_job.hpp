@@ -10,6 +10,7 @@
 #include "core/provenance.hpp"
 #include "piv/multipass.hpp"
 #include "piv/pair_stream.hpp"
+#include "piv/particle_image_stats.hpp"
 
 namespace gd::piv {
 
@@ -35,7 +36,14 @@ struct PivJobSummary {
   int nx = 0, ny = 0;
   std::size_t valid = 0, replaced = 0, masked = 0, failed = 0;  // over all output fields
   double seconds = 0;
+  ParticleImageStats particles;  // estimated from the first frame A
+  std::string warning;           // one line, empty when nothing looks wrong
 };
+
+// The granular-aware warning (docs/piv.md, "Warnings"): more than 20 % of the unmasked vectors
+// replaced, or particle images too large for the windows, with the flags that fit; empty
+// otherwise.
+std::string piv_warning(const PivJobSummary& sum, const PivSettings& s);
 
 // Checks what can be checked before reading any frame (output names, options); gd::Error.
 void check_job(const PivJob& job);

@@ -29,6 +29,8 @@ VectorField::VectorField(std::vector<double> xs, std::vector<double> ys)
   v.assign(n, kNaN);
   snr.assign(n, kNaN);
   peak.assign(n, kNaN);
+  u_sigma.assign(n, kNaN);
+  v_sigma.assign(n, kNaN);
   flag.assign(n, VectorFlag::Failed);
 }
 

@@ -34,6 +34,9 @@ struct VectorField {
   std::vector<double> u, v;  // px/frame (displacement divided by frame_separation)
   std::vector<double> snr;   // correlation peak / highest value outside a 7x7 box
   std::vector<double> peak;  // height of the normalised correlation peak
+  // Standard (1σ) uncertainty of u and v [px/frame] from correlation statistics (Wieneke 2015;
+  // piv/correlation_uncertainty.hpp); NaN where it cannot be stated (replaced, masked, failed).
+  std::vector<double> u_sigma, v_sigma;
   std::vector<VectorFlag> flag;
 
   Calibration calibration;

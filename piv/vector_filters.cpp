@@ -15,9 +15,15 @@ double median_of(std::vector<double>& a) {
   return 0.5 * (hi + *std::max_element(a.begin(), a.begin() + h));
 }
 
-// The present neighbours (8-neighbourhood, clipped at the grid edge) of vector (i, j).
+// The present neighbours (8-neighbourhood, clipped at the grid edge) of vector (i, j). With
+// `edge_extrapolation`, a neighbour whose mirror image across (i, j) lies outside the grid
+// stands in by its linear extrapolation to (i, j), 2·u(δ) − u(2δ), where that exists: on a
+// border the neighbourhood is one-sided, so in any gradient its median sits a whole grid step
+// of the gradient away from the centre (a shear of 0.04/frame at a 16 px step: 0.64 px) and
+// the normalised median test rejected every border vector (docs/piv.md).
 void neighbours(int nx, int ny, int i, int j, const std::vector<double>& u,
-                const std::vector<double>& v, std::vector<double>& nu, std::vector<double>& nv) {
+                const std::vector<double>& v, std::vector<double>& nu, std::vector<double>& nv,
+                bool edge_extrapolation = false) {
   nu.clear();
   nv.clear();
   for (int dj = -1; dj <= 1; ++dj)
@@ -27,6 +33,16 @@ void neighbours(int nx, int ny, int i, int j, const std::vector<double>& u,
       if (a < 0 || b < 0 || a >= nx || b >= ny) continue;
       const std::size_t k = static_cast<std::size_t>(b) * nx + a;
       if (std::isnan(u[k]) || std::isnan(v[k])) continue;
+      const int ma = i - di, mb = j - dj, fa = i + 2 * di, fb = j + 2 * dj;
+      if (edge_extrapolation && (ma < 0 || mb < 0 || ma >= nx || mb >= ny) && fa >= 0 && fb >= 0 &&
+          fa < nx && fb < ny) {
+        const std::size_t f = static_cast<std::size_t>(fb) * nx + fa;
+        if (!std::isnan(u[f]) && !std::isnan(v[f])) {
+          nu.push_back(2 * u[k] - u[f]);
+          nv.push_back(2 * v[k] - v[f]);
+          continue;
+        }
+      }
       nu.push_back(u[k]);
       nv.push_back(v[k]);
     }
@@ -36,14 +52,15 @@ void neighbours(int nx, int ny, int i, int j, const std::vector<double>& u,
 // (nu, nv) and marks it rejected where the test says so.
 template <typename Test>
 Rejects reject_by_neighbours(int nx, int ny, const std::vector<double>& u,
-                             const std::vector<double>& v, Test test) {
+                             const std::vector<double>& v, Test test,
+                             bool edge_extrapolation = false) {
   Rejects r(u.size(), 0);
   std::vector<double> nu, nv;
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
       const std::size_t c = static_cast<std::size_t>(j) * nx + i;
       if (std::isnan(u[c]) || std::isnan(v[c])) continue;
-      neighbours(nx, ny, i, j, u, v, nu, nv);
+      neighbours(nx, ny, i, j, u, v, nu, nv, edge_extrapolation);
       if (nu.size() < 2) continue;
       r[c] = test(c, nu, nv);
     }
@@ -100,9 +117,9 @@ Rejects normalized_median_outliers(int nx, int ny, const std::vector<double>& u,
     const double rm = median_of(a);
     return std::abs(x0 - m) / (rm + epsilon) > threshold;
   };
-  return reject_by_neighbours(nx, ny, u, v, [&](std::size_t c, auto& nu, auto& nv) {
-    return test(nu, u[c]) || test(nv, v[c]);
-  });
+  return reject_by_neighbours(
+      nx, ny, u, v,
+      [&](std::size_t c, auto& nu, auto& nv) { return test(nu, u[c]) || test(nv, v[c]); }, true);
 }
 
 std::size_t remove(const Rejects& r, std::vector<double>& u, std::vector<double>& v) {

@@ -35,9 +35,9 @@ std::vector<int> parse_windows(const std::string& text) {
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "piv: particle image velocimetry. MATPIV 1.6.1 'multin' multipass by default (windows "
-      "64,64,32,32 px, 50 % overlap, integer window offset, 3-point Gaussian subpixel peak); "
-      "--deform for symmetric window deformation.",
+      "piv: particle image velocimetry. Windows 64,64,32,32 px at 50 % overlap with symmetric "
+      "window deformation, a cubic predictor and one refining pass by default; --offset "
+      "integer for MATPIV 1.6.1 'multin' (the paper's method) with its filters.",
       "piv"};
   gd::CommonOptions common;
   gd::add_common_options(
@@ -48,8 +48,9 @@ int main(int argc, char** argv) {
   gd::CalibrationOptions calib;
   calib.add_to(app);
   gd::piv::PivJob job;
+  job.settings = gd::piv::deformation_settings();
   std::string windows = "64,64,32,32", correlation = "linear", subpixel = "gaussian",
-              interp = "bspline", csv;
+              interp = "bspline5", pred_interp = "bilinear", csv;
   bool no_replace = false, matpiv_peak = false;
   app.add_option("input", job.inputs,
                  "two images (A B), or one video, image folder, pattern, glob or TIFF stack")
@@ -63,9 +64,16 @@ int main(int argc, char** argv) {
   app.add_option("--speed-max", job.speed_max,
                  "top of the colour scale for --plot/--overlay (default: automatic)");
   auto* g_piv = "Correlation";
-  app.add_option("--windows", windows, "window size per pass [px]; one number = one pass")
-      ->capture_default_str()
+  std::string preset;
+  app.add_option("--preset", preset,
+                 "granular: --windows 128,64,64 --snr 0 (measured on real bead footage, "
+                 "README); explicit flags win")
+      ->check(CLI::IsMember({"granular"}))
       ->group(g_piv);
+  auto* opt_windows =
+      app.add_option("--windows", windows, "window size per pass [px]; one number = one pass")
+          ->capture_default_str()
+          ->group(g_piv);
   app.add_option("--overlap", job.settings.overlap, "window overlap, 0 <= overlap < 1")
       ->check(CLI::Validator(
           [](std::string& text) {
@@ -80,11 +88,38 @@ int main(int argc, char** argv) {
           "0..<1"))
       ->capture_default_str()
       ->group(g_piv);
-  app.add_flag("--deform", job.settings.deform,
-               "symmetric window deformation between passes instead of MATPIV's integer offset")
+  std::string offset, predictor = "cubic";
+  bool deform_flag = false;
+  app.add_option("--offset", offset,
+                 "how later passes follow the earlier ones: 'deform' (symmetric window "
+                 "deformation) or 'integer' (MATPIV's integer offset of window B)")
+      ->check(CLI::IsMember({"deform", "integer"}))
       ->group(g_piv);
-  app.add_option("--deform-interp", interp, "image interpolation for --deform")
-      ->check(CLI::IsMember({"bspline", "bilinear"}))
+  app.add_flag("--deform", deform_flag, "same as --offset deform")->group(g_piv);
+  app.add_option("--refine", job.settings.refine,
+                 "extra deformation passes at the last window size (--offset deform)")
+      ->check(CLI::Range(0, 10))
+      ->capture_default_str()
+      ->group(g_piv);
+  bool centre_predictor = false;
+  app.add_flag("--predictor-centre", centre_predictor,
+               "add the predictor's value at the window centre (OpenPIV, PIVlab) instead of its "
+               "window mean")
+      ->group(g_piv);
+  app.add_option("--predictor", predictor,
+                 "interpolation of the deformation predictor between vectors")
+      ->check(CLI::IsMember({"cubic", "bilinear"}))
+      ->capture_default_str()
+      ->group(g_piv);
+  app.add_option("--predictor-interp", pred_interp,
+                 "image interpolation of the deformations before the last pass")
+      ->check(CLI::IsMember({"bspline5", "bspline", "bilinear"}))
+      ->capture_default_str()
+      ->group(g_piv);
+  app.add_option("--deform-interp", interp,
+                 "image interpolation of the last pass's deformation (bspline5: quintic, "
+                 "bspline: cubic B-spline)")
+      ->check(CLI::IsMember({"bspline5", "bspline", "bilinear"}))
       ->capture_default_str()
       ->group(g_piv);
   app.add_option("--correlation", correlation, "zero-padded linear, or circular")
@@ -100,16 +135,30 @@ int main(int argc, char** argv) {
                "(biased towards zero by ~2σ²/N)")
       ->group(g_piv);
   auto* g_filt = "Validation (0 switches a test off)";
+  auto* opt_pglobal = app.add_option("--pass-global", job.settings.pass_global,
+                                     "between passes: reject outside mean ± k·σ (MATPIV globfilt)")
+                          ->capture_default_str()
+                          ->group(g_filt);
+  auto* opt_pnm = app.add_option("--pass-norm-median", job.settings.pass_normalized_median,
+                                 "between passes: normalised median test threshold")
+                      ->capture_default_str()
+                      ->group(g_filt);
+  auto* opt_plocal =
+      app.add_option("--pass-local", job.settings.pass_local,
+                     "between passes: reject beyond the 3x3 median ± k·σ (MATPIV localfilt)")
+          ->capture_default_str()
+          ->group(g_filt);
   auto& post = job.settings.post;
-  app.add_option("--snr", post.snr, "reject SNR below (MATPIV snrfilt)")
-      ->capture_default_str()
-      ->group(g_filt);
+  auto* opt_snr = app.add_option("--snr", post.snr, "reject SNR below (MATPIV snrfilt)")
+                      ->capture_default_str()
+                      ->group(g_filt);
   app.add_option("--peak", post.peak, "reject correlation peaks below (MATPIV peakfilt)")
       ->capture_default_str()
       ->group(g_filt);
-  app.add_option("--global", post.global, "reject outside mean ± k·σ (MATPIV globfilt)")
-      ->capture_default_str()
-      ->group(g_filt);
+  auto* opt_global =
+      app.add_option("--global", post.global, "reject outside mean ± k·σ (MATPIV globfilt)")
+          ->capture_default_str()
+          ->group(g_filt);
   app.add_option("--local-median", post.local_median,
                  "reject beyond the 3x3 median ± k·σ (MATPIV localfilt)")
       ->capture_default_str()
@@ -157,20 +206,45 @@ int main(int argc, char** argv) {
       ->group(g_piv);
 
   return gd::run_cli("piv", app, argc, argv, [&] {
+    if (preset == "granular") {
+      if (!opt_windows->count()) windows = "128,64,64";
+      if (!opt_snr->count()) job.settings.post.snr = 0;
+    }
     job.settings.windows = parse_windows(windows);
+    if (deform_flag && offset == "integer")
+      throw gd::UsageError("--deform contradicts --offset integer");
+    if (deform_flag) offset = "deform";
+    if (offset == "integer") {
+      // MATPIV's own filters too, except where given on the command line.
+      const gd::piv::PivSettings given = job.settings;
+      gd::piv::apply_matpiv_filters(job.settings);
+      job.settings.deform = false;
+      if (opt_global->count()) job.settings.post.global = given.post.global;
+      if (opt_pglobal->count()) job.settings.pass_global = given.pass_global;
+      if (opt_plocal->count()) job.settings.pass_local = given.pass_local;
+      if (opt_pnm->count()) job.settings.pass_normalized_median = given.pass_normalized_median;
+    }
+    job.settings.cubic_predictor = predictor == "cubic";
+    job.settings.window_mean_predictor = !centre_predictor;
     job.settings.correlation = correlation == "circular" ? gd::piv::CorrelationMode::Circular
                                                          : gd::piv::CorrelationMode::Linear;
     job.settings.subpixel = subpixel == "parabolic"  ? gd::piv::SubpixelMethod::Parabolic
                             : subpixel == "centroid" ? gd::piv::SubpixelMethod::Centroid
                                                      : gd::piv::SubpixelMethod::Gaussian;
-    job.settings.deform_interpolation = interp == "bilinear" ? gd::piv::ImageInterpolation::Bilinear
-                                                             : gd::piv::ImageInterpolation::BSpline;
+    auto interpolation = [](const std::string& name) {
+      return name == "bilinear"   ? gd::piv::ImageInterpolation::Bilinear
+             : name == "bspline5" ? gd::piv::ImageInterpolation::BSpline5
+                                  : gd::piv::ImageInterpolation::BSpline;
+    };
+    job.settings.deform_interpolation = interpolation(interp);
+    job.settings.predictor_interpolation = interpolation(pred_interp);
     job.settings.overlap_weight_correction = !matpiv_peak;
     job.settings.post.replace = !no_replace;
     if (!csv.empty()) job.outputs.push_back(csv);
     job.quiet = common.quiet;
     job.calibration = calib.resolve();
     const auto sum = gd::piv::run_piv_job(job, gd::Provenance::for_tool("piv", argc, argv));
+    if (!sum.warning.empty()) std::cerr << sum.warning << "\n";
     if (!common.quiet) {
       const double n = static_cast<double>(sum.valid + sum.replaced + sum.masked + sum.failed);
       std::cerr << "piv: " << sum.fields << " field(s) of " << sum.nx << "x" << sum.ny

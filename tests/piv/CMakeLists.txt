@@ -1,5 +1,5 @@
 gd_add_test_suite(test_piv
   correlation_test.cpp filters_test.cpp granular_test.cpp piv_cli_test.cpp real_data_test.cpp
-  synthetic_accuracy_test.cpp)
+  synthetic_accuracy_test.cpp deformation_accuracy_test.cpp)
 target_link_libraries(test_piv PRIVATE gd_piv gd_samples)
 add_dependencies(test_piv piv synthclip)
