@@ -179,8 +179,10 @@ std::string piv_warning(const PivJobSummary& sum, const PivSettings& s) {
   w.precision(2);
   w << "piv: warning: ";
   if (replaced > 0.2) w << std::lround(100 * replaced) << " % of the vectors replaced or failed; ";
-  w << "particle images ~" << std::fixed << std::setprecision(1) << d << " px, "
-    << std::defaultfloat << std::setprecision(2) << sum.particles.density_ppp << " per px";
+  w << "particle images ~" << std::fixed << std::setprecision(1) << d << " px";
+  if (sum.particles.density_ppp > 0)
+    w << ", " << std::defaultfloat << std::setprecision(2) << sum.particles.density_ppp
+      << " per px";
   if (big) {
     w << " (large for " << last << " px windows): try --preset granular (--windows 128,64,64 "
       << "--snr 0)";
