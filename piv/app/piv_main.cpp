@@ -1,5 +1,7 @@
 // `piv`: particle image velocimetry on an image pair or on footage — MATPIV 1.6.1 'multin'
 // multipass by default (DESIGN.md, PIV), window deformation on request.
+#include <malloc.h>
+
 #include <iostream>
 #include <sstream>
 
@@ -34,6 +36,11 @@ std::vector<int> parse_windows(const std::string& text) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Each pass allocates frame-sized buffers (deformed images, dense predictor): above glibc's
+  // mmap threshold they were mapped and unmapped every pass and their pages faulted in again,
+  // a fifth of a Demo3 run's time (perf). Keep such blocks on the heap instead.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
   CLI::App app{
       "piv: particle image velocimetry. Windows 64,64,32,32 px at 50 % overlap with symmetric "
       "window deformation, a cubic predictor and one refining pass by default; --offset "
