@@ -18,6 +18,8 @@ inline constexpr const char* kVmm = "v_mm_s";
 inline constexpr const char* kSnr = "snr";
 inline constexpr const char* kPeak = "peak";
 inline constexpr const char* kFlag = "flag";
+inline constexpr const char* kUSigma = "u_sigma";  // 1σ uncertainty, px/frame
+inline constexpr const char* kVSigma = "v_sigma";
 // HDF5 root attributes (besides the provenance ones of core/h5_file.hpp).
 inline constexpr const char* kAttrSettings = "piv_settings";
 inline constexpr const char* kAttrFrameSeparation = "frame_separation";
@@ -25,8 +27,11 @@ inline constexpr const char* kAttrCoordinates = "coordinates";
 inline constexpr const char* kAttrLegend = "legend";
 
 // CSV columns, in file order.
-inline constexpr const char* kCsvColumns[] = {"frame", "t_s",  "x_px", "y_px",   "u_px",
-                                              "v_px",  "x_mm", "y_mm", "u_mm_s", "v_mm_s",
-                                              "snr",   "peak", "flag"};
+inline constexpr const char* kCsvColumns[] = {"frame", "t_s",  "x_px", "y_px",       "u_px",
+                                              "v_px",  "x_mm", "y_mm", "u_mm_s",     "v_mm_s",
+                                              "snr",   "peak", "flag", "u_sigma_px", "v_sigma_px"};
+// The uncertainty columns; files written before them lack them, the reader takes them as NaN.
+inline constexpr const char* kCsvUSigma = "u_sigma_px";
+inline constexpr const char* kCsvVSigma = "v_sigma_px";
 
 }  // namespace gd::piv::names

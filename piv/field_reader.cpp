@@ -73,6 +73,12 @@ FieldSeries read_field_h5(const fs::path& path) {
   const auto u = h5.read<double>(names::kU), v = h5.read<double>(names::kV);
   const auto snr = h5.read<double>(names::kSnr), peak = h5.read<double>(names::kPeak);
   const auto flag = h5.read<std::uint8_t>(names::kFlag);
+  // Files written before the uncertainty datasets lack them: NaN then.
+  const bool has_sigma = h5.has(names::kUSigma) && h5.has(names::kVSigma);
+  const auto us = has_sigma ? h5.read<double>(names::kUSigma) : std::vector<double>();
+  const auto vs = has_sigma ? h5.read<double>(names::kVSigma) : std::vector<double>();
+  if (has_sigma && (us.size() != u.size() || vs.size() != u.size()))
+    throw Error(path.string(), "u_sigma/v_sigma do not match the grid");
   const std::size_t nt = fa.size(), n = x.size() * y.size();
   if (fb.size() != nt || t.size() != nt)
     throw Error(path.string(), "frame_a, frame_b and t differ in length (a truncated file?)");
@@ -89,6 +95,10 @@ FieldSeries read_field_h5(const fs::path& path) {
     f.v.assign(v.begin() + b, v.begin() + e);
     f.snr.assign(snr.begin() + b, snr.begin() + e);
     f.peak.assign(peak.begin() + b, peak.begin() + e);
+    if (has_sigma) {
+      f.u_sigma.assign(us.begin() + b, us.begin() + e);
+      f.v_sigma.assign(vs.begin() + b, vs.begin() + e);
+    }
     for (std::size_t i = 0; i < n; ++i) f.flag[i] = static_cast<VectorFlag>(flag[k * n + i]);
     f.calibration = s.calibration;
     f.frame_a = fa[k];
@@ -103,7 +113,8 @@ FieldSeries read_field_h5(const fs::path& path) {
 FieldSeries read_field_csv(const fs::path& path) {
   const CsvTable csv = CsvTable::read(path);
   for (const char* c : names::kCsvColumns)
-    if (!csv.has(c)) throw Error(path.string(), std::string("no column '") + c + "'");
+    if (!csv.has(c) && std::string(c) != names::kCsvUSigma && std::string(c) != names::kCsvVSigma)
+      throw Error(path.string(), std::string("no column '") + c + "'");
   FieldSeries s;
   s.calibration = parse_summary(csv.comment("calibration"));
   const std::string tool = csv.comment("tool");
@@ -140,6 +151,10 @@ FieldSeries read_field_csv(const fs::path& path) {
       f.snr[k] = csv.column("snr")[r];
       f.peak[k] = csv.column("peak")[r];
       f.flag[k] = static_cast<VectorFlag>(static_cast<int>(csv.column("flag")[r]));
+      if (csv.has(names::kCsvUSigma) && csv.has(names::kCsvVSigma)) {
+        f.u_sigma[k] = csv.column(names::kCsvUSigma)[r];
+        f.v_sigma[k] = csv.column(names::kCsvVSigma)[r];
+      }
     }
     f.calibration = s.calibration;
     f.frame_a = static_cast<long>(frame[start]);
