@@ -1,15 +1,24 @@
 // The part of FrameSource every implementation shares, including the video plugin
 // (core/video/), which is why it lives apart from open_frames().
+#include <unistd.h>
+
+#include <cerrno>
+
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.hpp"
+#include "core/io_error.hpp"
 #include "core/frame_source.hpp"
 
 namespace gd {
 
 Frame FrameSource::make_frame(cv::Mat m, long index, const std::string& file) {
-  if (m.empty())
-    throw Error::at_frame(file, index, "cannot decode: unreadable, corrupt or truncated");
+  if (m.empty()) {
+    // Say which: a file we may not read is no corrupt file.
+    if (::access(file.c_str(), R_OK) != 0 && errno != ENOENT)
+      throw Error::at_frame(file, index, "cannot read: " + describe_errno(errno));
+    throw Error::at_frame(file, index, "cannot decode: corrupt or truncated");
+  }
   if (m.depth() != CV_8U && m.depth() != CV_16U)
     throw Error::at_frame(file, index, "unsupported pixel depth (need 8- or 16-bit)");
   if (m.channels() == 3) {

@@ -73,7 +73,7 @@ void write_droplet_clip(const std::string& mode, gd::samples::DropletClipParams 
                         bool quiet) {
   using Mode = gd::samples::DropletClipParams::Mode;
   dp.mode = mode == "straight" ? Mode::Straight : Mode::Split;
-  check_range("--mm-per-px", dp.mm_per_px, 0, 100, true, "mm/px");
+  check_range("--scale", dp.mm_per_px, 0, 100, true, "mm/px");
   check_range("--alpha-asym", dp.alpha_asym_deg, 0, 90, true, "deg");
   check_range("--k2", dp.k2_per_mm, 0, 100, false, "1/mm");
   dp.size = checked_size(size, 0, 0);
@@ -166,7 +166,7 @@ int main(int argc, char** argv) {
   app.add_option("--split-frame", dp.split_frame, "first frame the daughters are apart")
       ->group(d)
       ->capture_default_str();
-  app.add_option("--mm-per-px", dp.mm_per_px, "scale of the droplet footage")
+  app.add_option("--scale,--mm-per-px", dp.mm_per_px, "scale of the droplet footage [mm/px]")
       ->group(d)
       ->capture_default_str();
 

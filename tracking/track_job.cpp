@@ -90,7 +90,8 @@ TrackJobResult run_track_job(const TrackJob& job, Provenance prov) {
     if (job.overlay) {
       FrameSinkOptions so;
       so.fps = cal.fps;
-      so.codec = "mjpg";  // a picture to look at: lossy is fine and ~10x smaller than FFV1
+      // Lossless: OpenCV's MJPEG writer left decode errors in the last block of odd-sized frames.
+      so.codec = "ffv1";
       sink = create_frame_sink(
           dir / (sources.size() > 1 ? "overlay_run" + std::to_string(i) + ".avi" : "overlay.avi"),
           so);

@@ -6,6 +6,7 @@
 #include <toml++/toml.h>
 #include <nlohmann/json.hpp>
 
+#include "core/suggest.hpp"
 #include "core/error.hpp"
 
 namespace gd::validate {
@@ -37,17 +38,6 @@ const std::vector<std::pair<std::string, double Tolerances::*>>& members() {
   return m;
 }
 
-std::size_t levenshtein(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j)
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
 
 }  // namespace
 
@@ -56,7 +46,7 @@ std::string closest_name(const std::string& name, const std::vector<std::string>
   std::size_t best_d = static_cast<std::size_t>(-1);
   for (const auto& k : known) {
     // A prefix ("alpha_rms" for "alpha_rms_deg") is as close as a name gets.
-    const std::size_t d = k.rfind(name, 0) == 0 ? 0 : levenshtein(name, k);
+    const std::size_t d = k.rfind(name, 0) == 0 ? 0 : gd::edit_distance(name, k);
     if (d < best_d) {
       best_d = d;
       best = k;

@@ -189,27 +189,27 @@ int main(int argc, char** argv) {
   app.add_option("--roi", job.roi, "analyse only x,y,w,h [px]")->group(g_where);
   auto* g_seq = "Sequences";
   app.add_option("--gap", job.selection.gap, "pair each taken frame with the one N taken later")
-      ->check(CLI::PositiveNumber)
+      ->check(gd::positive_number())
       ->capture_default_str()
       ->group(g_seq);
   app.add_option("--stride", job.selection.stride,
                  "take every N-th frame (phase-lock with the vibration)")
-      ->check(CLI::PositiveNumber)
+      ->check(gd::positive_number())
       ->capture_default_str()
       ->group(g_seq);
   app.add_option("--average", job.average, "average N consecutive fields into one")
-      ->check(CLI::PositiveNumber)
+      ->check(gd::positive_number())
       ->capture_default_str()
       ->group(g_seq);
   app.add_option("--first", job.selection.first, "first frame index")
-      ->check(CLI::NonNegativeNumber)
+      ->check(gd::non_negative_number())
       ->capture_default_str()
       ->group(g_seq);
-  app.add_option("--pairs", job.selection.max_pairs, "stop after N pairs")
-      ->check(CLI::PositiveNumber)
+  app.add_option("--count,--pairs", job.selection.max_pairs, "stop after N pairs")
+      ->check(gd::positive_number())
       ->group(g_seq);
   app.add_option("--threads", job.settings.threads, "worker threads (default: all cores)")
-      ->check(CLI::PositiveNumber)
+      ->check(gd::positive_number())
       ->group(g_piv);
 
   return gd::run_cli("piv", app, argc, argv, [&] {

@@ -2,6 +2,7 @@
 // A plain 3-vector for the DEM arrays: 24 bytes, no padding, so a std::vector<Vec3> is one
 // contiguous block the force loop streams through and HDF5 can write as an (N, 3) dataset.
 #include <cmath>
+#include <vector>
 
 namespace gd::sim {
 
@@ -50,6 +51,17 @@ inline double norm2(Vec3 a) {
 }
 inline double norm(Vec3 a) {
   return std::sqrt(dot(a, a));
+}
+
+// x0 y0 z0 x1 y1 z1 …: the layout of an (n, 3) dataset.
+inline std::vector<double> flat(const std::vector<Vec3>& v) {
+  std::vector<double> out(3 * v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    out[3 * i] = v[i].x;
+    out[3 * i + 1] = v[i].y;
+    out[3 * i + 2] = v[i].z;
+  }
+  return out;
 }
 
 }  // namespace gd::sim

@@ -191,15 +191,6 @@ void VansGas::apply(System& s, int threads) const {
 
 namespace {
 
-std::vector<double> flat(const std::vector<Vec3>& v) {
-  std::vector<double> out(3 * v.size());
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    out[3 * i] = v[i].x;
-    out[3 * i + 1] = v[i].y;
-    out[3 * i + 2] = v[i].z;
-  }
-  return out;
-}
 
 std::vector<Vec3> unflat(const std::vector<double>& v) {
   std::vector<Vec3> out(v.size() / 3);

@@ -8,15 +8,6 @@ namespace gd::sim {
 
 namespace {
 
-std::vector<double> flat(const std::vector<Vec3>& v) {
-  std::vector<double> out(3 * v.size());
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    out[3 * i] = v[i].x;
-    out[3 * i + 1] = v[i].y;
-    out[3 * i + 2] = v[i].z;
-  }
-  return out;
-}
 
 void write_vec3(H5Writer& w, const std::string& name, const std::vector<Vec3>& v,
                 const std::string& units) {

@@ -35,7 +35,7 @@ TEST(SynthclipArgs, BadValuesAreRefusedAtOnceNamingTheOption) {
       {"--fps inf", "--fps"},
       {"--shift 1,nan", "--shift"},
       {"--field vortex --core 0", "--core"},
-      {"--droplet split --mm-per-px -1", "--mm-per-px"},
+      {"--droplet split --mm-per-px -1", "--scale"},
       {"--droplet split --size 30000,100", "--size"},
   };
   for (const auto& c : cases) {

@@ -44,7 +44,7 @@ const std::vector<Chain> kChains = {
       {"fig1_joined_3.7s", "not comparable"},  // the clip ends at 2.4 s
       {"fig1_detached_7.5s", "agree"}}},
     {"synthetic_other_scale",  // the simulation filmed at 0.26 mm/px, the experiment at 0.39
-     {"{bin}/synthclip -q --droplet split --frames 120 --seed 3 --mm-per-px 0.26 --size 384,384 "
+     {"{bin}/synthclip -q --droplet split --frames 120 --seed 3 --scale 0.26 --size 384,384 "
       "-o {out}/sim.avi",
       "{bin}/synthclip -q --droplet split --frames 120 --seed 4 -o {out}/exp.avi"},
      "--simulation {out}/sim.avi --simulation-scale 0.26 --experiment {out}/exp.avi "

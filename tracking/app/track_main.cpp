@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
   std::string output, white = "otsu", fraction = "otsu", lighting = "front",
                       origin = "bottom-centre";
   std::string mask_file, background_file, slice_grid = "anchored";
-  bool mask_excludes = false, overlay = false, fit_without_split = false;
+  bool overlay = false, fit_without_split = false;
   std::vector<double> fit_range;
   gd::tracking::RunOptions ropt;
   TrackJob job;
@@ -87,10 +87,15 @@ int main(int argc, char** argv) {
                  "(transparent particles against a light background)")
       ->group(g)
       ->capture_default_str();
-  app.add_option("--mask", mask_file, "ROI mask image: non-zero pixels are analysed")
+  // One vocabulary with piv: --mask names what is left out, --roi-mask what is analysed.
+  std::string roi_mask_file;
+  auto* mask_opt =
+      app.add_option("--mask", mask_file, "mask image: non-zero pixels are excluded (as in piv)")
+          ->check(CLI::ExistingFile)
+          ->group(g);
+  app.add_option("--roi-mask", roi_mask_file, "ROI mask image: only non-zero pixels are analysed")
       ->check(CLI::ExistingFile)
-      ->group(g);
-  app.add_flag("--mask-excludes", mask_excludes, "the mask's non-zero pixels are excluded instead")
+      ->excludes(mask_opt)
       ->group(g);
   app.add_option("--background", background_file, "background frame subtracted from every frame")
       ->check(CLI::ExistingPath)
@@ -123,8 +128,13 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--first", ropt.first_frame, "first frame to track")
       ->group(e)
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--last", ropt.last_frame, "last frame to track")->group(e);
+      ->check(gd::non_negative_number());
+  long count = -1;
+  auto* last_opt = app.add_option("--last", ropt.last_frame, "last frame to track")->group(e);
+  app.add_option("--count", count, "number of frames to track from --first (as in frames)")
+      ->check(gd::positive_number())
+      ->excludes(last_opt)
+      ->group(e);
   auto* f = "Fit and velocities";
   app.add_option("--fit-min-points", s.fit.min_points, "fewest points for the alpha(y_h) fit")
       ->group(f)
@@ -153,8 +163,9 @@ int main(int argc, char** argv) {
   app.add_option("--mask-subsample", s.mask_subsample, "masks.h5 subsampling per direction")
       ->group(o)
       ->capture_default_str();
-  app.add_flag("--overlay", overlay,
-               "also write overlay.avi (MJPG: outline, edges, origin and tracers drawn in)")
+  app.add_flag(
+         "--overlay", overlay,
+         "also write overlay.avi (lossless FFV1: outline, edges, origin and tracers drawn in)")
       ->group(o);
 
   bool fit_failed = false;
@@ -176,8 +187,9 @@ int main(int argc, char** argv) {
     job.calibration = cal;
     job.inputs = inputs;
     job.output = output;
-    job.roi_mask = mask_file;
-    job.roi_mask_excludes = mask_excludes;
+    job.roi_mask = roi_mask_file.empty() ? mask_file : roi_mask_file;
+    job.roi_mask_excludes = roi_mask_file.empty() && !mask_file.empty();
+    if (count > 0) ropt.last_frame = ropt.first_frame + count - 1;
     job.background = background_file;
     job.overlay = overlay;
     ropt.quiet = common.quiet;
