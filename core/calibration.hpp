@@ -1,6 +1,7 @@
 #pragma once
 // Image calibration: the one place where image pixels become millimetres and frames become
-// seconds (docs/architecture.md, Conventions: image coordinates top-left/y down, bed coordinates y up).
+// seconds (docs/architecture.md, Conventions: image coordinates top-left/y down, bed coordinates y
+// up).
 #include <optional>
 #include <string>
 

@@ -1,7 +1,7 @@
 #pragma once
 // What every granudrop CLI shares: --quiet, --version, --config FILE (TOML, CLI11's format),
-// an example in --help, and the error contract of docs/architecture.md: `tool: error: <where>: <reason>`,
-// exit 1 for runtime errors, exit 2 for usage errors.
+// an example in --help, and the error contract of docs/architecture.md: `tool: error: <where>:
+// <reason>`, exit 1 for runtime errors, exit 2 for usage errors.
 #include <functional>
 #include <string>
 

@@ -7,8 +7,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.hpp"
-#include "core/io_error.hpp"
 #include "core/frame_source.hpp"
+#include "core/io_error.hpp"
 
 namespace gd {
 

@@ -1,6 +1,6 @@
 #pragma once
-// Plots through gnuplot (docs/architecture.md names it): a script with inline data blocks, rendered to
-// PNG with the pngcairo terminal, atomically.
+// Plots through gnuplot (docs/architecture.md names it): a script with inline data blocks, rendered
+// to PNG with the pngcairo terminal, atomically.
 #include <filesystem>
 #include <span>
 #include <string>

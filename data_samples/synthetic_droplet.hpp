@@ -16,9 +16,9 @@
 
 #include <opencv2/core/mat.hpp>
 
-#include "core/table_one.hpp"
 #include "core/bead_drawing.hpp"
 #include "core/frame_source.hpp"
+#include "core/table_one.hpp"
 
 namespace gd::samples {
 

@@ -1,8 +1,8 @@
 #pragma once
 // Peak of a correlation plane: integer location in MATPIV's search range, subpixel estimate
-// from the 3 points around it in x and in y, peak height and signal-to-noise ratio (docs/architecture.md,
-// PIV: "3-point Gaussian subpixel in x and y, SNR = peak / highest value outside a 7×7 box
-// around it, peak height").
+// from the 3 points around it in x and in y, peak height and signal-to-noise ratio
+// (docs/architecture.md, PIV: "3-point Gaussian subpixel in x and y, SNR = peak / highest value
+// outside a 7×7 box around it, peak height").
 #include "piv/fft_correlator.hpp"
 
 namespace gd::piv {

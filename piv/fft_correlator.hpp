@@ -1,6 +1,6 @@
 #pragma once
-// Normalised cross-correlation of two interrogation windows through FFTW3 (docs/architecture.md, PIV:
-// "correlation of mean-subtracted windows via zero-padded FFT (linear, not circular),
+// Normalised cross-correlation of two interrogation windows through FFTW3 (docs/architecture.md,
+// PIV: "correlation of mean-subtracted windows via zero-padded FFT (linear, not circular),
 // normalised" as MATPIV's xcorrf2 divided by N·M·σ_A·σ_B).
 //
 // MATPIV pads to 2N; every lag it ever looks at lies within |s| <= N/2 (peak search, 7x7

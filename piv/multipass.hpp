@@ -1,6 +1,6 @@
 #pragma once
-// Multipass PIV (docs/architecture.md, PIV). Default: MATPIV 1.6.1 'multin' (multipassx.m) — windows
-// 64,64,32,32 px at 50 % overlap; passes 1..N−1 take the integer correlation peak, then
+// Multipass PIV (docs/architecture.md, PIV). Default: MATPIV 1.6.1 'multin' (multipassx.m) —
+// windows 64,64,32,32 px at 50 % overlap; passes 1..N−1 take the integer correlation peak, then
 // globfilt (mean ± 3σ), localfilt (3x3 median, 3σ), naninterp, floor, carry the field to the
 // next grid and round it to an integer offset of window B (window A never moves); the last
 // pass adds the 3-point Gaussian subpixel peak, SNR and peak height. Post-filters then flag

@@ -1,6 +1,6 @@
 #pragma once
-// The PIV data currency (docs/architecture.md, "Data currencies"): a regular grid of vectors with, per
-// vector, the displacement rate u, v [px/frame], the correlation signal-to-noise ratio, the
+// The PIV data currency (docs/architecture.md, "Data currencies"): a regular grid of vectors with,
+// per vector, the displacement rate u, v [px/frame], the correlation signal-to-noise ratio, the
 // correlation peak height and a flag; plus the calibration that turns them into mm and mm/s.
 #include <cstdint>
 #include <limits>

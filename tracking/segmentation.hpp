@@ -1,8 +1,8 @@
 #pragma once
-// Droplet segmentation (docs/architecture.md, Tracker; Metzger et al. SM S1): the white droplet particles
-// form a dense white region, the 10 % white tracers in the black bulk are sparse. Pixels above
-// a white threshold are counted over a box a few bulk-particle diameters wide; where the local
-// white fraction is high the pixel belongs to the droplet. Isolated tracers found by the
+// Droplet segmentation (docs/architecture.md, Tracker; Metzger et al. SM S1): the white droplet
+// particles form a dense white region, the 10 % white tracers in the black bulk are sparse. Pixels
+// above a white threshold are counted over a box a few bulk-particle diameters wide; where the
+// local white fraction is high the pixel belongs to the droplet. Isolated tracers found by the
 // light-particle detector are erased first, so even a cluster of tracers cannot fill a box.
 // Then morphological opening and closing and connected components above a minimum area.
 #include <vector>

@@ -30,7 +30,9 @@ struct Threshold {
 
 struct SegmentationSettings {
   double droplet_particle_mm = 1e3 * table_one::kExperimentDroplet.diameter_m;
-  double bulk_particle_mm = 1e3 * table_one::kExperimentBulk.diameter_m;  // the tracers are white bulk particles: this is their size
+  double bulk_particle_mm =
+      1e3 * table_one::kExperimentBulk
+                .diameter_m;  // the tracers are white bulk particles: this is their size
   // Side of the box filter that turns white pixels into a local white fraction, in bulk
   // particle diameters: large enough that a few tracers never fill it, small enough to keep
   // the droplet's outline.

@@ -6,8 +6,8 @@
 #include <toml++/toml.h>
 #include <nlohmann/json.hpp>
 
-#include "core/suggest.hpp"
 #include "core/error.hpp"
+#include "core/suggest.hpp"
 
 namespace gd::validate {
 
@@ -37,7 +37,6 @@ const std::vector<std::pair<std::string, double Tolerances::*>>& members() {
   };
   return m;
 }
-
 
 }  // namespace
 

@@ -17,8 +17,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "core/table_one.hpp"
 #include "core/h5_file.hpp"
+#include "core/table_one.hpp"
 #include "sim/dem/simulation.hpp"
 #include "sim/io/state_io.hpp"
 #include "sim/scene/lattice.hpp"

@@ -3,8 +3,8 @@
 // scenario and show what it resolves to), umf (minimum fluidization velocity by a sweep).
 #include <omp.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>

@@ -1,9 +1,9 @@
 #pragma once
-// Linked cells + Verlet list with a skin (docs/architecture.md, Layout: dem/neighbor). On each build the
-// particles are binned into cells of edge ≥ 2 R_max + skin and re-sorted by cell (thin axis
-// fastest, vertical slowest), so that neighbors sit close in memory; pairs within
-// R_i + R_j + skin enter the half list. The build is deterministic: particles within a cell
-// keep their previous relative order, and cells and stencils are visited in a fixed order.
+// Linked cells + Verlet list with a skin (docs/architecture.md, Layout: dem/neighbor). On each
+// build the particles are binned into cells of edge ≥ 2 R_max + skin and re-sorted by cell (thin
+// axis fastest, vertical slowest), so that neighbors sit close in memory; pairs within R_i + R_j +
+// skin enter the half list. The build is deterministic: particles within a cell keep their previous
+// relative order, and cells and stencils are visited in a fixed order.
 #include <cstdint>
 #include <vector>
 

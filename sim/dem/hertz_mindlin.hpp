@@ -1,6 +1,7 @@
 #pragma once
 // Hertz–Mindlin with tangential history, exactly as LIGGGHTS `gran model hertz tangential
-// history` (docs/architecture.md, Simulator physics; normal_model_hertz.h, tangential_model_history.h):
+// history` (docs/architecture.md, Simulator physics; normal_model_hertz.h,
+// tangential_model_history.h):
 //   δ = R_i+R_j−r, a = √(R*δ), k_n = 4/3 E*a, k_t = 8G*a, γ = −2√(5/6)β√(S m*),
 //   F_n = k_n δ − γ_n v_n (no force limiting, as LIGGGHTS' default),
 //   ξ += v_t dt, ξ −= (ξ·n)n, F_t = −k_t ξ, Coulomb cap μ|F_n| with ξ = −F_t/k_t (no damping

@@ -1,7 +1,7 @@
 #pragma once
 // Particle types (TABLE I, simulation column) and the per-type-pair coefficients of the
-// Hertz–Mindlin law (docs/architecture.md, Simulator physics), precomputed once so the force loop does a
-// table lookup instead of recomputing E*, G* and β per contact.
+// Hertz–Mindlin law (docs/architecture.md, Simulator physics), precomputed once so the force loop
+// does a table lookup instead of recomputing E*, G* and β per contact.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -29,8 +29,8 @@ struct PairOverride {
 };
 
 // Coefficients of one type pair. With a = √(R*δ) and s = √(a m*):
-//   k_n = kn_c a, k_t = kt_c a, γ_n = gn_c s, γ_t = gt_c s   (docs/architecture.md: S_n = 2E*a, S_t = 8G*a,
-//   k_n = 4/3 E*a, k_t = S_t, γ = −2√(5/6) β √(S m*))
+//   k_n = kn_c a, k_t = kt_c a, γ_n = gn_c s, γ_t = gt_c s   (docs/architecture.md: S_n = 2E*a, S_t
+//   = 8G*a, k_n = 4/3 E*a, k_t = S_t, γ = −2√(5/6) β √(S m*))
 struct PairCoefficients {
   double kn_c = 0, kt_c = 0, gn_c = 0, gt_c = 0, mu = 0;
   double e_star = 0, g_star = 0, beta = 0, restitution = 0;

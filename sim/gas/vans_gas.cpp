@@ -191,7 +191,6 @@ void VansGas::apply(System& s, int threads) const {
 
 namespace {
 
-
 std::vector<Vec3> unflat(const std::vector<double>& v) {
   std::vector<Vec3> out(v.size() / 3);
   for (std::size_t i = 0; i < out.size(); ++i) out[i] = {v[3 * i], v[3 * i + 1], v[3 * i + 2]};

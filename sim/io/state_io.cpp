@@ -8,7 +8,6 @@ namespace gd::sim {
 
 namespace {
 
-
 void write_vec3(H5Writer& w, const std::string& name, const std::vector<Vec3>& v,
                 const std::string& units) {
   const auto f = flat(v);

@@ -1,5 +1,5 @@
-#include "core/table_one.hpp"
 #include "sim/scene/scenario.hpp"
+#include "core/table_one.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -24,7 +24,7 @@ std::string fmt(double v) {
 
 // TABLE I, simulation column: used when the scenario declares no types.
 ParticleType from_table(const gd::table_one::Particles& p) {
-  return {p.name,        p.diameter_m,  p.density_kg_m3, p.youngs_modulus_pa,
+  return {p.name,          p.diameter_m,  p.density_kg_m3, p.youngs_modulus_pa,
           p.poisson_ratio, p.restitution, p.friction};
 }
 

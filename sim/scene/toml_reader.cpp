@@ -40,7 +40,6 @@ std::string generic_key(const std::string& key) {
   return g;
 }
 
-
 std::string readable(double v) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";

@@ -13,8 +13,12 @@ inline ParticleType type_from(const gd::table_one::Particles& p) {
   return {p.name,          p.diameter_m,  p.density_kg_m3, p.youngs_modulus_pa,
           p.poisson_ratio, p.restitution, p.friction};
 }
-inline ParticleType bulk_type() { return type_from(gd::table_one::kSimulationBulk); }
-inline ParticleType droplet_type() { return type_from(gd::table_one::kSimulationDroplet); }
+inline ParticleType bulk_type() {
+  return type_from(gd::table_one::kSimulationBulk);
+}
+inline ParticleType droplet_type() {
+  return type_from(gd::table_one::kSimulationDroplet);
+}
 
 inline Materials materials(std::vector<ParticleType> types, int wall_type = 0) {
   return Materials(std::move(types), wall_type, Mixing::Min, {});
