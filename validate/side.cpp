@@ -12,6 +12,16 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// A partial that core's writers leave while working on `out` (`out.partial-XXXXXX`), or empty.
+std::string half_written(const fs::path& out) {
+  const fs::path dir = out.parent_path().empty() ? fs::path(".") : out.parent_path();
+  const std::string prefix = out.filename().string() + ".partial";
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.path().filename().string().rfind(prefix, 0) == 0) return e.path().string();
+  return {};
+}
+
 bool is_track_folder(const fs::path& p) {
   return fs::is_directory(p) && fs::exists(p / tracking::names::kSummaryJson);
 }
@@ -42,8 +52,9 @@ Side load_side(const SideSpec& spec, const AnalysisSettings& settings, const fs:
     fs::path track_dir, piv_file;
     std::string footage;
     bool analysed = false;
-    if (!fs::exists(in) && fs::exists(in.string() + ".partial"))
-      throw Error(in.string(), "only a half-written output (" + in.string() + ".partial) is there");
+    if (!fs::exists(in))
+      if (const std::string half = half_written(in); !half.empty())
+        throw Error(in.string(), "only a half-written output (" + half + ") is there");
     if (is_track_folder(in)) {
       track_dir = in;
       piv_file = piv_beside(in);

@@ -125,7 +125,7 @@ TEST_F(ValidateCases, ACaseAgainstItselfAgreesOnEveryMetric) {
                         "plots/trajectories.svg", "plots/alpha.png", "plots/alpha.svg",
                         "plots/piv_simulation.png", "plots/piv_experiment.svg"})
     EXPECT_TRUE(fs::exists(dir_.path() / "self" / f)) << f;
-  EXPECT_FALSE(fs::exists(dir_.path() / "self.partial"));
+  EXPECT_FALSE(gd::test::has_partials(dir_.path()));
 }
 
 TEST_F(ValidateCases, AShiftedTrajectoryDisagreesOnTheTrajectoryOnlyByTheShift) {
@@ -253,7 +253,10 @@ TEST_F(ValidateCases, PaperFactsOfFig1) {
   EXPECT_EQ(fast["fig1_cap_1.7s"], Verdict::Disagree);
   EXPECT_EQ(fast["fig1_joined_3.7s"], Verdict::NotComparable);  // the clip ends at 2.6 s
   EXPECT_EQ(fast["fig1_detached_7.5s"], Verdict::Agree);
-  EXPECT_EQ(fast["fig1b_vortices"], Verdict::Disagree);  // the synthetic bulk only jitters
+  // The synthetic bulk only jitters: no 20 mm/s around the droplet. (Whether its random
+  // vorticity extremes happen to have opposite signs left and right is a coin flip of the
+  // noise, so fig1b_vortices is not asserted here.)
+  EXPECT_EQ(fast["fig1b_speed_20mm_s"], Verdict::Disagree);
   const fs::path slow = copy("paper_slow");
   gd::validate::test::retime(slow, 5.0);
   job.simulation.inputs = {slow.string()};
@@ -288,7 +291,8 @@ TEST_F(ValidateCases, BadInputIsAOneLineErrorAndLeavesNothing) {
     EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
     EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "one line: " << r.err;
     EXPECT_FALSE(fs::exists(out)) << args;
-    EXPECT_FALSE(fs::exists(dir_.path() / "report.partial")) << args;
+    for (const auto& e : fs::directory_iterator(dir_.path()))
+      EXPECT_NE(e.path().filename().string().rfind("report.partial", 0), 0u) << args;
   };
   const std::string b = base().string();
   {  // Time origin footage: a case whose frames start 100 s after the other's.
@@ -301,7 +305,7 @@ TEST_F(ValidateCases, BadInputIsAOneLineErrorAndLeavesNothing) {
     fs::remove(c / "track" / "masks.h5");
     expect_error(c.string() + " " + b, "masks.h5: missing");
     const fs::path h = copy("half");
-    fs::rename(h, dir_.path() / "half.partial");
+    fs::rename(h, dir_.path() / "half.partial-Ab12Cd");  // as core's writers name it
     expect_error((dir_.path() / "half").string() + " " + b, "half-written");
     const fs::path cut = copy("cut");
     std::ifstream in(cut / "track" / "edges.csv");
