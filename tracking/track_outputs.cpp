@@ -84,11 +84,7 @@ json fragments_json(const std::vector<FragmentInfo>& fr) {
 }
 
 std::string fmt(double v, int prec = 3) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(prec);
-  s << v;
-  return s.str();
+  return format_fixed(v, prec);
 }
 
 }  // namespace

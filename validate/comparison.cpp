@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "core/csv_writer.hpp"
 #include "core/error.hpp"
 #include "tracking/exp_fit.hpp"
 #include "validate/mask_compare.hpp"
@@ -17,11 +18,7 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string fmt(double v, int prec = 2) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(prec);
-  s << v;
-  return s.str();
+  return format_fixed(v, prec);
 }
 
 std::vector<double> column_at(const SideCurves& c, const std::vector<double>& times,

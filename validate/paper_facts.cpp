@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/csv_writer.hpp"
 #include "core/error.hpp"
 #include "validate/piv_compare.hpp"
 
@@ -19,12 +20,7 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string fmt(double v, int prec = 2) {
-  if (!std::isfinite(v)) return "n/a";
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(prec);
-  s << v;
-  return s.str();
+  return std::isfinite(v) ? format_fixed(v, prec) : "n/a";
 }
 
 const std::map<std::string, std::string>& aliases() {

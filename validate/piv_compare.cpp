@@ -1,4 +1,5 @@
 #include "validate/piv_compare.hpp"
+#include "core/csv_writer.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -28,11 +29,7 @@ int nearest_field(const Repetition& rep, const AlignedRep& a, double t) {
 }
 
 std::string fmt(double v, int prec = 2) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(prec);
-  s << v;
-  return s.str();
+  return format_fixed(v, prec);
 }
 
 }  // namespace

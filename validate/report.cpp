@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "core/csv_writer.hpp"
 #include "core/error.hpp"
 #include "core/frame_source.hpp"
 #include "core/gnuplot.hpp"
@@ -47,12 +48,7 @@ std::string esc(const std::string& s) {
 }
 
 std::string fmt(double v, int prec = 3) {
-  if (!std::isfinite(v)) return "–";
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(prec);
-  s << v;
-  return s.str();
+  return std::isfinite(v) ? format_fixed(v, prec) : "–";
 }
 
 void render_both(const GnuplotFigure& g, const fs::path& dir, const std::string& stem) {
