@@ -8,21 +8,21 @@
 
 namespace gd::tracking {
 
-AlphaCurve average_on_grid(const std::vector<AlphaSeries>& runs, double step) {
+AlphaCurve average_on_grid(const std::vector<AlphaSeries>& repetitions, double step) {
   if (!(step > 0.0)) throw Error("--grid-step-mm", "must be positive");
   AlphaCurve out;
-  if (runs.empty()) return out;
-  // Common range: from the largest start to the smallest end over the runs.
+  if (repetitions.empty()) return out;
+  // Common range: from the largest start to the smallest end over the repetitions.
   double lo = -std::numeric_limits<double>::infinity(),
          hi = std::numeric_limits<double>::infinity();
-  for (const auto& r : runs) {
+  for (const auto& r : repetitions) {
     double a = INFINITY, b = -INFINITY;
     for (std::size_t i = 0; i < r.y_mm.size(); ++i)
       if (std::isfinite(r.y_mm[i]) && std::isfinite(r.alpha_deg[i])) {
         a = std::min(a, r.y_mm[i]);
         b = std::max(b, r.y_mm[i]);
       }
-    if (!std::isfinite(a)) return out;  // a run with no data: no common range
+    if (!std::isfinite(a)) return out;  // a repetition with no data: no common range
     lo = std::max(lo, a);
     hi = std::min(hi, b);
   }
@@ -31,7 +31,7 @@ AlphaCurve average_on_grid(const std::vector<AlphaSeries>& runs, double step) {
              last = static_cast<long>(std::floor(hi / step));
   const std::size_t nbins = static_cast<std::size_t>(last - first + 1);
   std::vector<std::vector<double>> per_bin(nbins);
-  for (const auto& r : runs) {
+  for (const auto& r : repetitions) {
     std::vector<double> sum(nbins, 0.0);
     std::vector<int> cnt(nbins, 0);
     for (std::size_t i = 0; i < r.y_mm.size(); ++i) {
@@ -46,7 +46,7 @@ AlphaCurve average_on_grid(const std::vector<AlphaSeries>& runs, double step) {
   }
   for (std::size_t b = 0; b < nbins; ++b) {
     const auto& v = per_bin[b];
-    if (v.size() != runs.size()) continue;  // a bin some run skipped is not common
+    if (v.size() != repetitions.size()) continue;  // a bin some run skipped is not common
     double m = 0;
     for (double x : v) m += x;
     m /= static_cast<double>(v.size());
@@ -55,7 +55,7 @@ AlphaCurve average_on_grid(const std::vector<AlphaSeries>& runs, double step) {
     out.y_mm.push_back((static_cast<double>(first) + static_cast<double>(b) + 0.5) * step);
     out.mean_deg.push_back(m);
     out.std_deg.push_back(v.size() > 1 ? std::sqrt(var / static_cast<double>(v.size() - 1)) : 0.0);
-    out.runs.push_back(static_cast<int>(v.size()));
+    out.repetitions.push_back(static_cast<int>(v.size()));
   }
   return out;
 }

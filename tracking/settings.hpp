@@ -19,8 +19,8 @@ enum class Lighting { Front, Back };
 const char* to_string(Lighting l);
 Lighting lighting_from_string(const std::string& s);  // throws gd::Error
 
-// A threshold that is either Otsu's (computed on the first frame of each run and then kept, so
-// the segmentation does not flicker) or a fixed value.
+// A threshold that is either Otsu's (computed on the first frame of each repetition and then kept,
+// so the segmentation does not flicker) or a fixed value.
 struct Threshold {
   bool otsu = true;
   double value = 0.0;
@@ -65,7 +65,7 @@ OriginMode origin_from_string(const std::string& s);
 struct FitSettings {
   int min_points = 10;
   // y_h range to fit [mm]; unset = from the start to the first second-generation split (the
-  // daughters' own split changes which edges are outermost) or the end of the run.
+  // daughters' own split changes which edges are outermost) or the end of the repetition.
   std::optional<double> y_min_mm, y_max_mm;
   // The data must span this many decay lengths (k2·Δy_h) for α_asym to be measured rather
   // than extrapolated; below it the fit is reported as not converged.

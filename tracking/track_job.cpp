@@ -83,9 +83,9 @@ TrackJobResult run_track_job(const TrackJob& job, Provenance prov) {
   AtomicPath out(job.output, AtomicPath::Kind::Directory, false, &outputs);
   const fs::path dir = out.partial();
   MaskWriter masks(dir / names::kMasksH5, prov, s.mask_subsample, s.mask_stride);
-  std::vector<RunResult> runs;
+  std::vector<RepetitionResult> repetitions;
   for (std::size_t i = 0; i < sources.size(); ++i) {
-    masks.begin_run(static_cast<int>(i), sources[i]->frame_size());
+    masks.begin_repetition(static_cast<int>(i), sources[i]->frame_size());
     std::unique_ptr<FrameSink> sink;
     if (job.overlay) {
       FrameSinkOptions so;
@@ -93,28 +93,29 @@ TrackJobResult run_track_job(const TrackJob& job, Provenance prov) {
       // Lossless: OpenCV's MJPEG writer left decode errors in the last block of odd-sized frames.
       so.codec = "ffv1";
       sink = create_frame_sink(
-          dir / (sources.size() > 1 ? "overlay_run" + std::to_string(i) + ".avi" : "overlay.avi"),
+          dir / (sources.size() > 1 ? "overlay_repetition" + std::to_string(i) + ".avi"
+                                    : "overlay.avi"),
           so);
     }
-    RunSinks sinks;
+    TrackSinks sinks;
     sinks.mask = [&](long frame, const cv::Mat& m) { masks.add(frame, m); };
     sinks.overlay = sink.get();
-    runs.push_back(tracker.run(*sources[i], sinks, job.run));
+    repetitions.push_back(tracker.track(*sources[i], sinks, job.track));
     if (sink) sink->commit();
-    if (!runs.back().stop_reason.empty())  // a warning, not progress: quiet keeps it
-      std::cerr << job.log_name << ": warning: " << job.inputs[i] << ": " << runs.back().stop_reason
-                << "\n";
+    if (!repetitions.back().stop_reason.empty())  // a warning, not progress: quiet keeps it
+      std::cerr << job.log_name << ": warning: " << job.inputs[i] << ": "
+                << repetitions.back().stop_reason << "\n";
     sources[i].reset();  // close the footage before the next run
   }
   TrackJobResult result;
   result.calibration = cal;
-  result.report = make_report(std::move(runs), s, cal);
+  result.report = make_report(std::move(repetitions), s, cal);
   const TrackReport& report = result.report;
   nlohmann::json summary = summary_json(report, s, cal);
   summary[names::summary::kInputs] = job.inputs;
   summary["resources"] = {{"peak_rss_mb", peak_rss_mb()}};
   write_edges_csv(dir / names::kEdgesCsv, report, prov);
-  if (report.runs.size() > 1) write_alpha_mean_csv(dir / names::kAlphaMeanCsv, report, prov);
+  if (report.repetitions.size() > 1) write_alpha_mean_csv(dir / names::kAlphaMeanCsv, report, prov);
   plot_alpha(dir / names::kAlphaPng, report);
   plot_trajectories(dir / names::kTrajectoriesPng, report, cal);
   masks.commit();

@@ -2,7 +2,7 @@
 // One `track` run from footage to an output folder, the same for every front end (the `track`
 // CLI, `validate`): the repetitions are tracked one after another, streamed, then combined
 // (make_report) and written (edges.csv, summary.json, alpha.png, trajectories.png, masks.h5,
-// alpha_mean.csv with several runs, overlay videos). The folder is written as `name.partial`
+// alpha_mean.csv with several repetitions, overlay videos). The folder is written as `name.partial`
 // and renamed when complete, so a failure leaves nothing under its name. Errors name the
 // setting (`calibration.mm_per_px`), not a command-line flag.
 #include <string>
@@ -26,8 +26,8 @@ struct TrackJob {
   std::string roi_mask;            // image: non-zero pixels analysed ...
   bool roi_mask_excludes = false;  // ... or excluded
   std::string background;          // frame subtracted from every frame
-  bool overlay = false;            // overlay.avi (overlay_run<i>.avi with several runs)
-  RunOptions run;
+  bool overlay = false;  // overlay.avi (overlay_repetition<i>.avi with several repetitions)
+  TrackOptions track;
   std::string log_name = "track";  // prefix of warnings on stderr
 };
 

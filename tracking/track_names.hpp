@@ -12,16 +12,16 @@ inline constexpr const char* kTrajectoriesPng = "trajectories.png";
 
 // edges.csv columns, in file order.
 inline constexpr const char* kEdgeColumns[] = {
-    "run",        "frame",      "t_s",       "left_x_px",   "left_y_px",
+    "repetition", "frame",      "t_s",       "left_x_px",   "left_y_px",
     "right_x_px", "right_y_px", "left_x_mm", "left_y_mm",   "right_x_mm",
     "right_y_mm", "y_h_mm",     "alpha_deg", "n_fragments", "droplet_area_mm2",
     "n_tracers",  "edge_flag"};
 // alpha_mean.csv columns.
 inline constexpr const char* kAlphaMeanColumns[] = {"y_h_mm", "alpha_mean_deg", "alpha_std_deg",
-                                                    "runs"};
+                                                    "repetitions"};
 
-// masks.h5: per run a group "run<i>" with these datasets, and these root attributes.
-inline constexpr const char* kMaskRunPrefix = "run";
+// masks.h5: per repetition a group "repetition<i>" with these datasets, and these root attributes.
+inline constexpr const char* kMaskRepetitionPrefix = "repetition";
 inline constexpr const char* kMaskMasks = "masks";
 inline constexpr const char* kMaskFrame = "frame";
 inline constexpr const char* kAttrMaskSubsample = "mask_subsample";
@@ -47,12 +47,12 @@ inline constexpr const char* kAlphaVelocity = "alpha_velocity_deg";
 inline constexpr const char* kVelocityStatus = "velocity_status";
 inline constexpr const char* kNoSplit = "no_split";
 inline constexpr const char* kSplits = "splits";
-inline constexpr const char* kRuns = "runs";
-inline constexpr const char* kNRuns = "n_runs";
+inline constexpr const char* kRepetitions = "repetitions";
+inline constexpr const char* kNRepetitions = "n_repetitions";
 inline constexpr const char* kCalibration = "calibration";
 inline constexpr const char* kSettings = "settings";
 inline constexpr const char* kInputs = "inputs";
-// Per run (and per split).
+// Per repetition (and per split).
 inline constexpr const char* kOriginPx = "origin_px";
 inline constexpr const char* kInitialCentroidPx = "initial_centroid_px";
 inline constexpr const char* kWidthPx = "width_px";

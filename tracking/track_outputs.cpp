@@ -65,7 +65,7 @@ json splits_json(const std::vector<SplitEvent>& splits, int run, bool with_run) 
               {"parent", e.parent},
               {"children", e.children},
               {"generation", e.generation}};
-    if (with_run) j["run"] = run;
+    if (with_run) j["repetition"] = run;
     a.push_back(j);
   }
   return a;
@@ -94,8 +94,8 @@ void write_edges_csv(const fs::path& path, const TrackReport& rep, const Provena
   CsvWriter csv(
       path, prov,
       std::vector<std::string>(std::begin(names::kEdgeColumns), std::end(names::kEdgeColumns)));
-  for (std::size_t i = 0; i < rep.runs.size(); ++i)
-    for (const auto& r : rep.runs[i].records) {
+  for (std::size_t i = 0; i < rep.repetitions.size(); ++i)
+    for (const auto& r : rep.repetitions[i].records) {
       const cv::Point2d lm = cal.to_mm(r.left.px), rm = cal.to_mm(r.right.px);
       csv.row({static_cast<double>(i), static_cast<double>(r.frame), r.t_s, r.left.px.x,
                r.left.px.y, r.right.px.x, r.right.px.y, lm.x, lm.y, rm.x, rm.y,
@@ -112,7 +112,7 @@ void write_alpha_mean_csv(const fs::path& path, const TrackReport& rep, const Pr
                                          std::end(names::kAlphaMeanColumns)));
   for (std::size_t i = 0; i < rep.mean.y_mm.size(); ++i)
     csv.row({rep.mean.y_mm[i], rep.mean.mean_deg[i], rep.mean.std_deg[i],
-             static_cast<double>(rep.mean.runs[i])});
+             static_cast<double>(rep.mean.repetitions[i])});
   csv.commit();
 }
 
@@ -131,7 +131,8 @@ json summary_json(const TrackReport& rep, const TrackerSettings& s, const Calibr
   j[names::summary::kFitRange] = {num(f.y_min_mm), num(f.y_max_mm)};
   j[names::summary::kFitConverged] = ok;
   j[names::summary::kFitStatus] = f.status;
-  j["fit_of"] = rep.runs.size() > 1 ? "mean of the runs on a common y_h grid" : "the run's frames";
+  j["fit_of"] = rep.repetitions.size() > 1 ? "mean of the repetitions on a common y_h grid"
+                                           : "the repetition's frames";
   j[names::summary::kFit] = fit_json(f);
   const VelocitySummary& v = rep.velocities;
   j[names::summary::kVVert] = num(v.v_vert_mm_s);
@@ -142,18 +143,19 @@ json summary_json(const TrackReport& rep, const TrackerSettings& s, const Calibr
   j["alpha_velocity_sd_deg"] = num(v.alpha_velocity_sd);
   j[names::summary::kVelocityStatus] = v.status;
   j[names::summary::kNoSplit] = rep.no_split;
-  const bool many = rep.runs.size() > 1;
+  const bool many = rep.repetitions.size() > 1;
   json splits = json::array();
-  for (std::size_t i = 0; i < rep.runs.size(); ++i)
-    for (auto& e : splits_json(rep.runs[i].splits, static_cast<int>(i), many)) splits.push_back(e);
+  for (std::size_t i = 0; i < rep.repetitions.size(); ++i)
+    for (auto& e : splits_json(rep.repetitions[i].splits, static_cast<int>(i), many))
+      splits.push_back(e);
   j[names::summary::kSplits] = splits;
-  j[names::summary::kNRuns] = rep.runs.size();
-  json runs = json::array();
-  for (std::size_t i = 0; i < rep.runs.size(); ++i) {
-    const RunResult& r = rep.runs[i];
+  j[names::summary::kNRepetitions] = rep.repetitions.size();
+  json repetitions = json::array();
+  for (std::size_t i = 0; i < rep.repetitions.size(); ++i) {
+    const RepetitionResult& r = rep.repetitions[i];
     int max_frag = 0;
     for (const auto& rec : r.records) max_frag = std::max(max_frag, rec.n_fragments);
-    runs.push_back(
+    repetitions.push_back(
         {{names::summary::kInput, r.input},
          {"frames", r.frames_read},
          {"first_frame", r.records.empty() ? json() : json(r.records.front().frame)},
@@ -181,7 +183,7 @@ json summary_json(const TrackReport& rep, const TrackerSettings& s, const Calibr
          {"splits", splits_json(r.splits, static_cast<int>(i), false)},
          {"fragments", fragments_json(r.fragments)}});
   }
-  j[names::summary::kRuns] = runs;
+  j[names::summary::kRepetitions] = repetitions;
   j[names::summary::kCalibration] = cal.to_json();
   j[names::summary::kSettings] = s.to_json();
   const PixelSettings p = pixels(s, cal.mm_per_px);
@@ -201,14 +203,14 @@ void plot_alpha(const fs::path& png, const TrackReport& rep) {
     plot += (first ? "" : ", ") + item;
     first = false;
   };
-  const bool many = rep.runs.size() > 1;
-  for (std::size_t i = 0; i < rep.runs.size(); ++i) {
-    const auto& a = rep.runs[i].alpha;
-    const std::string name = "run" + std::to_string(i);
+  const bool many = rep.repetitions.size() > 1;
+  for (std::size_t i = 0; i < rep.repetitions.size(); ++i) {
+    const auto& a = rep.repetitions[i].alpha;
+    const std::string name = "repetition" + std::to_string(i);
     g.data(name, {a.y_mm, a.alpha_deg});
     add("$" + name + " using 1:2 with points pt 7 ps 0.4 lc rgb '" +
         (many ? "#9a9a9a" : "#1f4e9a") + "' title " +
-        gnuplot_quote(many ? "run " + std::to_string(i + 1) : "alpha per frame"));
+        gnuplot_quote(many ? "repetition " + std::to_string(i + 1) : "alpha per frame"));
   }
   if (many && !rep.mean.y_mm.empty()) {
     std::vector<double> lo, hi;
@@ -255,7 +257,7 @@ void plot_alpha(const fs::path& png, const TrackReport& rep) {
 }
 
 void plot_trajectories(const fs::path& png, const TrackReport& rep, const Calibration& cal) {
-  const RunResult& r = rep.runs.front();
+  const RepetitionResult& r = rep.repetitions.front();
   const double s = cal.mm_per_px;
   GnuplotFigure g(900, 700);
   // The last frame as a grey image, subsampled to at most 320 px across, in mm from the origin.
@@ -310,9 +312,9 @@ MaskWriter::MaskWriter(const fs::path& path, const Provenance& prov, int subsamp
 
 MaskWriter::~MaskWriter() = default;
 
-void MaskWriter::begin_run(int run, cv::Size size) {
+void MaskWriter::begin_repetition(int run, cv::Size size) {
   size_ = {(size.width + subsample_ - 1) / subsample_, (size.height + subsample_ - 1) / subsample_};
-  const std::string g = names::kMaskRunPrefix + std::to_string(run);
+  const std::string g = names::kMaskRepetitionPrefix + std::to_string(run);
   masks_ = std::make_unique<H5Appender>(h5_.appender<std::uint8_t>(
       g + "/" + names::kMaskMasks,
       {static_cast<unsigned long long>(size_.height), static_cast<unsigned long long>(size_.width)},

@@ -2,7 +2,7 @@
 // The files of a `track` output folder: edges.csv (per frame), summary.json (fit, velocities,
 // splits, calibration, settings), alpha.png (α(y_h) with band and fit, Fig. 6a),
 // trajectories.png (edge paths over the last frame, Fig. 6a inset), alpha_mean.csv (several
-// runs) and masks.h5 (subsampled masks, written while the runs stream).
+// repetitions) and masks.h5 (subsampled masks, written while the repetitions stream).
 #include <filesystem>
 #include <memory>
 #include <vector>
@@ -25,13 +25,14 @@ void plot_alpha(const std::filesystem::path& png, const TrackReport& report);
 void plot_trajectories(const std::filesystem::path& png, const TrackReport& report,
                        const Calibration& calibration);
 
-// masks.h5: per run a group run<i>/ with `masks` (frames × h/s × w/s, uint8 0/1) and `frame`.
+// masks.h5: per repetition a group repetition<i>/ with `masks` (frames × h/s × w/s, uint8 0/1) and
+// `frame`.
 class MaskWriter {
  public:
   MaskWriter(const std::filesystem::path& path, const Provenance& provenance, int subsample,
              int frame_stride);
   ~MaskWriter();
-  void begin_run(int run, cv::Size frame_size);
+  void begin_repetition(int run, cv::Size frame_size);
   void add(long frame, const cv::Mat& mask);
   void commit();
 

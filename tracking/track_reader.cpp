@@ -94,8 +94,9 @@ TrackOutput read_track_output(const fs::path& folder) {
   const fs::path sj = folder / names::kSummaryJson;
   out.summary = read_json(sj);
   const json& j = out.summary;
-  if (!j.contains(key::kCalibration) || !j.contains(key::kRuns) || !j[key::kRuns].is_array())
-    throw Error(sj.string(), "no calibration or runs: not a track summary");
+  if (!j.contains(key::kCalibration) || !j.contains(key::kRepetitions) ||
+      !j[key::kRepetitions].is_array())
+    throw Error(sj.string(), "no calibration or repetitions: not a track summary");
   out.calibration = Calibration::from_json(j[key::kCalibration], sj.string());
   if (!out.calibration.has_scale())
     throw Error(sj.string(), "calibration: no mm_per_px (the tracker always records one)");
@@ -115,8 +116,8 @@ TrackOutput read_track_output(const fs::path& folder) {
   v.alpha_velocity_deg = num(j, key::kAlphaVelocity);
   v.status = j.value(key::kVelocityStatus, std::string());
   v.valid = std::isfinite(v.v_vert_mm_s) && std::isfinite(v.v_hor_mm_s);
-  for (const auto& r : j[key::kRuns]) {
-    TrackRunData run;
+  for (const auto& r : j[key::kRepetitions]) {
+    TrackRepetitionData run;
     run.input = r.value(key::kInput, std::string());
     run.origin_px = point(r, key::kOriginPx);
     run.centroid0_px = point(r, key::kInitialCentroidPx);
@@ -128,20 +129,20 @@ TrackOutput read_track_output(const fs::path& folder) {
     run.velocities = velocities_from_json(r.value("velocities", json::object()));
     run.splits = splits_from_json(r.value(key::kSplits, json::array()));
     for (auto& e : run.splits) e.time_s = std::isfinite(e.time_s) ? e.time_s : kNaN;
-    out.runs.push_back(std::move(run));
+    out.repetitions.push_back(std::move(run));
   }
-  v.runs = static_cast<int>(out.runs.size());
-  if (out.runs.empty()) throw Error(sj.string(), "holds no run");
+  v.repetitions = static_cast<int>(out.repetitions.size());
+  if (out.repetitions.empty()) throw Error(sj.string(), "holds no run");
 
   const CsvTable csv = CsvTable::read(folder / names::kEdgesCsv);
   for (const char* c : names::kEdgeColumns)
     if (!csv.has(c)) throw Error(csv.path().string(), std::string("no column '") + c + "'");
-  const auto& run = csv.column("run");
+  const auto& run = csv.column(names::kEdgeColumns[0]);
   const double s = out.calibration.mm_per_px;
   for (std::size_t i = 0; i < csv.rows(); ++i) {
     const auto ri = static_cast<std::size_t>(run[i]);
-    if (!(run[i] >= 0) || ri >= out.runs.size())
-      throw Error(csv.path().string(), "row " + std::to_string(i + 1) + ": run " +
+    if (!(run[i] >= 0) || ri >= out.repetitions.size())
+      throw Error(csv.path().string(), "row " + std::to_string(i + 1) + ": repetition " +
                                            std::to_string(run[i]) + " is not in summary.json");
     FrameRecord rec;
     rec.frame = static_cast<long>(csv.column("frame")[i]);
@@ -159,7 +160,7 @@ TrackOutput read_track_output(const fs::path& folder) {
     rec.droplet_area_px = area / (s * s);
     rec.n_tracers = static_cast<int>(csv.column("n_tracers")[i]);
     rec.flag = static_cast<EdgeFlag>(static_cast<int>(csv.column("edge_flag")[i]));
-    auto& r = out.runs[ri];
+    auto& r = out.repetitions[ri];
     r.records.push_back(rec);
     r.y_h_mm.push_back(yh);
     r.area_mm2.push_back(area);
@@ -170,7 +171,7 @@ TrackOutput read_track_output(const fs::path& folder) {
 MaskFrames read_masks(const fs::path& path, int run) {
   if (!fs::exists(path)) throw Error(path.string(), "no such file");
   const H5Reader h5(path);
-  const std::string g = names::kMaskRunPrefix + std::to_string(run) + "/";
+  const std::string g = names::kMaskRepetitionPrefix + std::to_string(run) + "/";
   const std::string mname = g + names::kMaskMasks, fname = g + names::kMaskFrame;
   if (!h5.has(mname) || !h5.has(fname))
     throw Error(path.string(), "no masks of run " + std::to_string(run));

@@ -16,8 +16,8 @@
 namespace gd::tracking {
 
 // One repetition as the files hold it: the per-frame rows of edges.csv, and from summary.json
-// the run's origin, fit, velocities and splits.
-struct TrackRunData {
+// the repetition's origin, fit, velocities and splits.
+struct TrackRepetitionData {
   std::string input;
   std::vector<FrameRecord> records;  // px as written; y_h_px, area in px from the calibration
   std::vector<double> y_h_mm, area_mm2;
@@ -34,8 +34,8 @@ struct TrackOutput {
   std::filesystem::path folder;
   Calibration calibration;
   nlohmann::json summary;  // the whole document
-  std::vector<TrackRunData> runs;
-  FitResult fit;  // headline: of the mean curve (several runs) or of the single run
+  std::vector<TrackRepetitionData> repetitions;
+  FitResult fit;  // headline: of the mean curve (several repetitions) or of the single run
   VelocitySummary velocities;
   bool no_split = false;
   std::string command_line, tool, version;
@@ -43,7 +43,7 @@ struct TrackOutput {
 
 TrackOutput read_track_output(const std::filesystem::path& folder);
 
-// masks.h5 of one run: every stride-th frame's droplet mask, subsampled (CV_8U, 0/255).
+// masks.h5 of one repetition: every stride-th frame's droplet mask, subsampled (CV_8U, 0/255).
 struct MaskFrames {
   std::vector<long> frame;
   std::vector<cv::Mat> masks;

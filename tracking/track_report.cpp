@@ -23,34 +23,34 @@ void mean_sd(const std::vector<double>& v, double& mean, double& sd) {
 
 }  // namespace
 
-TrackReport make_report(std::vector<RunResult> runs, const TrackerSettings& s,
+TrackReport make_report(std::vector<RepetitionResult> repetitions, const TrackerSettings& s,
                         const Calibration& cal) {
   TrackReport rep;
-  for (auto& r : runs) analyse_run(r, s, cal);
-  rep.runs = std::move(runs);
+  for (auto& r : repetitions) analyse_repetition(r, s, cal);
+  rep.repetitions = std::move(repetitions);
   rep.no_split = true;
-  for (const auto& r : rep.runs) rep.no_split = rep.no_split && r.no_split;
-  if (rep.runs.size() == 1) {
-    rep.fit = rep.runs.front().fit;
-    const Velocities& v = rep.runs.front().velocities;
+  for (const auto& r : rep.repetitions) rep.no_split = rep.no_split && r.no_split;
+  if (rep.repetitions.size() == 1) {
+    rep.fit = rep.repetitions.front().fit;
+    const Velocities& v = rep.repetitions.front().velocities;
     rep.velocities = {v.valid,     v.status,   v.v_vert_mm_s, v.v_hor_mm_s,   v.alpha_velocity_deg,
                       v.v_vert_se, v.v_hor_se, kNaN,          v.valid ? 1 : 0};
     return rep;
   }
   std::vector<AlphaSeries> series;
-  for (const auto& r : rep.runs) series.push_back(r.alpha);
+  for (const auto& r : rep.repetitions) series.push_back(r.alpha);
   rep.mean = average_on_grid(series, s.fit.grid_step_mm);
   bool any_split = false;
-  for (const auto& r : rep.runs) any_split = any_split || !r.no_split;
+  for (const auto& r : rep.repetitions) any_split = any_split || !r.no_split;
   if (!any_split && s.fit.require_split) {
     rep.fit.status = "no split detected in any run: alpha is no splitting angle";
   } else if (rep.mean.y_mm.empty()) {
-    rep.fit.status = "the runs share no common y_h range to average over";
+    rep.fit.status = "the repetitions share no common y_h range to average over";
   } else {
     rep.fit = fit_splitting_angle(rep.mean.y_mm, rep.mean.mean_deg, s.fit);
   }
   std::vector<double> vv, vh, av;
-  for (const auto& r : rep.runs) {
+  for (const auto& r : rep.repetitions) {
     if (!r.velocities.valid) continue;
     vv.push_back(r.velocities.v_vert_mm_s);
     vh.push_back(r.velocities.v_hor_mm_s);
@@ -58,9 +58,10 @@ TrackReport make_report(std::vector<RunResult> runs, const TrackerSettings& s,
       av.push_back(r.velocities.alpha_velocity_deg);
   }
   auto& v = rep.velocities;
-  v.runs = static_cast<int>(vv.size());
+  v.repetitions = static_cast<int>(vv.size());
   v.valid = !vv.empty();
-  v.status = v.valid ? "mean over " + std::to_string(vv.size()) + " runs" : "no run has velocities";
+  v.status =
+      v.valid ? "mean over " + std::to_string(vv.size()) + " repetitions" : "no run has velocities";
   mean_sd(vv, v.v_vert_mm_s, v.v_vert_sd);
   mean_sd(vh, v.v_hor_mm_s, v.v_hor_sd);
   mean_sd(av, v.alpha_velocity_deg, v.alpha_velocity_sd);

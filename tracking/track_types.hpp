@@ -1,8 +1,8 @@
 #pragma once
 // The Track currency (docs/architecture.md, Data currencies): per frame the leading edges (left,
-// right) in px, the fragments and α; per run the α(y_h) fit, the leading-edge velocities and the
-// split events. Everything here is small per frame, so a run over any length of video keeps only
-// this.
+// right) in px, the fragments and α; per repetition the α(y_h) fit, the leading-edge velocities and
+// the split events. Everything here is small per frame, so a run over any length of video keeps
+// only this.
 #include <limits>
 #include <optional>
 #include <string>

@@ -50,8 +50,9 @@ Tracker::Tracker(TrackerSettings settings, Calibration calibration, cv::Mat roi,
   if (!cal_.has_scale()) throw Error("calibration", "the tracker needs --scale (mm per px)");
 }
 
-RunResult Tracker::run(FrameSource& src, const RunSinks& sinks, const RunOptions& opt) const {
-  RunResult res;
+RepetitionResult Tracker::track(FrameSource& src, const TrackSinks& sinks,
+                                const TrackOptions& opt) const {
+  RepetitionResult res;
   res.input = src.name();
   const long available = src.size() < 0 ? -1
                          : opt.last_frame >= 0
@@ -168,7 +169,7 @@ RunResult Tracker::run(FrameSource& src, const RunSinks& sinks, const RunOptions
   return res;
 }
 
-void analyse_run(RunResult& run, const TrackerSettings& s, const Calibration& cal) {
+void analyse_repetition(RepetitionResult& run, const TrackerSettings& s, const Calibration& cal) {
   // The first split's α(y_h) ends where a daughter splits again: the outermost edges then
   // belong to granddaughters.
   long end = run.records.empty() ? -1 : run.records.back().frame;

@@ -18,13 +18,13 @@
 
 namespace gd::tracking {
 
-struct RunSinks {
+struct TrackSinks {
   // Every `mask_stride`-th frame's droplet mask (CV_8U, 255 = droplet, full size).
   std::function<void(long frame, const cv::Mat& mask)> mask;
   FrameSink* overlay = nullptr;  // frames with the outline, edges and origin drawn in
 };
 
-struct RunResult {
+struct RepetitionResult {
   std::string input;
   long frames_read = 0;
   cv::Size frame_size;
@@ -39,7 +39,7 @@ struct RunResult {
   std::string stop_reason;  // empty: ran to the end of the footage
   cv::Mat last_frame;       // 8-bit, for the trajectory plot
 
-  // Filled by analyse_run().
+  // Filled by analyse_repetition().
   long fit_last_frame = -1;  // last frame of the first split's α(y_h)
   bool no_split = false;
   AlphaSeries alpha;  // the (y_h, α) points offered to the fit
@@ -47,7 +47,7 @@ struct RunResult {
   Velocities velocities;
 };
 
-struct RunOptions {
+struct TrackOptions {
   long first_frame = 0;  // frames before it are skipped
   long last_frame = -1;  // < 0: to the end
   bool quiet = false;    // no progress on stderr
@@ -59,7 +59,8 @@ class Tracker {
           cv::Mat background = {});
   // Errors (gd::Error naming the input and frame): no droplet in the first frame, a first
   // droplet that touches the image or ROI border, a clip shorter than the fit needs.
-  RunResult run(FrameSource& source, const RunSinks& sinks = {}, const RunOptions& = {}) const;
+  RepetitionResult track(FrameSource& source, const TrackSinks& sinks = {},
+                         const TrackOptions& = {}) const;
 
  private:
   TrackerSettings s_;
@@ -67,7 +68,8 @@ class Tracker {
   cv::Mat roi_, background_;
 };
 
-// The fit of α(y_h) and the leading-edge velocities of one run.
-void analyse_run(RunResult& run, const TrackerSettings& settings, const Calibration& calibration);
+// The fit of α(y_h) and the leading-edge velocities of one repetition.
+void analyse_repetition(RepetitionResult& run, const TrackerSettings& settings,
+                        const Calibration& calibration);
 
 }  // namespace gd::tracking

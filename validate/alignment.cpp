@@ -102,7 +102,7 @@ AlignedRep align(const Repetition& rep, const AlignSettings& s) {
     a.split_t.push_back(e.time_s - t0);
     a.split_generation.push_back(e.generation);
   }
-  // Only the first split's α(y_h) is a splitting-angle curve; the run's fit range says where
+  // Only the first split's α(y_h) is a splitting-angle curve; the repetition's fit range says where
   // it ends (or its last frame before a second-generation split).
   double y_lo = -std::numeric_limits<double>::infinity(), y_hi = -y_lo;
   if (std::isfinite(d.fit.y_min_mm) && std::isfinite(d.fit.y_max_mm)) {

@@ -40,7 +40,7 @@ struct AlignedRep {
   double mm_per_px = 0.0;
   std::vector<double> split_t;  // aligned split times, sorted
   std::vector<int> split_generation;
-  // α(y_h) points within the run's fit range (the first split's), for the curves.
+  // α(y_h) points within the repetition's fit range (the first split's), for the curves.
   std::vector<double> fit_y, fit_alpha;
   double t_begin() const { return t.empty() ? 0.0 : t.front(); }
   double t_end() const { return t.empty() ? 0.0 : t.back(); }

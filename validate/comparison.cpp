@@ -72,7 +72,7 @@ SideCurves side_curves(const Side& side, const AlignSettings& align) {
   bool one_folder = true;
   for (const auto& r : side.reps) one_folder = one_folder && r.track == side.reps[0].track;
   if (one_folder) {
-    // The tracker's own fit of this folder (of the mean curve when it holds several runs).
+    // The tracker's own fit of this folder (of the mean curve when it holds several repetitions).
     c.fit = side.reps[0].track->fit;
   } else if (c.alpha.y_mm.size() >= 3) {
     tracking::FitSettings fs;
@@ -80,7 +80,7 @@ SideCurves side_curves(const Side& side, const AlignSettings& align) {
   } else {
     c.fit.status = "the repetitions share no y_h range";
   }
-  // Velocities: the folder's figures, or the mean over the folders' runs.
+  // Velocities: the folder's figures, or the mean over the folders' repetitions.
   std::vector<double> vv, vh;
   if (one_folder) {
     const auto& v = side.reps[0].track->velocities;

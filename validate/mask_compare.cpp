@@ -24,7 +24,7 @@ std::vector<RepMasks> load(const Side& side, const SideCurves& curves) {
   for (std::size_t i = 0; i < side.reps.size(); ++i) {
     const auto& rep = side.reps[i];
     RepMasks m;
-    m.frames = tracking::read_masks(rep.track->folder / tracking::names::kMasksH5, rep.run);
+    m.frames = tracking::read_masks(rep.track->folder / tracking::names::kMasksH5, rep.repetition);
     m.mm_per_px = rep.track->calibration.mm_per_px;
     m.fps = rep.track->calibration.fps;
     m.origin_px = curves.reps[i].origin_px;

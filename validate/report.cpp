@@ -219,7 +219,8 @@ cv::Mat frame_picture(const Repetition& rep, long frame) {
       img.release();  // footage moved or gone: the mask alone
     }
   }
-  const auto masks = tracking::read_masks(rep.track->folder / tracking::names::kMasksH5, rep.run);
+  const auto masks =
+      tracking::read_masks(rep.track->folder / tracking::names::kMasksH5, rep.repetition);
   cv::Mat mask;
   for (std::size_t k = 0; k < masks.frame.size(); ++k)
     if (masks.frame[k] == frame) mask = masks.masks[k];
@@ -258,7 +259,7 @@ json side_provenance(const Side& s, const ReportInput& in) {
   for (const auto& r : s.reps) {
     a.push_back({{"label", r.label},
                  {"track_folder", shown(r.track->folder, in)},
-                 {"run", r.run},
+                 {"repetition", r.repetition},
                  {"footage", shown(r.footage, in)},
                  {"analysed_by_validate", r.analysed_here},
                  {"piv_file", shown(r.piv_file, in)},
@@ -399,7 +400,7 @@ json write_report(const fs::path& dir, const ReportInput& in) {
     sides[s->name] = side_provenance(*s, in);
     for (const auto& r : s->reps)
       h << "<tr><td>" << esc(r.label) << "</td><td>" << esc(shown(r.footage, in)) << "</td><td>"
-        << esc(shown(r.track->folder, in)) << " (run " << r.run << ")</td><td>"
+        << esc(shown(r.track->folder, in)) << " (repetition " << r.repetition << ")</td><td>"
         << esc(shown(r.piv_file, in)) << "</td><td>" << esc(r.track->calibration.summary())
         << "</td><td>" << esc(r.track->tool + " " + r.track->version) << "<br><code>"
         << esc(r.track->command_line) << "</code></td></tr>\n";

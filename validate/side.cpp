@@ -78,7 +78,7 @@ Side load_side(const SideSpec& spec, const AnalysisSettings& settings, const fs:
       tj.output = (rep_dir / "track").string();
       tj.settings = settings.tracker;
       tj.calibration = *spec.calibration;
-      tj.run.quiet = quiet;
+      tj.track.quiet = quiet;
       tj.log_name = "validate";
       const auto res = tracking::run_track_job(tj, job_provenance("track", spec.name));
       track_dir = tj.output;
@@ -104,14 +104,14 @@ Side load_side(const SideSpec& spec, const AnalysisSettings& settings, const fs:
     std::shared_ptr<const piv::FieldSeries> field;
     if (!piv_file.empty())
       field = std::make_shared<const piv::FieldSeries>(piv::read_field(piv_file));
-    for (std::size_t r = 0; r < track->runs.size(); ++r) {
+    for (std::size_t r = 0; r < track->repetitions.size(); ++r) {
       Repetition rep;
       rep.track = track;
-      rep.run = static_cast<int>(r);
-      // One PIV file per input: it belongs to the input's first run.
+      rep.repetition = static_cast<int>(r);
+      // One PIV file per input: it belongs to the input's first repetition.
       rep.piv = r == 0 ? field : nullptr;
       rep.piv_file = r == 0 ? piv_file : fs::path();
-      rep.footage = analysed ? footage : track->runs[r].input;
+      rep.footage = analysed ? footage : track->repetitions[r].input;
       rep.analysed_here = analysed;
       side.reps.push_back(std::move(rep));
     }

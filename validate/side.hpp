@@ -1,5 +1,5 @@
 #pragma once
-// One side of a validation ("simulation" or "experiment"): its repetitions, each a run of a
+// One side of a validation ("simulation" or "experiment"): its repetitions, each a repetition of a
 // `track` output folder with, optionally, the PIV fields of the same footage. A side is given
 // as output folders (read through the track and piv readers) or as footage, which is analysed
 // here with the same tracker and PIV settings for both sides (run_track_job, run_piv_job).
@@ -19,13 +19,15 @@ namespace gd::validate {
 
 struct Repetition {
   std::string label;                                   // "experiment 2"
-  std::shared_ptr<const tracking::TrackOutput> track;  // the folder (may hold several runs)
-  int run = 0;                                         // which of its runs
+  std::shared_ptr<const tracking::TrackOutput> track;  // the folder (may hold several repetitions)
+  int repetition = 0;                                  // which of its repetitions
   std::shared_ptr<const piv::FieldSeries> piv;         // null: no PIV for this repetition
   std::filesystem::path piv_file;
   std::string footage;  // the analysed footage, when known (for the frames of the report)
   bool analysed_here = false;
-  const tracking::TrackRunData& data() const { return track->runs[static_cast<std::size_t>(run)]; }
+  const tracking::TrackRepetitionData& data() const {
+    return track->repetitions[static_cast<std::size_t>(repetition)];
+  }
 };
 
 struct Side {

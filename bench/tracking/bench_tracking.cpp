@@ -60,11 +60,11 @@ void BM_TrackClip(benchmark::State& st) {
   TrackerSettings s;
   s.fit.min_points = 4;
   const Tracker tr(s, cal);
-  RunOptions o;
+  TrackOptions o;
   o.quiet = true;
   for (auto _ : st) {
     src.rewind();
-    benchmark::DoNotOptimize(tr.run(src, {}, o));
+    benchmark::DoNotOptimize(tr.track(src, {}, o));
   }
   st.counters["frames/s"] = benchmark::Counter(static_cast<double>(p.frames) * st.iterations(),
                                                benchmark::Counter::kIsRate);

@@ -14,7 +14,7 @@
 namespace {
 
 namespace fs = std::filesystem;
-using gd::test::run;
+using gd::test::run_command;
 using gd::test::TempDir;
 
 std::string bin(const char* t) {
@@ -27,7 +27,8 @@ std::string in_dir(const TempDir& tmp, const std::string& cmd) {
 
 // A small clip with a known shift, for the tools to chew on.
 void make_pair(const TempDir& tmp) {
-  const auto r = run(in_dir(tmp, bin("synthclip") + " -q --frames 2 --size 128,128 -o pair/"));
+  const auto r =
+      run_command(in_dir(tmp, bin("synthclip") + " -q --frames 2 --size 128,128 -o pair/"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
 }
 
@@ -36,12 +37,12 @@ TEST(CliSafety, EveryToolRejectsAConfigTypoNamingTheKey) {
   std::ofstream(tmp / "typo.toml") << "quite = true\n";
   std::ofstream(tmp / "junk.toml") << "this is = = not toml\n";
   for (const char* t : {"frames", "synthclip", "piv", "track", "sim", "validate"}) {
-    auto r = run(in_dir(tmp, bin(t) + " --config typo.toml x"));
+    auto r = run_command(in_dir(tmp, bin(t) + " --config typo.toml x"));
     EXPECT_EQ(r.exit_code, 2) << t << ": " << r.err;
     EXPECT_NE(r.err.find("typo.toml: quite: unknown option (did you mean 'quiet'?)"),
               std::string::npos)
         << t << ": " << r.err;
-    r = run(in_dir(tmp, bin(t) + " --config junk.toml x"));
+    r = run_command(in_dir(tmp, bin(t) + " --config junk.toml x"));
     EXPECT_EQ(r.exit_code, 2) << t << ": " << r.err;
     EXPECT_NE(r.err.find("junk.toml: line 1"), std::string::npos) << t << ": " << r.err;
   }
@@ -68,7 +69,7 @@ TEST(CliSafety, FolderOutputsNeverDeleteWhatTheToolDidNotWrite) {
   };
   const auto before = gd::test::list_files(tmp.path());
   for (const auto& c : cmds) {
-    const auto r = run(in_dir(tmp, c));
+    const auto r = run_command(in_dir(tmp, c));
     EXPECT_NE(r.exit_code, 0) << c;
     EXPECT_NE(r.err.find("error: "), std::string::npos) << c << ": " << r.err;
     EXPECT_EQ(gd::test::list_files(tmp.path()), before) << c;
@@ -90,7 +91,7 @@ TEST(CliSafety, AnOutputThatIsAnInputOrGivenTwiceIsRefusedBeforeWork) {
         bin("piv") + " -q pair/frame_00000.png pair/frame_00001.png -o f.csv --csv f.csv",
         bin("piv") + " -q pair/frame_00000.png pair/frame_00001.png -o f.h5 -o ./f.h5",
         bin("frames") + " -q pair -o s.csv -o s.csv"}) {
-    const auto r = run(in_dir(tmp, c));
+    const auto r = run_command(in_dir(tmp, c));
     EXPECT_NE(r.exit_code, 0) << c;
     EXPECT_TRUE(r.err.find("input") != std::string::npos ||
                 r.err.find("twice") != std::string::npos)
@@ -104,7 +105,7 @@ TEST(CliSafety, SeveralOutputsLandTogetherOrNotAtAll) {
   TempDir tmp;
   make_pair(tmp);
   fs::create_directory(tmp / "taken.h5");
-  const auto r = run(in_dir(
+  const auto r = run_command(in_dir(
       tmp, bin("piv") + " -q pair/frame_00000.png pair/frame_00001.png -o ok.h5 -o taken.h5"));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_FALSE(fs::exists(tmp / "ok.h5")) << r.err;
@@ -113,18 +114,18 @@ TEST(CliSafety, SeveralOutputsLandTogetherOrNotAtAll) {
 TEST(CliSafety, FramesRefusesToInventAFrameRateForAVideo) {
   TempDir tmp;
   make_pair(tmp);
-  auto r = run(in_dir(tmp, bin("frames") + " -q pair --convert clip.mp4"));
+  auto r = run_command(in_dir(tmp, bin("frames") + " -q pair --convert clip.mp4"));
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("--fps"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(tmp / "clip.mp4"));
-  r = run(in_dir(tmp, bin("frames") + " -q pair --fps 50 --convert clip.avi"));
+  r = run_command(in_dir(tmp, bin("frames") + " -q pair --fps 50 --convert clip.avi"));
   EXPECT_EQ(r.exit_code, 0) << r.err;
 }
 
 TEST(CliSafety, RangeErrorsReadWell) {
   TempDir tmp;
   for (const std::string v : {"-1", "0", "nan", "inf", "abc"}) {
-    const auto r = run(in_dir(tmp, bin("frames") + " x.avi --scale " + v));
+    const auto r = run_command(in_dir(tmp, bin("frames") + " x.avi --scale " + v));
     EXPECT_EQ(r.exit_code, 2) << v << ": " << r.err;
     EXPECT_NE(r.err.find("must be"), std::string::npos) << v << ": " << r.err;
     EXPECT_EQ(r.err.find("1.79769"), std::string::npos) << r.err;
@@ -135,7 +136,7 @@ TEST(CliSafety, RangeErrorsReadWell) {
 // SIGTERM / SIGINT in the middle of a run: partials and locks are removed, exit 128 + signal.
 TEST(CliSafety, InterruptedToolsLeaveNothingBehind) {
   TempDir tmp;
-  auto r = run(
+  auto r = run_command(
       in_dir(tmp, bin("synthclip") + " -q --frames 120 --size 512,512 --field vortex -o clip.avi"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (int sig : {SIGTERM, SIGINT}) {

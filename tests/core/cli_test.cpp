@@ -11,7 +11,7 @@
 namespace {
 
 namespace fs = std::filesystem;
-using gd::test::run;
+using gd::test::run_command;
 using gd::test::TempDir;
 
 std::string frames() {
@@ -20,30 +20,31 @@ std::string frames() {
 
 TEST(Cli, HelpShowsAnExampleAndVersionNamesTheProject) {
   for (const char* t : {"frames", "synthclip", "piv", "validate"}) {
-    const auto help = run(gd::test::tool(t).string() + " --help");
+    const auto help = run_command(gd::test::tool(t).string() + " --help");
     EXPECT_EQ(help.exit_code, 0) << t;
     EXPECT_NE(help.out.find("Example"), std::string::npos) << t;
     EXPECT_NE(help.out.find("--quiet"), std::string::npos) << t;
     EXPECT_NE(help.out.find("--config"), std::string::npos) << t;
-    const auto v = run(gd::test::tool(t).string() + " --version");
+    const auto v = run_command(gd::test::tool(t).string() + " --version");
     EXPECT_EQ(v.exit_code, 0) << t;
     EXPECT_EQ(v.out.rfind(std::string(t) + " (granudrop) 0.", 0), 0u) << t << ": " << v.out;
   }
 }
 
 TEST(Cli, UsageErrorsExitTwo) {
-  auto r = run(frames());
+  auto r = run_command(frames());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err.rfind("frames: error: ", 0), 0u) << r.err;
-  r = run(frames() + " x.avi --no-such-flag");
+  r = run_command(frames() + " x.avi --no-such-flag");
   EXPECT_EQ(r.exit_code, 2);
-  r = run(frames() + " x.avi --stride 0");
+  r = run_command(frames() + " x.avi --stride 0");
   EXPECT_EQ(r.exit_code, 2);
 }
 
 TEST(Cli, RuntimeErrorsExitOneNamingTheFileAndLeaveNoOutput) {
   TempDir tmp;
-  const auto r = run("cd " + tmp.path().string() + " && " + frames() + " missing.avi -o out.csv");
+  const auto r =
+      run_command("cd " + tmp.path().string() + " && " + frames() + " missing.avi -o out.csv");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.err, "frames: error: missing.avi: no such file or folder\n");
   EXPECT_TRUE(gd::test::list_files(tmp.path()).empty());
@@ -52,10 +53,11 @@ TEST(Cli, RuntimeErrorsExitOneNamingTheFileAndLeaveNoOutput) {
 TEST(Cli, FailureHalfwayRemovesTheOutput) {
   TempDir tmp;
   const std::string synth = gd::test::tool("synthclip").string();
-  ASSERT_EQ(run(synth + " -q --frames 5 --size 64,48 -o " + (tmp / "seq").string()).exit_code, 0);
+  ASSERT_EQ(
+      run_command(synth + " -q --frames 5 --size 64,48 -o " + (tmp / "seq").string()).exit_code, 0);
   std::ofstream(tmp / "seq/frame_00003.png", std::ios::trunc) << "broken";
-  const auto r = run(frames() + " -q " + (tmp / "seq").string() + " --fps 50 --convert " +
-                     (tmp / "copy.avi").string() + " -o " + (tmp / "stats.csv").string());
+  const auto r = run_command(frames() + " -q " + (tmp / "seq").string() + " --fps 50 --convert " +
+                             (tmp / "copy.avi").string() + " -o " + (tmp / "stats.csv").string());
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("frame_00003.png: frame 3: cannot decode"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(tmp / "copy.avi"));
@@ -66,10 +68,12 @@ TEST(Cli, FailureHalfwayRemovesTheOutput) {
 TEST(Cli, ConfigFileSuppliesOptions) {
   TempDir tmp;
   const std::string synth = gd::test::tool("synthclip").string();
-  ASSERT_EQ(run(synth + " -q --frames 3 --size 64,48 -o " + (tmp / "c.tif").string()).exit_code, 0);
+  ASSERT_EQ(
+      run_command(synth + " -q --frames 3 --size 64,48 -o " + (tmp / "c.tif").string()).exit_code,
+      0);
   std::ofstream(tmp / "cfg.toml") << "scale = 0.5\nfps = 20\nquiet = true\n";
-  const auto r = run(frames() + " " + (tmp / "c.tif").string() + " --config " +
-                     (tmp / "cfg.toml").string() + " -o " + (tmp / "s.json").string());
+  const auto r = run_command(frames() + " " + (tmp / "c.tif").string() + " --config " +
+                             (tmp / "cfg.toml").string() + " -o " + (tmp / "s.json").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;  // quiet came from the file
   const auto j = gd::read_json(tmp / "s.json");
@@ -81,7 +85,7 @@ TEST(Cli, ConfigFileSuppliesOptions) {
 TEST(Cli, ProgressGoesToStderrInTenPercentSteps) {
   TempDir tmp;
   const std::string synth = gd::test::tool("synthclip").string();
-  const auto r = run(synth + " --frames 20 --size 64,48 -o " + (tmp / "c.avi").string());
+  const auto r = run_command(synth + " --frames 20 --size 64,48 -o " + (tmp / "c.avi").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("synthclip: 50% (10/20)"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("ETA"), std::string::npos) << r.err;

@@ -38,9 +38,9 @@ TEST(RealFrames, EveryOutputRecordsTheCalibration) {
   GD_REQUIRE_REAL(dir, kFrames);
   gd::test::TempDir tmp;
   const auto r =
-      gd::test::run(gd::test::tool("frames").string() + " -q " + dir.string() +
-                    " --scale 0.2056 --fps 130 -o " + (tmp / "s.json").string() + " -o " +
-                    (tmp / "s.csv").string() + " -o " + (tmp / "s.h5").string());
+      gd::test::run_command(gd::test::tool("frames").string() + " -q " + dir.string() +
+                            " --scale 0.2056 --fps 130 -o " + (tmp / "s.json").string() + " -o " +
+                            (tmp / "s.csv").string() + " -o " + (tmp / "s.h5").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = gd::read_json(tmp / "s.json");
   EXPECT_EQ(j["frames_read"], 20);

@@ -41,7 +41,7 @@ TEST(SynthclipArgs, BadValuesAreRefusedAtOnceNamingTheOption) {
   for (const auto& c : cases) {
     const auto t0 = std::chrono::steady_clock::now();
     // `timeout`: a regression to the endless grid must fail the test, not hang it.
-    const auto r = gd::test::run("timeout 60 " + synth + " " + c.args + out);
+    const auto r = gd::test::run_command("timeout 60 " + synth + " " + c.args + out);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_EQ(r.exit_code, 1) << c.args << ": " << r.err;
     EXPECT_NE(r.err.find("synthclip: error: " + c.option + ": "), std::string::npos)
@@ -52,7 +52,7 @@ TEST(SynthclipArgs, BadValuesAreRefusedAtOnceNamingTheOption) {
   }
   // The ranges admit what the README and the tests use.
   const auto ok =
-      gd::test::run(synth + " --frames 2 --size 64,48 --ppp 0.05 --grid 8" + truth + out);
+      gd::test::run_command(synth + " --frames 2 --size 64,48 --ppp 0.05 --grid 8" + truth + out);
   EXPECT_EQ(ok.exit_code, 0) << ok.err;
 }
 

@@ -1,7 +1,7 @@
-// End-to-end chains as a user runs them: make footage for both sides, `validate` it (which runs
-// track and piv on the footage through the libraries), and check the report and the verdicts.
-// Each chain is one entry of kChains: a chain on the `ci` preset (simulate, render, validate
-// against the bundled reference) is one more entry with its own steps.
+// End-to-end chains as a user repetitions them: make footage for both sides, `validate` it (which
+// repetitions track and piv on the footage through the libraries), and check the report and the
+// verdicts. Each chain is one entry of kChains: a chain on the `ci` preset (simulate, render,
+// validate against the bundled reference) is one more entry with its own steps.
 #include <fstream>
 #include <map>
 #include <string>
@@ -88,10 +88,10 @@ TEST_P(ChainTest, RunsAndReports) {
   const Chain& c = GetParam();
   gd::test::TempDir tmp;
   for (const auto& step : c.steps) {
-    const auto r = gd::test::run(expand(step, tmp.path()));
+    const auto r = gd::test::run_command(expand(step, tmp.path()));
     ASSERT_EQ(r.exit_code, 0) << step << "\n" << r.err;
   }
-  const auto r = gd::test::run(
+  const auto r = gd::test::run_command(
       expand("{bin}/validate -q " + c.validate_args + " -o {out}/report", tmp.path()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const fs::path rep = tmp / "report";

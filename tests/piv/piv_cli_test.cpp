@@ -15,7 +15,7 @@ namespace gd::piv::test {
 namespace {
 
 using gd::test::list_files;
-using gd::test::run;
+using gd::test::run_command;
 using gd::test::TempDir;
 
 std::string piv() {
@@ -40,9 +40,9 @@ std::string q(const std::filesystem::path& p) {
 TEST(PivCli, PairToHdf5CsvAndPlot) {
   TempDir d;
   write_pair(d, {2.5, -1.25});
-  const auto r =
-      run(piv() + " " + q(d / "a.png") + " " + q(d / "b.png") + " -o " + q(d / "f.h5") + " --csv " +
-          q(d / "f.csv") + " --plot " + q(d / "f.png") + " --scale 0.2 --fps 100 --quiet");
+  const auto r = run_command(piv() + " " + q(d / "a.png") + " " + q(d / "b.png") + " -o " +
+                             q(d / "f.h5") + " --csv " + q(d / "f.csv") + " --plot " +
+                             q(d / "f.png") + " --scale 0.2 --fps 100 --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;  // --quiet
   H5Reader h5(d / "f.h5");
@@ -85,11 +85,12 @@ TEST(PivCli, VideoWithStrideGapAndAverage) {
   TempDir d;
   const auto clip = d / "clip.avi";
   const auto made =
-      run(gd::test::tool("synthclip").string() +
-          " --field uniform --shift 1.5,0.5 --size 256,256 --frames 12 -q -o " + q(clip));
+      run_command(gd::test::tool("synthclip").string() +
+                  " --field uniform --shift 1.5,0.5 --size 256,256 --frames 12 -q -o " + q(clip));
   ASSERT_EQ(made.exit_code, 0) << made.err;
-  const auto r = run(piv() + " " + q(clip) + " --stride 2 --average 2 --scale 0.5 --fps 50 -q -o " +
-                     q(d / "out.h5"));
+  const auto r =
+      run_command(piv() + " " + q(clip) + " --stride 2 --average 2 --scale 0.5 --fps 50 -q -o " +
+                  q(d / "out.h5"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   H5Reader h5(d / "out.h5");
   // Taken frames 0, 2, ..., 10 give 5 pairs of 2 frames; averaged in twos: 2 fields (the fifth
@@ -114,13 +115,13 @@ TEST(PivCli, VideoWithStrideGapAndAverage) {
 // and 3; their displacement is two frames' worth, so the speed must not double there.
 TEST(PivCli, GappedSequenceReportsTheTrueSpeed) {
   TempDir d;
-  const auto made =
-      run(gd::test::tool("synthclip").string() +
-          " --field uniform --shift 2,1 --size 256,192 --frames 5 -q -o " + q(d / "seq") + "/");
+  const auto made = run_command(gd::test::tool("synthclip").string() +
+                                " --field uniform --shift 2,1 --size 256,192 --frames 5 -q -o " +
+                                q(d / "seq") + "/");
   ASSERT_EQ(made.exit_code, 0) << made.err;
   ASSERT_TRUE(std::filesystem::remove(d / "seq" / "frame_00002.png"));
-  const auto r = run(piv() + " " + q(d / "seq" / "frame_%05d.png") +
-                     " --scale 0.5 --fps 50 -q -o " + q(d / "out.h5"));
+  const auto r = run_command(piv() + " " + q(d / "seq" / "frame_%05d.png") +
+                             " --scale 0.5 --fps 50 -q -o " + q(d / "out.h5"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   H5Reader h5(d / "out.h5");
   EXPECT_EQ(h5.read<long>("frame_a"), (std::vector<long>{0, 1, 3}));
@@ -145,9 +146,10 @@ TEST(PivCli, GappedSequenceReportsTheTrueSpeed) {
 TEST(PivCli, RoiPolygonMaskAndOverlayVideo) {
   TempDir d;
   write_pair(d, {1.0, 2.0});
-  const auto r = run(piv() + " " + q(d / "a.png") + " " + q(d / "b.png") +
-                     " --roi 32,16,192,160 --mask-polygon '30,14;130,14;130,100;30,100' -q -o " +
-                     q(d / "f.h5") + " --overlay " + q(d / "o.avi"));
+  const auto r =
+      run_command(piv() + " " + q(d / "a.png") + " " + q(d / "b.png") +
+                  " --roi 32,16,192,160 --mask-polygon '30,14;130,14;130,100;30,100' -q -o " +
+                  q(d / "f.h5") + " --overlay " + q(d / "o.avi"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   H5Reader h5(d / "f.h5");
   const auto x = h5.read<double>("x"), y = h5.read<double>("y");
@@ -181,8 +183,9 @@ TEST(PivCli, ThreadCountGivesIdenticalFiles) {
     std::string name = "t";
     name += std::to_string(th);
     name += ".csv";
-    const auto r = run(piv() + " " + q(d / "a.png") + " " + q(d / "b.png") + " --deform -q -o " +
-                       q(d / name) + " --threads " + std::to_string(th));
+    const auto r =
+        run_command(piv() + " " + q(d / "a.png") + " " + q(d / "b.png") + " --deform -q -o " +
+                    q(d / name) + " --threads " + std::to_string(th));
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   auto body = [](const std::filesystem::path& p) {
@@ -201,8 +204,8 @@ TEST(PivCli, BlankFramesGiveFailedVectorsAndNoNaNInValidOnes) {
     const cv::Mat flat(160, 160, CV_8U, cv::Scalar(level));
     cv::imwrite((d / "a.png").string(), flat);
     cv::imwrite((d / "b.png").string(), flat);
-    const auto r =
-        run(piv() + " " + q(d / "a.png") + " " + q(d / "b.png") + " -q -o " + q(d / "f.csv"));
+    const auto r = run_command(piv() + " " + q(d / "a.png") + " " + q(d / "b.png") + " -q -o " +
+                               q(d / "f.csv"));
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const Table t = read_csv((d / "f.csv").string());
     ASSERT_FALSE(t.rows.empty());
@@ -221,8 +224,8 @@ TEST(PivCli, BlankFramesGiveFailedVectorsAndNoNaNInValidOnes) {
   cv::imwrite((d / "a.png").string(), a);
   cv::imwrite((d / "b.png").string(), b);
   for (const char* extra : {"", " --no-replace"}) {
-    const auto r = run(piv() + " " + q(d / "a.png") + " " + q(d / "b.png") + extra + " -q -o " +
-                       q(d / "h.csv"));
+    const auto r = run_command(piv() + " " + q(d / "a.png") + " " + q(d / "b.png") + extra +
+                               " -q -o " + q(d / "h.csv"));
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const Table t = read_csv((d / "h.csv").string());
     int failed = 0, valid = 0;
@@ -275,7 +278,7 @@ TEST(PivCli, BadInputFailsClearlyAndWritesNothing) {
   };
   const auto before = list_files(d.path());
   for (const auto& c : cases) {
-    const auto r = run(piv() + " " + c.args);
+    const auto r = run_command(piv() + " " + c.args);
     EXPECT_EQ(r.exit_code, c.exit_code) << c.args << "\n" << r.err;
     EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << "\n" << r.err;
     EXPECT_NE(r.err.find("piv: error: "), std::string::npos) << r.err;
@@ -284,11 +287,11 @@ TEST(PivCli, BadInputFailsClearlyAndWritesNothing) {
 }
 
 TEST(PivCli, HelpAndVersion) {
-  const auto h = run(piv() + " --help");
+  const auto h = run_command(piv() + " --help");
   EXPECT_EQ(h.exit_code, 0);
   EXPECT_NE(h.out.find("piv A.png B.png -o field.h5"), std::string::npos);
   EXPECT_NE(h.out.find("--deform"), std::string::npos);
-  const auto v = run(piv() + " --version");
+  const auto v = run_command(piv() + " --version");
   EXPECT_EQ(v.exit_code, 0);
   EXPECT_NE(v.out.find("granudrop"), std::string::npos);
 }

@@ -123,8 +123,8 @@ TEST(GasRun, SnapshotsCarryTheGasAndResumeIsBitIdentical) {
   TempDir tmp;
   write_scenario(tmp / "s.toml");
   const fs::path full = tmp / "full.h5", part = tmp / "part.h5";
-  const auto f =
-      gd::test::run(sim_tool() + " run " + (tmp / "s.toml").string() + " -o " + full.string());
+  const auto f = gd::test::run_command(sim_tool() + " run " + (tmp / "s.toml").string() + " -o " +
+                                       full.string());
   ASSERT_EQ(f.exit_code, 0) << f.err;
   EXPECT_NE(f.err.find("gas: cg "), std::string::npos) << "thermo line";
   {
@@ -150,7 +150,7 @@ TEST(GasRun, SnapshotsCarryTheGasAndResumeIsBitIdentical) {
   int status = 0;
   waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be killed";
-  const auto r = gd::test::run(sim_tool() + " run -q --resume " + part.string());
+  const auto r = gd::test::run_command(sim_tool() + " run -q --resume " + part.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   expect_same_snapshots(full, part);
 }
@@ -159,10 +159,10 @@ TEST(GasRun, FluidizedPresetRuns) {
   // The preset's pour takes minutes here; the test starts from a lattice instead.
   TempDir tmp;
   const fs::path preset = gd::test::source_dir() / "sim/scene/presets/fluidized_small_bed.toml";
-  const auto r = gd::test::run(sim_tool() + " run " + preset.string() + " -q --no-cache -o " +
-                               (tmp / "run.h5").string() +
-                               " --set run.duration=0.01 --set packing.method=\"lattice\""
-                               " --set droplet.enabled=false");
+  const auto r = gd::test::run_command(sim_tool() + " run " + preset.string() +
+                                       " -q --no-cache -o " + (tmp / "run.h5").string() +
+                                       " --set run.duration=0.01 --set packing.method=\"lattice\""
+                                       " --set droplet.enabled=false");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const RunReader rr(tmp / "run.h5");
   EXPECT_EQ(rr.snapshots(), 2u);

@@ -1,6 +1,6 @@
 // The analysis tools on rendered clips: `piv` recovers a rigid translation of the packing,
-// `track` the ground-truth leading edges; the CLI end to end (a DEM run filmed while it runs and
-// afterwards, 16-bit footage through `frames`).
+// `track` the ground-truth leading edges; the CLI end to end (a DEM run filmed while it repetitions
+// and afterwards, 16-bit footage through `frames`).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -174,9 +174,9 @@ TEST(RenderAnalysis, TrackRecoversTheTruthLeadingEdgesWithinOneSlice) {
     cal.fps = 50;
     const tracking::Tracker tracker(ts, cal);
     auto src = open_frames(o.output.string());
-    tracking::RunOptions ro;
+    tracking::TrackOptions ro;
     ro.quiet = true;
-    const auto res = tracker.run(*src, {}, ro);
+    const auto res = tracker.track(*src, {}, ro);
     const TruthReader t(o.truth);
     ASSERT_EQ(static_cast<long>(res.records.size()), t.frames());
     int compared = 0;
@@ -209,9 +209,9 @@ TEST(RenderAnalysis, DataSampleClipAgreesWithItsTruth) {
   cal.fps = 50;
   const tracking::Tracker tracker(tracking::TrackerSettings{}, cal);
   auto src = open_frames((dir / "clip.avi").string());
-  tracking::RunOptions ro;
+  tracking::TrackOptions ro;
   ro.quiet = true;
-  const auto res = tracker.run(*src, {}, ro);
+  const auto res = tracker.track(*src, {}, ro);
   ASSERT_EQ(static_cast<long>(res.records.size()), t.frames());
   double worst = 0, worst_left_y = 0;
   int compared = 0;
@@ -260,7 +260,7 @@ std::string sim_tool() {
   return gd::test::tool("sim").string();
 }
 
-// A small DEM-only bed with a droplet, filmed while it runs and again from its run file.
+// A small DEM-only bed with a droplet, filmed while it repetitions and again from its run file.
 TEST(RenderAnalysis, SimRunRendersWhileRunningAndSimRenderFromTheFile) {
   TempDir dir;
   {
@@ -271,7 +271,7 @@ TEST(RenderAnalysis, SimRunRendersWhileRunningAndSimRenderFromTheFile) {
          "[packing]\nmethod = \"lattice\"\nheight = 0.030\n"
          "[output]\nsnapshot_interval = 0.01\ncheckpoint_interval = 0.05\n";
   }
-  const auto r = gd::test::run(
+  const auto r = gd::test::run_command(
       sim_tool() + " -q run " + (dir / "bed.toml").string() + " -o " + (dir / "run.h5").string() +
       " --render " + (dir / "live.avi").string() + " --truth " + (dir / "live_truth.h5").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -279,16 +279,16 @@ TEST(RenderAnalysis, SimRunRendersWhileRunningAndSimRenderFromTheFile) {
   EXPECT_EQ(live->size(), 3);  // 50 Hz over 0.06 s with 2 ms exposures: t = 1, 21, 41 ms
   const TruthReader lt(dir / "live_truth.h5");
   EXPECT_EQ(lt.frames(), 3);
-  const auto r2 = gd::test::run(sim_tool() + " -q render " + (dir / "run.h5").string() + " -o " +
-                                (dir / "frames.tif").string() + " --bits 16 --truth " +
-                                (dir / "truth.h5").string());
+  const auto r2 = gd::test::run_command(sim_tool() + " -q render " + (dir / "run.h5").string() +
+                                        " -o " + (dir / "frames.tif").string() +
+                                        " --bits 16 --truth " + (dir / "truth.h5").string());
   ASSERT_EQ(r2.exit_code, 0) << r2.err;
   auto tif = open_frames((dir / "frames.tif").string());
   EXPECT_EQ(tif->size(), 3);
   // 16-bit through `frames`: converted to a PNG folder and read back unchanged.
   const auto r3 =
-      gd::test::run(gd::test::tool("frames").string() + " -q " + (dir / "frames.tif").string() +
-                    " --convert " + (dir / "png").string());
+      gd::test::run_command(gd::test::tool("frames").string() + " -q " +
+                            (dir / "frames.tif").string() + " --convert " + (dir / "png").string());
   ASSERT_EQ(r3.exit_code, 0) << r3.err;
   auto png = open_frames((dir / "png").string());
   tif = open_frames((dir / "frames.tif").string());
@@ -303,8 +303,8 @@ TEST(RenderAnalysis, SimRunRendersWhileRunningAndSimRenderFromTheFile) {
   }
   EXPECT_EQ(n, 3);
   // Errors: one line naming the file, nothing left under the output name.
-  const auto bad = gd::test::run(sim_tool() + " render " + (dir / "nothing.h5").string() + " -o " +
-                                 (dir / "bad.avi").string());
+  const auto bad = gd::test::run_command(sim_tool() + " render " + (dir / "nothing.h5").string() +
+                                         " -o " + (dir / "bad.avi").string());
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.err.find("sim: error: "), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(dir / "bad.avi"));

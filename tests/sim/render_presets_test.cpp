@@ -12,13 +12,14 @@ namespace fs = std::filesystem;
 
 TEST(RenderPresets, EveryPresetPassesSimCheckAndIsListed) {
   const fs::path dir = gd::test::source_dir() / "sim/scene/presets";
-  const auto list = gd::test::run(gd::test::tool("sim").string() + " presets");
+  const auto list = gd::test::run_command(gd::test::tool("sim").string() + " presets");
   ASSERT_EQ(list.exit_code, 0) << list.err;
   int n = 0;
   for (const auto& e : fs::directory_iterator(dir)) {
     if (e.path().extension() != ".toml") continue;
     SCOPED_TRACE(e.path().string());
-    const auto r = gd::test::run(gd::test::tool("sim").string() + " check " + e.path().string());
+    const auto r =
+        gd::test::run_command(gd::test::tool("sim").string() + " check " + e.path().string());
     EXPECT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("\"droplet\""), std::string::npos);
     EXPECT_NE(list.out.find(e.path().stem().string() + " "), std::string::npos) << list.out;

@@ -83,19 +83,19 @@ bool wait_for(const fs::path& p) {
 }
 
 TEST(SimCli, HelpVersionAndUsage) {
-  const auto help = gd::test::run(run_cmd("--help"));
+  const auto help = gd::test::run_command(run_cmd("--help"));
   EXPECT_EQ(help.exit_code, 0);
   EXPECT_NE(help.out.find("sim run"), std::string::npos);
-  EXPECT_NE(gd::test::run(run_cmd("--version")).out.find("granudrop"), std::string::npos);
-  EXPECT_EQ(gd::test::run(run_cmd("")).exit_code, 2);
-  EXPECT_EQ(gd::test::run(run_cmd("run")).exit_code, 2);
-  EXPECT_EQ(gd::test::run(run_cmd("run --bogus")).exit_code, 2);
+  EXPECT_NE(gd::test::run_command(run_cmd("--version")).out.find("granudrop"), std::string::npos);
+  EXPECT_EQ(gd::test::run_command(run_cmd("")).exit_code, 2);
+  EXPECT_EQ(gd::test::run_command(run_cmd("run")).exit_code, 2);
+  EXPECT_EQ(gd::test::run_command(run_cmd("run --bogus")).exit_code, 2);
 }
 
 TEST(SimCli, BadScenarioNamesTheKeyAndLeavesNothing) {
   TempDir tmp;
   write_scenario(tmp / "s.toml", "[types.bulk]\ndiameter = -0.0017\n");
-  const auto r = gd::test::run(
+  const auto r = gd::test::run_command(
       run_cmd("run " + (tmp / "s.toml").string() + " -o " + (tmp / "run.h5").string() + " -q"));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(
@@ -105,13 +105,13 @@ TEST(SimCli, BadScenarioNamesTheKeyAndLeavesNothing) {
   EXPECT_EQ(gd::test::list_files(tmp.path()), std::vector<std::string>{"s.toml"});
   write_scenario(tmp / "t.toml");
   // A missing output folder is named before any time goes into the packing.
-  const auto f = gd::test::run(
+  const auto f = gd::test::run_command(
       run_cmd("run " + (tmp / "t.toml").string() + " -q -o " + (tmp / "no" / "run.h5").string()));
   EXPECT_EQ(f.exit_code, 1);
   EXPECT_NE(f.err.find("no such folder"), std::string::npos) << f.err;
   EXPECT_EQ(gd::test::list_files(tmp.path()), (std::vector<std::string>{"s.toml", "t.toml"}));
   const auto c =
-      gd::test::run(run_cmd("check " + (tmp / "t.toml").string() + " --set run.dt=1e-4"));
+      gd::test::run_command(run_cmd("check " + (tmp / "t.toml").string() + " --set run.dt=1e-4"));
   EXPECT_EQ(c.exit_code, 1);
   EXPECT_NE(c.err.find("run.dt:"), std::string::npos);
 }
@@ -119,22 +119,22 @@ TEST(SimCli, BadScenarioNamesTheKeyAndLeavesNothing) {
 TEST(SimCli, RunWritesSnapshotsXdmfAndProvenance) {
   TempDir tmp;
   write_scenario(tmp / "s.toml", "[output.more]\n");  // an unknown table is rejected...
-  EXPECT_EQ(gd::test::run(
+  EXPECT_EQ(gd::test::run_command(
                 run_cmd("run " + (tmp / "s.toml").string() + " -q -o " + (tmp / "run.h5").string()))
                 .exit_code,
             1);
   write_scenario(tmp / "s.toml", "[output]\ncontacts = true\n");  // ...a duplicate table too
-  EXPECT_EQ(gd::test::run(
+  EXPECT_EQ(gd::test::run_command(
                 run_cmd("run " + (tmp / "s.toml").string() + " -q -o " + (tmp / "run.h5").string()))
                 .exit_code,
             1);
   write_scenario(tmp / "s.toml");
   // What a run killed before its step-0 checkpoint leaves: nothing to resume, so not in the way.
   fs::create_directory(tmp / "run.h5.parts");
-  const auto r = gd::test::run(run_cmd("run " + (tmp / "s.toml").string() + " -q -o " +
-                                       (tmp / "run.h5").string() +
-                                       " --set output.contacts=true --set run.duration=0.05"
-                                       " --set vibration.amplitude=0"));
+  const auto r = gd::test::run_command(run_cmd("run " + (tmp / "s.toml").string() + " -q -o " +
+                                               (tmp / "run.h5").string() +
+                                               " --set output.contacts=true --set run.duration=0.05"
+                                               " --set vibration.amplitude=0"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(gd::test::list_files(tmp.path()),
             (std::vector<std::string>{"run.h5", "run.xdmf", "s.toml"}));
@@ -178,13 +178,16 @@ TEST(SimCli, SameScenarioGivesIdenticalSnapshotsOnAnyThreadCount) {
   write_scenario(tmp / "s.toml");
   const std::string s = (tmp / "s.toml").string() + " -q --set run.duration=0.04";
   ASSERT_EQ(
-      gd::test::run(run_cmd("--threads 1 run " + s + " -o " + (tmp / "a.h5").string())).exit_code,
+      gd::test::run_command(run_cmd("--threads 1 run " + s + " -o " + (tmp / "a.h5").string()))
+          .exit_code,
       0);
   ASSERT_EQ(
-      gd::test::run(run_cmd("--threads 1 run " + s + " -o " + (tmp / "b.h5").string())).exit_code,
+      gd::test::run_command(run_cmd("--threads 1 run " + s + " -o " + (tmp / "b.h5").string()))
+          .exit_code,
       0);
   ASSERT_EQ(
-      gd::test::run(run_cmd("--threads 2 run " + s + " -o " + (tmp / "c.h5").string())).exit_code,
+      gd::test::run_command(run_cmd("--threads 2 run " + s + " -o " + (tmp / "c.h5").string()))
+          .exit_code,
       0);
   expect_same_snapshots(tmp / "a.h5", tmp / "b.h5");
   expect_same_snapshots(tmp / "a.h5", tmp / "c.h5");
@@ -194,9 +197,10 @@ TEST(SimCli, ResumeAfterSigkillIsBitIdentical) {
   TempDir tmp;
   write_scenario(tmp / "s.toml");
   const fs::path full = tmp / "full.h5", part = tmp / "part.h5";
-  ASSERT_EQ(gd::test::run(run_cmd("run " + (tmp / "s.toml").string() + " -q -o " + full.string()))
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      gd::test::run_command(run_cmd("run " + (tmp / "s.toml").string() + " -q -o " + full.string()))
+          .exit_code,
+      0);
 
   const pid_t pid =
       spawn({sim_tool(), "run", (tmp / "s.toml").string(), "-q", "-o", part.string()}, tmp / "log");
@@ -209,14 +213,14 @@ TEST(SimCli, ResumeAfterSigkillIsBitIdentical) {
   ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be killed";
   EXPECT_FALSE(fs::exists(part));
 
-  const auto r = gd::test::run(run_cmd("run -q --resume " + part.string()));
+  const auto r = gd::test::run_command(run_cmd("run -q --resume " + part.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_FALSE(fs::exists(tmp / "part.h5.parts"));
   expect_same_snapshots(full, part);
   const H5Reader h(part);
   EXPECT_NE(h.string_attribute("/", "resumed_by").find("--resume"), std::string::npos);
   // Nothing left to resume now.
-  EXPECT_EQ(gd::test::run(run_cmd("run -q --resume " + part.string())).exit_code, 1);
+  EXPECT_EQ(gd::test::run_command(run_cmd("run -q --resume " + part.string())).exit_code, 1);
 }
 
 TEST(SimCli, SigintWritesACheckpointAndResumes) {
@@ -224,7 +228,7 @@ TEST(SimCli, SigintWritesACheckpointAndResumes) {
   write_scenario(tmp / "s.toml");
   const fs::path full = tmp / "full.h5", part = tmp / "part.h5";
   const std::string s = (tmp / "s.toml").string() + " --set run.duration=0.06";
-  ASSERT_EQ(gd::test::run(run_cmd("run " + s + " -q -o " + full.string())).exit_code, 0);
+  ASSERT_EQ(gd::test::run_command(run_cmd("run " + s + " -q -o " + full.string())).exit_code, 0);
   const pid_t pid = spawn({sim_tool(), "run", (tmp / "s.toml").string(), "--set",
                            "run.duration=0.06", "-q", "-o", part.string()},
                           tmp / "log");
@@ -244,10 +248,10 @@ TEST(SimCli, SigintWritesACheckpointAndResumes) {
     has_checkpoint |= f.rfind("checkpoint-", 0) == 0;
   EXPECT_TRUE(has_checkpoint);
   // A fresh run must not overwrite the interrupted one.
-  const auto clobber = gd::test::run(run_cmd("run " + s + " -q -o " + part.string()));
+  const auto clobber = gd::test::run_command(run_cmd("run " + s + " -q -o " + part.string()));
   EXPECT_EQ(clobber.exit_code, 1);
   EXPECT_NE(clobber.err.find("--resume"), std::string::npos);
-  ASSERT_EQ(gd::test::run(run_cmd("run -q --resume " + part.string())).exit_code, 0);
+  ASSERT_EQ(gd::test::run_command(run_cmd("run -q --resume " + part.string())).exit_code, 0);
   expect_same_snapshots(full, part);
 }
 
@@ -258,16 +262,16 @@ TEST(SimCli, PrepareCachesThePackingForLaterRuns) {
          "[packing]\nheight = 0.010\nmax_settle_time = 0.5\n"
          "[droplet]\nsize = 0.004\ndepth = 0.005\n[output]\nsnapshot_interval = 0.001\n";
   const std::string cache = " --cache-dir " + (tmp / "cache").string();
-  const auto prep = gd::test::run(
+  const auto prep = gd::test::run_command(
       run_cmd("prepare " + (tmp / "p.toml").string() + " -o " + (tmp / "pk.h5").string() + cache));
   ASSERT_EQ(prep.exit_code, 0) << prep.err;
   EXPECT_EQ(gd::test::list_files(tmp / "cache").size(), 1u);
-  const auto r1 = gd::test::run(
+  const auto r1 = gd::test::run_command(
       run_cmd("run " + (tmp / "p.toml").string() + " -o " + (tmp / "a.h5").string() + cache));
   ASSERT_EQ(r1.exit_code, 0) << r1.err;
   EXPECT_NE(r1.err.find("packing from the cache"), std::string::npos) << r1.err;
   // A run from the written packing file starts from the same particles.
-  const auto r2 = gd::test::run(
+  const auto r2 = gd::test::run_command(
       run_cmd("run " + (tmp / "p.toml").string() + " -q -o " + (tmp / "b.h5").string() +
               " --set packing.method=file --set packing.file=pk.h5 --set droplet.enabled=false"));
   ASSERT_EQ(r2.exit_code, 0) << r2.err;
@@ -285,9 +289,10 @@ TEST(SimCli, ASecondProcessOnALiveRunFailsAtOnceAndTouchesNothing) {
   TempDir tmp;
   write_scenario(tmp / "s.toml");
   const fs::path full = tmp / "full.h5", part = tmp / "part.h5";
-  ASSERT_EQ(gd::test::run(run_cmd("run " + (tmp / "s.toml").string() + " -q -o " + full.string()))
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      gd::test::run_command(run_cmd("run " + (tmp / "s.toml").string() + " -q -o " + full.string()))
+          .exit_code,
+      0);
   const pid_t pid =
       spawn({sim_tool(), "run", (tmp / "s.toml").string(), "-q", "-o", part.string()}, tmp / "log");
   ASSERT_GT(pid, 0);
@@ -296,7 +301,7 @@ TEST(SimCli, ASecondProcessOnALiveRunFailsAtOnceAndTouchesNothing) {
   for (const std::string& args : {"run " + (tmp / "s.toml").string() + " -q -o " + part.string(),
                                   "run -q --resume " + part.string()}) {
     const auto t0 = std::chrono::steady_clock::now();
-    const auto r = gd::test::run(run_cmd(args));
+    const auto r = gd::test::run_command(run_cmd(args));
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_EQ(r.exit_code, 1) << args;
     EXPECT_NE(r.err.find("sim: error: " + dir + ": a run is in progress here (pid " +
@@ -320,9 +325,10 @@ TEST(SimCli, ResumeRedoesADamagedSegmentFromTheCheckpointBefore) {
   TempDir tmp;
   write_scenario(tmp / "s.toml");
   const fs::path full = tmp / "full.h5", part = tmp / "part.h5";
-  ASSERT_EQ(gd::test::run(run_cmd("run " + (tmp / "s.toml").string() + " -q -o " + full.string()))
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      gd::test::run_command(run_cmd("run " + (tmp / "s.toml").string() + " -q -o " + full.string()))
+          .exit_code,
+      0);
   const pid_t pid =
       spawn({sim_tool(), "run", (tmp / "s.toml").string(), "-q", "-o", part.string()}, tmp / "log");
   ASSERT_GT(pid, 0);
@@ -334,7 +340,7 @@ TEST(SimCli, ResumeRedoesADamagedSegmentFromTheCheckpointBefore) {
   ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be killed";
   ASSERT_TRUE(fs::exists(dir / "checkpoint-000003.h5"));  // the generation before is kept
   fs::resize_file(dir / "segment-000004.h5", fs::file_size(dir / "segment-000004.h5") / 2);
-  const auto r = gd::test::run(run_cmd("run -q --resume " + part.string()));
+  const auto r = gd::test::run_command(run_cmd("run -q --resume " + part.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("sim: warning: " + (dir / "segment-000004.h5").string()), std::string::npos)
       << r.err;
@@ -349,7 +355,7 @@ TEST(SimCli, AFailedRunKeepsItsCheckpointsAndResumes) {
   write_scenario(tmp / "s.toml");
   const fs::path full = tmp / "full.h5", part = tmp / "part.h5";
   const std::string s = (tmp / "s.toml").string() + " --set run.duration=0.05";
-  ASSERT_EQ(gd::test::run(run_cmd("run " + s + " -q -o " + full.string())).exit_code, 0);
+  ASSERT_EQ(gd::test::run_command(run_cmd("run " + s + " -q -o " + full.string())).exit_code, 0);
   const pid_t pid = spawn({sim_tool(), "run", (tmp / "s.toml").string(), "--set",
                            "run.duration=0.05", "-q", "-o", part.string()},
                           tmp / "log");
@@ -368,7 +374,7 @@ TEST(SimCli, AFailedRunKeepsItsCheckpointsAndResumes) {
   EXPECT_EQ(read_text(part / "keep.txt"), "mine");
   ASSERT_TRUE(fs::is_directory(tmp / "part.h5.parts"));
   fs::remove_all(part);
-  const auto r = gd::test::run(run_cmd("run -q --resume " + part.string()));
+  const auto r = gd::test::run_command(run_cmd("run -q --resume " + part.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   expect_same_snapshots(full, part);
 }
@@ -378,18 +384,18 @@ TEST(SimCli, UnusableOutputsAndResumptionsAreNamedUpFront) {
   TempDir tmp;
   write_scenario(tmp / "s.toml");
   fs::create_directory(tmp / "d.h5");
-  const auto d = gd::test::run(
+  const auto d = gd::test::run_command(
       run_cmd("run " + (tmp / "s.toml").string() + " -q -o " + (tmp / "d.h5").string()));
   EXPECT_EQ(d.exit_code, 1);
   EXPECT_NE(d.err.find((tmp / "d.h5").string() + ": is a folder"), std::string::npos) << d.err;
   EXPECT_FALSE(fs::exists(tmp / "d.h5.parts"));
   std::ofstream(tmp / "text.h5") << "not hdf5\n";
-  const auto t = gd::test::run(run_cmd("run -q --resume " + (tmp / "text.h5").string()));
+  const auto t = gd::test::run_command(run_cmd("run -q --resume " + (tmp / "text.h5").string()));
   EXPECT_EQ(t.exit_code, 1);
   EXPECT_NE(t.err.find("not a run file"), std::string::npos) << t.err;
   EXPECT_EQ(t.err.find("complete"), std::string::npos) << t.err;
   EXPECT_EQ(read_text(tmp / "text.h5"), "not hdf5\n");
-  const auto n = gd::test::run(run_cmd("run -q --resume " + (tmp / "none.h5").string()));
+  const auto n = gd::test::run_command(run_cmd("run -q --resume " + (tmp / "none.h5").string()));
   EXPECT_EQ(n.exit_code, 1);
   EXPECT_NE(n.err.find("no interrupted run"), std::string::npos) << n.err;
 }

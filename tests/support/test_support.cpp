@@ -58,12 +58,12 @@ std::string slurp(const fs::path& p) {
 }
 }  // namespace
 
-RunResult run(const std::string& command_line) {
+ProcessResult run_command(const std::string& command_line) {
   TempDir tmp;
   const std::string cmd =
       "(" + command_line + ") >" + (tmp / "out").string() + " 2>" + (tmp / "err").string();
   const int status = std::system(cmd.c_str());
-  RunResult r;
+  ProcessResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   r.out = slurp(tmp / "out");
   r.err = slurp(tmp / "err");

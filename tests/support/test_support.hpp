@@ -30,13 +30,13 @@ class TempDir {
   std::filesystem::path path_;
 };
 
-struct RunResult {
+struct ProcessResult {
   int exit_code = -1;
   std::string out;  // stdout
   std::string err;  // stderr
 };
 // Runs a shell command line, capturing stdout and stderr separately.
-RunResult run(const std::string& command_line);
+ProcessResult run_command(const std::string& command_line);
 
 // Lists every file under `dir` (for "nothing partial left behind" checks).
 std::vector<std::string> list_files(const std::filesystem::path& dir);

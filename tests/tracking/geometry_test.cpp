@@ -138,7 +138,7 @@ TEST(RepetitionAverage, CommonRangeMeanAndSpread) {
   EXPECT_DOUBLE_EQ(m.y_mm[3], 3.5);
   EXPECT_NEAR(m.mean_deg[1], (170.0 + 166.0 + 168.0) / 3.0, 1e-12);
   EXPECT_NEAR(m.std_deg[1], 2.0, 1e-12);
-  EXPECT_EQ(m.runs[2], 3);
+  EXPECT_EQ(m.repetitions[2], 3);
   EXPECT_TRUE(average_on_grid({a, AlphaSeries{{10, 11}, {1, 2}}}, 1.0).y_mm.empty());
   EXPECT_THROW(average_on_grid({a}, 0.0), gd::Error);
 }

@@ -29,11 +29,11 @@ TrackReport track(const std::shared_ptr<const SyntheticDropletClip>& clip,
   const gd::Calibration cal = calibration(clip->params());
   const Tracker tracker(s, cal);
   auto src = gd::samples::droplet_source(clip);
-  RunOptions opt;
+  TrackOptions opt;
   opt.quiet = true;
-  std::vector<RunResult> runs;
-  runs.push_back(tracker.run(*src, {}, opt));
-  return make_report(std::move(runs), s, cal);
+  std::vector<RepetitionResult> repetitions;
+  repetitions.push_back(tracker.track(*src, {}, opt));
+  return make_report(std::move(repetitions), s, cal);
 }
 
 // Straight-line slope of v(t), to compute the known velocities over the tracker's window.
@@ -58,7 +58,7 @@ TEST(SyntheticTracking, SplittingDropletRecoversEdgesAngleAndSplitTime) {
   auto clip = std::make_shared<SyntheticDropletClip>(p);
   const TrackerSettings s;
   const TrackReport rep = track(clip, s);
-  const RunResult& r = rep.runs.front();
+  const RepetitionResult& r = rep.repetitions.front();
   ASSERT_EQ(r.records.size(), static_cast<std::size_t>(p.frames));
   ASSERT_TRUE(r.stop_reason.empty()) << r.stop_reason;
 
@@ -139,7 +139,7 @@ TEST(SyntheticTracking, DropletSinkingStraightReportsNoSplit) {
   p.frames = 80;
   auto clip = std::make_shared<SyntheticDropletClip>(p);
   const TrackReport rep = track(clip);
-  const RunResult& r = rep.runs.front();
+  const RepetitionResult& r = rep.repetitions.front();
   EXPECT_TRUE(r.splits.empty());
   EXPECT_TRUE(rep.no_split);
   EXPECT_FALSE(rep.fit.converged);
@@ -166,7 +166,7 @@ TEST(SyntheticTracking, SecondSplitsFormTheNextGenerationAndEndTheFit) {
   p.second_split_frame = 95;
   auto clip = std::make_shared<SyntheticDropletClip>(p);
   const TrackReport rep = track(clip);
-  const RunResult& r = rep.runs.front();
+  const RepetitionResult& r = rep.repetitions.front();
   ASSERT_EQ(r.splits.size(), 3u) << "one first split, then each daughter splits";
   EXPECT_EQ(r.splits[0].generation, 1);
   std::vector<int> daughters = r.splits[0].children;
@@ -198,7 +198,7 @@ TEST(SyntheticTracking, ReachingTheBorderEndsTheRunThere) {
   p.y_h_mm_per_frame = 2.0;  // reaches the bottom of the view after ~50 frames
   auto clip = std::make_shared<SyntheticDropletClip>(p);
   const TrackReport rep = track(clip);
-  const RunResult& r = rep.runs.front();
+  const RepetitionResult& r = rep.repetitions.front();
   EXPECT_LT(r.records.size(), static_cast<std::size_t>(p.frames));
   EXPECT_GT(r.records.size(), 40u);
   EXPECT_NE(r.stop_reason.find("border"), std::string::npos) << r.stop_reason;
@@ -235,17 +235,17 @@ TEST(SyntheticTracking, SixteenBitFootageTracksLikeEightBit) {
   const gd::Calibration cal = calibration(p);
   const TrackerSettings s;
   Deep src(clip);
-  RunOptions opt;
+  TrackOptions opt;
   opt.quiet = true;
-  const RunResult b = Tracker(s, cal).run(src, {}, opt);
-  ASSERT_EQ(b.records.size(), a.runs[0].records.size());
+  const RepetitionResult b = Tracker(s, cal).track(src, {}, opt);
+  ASSERT_EQ(b.records.size(), a.repetitions[0].records.size());
   ASSERT_EQ(b.splits.size(), 1u);
-  EXPECT_EQ(b.splits[0].frame, a.runs[0].splits[0].frame);
+  EXPECT_EQ(b.splits[0].frame, a.repetitions[0].splits[0].frame);
   for (std::size_t i = 0; i < b.records.size(); ++i) {
-    EXPECT_NEAR(b.records[i].left.px.x, a.runs[0].records[i].left.px.x, 5.0) << i;
-    EXPECT_NEAR(b.records[i].right.px.y, a.runs[0].records[i].right.px.y, 3.0) << i;
+    EXPECT_NEAR(b.records[i].left.px.x, a.repetitions[0].records[i].left.px.x, 5.0) << i;
+    EXPECT_NEAR(b.records[i].right.px.y, a.repetitions[0].records[i].right.px.y, 3.0) << i;
   }
-  EXPECT_NEAR(b.white_threshold / 257.0, a.runs[0].white_threshold, 2.0);
+  EXPECT_NEAR(b.white_threshold / 257.0, a.repetitions[0].white_threshold, 2.0);
 }
 
 }  // namespace

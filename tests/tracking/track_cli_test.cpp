@@ -1,4 +1,4 @@
-// The `track` CLI as a user runs it: the output folder's files and their content, several
+// The `track` CLI as a user repetitions it: the output folder's files and their content, several
 // repetitions, bad input with its messages and exit codes, and streaming memory.
 #include <cmath>
 #include <fstream>
@@ -50,8 +50,8 @@ TEST(TrackCli, WritesTheOutputFolder) {
   gd::samples::write_clip(clip, (tmp / "clip.avi").string());
   const fs::path out = tmp / "out";
   // No --fps: the video carries 50 Hz.
-  const auto r = gd::test::run(track_cmd((tmp / "clip.avi").string() + " --scale 0.39 -o " +
-                                         out.string() + " --overlay --mask-stride 10"));
+  const auto r = gd::test::run_command(track_cmd((tmp / "clip.avi").string() + " --scale 0.39 -o " +
+                                                 out.string() + " --overlay --mask-stride 10"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("alpha_asym = "), std::string::npos) << r.out;
   for (const char* f :
@@ -83,20 +83,20 @@ TEST(TrackCli, WritesTheOutputFolder) {
   EXPECT_EQ(j["splits"][0]["parent"], 0);
   EXPECT_EQ(j["splits"][0]["children"].size(), 2u);
   EXPECT_DOUBLE_EQ(j["calibration"]["fps"].get<double>(), 50.0);
-  EXPECT_EQ(j["runs"][0]["white_threshold"]["method"], "otsu");
-  EXPECT_GT(j["runs"][0]["white_threshold"]["value"].get<double>(), 0.0);
+  EXPECT_EQ(j["repetitions"][0]["white_threshold"]["method"], "otsu");
+  EXPECT_GT(j["repetitions"][0]["white_threshold"]["value"].get<double>(), 0.0);
   EXPECT_NE(j["provenance"]["command_line"].get<std::string>().find("--scale 0.39"),
             std::string::npos);
 
   gd::H5Reader h5(out / "masks.h5");
-  const auto dims = h5.dims("run0/masks");
+  const auto dims = h5.dims("repetition0/masks");
   ASSERT_EQ(dims.size(), 3u);
   EXPECT_EQ(dims[0], 13u);  // every 10th of 130 frames
   EXPECT_EQ(dims[1], static_cast<unsigned long long>(p.size.height / 2));
   EXPECT_EQ(dims[2], static_cast<unsigned long long>(p.size.width / 2));
-  const auto frames = h5.read<std::int64_t>("run0/frame");
+  const auto frames = h5.read<std::int64_t>("repetition0/frame");
   EXPECT_EQ(frames[1], 10);
-  const auto m = h5.read<std::uint8_t>("run0/masks");
+  const auto m = h5.read<std::uint8_t>("repetition0/masks");
   long on = 0;
   for (auto v : m) on += v;
   EXPECT_GT(on, 0);
@@ -116,20 +116,22 @@ TEST(TrackCli, RepetitionsAreAveragedOnACommonGrid) {
     inputs += f + " ";
   }
   const fs::path out = tmp / "out";
-  const auto r = gd::test::run(track_cmd(inputs + "--scale 0.39 --fps 50 -o " + out.string()));
+  const auto r =
+      gd::test::run_command(track_cmd(inputs + "--scale 0.39 --fps 50 -o " + out.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = gd::read_json(out / "summary.json");
-  EXPECT_EQ(j["n_runs"], 3);
-  ASSERT_EQ(j["runs"].size(), 3u);
-  EXPECT_EQ(j["fit_of"], "mean of the runs on a common y_h grid");
+  EXPECT_EQ(j["n_repetitions"], 3);
+  ASSERT_EQ(j["repetitions"].size(), 3u);
+  EXPECT_EQ(j["fit_of"], "mean of the repetitions on a common y_h grid");
   EXPECT_NEAR(j["alpha_asym_deg"].get<double>(), 60.0, 1.0);
   for (int i = 0; i < 3; ++i)
-    EXPECT_NEAR(j["runs"][i]["fit"]["alpha_asym_deg"].get<double>(), 58.0 + 2.0 * i, 1.0);
+    EXPECT_NEAR(j["repetitions"][i]["fit"]["alpha_asym_deg"].get<double>(), 58.0 + 2.0 * i, 1.0);
   EXPECT_EQ(j["splits"].size(), 3u);
-  EXPECT_TRUE(j["splits"][2].contains("run"));
-  // The band: standard deviation of three runs 2° apart in α_asym, far along y_h.
+  EXPECT_TRUE(j["splits"][2].contains("repetition"));
+  // The band: standard deviation of three repetitions 2° apart in α_asym, far along y_h.
   const auto cols = csv_columns(out / "alpha_mean.csv");
-  EXPECT_EQ(cols, (std::vector<std::string>{"y_h_mm", "alpha_mean_deg", "alpha_std_deg", "runs"}));
+  EXPECT_EQ(cols,
+            (std::vector<std::string>{"y_h_mm", "alpha_mean_deg", "alpha_std_deg", "repetitions"}));
   std::ifstream f(out / "alpha_mean.csv");
   std::string line, last;
   while (std::getline(f, line))
@@ -138,8 +140,8 @@ TEST(TrackCli, RepetitionsAreAveragedOnACommonGrid) {
   double y = 0, mean = 0, sd = 0;
   char comma = 0;
   ss >> y >> comma >> mean >> comma >> sd;
-  // The runs follow α_i(y) = a_i + (180 − a_i)·e^(−k2·y), a_i = 58, 60, 62: their mean is the
-  // 60° law and their standard deviation 2·(1 − e^(−k2·y)).
+  // The repetitions follow α_i(y) = a_i + (180 − a_i)·e^(−k2·y), a_i = 58, 60, 62: their mean is
+  // the 60° law and their standard deviation 2·(1 − e^(−k2·y)).
   const double e = std::exp(-0.08 * y);
   EXPECT_GT(y, 40.0);
   EXPECT_NEAR(mean, 60.0 + 120.0 * e, 1.0);
@@ -153,8 +155,8 @@ TEST(TrackCli, BadInputGetsAClearMessageAndNoOutput) {
   const fs::path out = tmp / "out";
   auto expect_failure = [&](const std::string& clip, const std::string& extra, int code,
                             const std::string& message) {
-    const auto r =
-        gd::test::run(track_cmd(clip + " --scale 0.39 --fps 50 -o " + out.string() + " " + extra));
+    const auto r = gd::test::run_command(
+        track_cmd(clip + " --scale 0.39 --fps 50 -o " + out.string() + " " + extra));
     EXPECT_EQ(r.exit_code, code) << r.err;
     EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
     EXPECT_EQ(r.err.find("\n"), r.err.size() - 1) << "one line: " << r.err;
@@ -185,8 +187,8 @@ TEST(TrackCli, BadInputGetsAClearMessageAndNoOutput) {
   {  // Usage: no scale, a bad threshold.
     DropletClipParams p;
     gd::samples::write_clip(SyntheticDropletClip(p), (tmp / "ok.avi").string(), 12);
-    const auto r =
-        gd::test::run(track_cmd((tmp / "ok.avi").string() + " --fps 50 -o " + out.string()));
+    const auto r = gd::test::run_command(
+        track_cmd((tmp / "ok.avi").string() + " --fps 50 -o " + out.string()));
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_NE(r.err.find("--scale"), std::string::npos) << r.err;
     expect_failure((tmp / "ok.avi").string(), "--white-threshold bright", 1, "--white-threshold");
@@ -216,7 +218,7 @@ TEST(TrackCli, NoSplitIsAResultAndTheOriginCanBeTheCentre) {
   p.mode = DropletClipParams::Mode::Straight;
   gd::samples::write_clip(SyntheticDropletClip(p), (tmp / "small.avi").string(), 20);
   const fs::path out = tmp / "out";
-  const auto r = gd::test::run(
+  const auto r = gd::test::run_command(
       track_cmd((tmp / "small.avi").string() + " --scale 0.39 --origin centre -o " + out.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("no split detected"), std::string::npos) << r.out;
@@ -225,7 +227,7 @@ TEST(TrackCli, NoSplitIsAResultAndTheOriginCanBeTheCentre) {
   EXPECT_TRUE(j["alpha_asym_deg"].is_null());
   EXPECT_TRUE(j["splits"].empty());
   EXPECT_EQ(j["settings"]["origin"], "centre");
-  const auto& run = j["runs"][0];
+  const auto& run = j["repetitions"][0];
   EXPECT_EQ(run["origin_px"], run["initial_centroid_px"]);
   // Seen from the droplet's centre the initial edges subtend less than 180°.
   std::ifstream f(out / "edges.csv");
@@ -262,7 +264,7 @@ TEST(TrackCli, MemoryDoesNotGrowWithTheVideosLength) {
     const std::string f = (tmp / ("c" + n)).string() + ".avi";
     gd::samples::write_clip(clip, f, frames);
     const fs::path out = tmp / ("o" + n);
-    const auto r = gd::test::run(track_cmd(f + " --scale 0.39 -o " + out.string()));
+    const auto r = gd::test::run_command(track_cmd(f + " --scale 0.39 -o " + out.string()));
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return gd::read_json(out / "summary.json")["resources"]["peak_rss_mb"].get<double>();
   };

@@ -33,7 +33,7 @@ TrackJob job_for(const std::vector<std::string>& inputs, const fs::path& out) {
   job.inputs = inputs;
   job.output = out.string();
   job.calibration.mm_per_px = 0.39;
-  job.run.quiet = true;
+  job.track.quiet = true;
   return job;
 }
 
@@ -45,10 +45,10 @@ void expect_same_number(double a, double b, const std::string& what) {
 }
 
 TEST(TrackReader, RoundTripOfOneAndOfSeveralRuns) {
-  for (int n_runs : {1, 2}) {
+  for (int n_repetitions : {1, 2}) {
     gd::test::TempDir tmp;
     std::vector<std::string> inputs;
-    for (int i = 0; i < n_runs; ++i) {
+    for (int i = 0; i < n_repetitions; ++i) {
       DropletClipParams p;
       p.frames = 100;
       p.seed = 40 + static_cast<std::uint64_t>(i);
@@ -61,16 +61,16 @@ TEST(TrackReader, RoundTripOfOneAndOfSeveralRuns) {
     EXPECT_DOUBLE_EQ(t.calibration.mm_per_px, 0.39);
     EXPECT_DOUBLE_EQ(t.calibration.fps, 50.0);  // from the video
     EXPECT_EQ(t.command_line, "track test");
-    ASSERT_EQ(t.runs.size(), res.report.runs.size());
+    ASSERT_EQ(t.repetitions.size(), res.report.repetitions.size());
     expect_same_number(t.fit.alpha_asym_deg, res.report.fit.alpha_asym_deg, "alpha_asym");
     expect_same_number(t.fit.alpha_asym_se, res.report.fit.alpha_asym_se, "alpha_asym_se");
     expect_same_number(t.fit.k2_per_mm, res.report.fit.k2_per_mm, "k2");
     EXPECT_EQ(t.fit.converged, res.report.fit.converged);
     expect_same_number(t.velocities.v_vert_mm_s, res.report.velocities.v_vert_mm_s, "v_vert");
     expect_same_number(t.velocities.v_hor_mm_s, res.report.velocities.v_hor_mm_s, "v_hor");
-    for (std::size_t r = 0; r < t.runs.size(); ++r) {
-      const auto& a = res.report.runs[r];
-      const auto& b = t.runs[r];
+    for (std::size_t r = 0; r < t.repetitions.size(); ++r) {
+      const auto& a = res.report.repetitions[r];
+      const auto& b = t.repetitions[r];
       EXPECT_EQ(b.input, inputs[r]);
       EXPECT_EQ(b.origin_px, a.origin_px);
       EXPECT_EQ(b.frame_size, a.frame_size);

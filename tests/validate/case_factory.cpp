@@ -71,7 +71,7 @@ void make_case(const fs::path& dir, const samples::DropletClipParams& p, bool wi
   tj.inputs = {clip};
   tj.output = (dir / "track").string();
   tj.calibration.mm_per_px = p.mm_per_px;
-  tj.run.quiet = true;
+  tj.track.quiet = true;
   const auto res = tracking::run_track_job(tj, prov("track"));
   if (!with_piv) return;
   piv::PivJob pj;
@@ -118,7 +118,7 @@ void retime(const fs::path& case_dir, double factor) {
   edit_summary(td, [&](json& j) {
     j["calibration"]["fps"] = cal.fps;
     for (auto& s : j["splits"]) s["time_s"] = s["time_s"].get<double>() * factor;
-    for (auto& r : j["runs"])
+    for (auto& r : j["repetitions"])
       for (auto& s : r["splits"]) s["time_s"] = s["time_s"].get<double>() * factor;
     // Velocities are per second: they slow down by the factor.
     for (const char* k : {"v_vert_mm_s", "v_hor_mm_s"})
@@ -134,7 +134,7 @@ void offset_time(const fs::path& td, double seconds) {
   });
   edit_summary(td, [&](json& j) {
     for (auto& s : j["splits"]) s["time_s"] = s["time_s"].get<double>() + seconds;
-    for (auto& r : j["runs"])
+    for (auto& r : j["repetitions"])
       for (auto& s : r["splits"]) s["time_s"] = s["time_s"].get<double>() + seconds;
   });
 }
@@ -153,7 +153,7 @@ void rescale(const fs::path& case_dir, int factor) {
   });
   edit_summary(td, [&](json& j) {
     j["calibration"] = cal.to_json();
-    for (auto& r : j["runs"]) {
+    for (auto& r : j["repetitions"]) {
       for (const char* k :
            {"origin_px", "initial_left_edge_px", "initial_right_edge_px", "initial_centroid_px"})
         r[k] = {px(r[k][0].get<double>()), px(r[k][1].get<double>())};
@@ -162,19 +162,20 @@ void rescale(const fs::path& case_dir, int factor) {
     }
   });
   {  // masks.h5: each stored mask pixel becomes factor × factor pixels.
-    std::vector<tracking::MaskFrames> runs;
-    for (std::size_t r = 0; r < before.runs.size(); ++r)
-      runs.push_back(tracking::read_masks(td / names::kMasksH5, static_cast<int>(r)));
+    std::vector<tracking::MaskFrames> repetitions;
+    for (std::size_t r = 0; r < before.repetitions.size(); ++r)
+      repetitions.push_back(tracking::read_masks(td / names::kMasksH5, static_cast<int>(r)));
     {
-      tracking::MaskWriter w(td / "masks.new.h5", prov("track"), runs[0].subsample, runs[0].stride);
-      for (std::size_t r = 0; r < runs.size(); ++r) {
-        const int s = runs[r].subsample;
-        w.begin_run(static_cast<int>(r), {before.runs[r].frame_size.width * factor,
-                                          before.runs[r].frame_size.height * factor});
-        for (std::size_t k = 0; k < runs[r].masks.size(); ++k) {
+      tracking::MaskWriter w(td / "masks.new.h5", prov("track"), repetitions[0].subsample,
+                             repetitions[0].stride);
+      for (std::size_t r = 0; r < repetitions.size(); ++r) {
+        const int s = repetitions[r].subsample;
+        w.begin_repetition(static_cast<int>(r), {before.repetitions[r].frame_size.width * factor,
+                                          before.repetitions[r].frame_size.height * factor});
+        for (std::size_t k = 0; k < repetitions[r].masks.size(); ++k) {
           cv::Mat full;
-          cv::resize(runs[r].masks[k], full, {}, s * f, s * f, cv::INTER_NEAREST);
-          w.add(runs[r].frame[k], full);
+          cv::resize(repetitions[r].masks[k], full, {}, s * f, s * f, cv::INTER_NEAREST);
+          w.add(repetitions[r].frame[k], full);
         }
       }
       w.commit();

@@ -33,7 +33,7 @@ class ValidateCases : public ::testing::Test {
     p.frames = 130;
     p.second_split_start = 80;
     p.second_split_frame = 95;
-    // CTest runs every test in its own process: the case is made once per build of this
+    // CTest repetitions every test in its own process: the case is made once per build of this
     // binary (its modification time names the cache), atomically, and then only read.
     const fs::path exe = fs::read_symlink("/proc/self/exe");
     const auto stamp = fs::last_write_time(exe).time_since_epoch().count();
@@ -157,7 +157,7 @@ TEST_F(ValidateCases, OneSplitFewerDisagreesOnTheSplitCountOnly) {
   const fs::path b = copy("fewer");
   gd::validate::test::edit_summary(b / "track", [](json& j) {
     j["splits"].erase(j["splits"].size() - 1);
-    auto& s = j["runs"][0]["splits"];
+    auto& s = j["repetitions"][0]["splits"];
     s.erase(s.size() - 1);
   });
   const auto r = validate(b, base(), "r_fewer");
@@ -285,7 +285,7 @@ std::string validate_cmd(const std::string& args) {
 TEST_F(ValidateCases, BadInputIsAOneLineErrorAndLeavesNothing) {
   const fs::path out = dir_.path() / "report";
   auto expect_error = [&](const std::string& args, const std::string& message) {
-    const auto r = gd::test::run(validate_cmd(args + " -o " + out.string()));
+    const auto r = gd::test::run_command(validate_cmd(args + " -o " + out.string()));
     EXPECT_EQ(r.exit_code, 1) << args << "\n" << r.err;
     EXPECT_NE(r.err.find("validate: error: "), std::string::npos) << r.err;
     EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
@@ -325,11 +325,11 @@ TEST_F(ValidateCases, BadInputIsAOneLineErrorAndLeavesNothing) {
   {  // Something that exists under the report's name is not touched by a failing run.
     fs::create_directory(out);
     std::ofstream(out / "mine.txt") << "keep";
-    const auto r = gd::test::run(validate_cmd(b + " /nonexistent -o " + out.string()));
+    const auto r = gd::test::run_command(validate_cmd(b + " /nonexistent -o " + out.string()));
     EXPECT_EQ(r.exit_code, 1);
     EXPECT_TRUE(fs::exists(out / "mine.txt"));
     // Nor by a run that would succeed: only an earlier report is replaced.
-    const auto ok = gd::test::run(validate_cmd(b + " " + b + " -o " + out.string()));
+    const auto ok = gd::test::run_command(validate_cmd(b + " " + b + " -o " + out.string()));
     EXPECT_EQ(ok.exit_code, 1);
     EXPECT_NE(ok.err.find("is not a validate report"), std::string::npos) << ok.err;
     EXPECT_TRUE(fs::exists(out / "mine.txt"));
@@ -339,7 +339,7 @@ TEST_F(ValidateCases, BadInputIsAOneLineErrorAndLeavesNothing) {
 
 TEST_F(ValidateCases, TheCliWritesAReportThatRendersOffline) {
   const fs::path out = dir_.path() / "cli_report";
-  const auto r = gd::test::run(
+  const auto r = gd::test::run_command(
       validate_cmd(base().string() + " " + base().string() + " --paper fig1 -o " + out.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("trajectory_rms: agree"), std::string::npos) << r.out;
@@ -363,17 +363,17 @@ TEST_F(ValidateCases, TheCliWritesAReportThatRendersOffline) {
   }
   EXPECT_GE(images, 6);
   // Headless Chromium renders it.
-  if (gd::test::run("command -v chromium").exit_code != 0)
+  if (gd::test::run_command("command -v chromium").exit_code != 0)
     GTEST_SKIP()
         << "chromium not installed (scripts/install-deps installs it): render check skipped";
-  const auto c = gd::test::run(
+  const auto c = gd::test::run_command(
       "timeout 120 chromium --headless --no-sandbox --disable-gpu --disable-dev-shm-usage "
       "--user-data-dir=" +
       (dir_.path() / "chromium").string() + " --dump-dom file://" + (out / "index.html").string() +
       " 2>/dev/null");
   ASSERT_EQ(c.exit_code, 0) << c.err;
   EXPECT_NE(c.out.find("<h2>Metrics</h2>"), std::string::npos) << c.out.substr(0, 500);
-  const auto shot = gd::test::run(
+  const auto shot = gd::test::run_command(
       "timeout 120 chromium --headless --no-sandbox --disable-gpu --disable-dev-shm-usage "
       "--user-data-dir=" +
       (dir_.path() / "chromium").string() +

@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
   std::string mask_file, background_file, slice_grid = "anchored";
   bool overlay = false, fit_without_split = false;
   std::vector<double> fit_range;
-  gd::tracking::RunOptions ropt;
+  gd::tracking::TrackOptions ropt;
   TrackJob job;
 
   app.add_option("input", inputs,
@@ -193,7 +193,7 @@ int main(int argc, char** argv) {
     job.background = background_file;
     job.overlay = overlay;
     ropt.quiet = common.quiet;
-    job.run = ropt;
+    job.track = ropt;
     s.validate();
     // A missing scale or frame rate is a usage error of this front end: name its flags.
     if (!cal.has_scale())
@@ -224,7 +224,7 @@ int main(int argc, char** argv) {
                 << " mm/s, alpha from velocities = " << v.alpha_velocity_deg << " deg\n";
     std::cout << "splits: ";
     std::size_t n = 0;
-    for (const auto& r : report.runs) n += r.splits.size();
+    for (const auto& r : report.repetitions) n += r.splits.size();
     std::cout << n << "; results in " << output << "\n";
   });
   if (rc == gd::kExitOk && fit_failed) {
