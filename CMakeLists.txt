@@ -28,6 +28,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 pkg_check_modules(TIFF REQUIRED IMPORTED_TARGET libtiff-4)
+find_package(PNG REQUIRED)  # PNG frames through libpng directly (core/image_file.hpp)
 
 add_library(gd_warnings INTERFACE)
 target_compile_options(gd_warnings INTERFACE -Wall -Wextra -Wpedantic)

@@ -17,7 +17,7 @@ add_dependencies(gd_video_runtime gd_video)
 
 add_library(gd_core
   bead_drawing.cpp calibration.cpp cli.cpp csv_reader.cpp csv_writer.cpp frame_sink.cpp
-  frame_source.cpp gnuplot.cpp h5_file.cpp image_list_source.cpp interrupt.cpp json_writer.cpp
+  frame_source.cpp gnuplot.cpp h5_file.cpp image_file.cpp image_list_source.cpp interrupt.cpp json_writer.cpp
   piv_grid.cpp progress.cpp provenance.cpp suggest.cpp synthetic_particles.cpp
   tiff_stack_source.cpp video_backend.cpp ${GD_VERSION_CPP})
 add_dependencies(gd_core gd_version_gen)
@@ -28,7 +28,7 @@ target_link_libraries(gd_core
   PUBLIC gd_frames_base gd_warnings opencv_core opencv_imgproc opencv_imgcodecs Eigen3::Eigen
          CLI11::CLI11 nlohmann_json::nlohmann_json PkgConfig::TOMLPP OpenMP::OpenMP_CXX
          gd_video_runtime ${CMAKE_DL_LIBS}
-  PRIVATE ${HDF5_LIBRARIES} ${HDF5_CXX_LIBRARIES} PkgConfig::TIFF)
+  PRIVATE ${HDF5_LIBRARIES} ${HDF5_CXX_LIBRARIES} PkgConfig::TIFF PNG::PNG)
 
 add_executable(frames app/frames_main.cpp)
 target_link_libraries(frames PRIVATE gd_core)

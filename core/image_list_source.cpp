@@ -1,8 +1,7 @@
 // An image sequence: one file per frame (folder, printf pattern, glob or explicit list).
-#include <opencv2/imgcodecs.hpp>
-
 #include "core/error.hpp"
 #include "core/frame_source.hpp"
+#include "core/image_file.hpp"
 
 namespace gd {
 
@@ -43,14 +42,11 @@ class ImageListSource final : public FrameSource {
  private:
   Frame load(long i) {
     const std::string& file = files_[static_cast<std::size_t>(i)];
-    cv::Mat m;
-    try {
-      m = cv::imread(file, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
-    } catch (const cv::Exception& e) {
-      throw Error::at_frame(file, numbers_.empty() ? i : numbers_[static_cast<std::size_t>(i)],
-                            "cannot decode: " + e.msg);
-    }
-    return make_frame(m, numbers_.empty() ? i : numbers_[static_cast<std::size_t>(i)], file);
+    const long number = numbers_.empty() ? i : numbers_[static_cast<std::size_t>(i)];
+    ImageRead r = read_image(file);
+    if (r.image.empty() && !r.error.empty())
+      throw Error::at_frame(file, number, "cannot decode: " + r.error);
+    return make_frame(std::move(r.image), number, file);
   }
 
   std::vector<std::string> files_;

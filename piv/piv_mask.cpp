@@ -4,10 +4,10 @@
 #include <filesystem>
 #include <sstream>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.hpp"
+#include "core/image_file.hpp"
 
 namespace gd::piv {
 
@@ -19,8 +19,12 @@ std::string size_text(cv::Size s) {
 
 cv::Mat read_mask(const std::string& path, cv::Size frame_size) {
   if (!std::filesystem::is_regular_file(path)) throw Error(path, "no such mask file");
-  cv::Mat m = cv::imread(path, cv::IMREAD_GRAYSCALE | cv::IMREAD_ANYDEPTH);
-  if (m.empty()) throw Error(path, "cannot read the mask image");
+  ImageRead r = read_image(path);
+  if (r.image.empty())
+    throw Error(path, "cannot read the mask image" + (r.error.empty() ? "" : ": " + r.error));
+  cv::Mat m = r.image;
+  if (m.channels() > 1)
+    cv::cvtColor(m, m, m.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
   if (m.size() != frame_size)
     throw Error(path, "mask is " + size_text(m.size()) + " px but the frames are " +
                           size_text(frame_size) + " px");

@@ -8,13 +8,13 @@
 #include <iostream>
 #include <memory>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/atomic_path.hpp"
 #include "core/error.hpp"
 #include "core/frame_sink.hpp"
 #include "core/frame_source.hpp"
+#include "core/image_file.hpp"
 #include "core/json_writer.hpp"
 #include "tracking/track_names.hpp"
 #include "tracking/track_outputs.hpp"
@@ -26,8 +26,10 @@ namespace fs = std::filesystem;
 namespace {
 
 cv::Mat read_mask(const std::string& file, bool excludes) {
-  cv::Mat m = cv::imread(file, cv::IMREAD_UNCHANGED);
-  if (m.empty()) throw Error(file, "cannot read the mask image");
+  ImageRead r = read_image(file);
+  if (r.image.empty())
+    throw Error(file, "cannot read the mask image" + (r.error.empty() ? "" : ": " + r.error));
+  cv::Mat m = r.image;
   if (m.channels() > 1)
     cv::cvtColor(m, m, m.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
   cv::Mat roi = excludes ? (m == 0) : (m != 0);
