@@ -1,0 +1,170 @@
+#include "tests/tracking/zone_case.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include <nlohmann/json.hpp>
+
+#include "core/json_writer.hpp"
+#include "piv/field_output.hpp"
+#include "tracking/track_names.hpp"
+#include "tracking/track_outputs.hpp"
+
+namespace gd::tracking::test {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kWidth = 512, kHeight = 384, kStep = 16;
+constexpr double kRamp = 4.0;
+
+struct Droplet {
+  double xc, y0, hs, a, b;  // centre x, underside y, half span, still semi-axes [px]
+};
+
+struct Motion {
+  double xc0, y00, vx, vy, hs0, dhs, fa, b0, db;
+  Droplet at(double t) const {
+    const double hs = hs0 + dhs * t;
+    return {xc0 + vx * t, y00 + vy * t, hs, fa * hs, b0 + db * t};
+  }
+};
+
+// Speed [px/frame] and direction of the synthetic bulk at (x, y).
+cv::Point2d velocity(const Droplet& d, double x, double y, double thr, double bulk, bool still) {
+  double speed = bulk;
+  const cv::Point2d vl(d.xc - d.hs - 30, d.y0 - 20), vr(d.xc + d.hs + 30, d.y0 - 20);
+  const cv::Point2d p(x, y);
+  const cv::Point2d c = cv::norm(p - vl) < cv::norm(p - vr) ? vl : vr;
+  if (y >= d.y0) {
+    // The transition crosses the threshold exactly on the half-ellipse, linear in r from 0 at
+    // r = 1 - 1/k to the bulk's speed: with k = 4 and semi-axes of 40-90 px that is 2-4 grid
+    // spacings, as wide as PIV with 32 px windows sees any transition.
+    const double r = std::hypot((x - d.xc) / d.a, (y - d.y0) / d.b);
+    if (still) speed = std::clamp(thr * (1.0 + kRamp * (r - 1.0)), 0.0, bulk);
+  } else if (std::abs(x - d.xc) <= d.hs + 10 && y >= d.y0 - 60) {
+    speed = 0.05;  // droplet particles follow the walls (Fig. 2b)
+  } else {
+    speed = bulk * std::min(1.0, cv::norm(p - c) / 40.0);  // slow vortex centres beside it
+  }
+  const double th = std::atan2(y - c.y, x - c.x) + M_PI / 2;
+  return {speed * std::cos(th), speed * std::sin(th)};
+}
+
+}  // namespace
+
+ZoneCase make_zone_case(const fs::path& dir, const ZoneCaseParams& p) {
+  fs::create_directories(dir);
+  std::mt19937_64 rng(p.seed);
+  auto U = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+  Motion m;
+  m.xc0 = U(210, 300);
+  m.y00 = U(110, 160);
+  m.vx = U(-40, 40);
+  m.vy = U(20, 60);
+  m.hs0 = U(70, 100);
+  m.dhs = U(0, 30);
+  m.fa = U(0.6, 0.9);
+  m.b0 = U(40, 70);
+  m.db = U(-10, 10);
+  std::normal_distribution<double> noise(0.0, p.noise_px > 0 ? p.noise_px : 1.0);
+
+  Calibration cal;
+  cal.mm_per_px = p.mm_per_px;
+  cal.fps = p.fps;
+  const double to_px = 1.0 / (p.mm_per_px * p.fps);  // mm/s -> px/frame
+  const double thr = p.threshold_mm_s * to_px, bulk = 20.0 * to_px;
+
+  std::vector<double> xs, ys;
+  for (double x = 15.5; x < kWidth - 8; x += kStep) xs.push_back(x);
+  for (double y = 15.5; y < kHeight - 8; y += kStep) ys.push_back(y);
+
+  ZoneCase out;
+  out.spacing_mm = kStep * p.mm_per_px;
+  std::vector<piv::VectorField> fields;
+  for (int k = 0; k < p.fields; ++k) {
+    piv::VectorField f(xs, ys);
+    if (p.calibrated_piv) f.calibration = cal;
+    f.frame_a = p.piv_frame_offset + static_cast<long>(k) * p.stride;
+    f.frame_b = f.frame_a + p.stride;
+    f.frame_separation = p.stride;
+    const double t = 0.5 * static_cast<double>(f.frame_a + f.frame_b) / p.fps;
+    const Droplet d = m.at(t);
+    out.area_mm2.push_back(M_PI * d.a * d.b / 2 * p.mm_per_px * p.mm_per_px);
+    out.depth_mm.push_back(d.b * p.mm_per_px);
+    out.width_mm.push_back(2 * d.a * p.mm_per_px);
+    for (int j = 0; j < f.ny(); ++j)
+      for (int i = 0; i < f.nx(); ++i) {
+        const std::size_t n = f.index(i, j);
+        const cv::Point2d w = velocity(d, xs[i], ys[j], thr, bulk, p.still_zone);
+        const double r = std::hypot((xs[i] - d.xc) / d.a, (ys[j] - d.y0) / d.b);
+        f.snr[n] = 5.0;
+        f.peak[n] = 0.8;
+        if (p.failed_fraction > 0 && r > 1.5 && U(0, 1) < p.failed_fraction) {
+          f.flag[n] = piv::VectorFlag::Failed;
+          continue;
+        }
+        f.flag[n] = piv::VectorFlag::Valid;
+        f.u[n] = w.x + (p.noise_px > 0 ? noise(rng) : 0.0);
+        f.v[n] = w.y + (p.noise_px > 0 ? noise(rng) : 0.0);
+      }
+    fields.push_back(std::move(f));
+  }
+  Provenance piv_prov;
+  piv_prov.tool = "piv";
+  piv_prov.version = "test";
+  piv_prov.command_line = "piv synthetic";
+  if (p.calibrated_piv) piv_prov.calibration = cal;
+  out.piv = dir / "field.h5";
+  {
+    piv::FieldH5Output h5(out.piv, piv_prov, fields.front(),
+                          {{"windows", {64, 32}}, {"stride", p.stride}});
+    for (const auto& f : fields) h5.append(f);
+    h5.commit();
+  }
+
+  // The track folder: every source frame's edges at the ends of the span, on the underside.
+  RepetitionResult rep;
+  rep.input = "synthetic.avi";
+  rep.frame_size = {kWidth, kHeight};
+  const long frames = static_cast<long>(p.fields) * p.stride + 1;
+  rep.frames_read = frames;
+  for (long fr = 0; fr < frames; ++fr) {
+    const Droplet d = m.at(static_cast<double>(fr) / p.fps);
+    FrameRecord r;
+    r.frame = fr;
+    r.t_s = static_cast<double>(fr) / p.fps;
+    r.left.px = {d.xc - d.hs, d.y0};
+    r.left.slice = static_cast<int>((d.xc - d.hs) / 5);
+    r.right.px = {d.xc + d.hs, d.y0};
+    r.right.slice = static_cast<int>((d.xc + d.hs) / 5);
+    r.n_fragments = 1;
+    r.droplet_area_px = 2 * d.hs * 60;
+    rep.records.push_back(r);
+  }
+  rep.left0 = rep.records.front().left;
+  rep.right0 = rep.records.front().right;
+  rep.origin_px = (rep.left0.px + rep.right0.px) * 0.5;
+  rep.centroid0_px = rep.origin_px - cv::Point2d(0, 30);
+  TrackReport report;
+  report.repetitions.push_back(rep);
+  report.no_split = true;
+  Provenance track_prov;
+  track_prov.tool = "track";
+  track_prov.version = "test";
+  track_prov.command_line = "track synthetic";
+  track_prov.calibration = cal;
+  out.track = dir / "track";
+  fs::create_directories(out.track);
+  write_edges_csv(out.track / names::kEdgesCsv, report, track_prov);
+  write_json(out.track / names::kSummaryJson, summary_json(report, TrackerSettings{}, cal),
+             track_prov);
+  MaskWriter masks(out.track / names::kMasksH5, track_prov, 2, 5);
+  masks.begin_repetition(0, rep.frame_size);
+  masks.commit();
+  return out;
+}
+
+}  // namespace gd::tracking::test

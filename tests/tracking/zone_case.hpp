@@ -1,0 +1,35 @@
+#pragma once
+// A synthetic case for the immobilized zone (docs/zone.md, Tests): a PIV sequence written with
+// piv's own writer and a track output folder written with tracking's writers, for a droplet
+// that sinks and drifts, with a still half-ellipse under it of known semi-axes, a bulk flowing
+// around at 20 mm/s through a smooth transition, slow droplet vectors above its underside and
+// slow vortex centres beside it.
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+namespace gd::tracking::test {
+
+struct ZoneCaseParams {
+  std::uint64_t seed = 1;
+  int fields = 6;
+  int stride = 5;  // source frames per field
+  double mm_per_px = 0.39, fps = 50.0;
+  double threshold_mm_s = 5.0;   // where the transition crosses: the still region's edge
+  double noise_px = 0.0;         // σ of Gaussian noise on u and v [px/frame]
+  double failed_fraction = 0.0;  // bulk vectors failed (NaN, flag 3)
+  bool still_zone = true;        // false: the bulk flows right under the droplet
+  bool calibrated_piv = true;    // false: the PIV file carries no calibration (px/frame only)
+  long piv_frame_offset = 0;     // first source frame of the PIV fields (0: the track's first)
+};
+
+struct ZoneCase {
+  std::filesystem::path piv, track;
+  double spacing_mm = 0.0;
+  // Per field: the still half-ellipse's area π·a·b/2, depth b and width 2a, in mm.
+  std::vector<double> area_mm2, depth_mm, width_mm;
+};
+
+ZoneCase make_zone_case(const std::filesystem::path& dir, const ZoneCaseParams& params);
+
+}  // namespace gd::tracking::test
