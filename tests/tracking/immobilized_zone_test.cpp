@@ -52,7 +52,7 @@ double check_case(const ZoneCaseParams& p, const std::string& what, double area_
   run_zone_job(job_for(c, tmp / "zone"), prov());
   const ZoneOutput z = read_zone_output(tmp / "zone");
   EXPECT_EQ(z.rows.size(), c.area_mm2.size()) << what;
-  double worst = 0;
+  double worst = 0, worst_depth = 0, worst_width = 0;
   for (std::size_t k = 0; k < z.rows.size() && k < c.area_mm2.size(); ++k) {
     const ZoneRow& r = z.rows[k];
     EXPECT_EQ(r.flag, ZoneFlag::Ok) << what << " field " << k;
@@ -64,9 +64,13 @@ double check_case(const ZoneCaseParams& p, const std::string& what, double area_
         << what << " field " << k << ": depth " << r.depth_mm << " against " << c.depth_mm[k];
     EXPECT_LE(std::abs(r.width_mm - c.width_mm[k]), spacings * c.spacing_mm)
         << what << " field " << k << ": width " << r.width_mm << " against " << c.width_mm[k];
+    worst_depth = std::max(worst_depth, std::abs(r.depth_mm - c.depth_mm[k]) / c.spacing_mm);
+    worst_width = std::max(worst_width, std::abs(r.width_mm - c.width_mm[k]) / c.spacing_mm);
     EXPECT_GT(r.n_vectors, 0) << what;
     EXPECT_LT(r.mean_speed_mm_s, p.threshold_mm_s) << what;
   }
+  std::cout << what << ": worst area error " << worst << ", depth " << worst_depth << " and width "
+            << worst_width << " grid spacings\n";
   return worst;
 }
 
