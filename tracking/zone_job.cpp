@@ -125,7 +125,12 @@ ZoneJobResult run_zone_job(const ZoneJob& job, Provenance prov) {
     ZoneRow row;
     row.field = static_cast<long>(k);
     row.frame = f.frame_a;
-    row.t_s = 0.5 * static_cast<double>(f.frame_a + f.frame_b) * frame_dt;
+    // The time piv wrote (the middle of the field's frames); without one (a PIV file made
+    // without fps), that middle through the track's fps. piv's CSV keeps no frame_b, so there
+    // the fallback is frame_a + 1/2 (docs/zone.md).
+    const double written = k < series.t_s.size() ? series.t_s[k] : kNaN;
+    row.t_s = std::isfinite(written) ? written
+                                     : 0.5 * static_cast<double>(f.frame_a + f.frame_b) * frame_dt;
     const DropletUnderside u = underside_at(records, row.t_s, frame_dt);
     const SpeedGrid grid = smooth_in_time(grids, k, job.settings.smooth_fields);
     const ZoneResult z = find_immobilized_zone(grid, u, job.settings, cal.mm_per_px);

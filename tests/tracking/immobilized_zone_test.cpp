@@ -116,6 +116,27 @@ TEST(ImmobilizedZone, PivWithoutCalibrationTakesTheTrackOnes) {
   }
 }
 
+TEST(ImmobilizedZone, PivCsvGivesTheZoneOfTheHdf5File) {
+  for (std::uint64_t seed : {25u, 26u}) {
+    gd::test::TempDir tmp;
+    ZoneCaseParams p;
+    p.seed = seed;
+    p.noise_px = 0.03;
+    const ZoneCase c = make_zone_case(tmp / "case", p);
+    const ZoneJobResult a = run_zone_job(job_for(c, tmp / "h5"), prov());
+    ZoneJob j = job_for(c, tmp / "csv");
+    j.piv = c.piv_csv.string();
+    const ZoneJobResult b = run_zone_job(j, prov());
+    ASSERT_EQ(a.rows.size(), b.rows.size());
+    for (std::size_t k = 0; k < a.rows.size(); ++k) {
+      EXPECT_EQ(a.rows[k].flag, b.rows[k].flag) << "seed " << seed << " field " << k;
+      EXPECT_DOUBLE_EQ(a.rows[k].t_s, b.rows[k].t_s);
+      // The CSV rounds u, v to its digits: at most a few boundary pixels differ.
+      EXPECT_NEAR(a.rows[k].area_mm2, b.rows[k].area_mm2, 0.01 * a.rows[k].area_mm2);
+    }
+  }
+}
+
 TEST(ImmobilizedZone, NoStillRegionNoZone) {
   for (std::uint64_t seed : {31u, 32u, 33u}) {
     gd::test::TempDir tmp;

@@ -124,6 +124,12 @@ ZoneCase make_zone_case(const fs::path& dir, const ZoneCaseParams& p) {
     for (const auto& f : fields) h5.append(f);
     h5.commit();
   }
+  out.piv_csv = dir / "field.csv";
+  {
+    piv::FieldCsvOutput csv(out.piv_csv, piv_prov);
+    for (const auto& f : fields) csv.append(f);
+    csv.commit();
+  }
 
   // The track folder: every source frame's edges at the ends of the span, on the underside.
   RepetitionResult rep;

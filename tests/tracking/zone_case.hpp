@@ -1,9 +1,9 @@
 #pragma once
 // A synthetic case for the immobilized zone (docs/zone.md, Tests): a PIV sequence written with
-// piv's own writer and a track output folder written with tracking's writers, for a droplet
-// that sinks and drifts, with a still half-ellipse under it of known semi-axes, a bulk flowing
-// around at 20 mm/s through a smooth transition, slow droplet vectors above its underside and
-// slow vortex centres beside it.
+// piv's own writers (HDF5 and CSV) and a track output folder written with tracking's writers, for a
+// droplet that sinks and drifts, with a still half-ellipse under it of known semi-axes, a bulk
+// flowing around at 20 mm/s through a smooth transition, slow droplet vectors above its underside
+// and slow vortex centres beside it.
 #include <cstdint>
 #include <filesystem>
 #include <vector>
@@ -25,6 +25,7 @@ struct ZoneCaseParams {
 
 struct ZoneCase {
   std::filesystem::path piv, track;
+  std::filesystem::path piv_csv;  // the same fields through piv's CSV writer
   double spacing_mm = 0.0;
   // Per field: the still half-ellipse's area π·a·b/2, depth b and width 2a, in mm.
   std::vector<double> area_mm2, depth_mm, width_mm;
