@@ -107,6 +107,18 @@ TEST(ImmobilizedZone, HoldsUnderPivNoiseAtTheDefaultThreshold) {
   }
 }
 
+TEST(ImmobilizedZone, TiltedUndersides) {
+  // Asymmetric droplets: the chord tilts by up to 12 degrees, the still half-ellipse under it
+  // is aligned with it; depth is still measured vertically from the chord.
+  for (std::uint64_t seed = 81; seed <= 84; ++seed) {
+    ZoneCaseParams p;
+    p.seed = seed;
+    p.max_tilt_deg = 12;
+    p.noise_px = 0.03;
+    check_case(p, "tilted seed " + std::to_string(seed));
+  }
+}
+
 TEST(ImmobilizedZone, PivWithoutCalibrationTakesTheTrackOnes) {
   for (std::uint64_t seed : {21u, 22u}) {
     ZoneCaseParams p;

@@ -21,36 +21,57 @@ constexpr int kWidth = 512, kHeight = 384, kStep = 16;
 constexpr double kRamp = 4.0;
 
 struct Droplet {
-  double xc, y0, hs, a, b;  // centre x, underside y, half span, still semi-axes [px]
+  double xc, y0, hs, a, b;  // centre of the chord, half span, still semi-axes [px]
+  double tilt;              // of the chord [rad]; > 0: the right edge lower
+  // Chord and normal (pointing under the droplet) directions.
+  cv::Point2d e() const { return {std::cos(tilt), std::sin(tilt)}; }
+  cv::Point2d n() const { return {-std::sin(tilt), std::cos(tilt)}; }
+  cv::Point2d left() const { return cv::Point2d(xc, y0) - hs * e(); }
+  cv::Point2d right() const { return cv::Point2d(xc, y0) + hs * e(); }
 };
 
 struct Motion {
-  double xc0, y00, vx, vy, hs0, dhs, fa, b0, db;
+  double xc0, y00, vx, vy, hs0, dhs, fa, b0, db, tilt;
   Droplet at(double t) const {
     const double hs = hs0 + dhs * t;
-    return {xc0 + vx * t, y00 + vy * t, hs, fa * hs, b0 + db * t};
+    return {xc0 + vx * t, y00 + vy * t, hs, fa * hs, b0 + db * t, tilt};
   }
 };
 
 // Speed [px/frame] and direction of the synthetic bulk at (x, y).
 cv::Point2d velocity(const Droplet& d, double x, double y, double thr, double bulk, bool still) {
   double speed = bulk;
-  const cv::Point2d vl(d.xc - d.hs - 30, d.y0 - 20), vr(d.xc + d.hs + 30, d.y0 - 20);
+  const cv::Point2d q = cv::Point2d(x, y) - cv::Point2d(d.xc, d.y0);
+  const double xi = q.dot(d.e()), eta = q.dot(d.n());  // along the chord, below it
+  const cv::Point2d vl = d.left() - 30 * d.e() - 20 * d.n(),
+                    vr = d.right() + 30 * d.e() - 20 * d.n();
   const cv::Point2d p(x, y);
   const cv::Point2d c = cv::norm(p - vl) < cv::norm(p - vr) ? vl : vr;
-  if (y >= d.y0) {
+  if (eta >= 0) {
     // The transition crosses the threshold exactly on the half-ellipse, linear in r from 0 at
     // r = 1 - 1/k to the bulk's speed: with k = 4 and semi-axes of 40-90 px that is 2-4 grid
     // spacings, as wide as PIV with 32 px windows sees any transition.
-    const double r = std::hypot((x - d.xc) / d.a, (y - d.y0) / d.b);
+    const double r = std::hypot(xi / d.a, eta / d.b);
     if (still) speed = std::clamp(thr * (1.0 + kRamp * (r - 1.0)), 0.0, bulk);
-  } else if (std::abs(x - d.xc) <= d.hs + 10 && y >= d.y0 - 60) {
+  } else if (std::abs(xi) <= d.hs + 10 && eta >= -60) {
     speed = 0.05;  // droplet particles follow the walls (Fig. 2b)
   } else {
     speed = bulk * std::min(1.0, cv::norm(p - c) / 40.0);  // slow vortex centres beside it
   }
   const double th = std::atan2(y - c.y, x - c.x) + M_PI / 2;
   return {speed * std::cos(th), speed * std::sin(th)};
+}
+
+// Horizontal extent of the half-ellipse under a tilted chord [px].
+double half_ellipse_width(const Droplet& d) {
+  double lo = 1e300, hi = -1e300;
+  for (int i = 0; i <= 2000; ++i) {
+    const double t = M_PI * i / 2000.0;
+    const double x = (d.a * std::cos(t) * d.e() + d.b * std::sin(t) * d.n()).x;
+    lo = std::min(lo, x);
+    hi = std::max(hi, x);
+  }
+  return hi - lo;
 }
 
 }  // namespace
@@ -69,6 +90,7 @@ ZoneCase make_zone_case(const fs::path& dir, const ZoneCaseParams& p) {
   m.fa = U(0.6, 0.9);
   m.b0 = U(40, 70);
   m.db = U(-10, 10);
+  m.tilt = p.max_tilt_deg * M_PI / 180 * U(-1, 1);
   std::normal_distribution<double> noise(0.0, p.noise_px > 0 ? p.noise_px : 1.0);
 
   Calibration cal;
@@ -93,13 +115,15 @@ ZoneCase make_zone_case(const fs::path& dir, const ZoneCaseParams& p) {
     const double t = 0.5 * static_cast<double>(f.frame_a + f.frame_b) / p.fps;
     const Droplet d = m.at(t);
     out.area_mm2.push_back(M_PI * d.a * d.b / 2 * p.mm_per_px * p.mm_per_px);
-    out.depth_mm.push_back(d.b * p.mm_per_px);
-    out.width_mm.push_back(2 * d.a * p.mm_per_px);
+    // Depth is measured vertically from the chord: η / cos(tilt) at the deepest point.
+    out.depth_mm.push_back(d.b / std::cos(d.tilt) * p.mm_per_px);
+    out.width_mm.push_back(half_ellipse_width(d) * p.mm_per_px);
     for (int j = 0; j < f.ny(); ++j)
       for (int i = 0; i < f.nx(); ++i) {
         const std::size_t n = f.index(i, j);
         const cv::Point2d w = velocity(d, xs[i], ys[j], thr, bulk, p.still_zone);
-        const double r = std::hypot((xs[i] - d.xc) / d.a, (ys[j] - d.y0) / d.b);
+        const cv::Point2d q = cv::Point2d(xs[i], ys[j]) - cv::Point2d(d.xc, d.y0);
+        const double r = std::hypot(q.dot(d.e()) / d.a, q.dot(d.n()) / d.b);
         f.snr[n] = 5.0;
         f.peak[n] = 0.8;
         if (p.failed_fraction > 0 && r > 1.5 && U(0, 1) < p.failed_fraction) {
@@ -142,10 +166,10 @@ ZoneCase make_zone_case(const fs::path& dir, const ZoneCaseParams& p) {
     FrameRecord r;
     r.frame = fr;
     r.t_s = static_cast<double>(fr) / p.fps;
-    r.left.px = {d.xc - d.hs, d.y0};
-    r.left.slice = static_cast<int>((d.xc - d.hs) / 5);
-    r.right.px = {d.xc + d.hs, d.y0};
-    r.right.slice = static_cast<int>((d.xc + d.hs) / 5);
+    r.left.px = d.left();
+    r.left.slice = static_cast<int>(d.left().x / 5);
+    r.right.px = d.right();
+    r.right.slice = static_cast<int>(d.right().x / 5);
     r.n_fragments = 1;
     r.droplet_area_px = 2 * d.hs * 60;
     rep.records.push_back(r);
