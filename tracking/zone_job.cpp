@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <map>
 
 #include "core/atomic_path.hpp"
 #include "core/csv_writer.hpp"
@@ -118,7 +117,11 @@ ZoneJobResult run_zone_job(const ZoneJob& job, Provenance prov) {
     }
   const std::vector<std::size_t> pics = pictured(job, n);
   std::vector<ZoneRow> rows;
-  std::map<std::size_t, cv::Mat> pictures;
+  json pic_names = json::array();
+  // Pictures go into the folder's partial as they are drawn (a long sequence with
+  // `--pictures all` is never held); a failure later removes the partial with them.
+  AtomicPath out(job.output, AtomicPath::Kind::Directory, false, &outputs);
+  const fs::path dir = out.partial();
   Progress progress("zone", static_cast<long>(n), job.quiet, "fields");
   for (std::size_t k = 0; k < n; ++k) {
     const piv::VectorField& f = series.fields[k];
@@ -148,8 +151,13 @@ ZoneJobResult run_zone_job(const ZoneJob& job, Provenance prov) {
                                 " s: " + to_string(z.flag) + ", area " +
                                 format_fixed(z.area_mm2, 0) + " mm^2 (< " +
                                 format_number(job.settings.threshold_mm_s) + " mm/s)";
-      pictures[k] = render_zone_picture(interpolate_speed(grid), z, u, cal, vmax,
-                                        job.settings.threshold_mm_s, title);
+      const std::string name =
+          zone_names::kPicturePrefix + std::to_string(k) + zone_names::kPictureExtension;
+      write_zone_picture(dir / name,
+                         render_zone_picture(interpolate_speed(grid), z, u, cal, vmax,
+                                             job.settings.threshold_mm_s, title),
+                         (fs::path(job.output) / name).string());
+      pic_names.push_back(name);
     }
     progress.advance();
   }
@@ -200,17 +208,7 @@ ZoneJobResult run_zone_job(const ZoneJob& job, Provenance prov) {
   s["definition"] =
       "connected bulk slower than threshold_mm_s below the chord between the leading edges and "
       "between them, touching the chord within touch_spacings PIV grid spacings (docs/zone.md)";
-  json pic_names = json::array();
-
-  AtomicPath out(job.output, AtomicPath::Kind::Directory, false, &outputs);
-  const fs::path dir = out.partial();
   write_zone_csv(dir / zone_names::kZoneCsv, rows, prov);
-  for (const auto& [k, pic] : pictures) {
-    const std::string name =
-        zone_names::kPicturePrefix + std::to_string(k) + zone_names::kPictureExtension;
-    write_zone_picture(dir / name, pic, (fs::path(job.output) / name).string());
-    pic_names.push_back(name);
-  }
   s[key::kPictures] = pic_names;
   write_json(dir / zone_names::kSummaryJson, s, prov);
   out.commit();
