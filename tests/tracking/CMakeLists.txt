@@ -5,6 +5,7 @@ target_link_libraries(test_tracking PRIVATE gd_tracking gd_samples)
 add_dependencies(test_tracking track)
 target_sources(test_tracking PRIVATE track_reader_test.cpp)
 # The immobilized zone (docs/zone.md): library tests and the `zone` CLI.
-target_sources(test_tracking PRIVATE immobilized_zone_test.cpp zone_case.cpp zone_cli_test.cpp)
+target_sources(test_tracking PRIVATE immobilized_zone_test.cpp zone_case.cpp zone_cli_test.cpp
+                                     zone_speed_map_test.cpp)
 target_link_libraries(test_tracking PRIVATE gd_zone)
 add_dependencies(test_tracking zone)
