@@ -287,9 +287,16 @@ int main(int argc, char** argv) {
     opt.provenance = prov;
     gd::sim::RunReport rep;
     if (!resume.empty()) {
-      if (!scenario_path.empty() || !sets.empty() || !output.empty() || !render_out.empty())
+      if (!scenario_path.empty() || !sets.empty() || !output.empty())
         throw gd::UsageError(
             "--resume continues a run exactly as it was started: give no scenario, -o or --set");
+      // A live render holds its frames until the run ends; the frames of the interrupted part
+      // are gone with the process, so a resumed run is filmed from its file afterwards.
+      if (!render_out.empty())
+        throw gd::UsageError(
+            "--resume does not film: once the run is complete, film it with "
+            "`sim render " +
+            resume + " -o " + render_out + "`");
       check_h5_name(resume);
       opt.output = resume;
       rep = gd::sim::resume_run(opt);
@@ -322,6 +329,10 @@ int main(int argc, char** argv) {
                 << " (t = " << rep.time
                 << " s); checkpoint written. Continue with: sim run --resume "
                 << opt.output.string() << "\n";
+      if (!render_out.empty())
+        std::cerr << "sim: the clip " << render_out
+                  << " was not written; once the run is complete, film it with: sim render "
+                  << opt.output.string() << " -o " << render_out << "\n";
       exit_code = 128 + rep.signal;
       return;
     }

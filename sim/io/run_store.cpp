@@ -115,7 +115,7 @@ CheckpointInfo read_checkpoint_header(const fs::path& p) {
 std::string describe_output(const fs::path& output) {
   try {
     const H5Reader r(output);
-    if (r.has("snapshots/time") && r.has("particles/radius"))
+    if (r.has("snapshots/time") && r.has(kParticleRadius))
       return "this run is complete; there is nothing to resume";
     return "an HDF5 file but not a run file of `sim run`; there is nothing to resume";
   } catch (const Error& e) {
@@ -350,8 +350,8 @@ void RunStore::finish(const Simulation& sim, long snapshots, const SnapshotOptio
   for (long k = 1; k <= info_.segments; ++k) {
     const H5Reader in(segment_path(k));
     if (k == 1) {
-      out.write("particles/radius", in.read<double>("particles/radius"), "m");
-      out.write("particles/type", in.read<std::int32_t>("particles/type"), "1");
+      out.copy(in, "particles");
+      out.copy(in, "types");
     }
     const auto first = static_cast<long>(in.number_attribute("/", "first_snapshot"));
     const auto count = static_cast<long>(in.number_attribute("/", "snapshots"));

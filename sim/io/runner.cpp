@@ -167,7 +167,7 @@ RunReport run_scenario(const Scenario& sc, const RunOptions& opt) {
     ContactStats st;
     sim.setup(&st);
     H5Writer& seg = store.segment();
-    write_particle_constants(seg, sim.system());
+    write_particle_constants(seg, sim);
     write_snapshot(seg, snapshots++, sim, st, snapshot_options(sc));
     store.checkpoint(sim, snapshots);  // step 0: a run can always be resumed
     if (opt.on_step) opt.on_step(sim);

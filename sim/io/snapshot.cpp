@@ -77,15 +77,30 @@ std::string snapshot_group(long index) {
   return buf;
 }
 
-void write_particle_constants(H5Writer& w, const System& s) {
-  std::vector<double> r(s.size());
+void write_particle_constants(H5Writer& w, const Simulation& sim) {
+  const System& s = sim.system();
+  std::vector<double> r(s.size()), m(s.size());
   std::vector<std::int32_t> t(s.size());
   for (std::size_t i = 0; i < s.size(); ++i) {
-    r[static_cast<std::size_t>(s.id[i])] = s.radius[i];
-    t[static_cast<std::size_t>(s.id[i])] = s.type[i];
+    const auto k = static_cast<std::size_t>(s.id[i]);
+    r[k] = s.radius[i];
+    m[k] = s.mass[i];
+    t[k] = s.type[i];
   }
-  w.write("particles/radius", r, "m");
-  w.write("particles/type", t, "1");
+  w.write(kParticleRadius, r, "m");
+  w.write(kParticleMass, m, "kg");
+  w.write(kParticleType, t, "1");
+  // The types behind particles/type, indexed by it (the scenario's [types.NAME] tables).
+  std::vector<double> diameter, density;
+  std::string names;
+  for (const ParticleType& ty : sim.materials().types()) {
+    diameter.push_back(ty.diameter);
+    density.push_back(ty.density);
+    names += (names.empty() ? "" : ",") + ty.name;
+  }
+  w.write(kTypeDiameter, diameter, "m");
+  w.write(kTypeDensity, density, "kg/m^3");
+  w.attribute(kParticleType, kAttrTypeNames, names);
 }
 
 void write_snapshot(H5Writer& w, long index, const Simulation& sim, const ContactStats& st,
@@ -109,8 +124,20 @@ RunReader::RunReader(const std::filesystem::path& path) : r_(path) {
   time_ = r_.read<double>("snapshots/time");
   const auto st = r_.read<std::int64_t>("snapshots/step");
   step_.assign(st.begin(), st.end());
-  radius_ = r_.read<double>("particles/radius");
-  type_ = r_.read<std::int32_t>("particles/type");
+  radius_ = r_.read<double>(kParticleRadius);
+  type_ = r_.read<std::int32_t>(kParticleType);
+  // Run files written before the types table carry radius and type only.
+  if (r_.has(kTypeDensity)) {
+    const auto names = r_.string_attribute(kParticleType, kAttrTypeNames);
+    const auto d = r_.read<double>(kTypeDiameter);
+    const auto rho = r_.read<double>(kTypeDensity);
+    std::size_t from = 0;
+    for (std::size_t k = 0; k < rho.size(); ++k) {
+      const auto to = std::min(names.find(',', from), names.size());
+      types_.push_back({names.substr(from, to - from), d[k], rho[k]});
+      from = to + 1;
+    }
+  }
 }
 
 std::vector<double> RunReader::array(std::size_t k, const std::string& name) const {

@@ -22,13 +22,22 @@
 
 namespace gd::sim {
 
+// Dataset names of the particle constants, shared by the writers (segments, run.h5) and readers.
+inline constexpr const char* kParticleRadius = "particles/radius";
+inline constexpr const char* kParticleMass = "particles/mass";
+inline constexpr const char* kParticleType = "particles/type";
+inline constexpr const char* kTypeDiameter = "types/diameter";
+inline constexpr const char* kTypeDensity = "types/density";
+inline constexpr const char* kAttrTypeNames = "names";  // on particles/type: "bulk,droplet"
+
 struct SnapshotOptions {
   bool contacts = false;
   bool double_precision = false;
 };
 
 std::string snapshot_group(long index);
-void write_particle_constants(H5Writer& w, const System& s);
+// Per particle (indexed by id): radius, mass, type; per type: diameter, density, and the names.
+void write_particle_constants(H5Writer& w, const Simulation& sim);
 void write_snapshot(H5Writer& w, long index, const Simulation& sim, const ContactStats& stats,
                     const SnapshotOptions& opt);
 
@@ -42,6 +51,12 @@ class RunReader {
   long step(std::size_t k) const { return step_[k]; }
   const std::vector<double>& radius() const { return radius_; }
   const std::vector<std::int32_t>& type() const { return type_; }
+  struct TypeInfo {
+    std::string name;
+    double diameter = 0, density = 0;  // [m], [kg/m³]
+  };
+  // Indexed by type(); empty for run files written before the types table.
+  const std::vector<TypeInfo>& types() const { return types_; }
   // (N × 3) flattened, converted to double.
   std::vector<double> array(std::size_t k, const std::string& name) const;
   std::vector<std::int32_t> coordination(std::size_t k) const;
@@ -55,6 +70,7 @@ class RunReader {
   std::vector<double> time_, radius_;
   std::vector<long> step_;
   std::vector<std::int32_t> type_;
+  std::vector<TypeInfo> types_;
 };
 
 }  // namespace gd::sim

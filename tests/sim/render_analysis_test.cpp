@@ -1,5 +1,5 @@
 // The analysis tools on rendered clips: `piv` recovers a rigid translation of the packing,
-// `track` the ground-truth leading edges; the CLI end to end (a DEM run filmed while it repetitions
+// `track` the ground-truth leading edges; the CLI end to end (a DEM run filmed while it runs
 // and afterwards, 16-bit footage through `frames`).
 #include <algorithm>
 #include <cmath>
@@ -260,7 +260,7 @@ std::string sim_tool() {
   return gd::test::tool("sim").string();
 }
 
-// A small DEM-only bed with a droplet, filmed while it repetitions and again from its run file.
+// A small DEM-only bed with a droplet, filmed while it runs and again from its run file.
 TEST(RenderAnalysis, SimRunRendersWhileRunningAndSimRenderFromTheFile) {
   TempDir dir;
   {

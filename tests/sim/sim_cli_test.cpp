@@ -5,6 +5,7 @@
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <cmath>
 
 #include <algorithm>
 #include <chrono>
@@ -145,6 +146,18 @@ TEST(SimCli, RunWritesSnapshotsXdmfAndProvenance) {
   const std::size_t n = run.particles();
   EXPECT_GT(n, 500u);
   EXPECT_EQ(run.array(5, "x").size(), 3 * n);
+  // The types behind particles/type, and each particle's mass from its type's density.
+  ASSERT_EQ(run.types().size(), 2u);
+  EXPECT_EQ(run.types()[0].name, "bulk");
+  EXPECT_EQ(run.types()[1].name, "droplet");
+  const auto mass = run.h5().read<double>("particles/mass");
+  ASSERT_EQ(mass.size(), n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& ty = run.types()[static_cast<std::size_t>(run.type()[i])];
+    EXPECT_NEAR(2 * run.radius()[i], ty.diameter, 1e-12);
+    EXPECT_NEAR(mass[i], ty.density * 4.0 / 3.0 * M_PI * std::pow(run.radius()[i], 3),
+                1e-12 * mass[i]);
+  }
   EXPECT_EQ(run.h5().string_attribute("/", gd::kAttrTool), "sim");
   EXPECT_NE(run.scenario().find("duration = 0.12"), std::string::npos);
   EXPECT_EQ(run.scenario_overrides(),
@@ -212,6 +225,14 @@ TEST(SimCli, ResumeAfterSigkillIsBitIdentical) {
   waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be killed";
   EXPECT_FALSE(fs::exists(part));
+
+  // Resuming does not film (the live render's frames died with the process): the refusal says
+  // how to film the run once it is complete, and touches nothing.
+  const auto film = gd::test::run_command(
+      run_cmd("run -q --resume " + part.string() + " --render " + (tmp / "c.avi").string()));
+  EXPECT_EQ(film.exit_code, 2);
+  EXPECT_NE(film.err.find("sim render " + part.string()), std::string::npos) << film.err;
+  EXPECT_TRUE(fs::exists(tmp / "part.h5.parts"));
 
   const auto r = gd::test::run_command(run_cmd("run -q --resume " + part.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
