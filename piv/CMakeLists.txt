@@ -3,11 +3,15 @@
 pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
 
 add_library(gd_piv
-  correlation_peak.cpp correlation_uncertainty.cpp fft_correlator.cpp field_average.cpp
+  correlation_peak.cpp correlation_uncertainty.cpp derived_fields.cpp fft_correlator.cpp
+  field_average.cpp field_statistics.cpp field_xdmf.cpp
   field_output.cpp field_reader.cpp field_render.cpp field_resample.cpp image_deform.cpp
-  multipass.cpp nan_fill.cpp pair_stream.cpp particle_image_stats.cpp piv_job.cpp piv_mask.cpp
+  mat_output.cpp multipass.cpp nan_fill.cpp pair_stream.cpp particle_image_stats.cpp piv_job.cpp piv_mask.cpp
+  preprocess.cpp
   vector_field.cpp vector_filters.cpp)
-target_link_libraries(gd_piv PUBLIC gd_core PRIVATE PkgConfig::FFTW3F)
+# HDF5 directly for the MAT-file's user block (core's H5Writer makes none).
+target_link_libraries(gd_piv PUBLIC gd_core PRIVATE PkgConfig::FFTW3F ${HDF5_CXX_LIBRARIES}
+  ${HDF5_LIBRARIES})
 
 add_executable(piv app/piv_main.cpp)
 target_link_libraries(piv PRIVATE gd_piv)

@@ -44,6 +44,43 @@ Calibration parse_summary(const std::string& text) {
   return c;
 }
 
+// The mean/ and rms/ groups of `--average all` (FieldH5Output::write_moments).
+FieldMoments read_moments(const H5Reader& h5, const fs::path& path, const std::vector<double>& x,
+                          const std::vector<double>& y, const Calibration& cal) {
+  const std::string mean = std::string(names::kMeanGroup) + "/";
+  const std::string rms = std::string(names::kRmsGroup) + "/";
+  FieldMoments m;
+  m.mean = VectorField(x, y);
+  m.mean.calibration = cal;
+  const std::size_t n = m.mean.size();
+  const auto get = [&](const std::string& name) {
+    if (!h5.has(name)) throw Error(path.string(), "no dataset '" + name + "'");
+    auto d = h5.read<double>(name);
+    if (d.size() != n) throw Error(path.string(), "dataset '" + name + "' does not match the grid");
+    return d;
+  };
+  m.mean.u = get(mean + names::kU);
+  m.mean.v = get(mean + names::kV);
+  m.mean.snr = get(mean + names::kSnr);
+  m.mean.peak = get(mean + names::kPeak);
+  m.mean.u_sigma = get(mean + names::kUSigma);
+  m.mean.v_sigma = get(mean + names::kVSigma);
+  m.u_rms = get(rms + names::kU);
+  m.v_rms = get(rms + names::kV);
+  const auto fl = get(mean + names::kFlag), samples = get(mean + names::kSamples);
+  for (std::size_t k = 0; k < n; ++k) {
+    m.mean.flag[k] = static_cast<VectorFlag>(static_cast<int>(fl[k]));
+    m.samples.push_back(static_cast<std::int32_t>(samples[k]));
+  }
+  if (h5.has_attribute(names::kMeanGroup, "frame_a"))
+    m.mean.frame_a = static_cast<long>(h5.number_attribute(names::kMeanGroup, "frame_a"));
+  if (h5.has_attribute(names::kMeanGroup, "frame_b"))
+    m.mean.frame_b = static_cast<long>(h5.number_attribute(names::kMeanGroup, "frame_b"));
+  if (h5.has_attribute("/", names::kAttrMeanFields))
+    m.mean.averaged = static_cast<int>(h5.number_attribute("/", names::kAttrMeanFields));
+  return m;
+}
+
 }  // namespace
 
 FieldSeries read_field_h5(const fs::path& path) {
@@ -88,6 +125,20 @@ FieldSeries read_field_h5(const fs::path& path) {
                                      " fields of " + std::to_string(n) + " vectors");
   if (flag.size() != nt * n) throw Error(path.string(), "flag does not match the grid");
   if (nt == 0) throw Error(path.string(), "holds no vector field");
+  // Files written before the derived datasets lack them: `derived` stays empty then.
+  const bool has_derived = h5.has(names::kVorticity) && h5.has(names::kDivergence) &&
+                           h5.has(names::kShearStrain) && h5.has(names::kSpeed) &&
+                           h5.has(names::kSpeedMm);
+  std::vector<std::vector<double>> der;
+  if (has_derived)
+    for (const char* name : {names::kVorticity, names::kDivergence, names::kShearStrain,
+                             names::kSpeed, names::kSpeedMm}) {
+      der.push_back(h5.read<double>(name));
+      if (der.back().size() != nt * n)
+        throw Error(path.string(), std::string("dataset '") + name + "' does not match the grid");
+    }
+  const bool per_second = has_derived && h5.has_attribute(names::kVorticity, "units") &&
+                          h5.string_attribute(names::kVorticity, "units") == "1/s";
   for (std::size_t k = 0; k < nt; ++k) {
     VectorField f(x, y);
     const auto b = static_cast<std::ptrdiff_t>(k * n), e = b + static_cast<std::ptrdiff_t>(n);
@@ -106,7 +157,21 @@ FieldSeries read_field_h5(const fs::path& path) {
     f.frame_separation = separation;
     s.fields.push_back(std::move(f));
     s.t_s.push_back(t[k]);
+    if (has_derived) {
+      const auto slice = [&](const std::vector<double>& d) {
+        return std::vector<double>(d.begin() + b, d.begin() + e);
+      };
+      DerivedFields d;
+      d.vorticity = slice(der[0]);
+      d.divergence = slice(der[1]);
+      d.shear_strain = slice(der[2]);
+      d.speed = slice(der[3]);
+      d.speed_mm_s = slice(der[4]);
+      d.per_second = per_second;
+      s.derived.push_back(std::move(d));
+    }
   }
+  if (h5.has(names::kMeanGroup)) s.moments = read_moments(h5, path, x, y, s.calibration);
   return s;
 }
 
@@ -125,6 +190,17 @@ FieldSeries read_field_csv(const fs::path& path) {
   const auto& t = csv.column("t_s");
   const auto& xs = csv.column("x_px");
   const auto& ys = csv.column("y_px");
+  // The gradient columns name their unit; a file has one of the two forms, or none (older).
+  std::string grad[3];
+  bool has_derived = csv.has(names::kCsvSpeed) && csv.has(names::kCsvSpeedMm);
+  bool per_second = false;
+  for (int g = 0; g < 3; ++g) {
+    const std::string s1 = names::csv_gradient_column(names::kCsvGradients[g], true);
+    const std::string sf = names::csv_gradient_column(names::kCsvGradients[g], false);
+    grad[g] = csv.has(s1) ? s1 : sf;
+    per_second = csv.has(s1);
+    has_derived = has_derived && csv.has(grad[g]);
+  }
   // Fields are written one after another; a new field starts where `frame` changes.
   std::size_t start = 0;
   while (start < csv.rows()) {
@@ -155,6 +231,21 @@ FieldSeries read_field_csv(const fs::path& path) {
         f.u_sigma[k] = csv.column(names::kCsvUSigma)[r];
         f.v_sigma[k] = csv.column(names::kCsvVSigma)[r];
       }
+    }
+    if (has_derived) {
+      const auto rows = [&](const std::string& c) {
+        const auto& col = csv.column(c);
+        return std::vector<double>(col.begin() + static_cast<std::ptrdiff_t>(start),
+                                   col.begin() + static_cast<std::ptrdiff_t>(end));
+      };
+      DerivedFields d;
+      d.speed = rows(names::kCsvSpeed);
+      d.speed_mm_s = rows(names::kCsvSpeedMm);
+      d.vorticity = rows(grad[0]);
+      d.divergence = rows(grad[1]);
+      d.shear_strain = rows(grad[2]);
+      d.per_second = per_second;
+      s.derived.push_back(std::move(d));
     }
     f.calibration = s.calibration;
     f.frame_a = static_cast<long>(frame[start]);

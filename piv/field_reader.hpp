@@ -2,12 +2,15 @@
 // Readers for the files FieldH5Output and FieldCsvOutput write (README, `piv` section), so
 // `validate` and scripts read what `piv` wrote through the same names (piv/field_names.hpp).
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "core/calibration.hpp"
+#include "piv/derived_fields.hpp"
+#include "piv/field_statistics.hpp"
 #include "piv/vector_field.hpp"
 
 namespace gd::piv {
@@ -15,6 +18,9 @@ namespace gd::piv {
 struct FieldSeries {
   std::vector<VectorField> fields;  // in file order, each with the file's calibration
   std::vector<double> t_s;          // time of each field [s] (NaN without fps)
+  // Per field, as stored (empty when the file predates the derived fields).
+  std::vector<DerivedFields> derived;
+  std::optional<FieldMoments> moments;  // `--average all` (HDF5 only)
   Calibration calibration;
   nlohmann::json settings;  // piv_settings (HDF5 only; null from CSV)
   std::string tool, version, command_line;

@@ -17,6 +17,9 @@
 #include "piv/field_average.hpp"
 #include "piv/field_output.hpp"
 #include "piv/field_render.hpp"
+#include "piv/field_statistics.hpp"
+#include "piv/field_xdmf.hpp"
+#include "piv/mat_output.hpp"
 #include "piv/piv_mask.hpp"
 
 namespace gd::piv {
@@ -34,6 +37,10 @@ bool is_h5(const std::string& p) {
   return e == ".h5" || e == ".hdf5";
 }
 
+bool is_mat(const std::string& p) {
+  return lower_ext(p) == ".mat";
+}
+
 }  // namespace
 
 void declare_piv_io(const PivJob& job, OutputSet& outputs) {
@@ -41,7 +48,10 @@ void declare_piv_io(const PivJob& job, OutputSet& outputs) {
   for (const auto& in : job.inputs)
     if (std::filesystem::exists(in, ec)) outputs.add_input(in);
   if (!job.mask_file.empty()) outputs.add_input(job.mask_file);
-  for (const auto& o : job.outputs) outputs.declare(o, AtomicPath::Kind::File);
+  for (const auto& o : job.outputs) {
+    outputs.declare(o, AtomicPath::Kind::File);
+    if (is_h5(o)) outputs.declare(xdmf_path_for(o), AtomicPath::Kind::File);
+  }
   if (!job.plot.empty()) outputs.declare(job.plot, AtomicPath::Kind::File);
   if (!job.overlay.empty()) {
     const std::filesystem::path ov(job.overlay);
@@ -56,8 +66,8 @@ void check_job(const PivJob& job) {
   if (job.outputs.empty() && job.plot.empty() && job.overlay.empty())
     throw Error("-o", "no output: give -o FILE.h5|FILE.csv, --csv, --plot or --overlay");
   for (const auto& o : job.outputs)
-    if (!is_h5(o) && lower_ext(o) != ".csv")
-      throw Error(o, "unknown output format (use .h5 or .csv)");
+    if (!is_h5(o) && !is_mat(o) && lower_ext(o) != ".csv")
+      throw Error(o, "unknown output format (use .h5, .csv or .mat)");
   if (!job.plot.empty() && lower_ext(job.plot) != ".png")
     throw Error(job.plot, "the plot is written as PNG: name it .png");
   if (job.average < 1) throw Error("--average", "must be >= 1");
@@ -65,6 +75,7 @@ void check_job(const PivJob& job) {
   if (!(job.speed_max >= 0 && std::isfinite(job.speed_max)))
     throw Error("--speed-max", "must be a finite number >= 0 (0: automatic)");
   validate(job.settings);
+  validate(job.preprocess);
   job.calibration.validate("calibration");
 }
 
@@ -88,11 +99,27 @@ PivJobSummary run_piv_job(const PivJob& job, Provenance prov) {
     add_polygon(mask, size, parse_polygon(poly, "--mask-polygon"));
   const cv::Rect roi = job.roi.empty() ? cv::Rect() : parse_roi(job.roi, size, "--roi");
   const PivEngine engine(size, job.settings, mask, roi);
+  // Background subtraction needs the whole sequence first: one extra pass over the frames the
+  // selection takes (up to the last pair's B), holding one accumulator, never the frames.
+  cv::Mat background;
+  if (job.preprocess.background != BackgroundMode::None) {
+    const auto& sel = job.selection;
+    const long last =
+        sel.max_pairs > 0 ? sel.first + (sel.max_pairs - 1 + sel.gap) * sel.stride : -1;
+    auto again = open_frames(job.inputs, {cal.fps});
+    background =
+        sequence_background(*again, job.preprocess.background, sel.first, sel.stride, last);
+    if (background.size() != size)
+      throw Error(src->name(), "the background differs in size from the first frame");
+  }
+  const Preprocessor pre(job.preprocess, background);
+  const int average = job.average_all ? 1 : job.average;
   nlohmann::json settings = engine.describe();
   settings["gap"] = job.selection.gap;
   settings["stride"] = job.selection.stride;
   settings["first"] = job.selection.first;
-  settings["average"] = job.average;
+  settings["average"] = job.average_all ? nlohmann::json("all") : nlohmann::json(job.average);
+  settings["preprocess"] = describe(job.preprocess);
   settings["mask"] = job.mask_file;
   settings["mask_polygons"] = job.mask_polygons;
   settings["threads"] = engine.threads();
@@ -107,6 +134,9 @@ PivJobSummary run_piv_job(const PivJob& job, Provenance prov) {
 
   std::vector<std::unique_ptr<FieldH5Output>> h5;
   std::vector<std::unique_ptr<FieldCsvOutput>> csv;
+  std::vector<std::unique_ptr<FieldMatOutput>> mat;
+  FieldStatistics stats;
+  std::vector<double> times;  // per output field, for the XDMF sidecars
   std::unique_ptr<OverlayVideo> video;
   std::optional<VectorField> plot_field;
   cv::Mat plot_frame;
@@ -120,6 +150,8 @@ PivJobSummary run_piv_job(const PivJob& job, Provenance prov) {
       for (const auto& o : job.outputs) {
         if (is_h5(o))
           h5.push_back(std::make_unique<FieldH5Output>(o, prov, f, settings));
+        else if (is_mat(o))
+          mat.push_back(std::make_unique<FieldMatOutput>(o, prov, f));
         else
           csv.push_back(std::make_unique<FieldCsvOutput>(o, prov));
       }
@@ -127,14 +159,16 @@ PivJobSummary run_piv_job(const PivJob& job, Provenance prov) {
         // Output fields start every `average` pairs, i.e. every stride·average source frames.
         video = std::make_unique<OverlayVideo>(
             job.overlay,
-            cal.has_fps() ? cal.fps / static_cast<double>(job.selection.stride * job.average)
-                          : 10.0,
+            cal.has_fps() ? cal.fps / static_cast<double>(job.selection.stride * average) : 10.0,
             job.speed_max, outputs.get());
       sum.nx = f.nx();
       sum.ny = f.ny();
     }
     for (auto& w : h5) w->append(f);
     for (auto& w : csv) w->append(f);
+    for (auto& w : mat) w->append(f);
+    if (job.average_all) stats.add(f);
+    times.push_back(std::isfinite(f.time_s()) ? f.time_s() : static_cast<double>(sum.fields));
     if (video) video->write(frame, f);
     sum.valid += f.count(VectorFlag::Valid);
     sum.replaced += f.count(VectorFlag::Replaced);
@@ -151,7 +185,9 @@ PivJobSummary run_piv_job(const PivJob& job, Provenance prov) {
   while (auto pair = pairs.next()) {
     if (first_pair) sum.particles = estimate_particle_images(pair->a.image, mask);
     first_pair = false;
-    VectorField f = engine.process(pair->a.image, pair->b.image);
+    VectorField f = job.preprocess.any()
+                        ? engine.process(pre.apply(pair->a.image), pre.apply(pair->b.image))
+                        : engine.process(pair->a.image, pair->b.image);
     f.calibration = cal;
     f.frame_a = pair->a.index;
     f.frame_b = pair->b.index;
@@ -169,8 +205,8 @@ PivJobSummary run_piv_job(const PivJob& job, Provenance prov) {
       }
     if (block.empty()) block_frame = pair->a.image;
     block.push_back(std::move(f));
-    if (static_cast<int>(block.size()) == job.average) {
-      emit(job.average == 1 ? std::move(block.front()) : average_fields(block), block_frame);
+    if (static_cast<int>(block.size()) == average) {
+      emit(average == 1 ? std::move(block.front()) : average_fields(block), block_frame);
       block.clear();
     }
     ++sum.pairs;
@@ -179,14 +215,29 @@ PivJobSummary run_piv_job(const PivJob& job, Provenance prov) {
   progress.finish();
   if (sum.fields == 0)
     throw Error(src->name(), "only " + std::to_string(sum.pairs) +
-                                 " pair(s), fewer than --average " + std::to_string(job.average));
+                                 " pair(s), fewer than --average " + std::to_string(average));
   if (!job.plot.empty()) {
     if (!plot_field)
       throw Error("--plot-field", "there are only " + std::to_string(sum.fields) + " fields");
     plot_field_png(job.plot, plot_frame, *plot_field, job.speed_max, outputs.get());
   }
-  for (auto& w : h5) w->commit();
+  if (job.average_all) {
+    const FieldMoments moments = stats.result();
+    for (auto& w : h5) w->write_moments(moments);
+  }
+  for (auto& w : h5) {
+    w->commit();
+    XdmfFieldFile x;
+    x.h5_name = w->path().filename().string();
+    x.nx = sum.nx;
+    x.ny = sum.ny;
+    x.times = times;
+    x.calibrated = cal.has_scale();
+    x.moments = w->has_moments();
+    write_field_xdmf(xdmf_path_for(w->path()), x, outputs.get());
+  }
   for (auto& w : csv) w->commit();
+  for (auto& w : mat) w->commit();
   if (video) video->commit();
   outputs->commit();
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

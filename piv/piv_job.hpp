@@ -11,6 +11,7 @@
 #include "piv/multipass.hpp"
 #include "piv/pair_stream.hpp"
 #include "piv/particle_image_stats.hpp"
+#include "piv/preprocess.hpp"
 
 namespace gd {
 class OutputSet;
@@ -22,12 +23,14 @@ struct PivJob {
   std::vector<std::string> inputs;  // two images, or one video / sequence spec
   PivSettings settings;
   PairSelection selection;
-  int average = 1;                         // fields averaged per output field
+  int average = 1;           // fields averaged per output field
+  bool average_all = false;  // every pair field, plus the mean and RMS over all (HDF5 mean/, rms/)
+  PreprocessSettings preprocess;           // applied to both frames of every pair
   std::string mask_file;                   // non-zero pixels masked
   std::vector<std::string> mask_polygons;  // "x,y;x,y;..." interiors masked
   std::string roi;                         // "x,y,w,h"
   Calibration calibration;                 // fps 0: taken from the footage when it says
-  std::vector<std::string> outputs;        // .h5/.hdf5 or .csv each
+  std::vector<std::string> outputs;        // .h5/.hdf5 (+ .xdmf sidecar), .csv or .mat each
   std::string plot;                        // PNG of one field
   int plot_field = 0;                      // which output field goes into the PNG
   std::string overlay;                     // overlay video

@@ -2,11 +2,14 @@
 // multipass by default (docs/architecture.md, PIV), window deformation on request.
 #include <malloc.h>
 
+#include <cmath>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "core/calibration.hpp"
 #include "core/cli.hpp"
+#include "core/csv_writer.hpp"
 #include "core/error.hpp"
 #include "piv/piv_job.hpp"
 
@@ -62,7 +65,9 @@ int main(int argc, char** argv) {
   app.add_option("input", job.inputs,
                  "two images (A B), or one video, image folder, pattern, glob or TIFF stack")
       ->required();
-  app.add_option("-o,--output", job.outputs, "vector fields: .h5 (HDF5) or .csv; repeatable");
+  app.add_option("-o,--output", job.outputs,
+                 "vector fields: .h5 (HDF5, with a ParaView .xdmf beside it), .csv or .mat "
+                 "(MATLAB v7.3); repeatable");
   app.add_option("--csv", csv, "also write the vectors as CSV");
   app.add_option("--plot", job.plot, "PNG: speed colour-coded with arrows over the frame");
   app.add_option("--plot-field", job.plot_field, "which output field the PNG shows (0 = first)")
@@ -197,10 +202,27 @@ int main(int argc, char** argv) {
       ->check(gd::positive_number())
       ->capture_default_str()
       ->group(g_seq);
-  app.add_option("--average", job.average, "average N consecutive fields into one")
-      ->check(gd::positive_number())
+  std::string average = "1";
+  app.add_option("--average", average,
+                 "average N consecutive fields into one; 'all': every field plus the mean and "
+                 "RMS over the whole sequence (HDF5 groups mean/, rms/)")
       ->capture_default_str()
       ->group(g_seq);
+  auto* g_pre = "Pre-processing (both frames of every pair, in this order)";
+  std::string background = "none";
+  app.add_option("--background", background,
+                 "subtract the sequence's per-pixel minimum or mean (a first pass over the frames)")
+      ->check(CLI::IsMember({"none", "min", "mean"}))
+      ->capture_default_str()
+      ->group(g_pre);
+  std::optional<int> clahe;
+  app.add_option("--clahe", clahe, "CLAHE with tiles of TILE px (PIVlab: 64)")->group(g_pre);
+  std::optional<double> highpass;
+  app.add_option("--highpass", highpass, "subtract a Gaussian blur of σ SIGMA px (PIVlab: ~5)")
+      ->group(g_pre);
+  app.add_flag("--cap", job.preprocess.cap,
+               "cap intensities at median + 2σ of each image (Shavit et al. 2007)")
+      ->group(g_pre);
   app.add_option("--first", job.selection.first, "first frame index")
       ->check(gd::non_negative_number())
       ->capture_default_str()
@@ -248,6 +270,31 @@ int main(int argc, char** argv) {
     job.settings.overlap_weight_correction = !matpiv_peak;
     job.settings.post.replace = !no_replace;
     if (!csv.empty()) job.outputs.push_back(csv);
+    if (average == "all") {
+      job.average_all = true;
+    } else {
+      std::size_t used = 0;
+      try {
+        job.average = std::stoi(average, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != average.size() || job.average < 1)
+        throw gd::Error("--average", "expected a number >= 1 or 'all', got '" + average + "'");
+    }
+    job.preprocess.background = gd::piv::parse_background(background);
+    if (clahe) {
+      if (*clahe < 8)
+        throw gd::Error("--clahe",
+                        "the tile size must be at least 8 px, got " + std::to_string(*clahe));
+      job.preprocess.clahe_tile = *clahe;
+    }
+    if (highpass) {
+      if (!(*highpass > 0 && std::isfinite(*highpass)))
+        throw gd::Error("--highpass",
+                        "σ must be a finite number of px > 0, got " + gd::format_number(*highpass));
+      job.preprocess.highpass_sigma = *highpass;
+    }
     job.quiet = common.quiet;
     job.calibration = calib.resolve();
     const auto sum = gd::piv::run_piv_job(job, gd::Provenance::for_tool("piv", argc, argv));
