@@ -211,8 +211,8 @@ int main(int argc, char** argv) {
   auto* g_pre = "Pre-processing (both frames of every pair, in this order)";
   std::string background = "none";
   app.add_option("--background", background,
-                 "subtract the sequence's per-pixel minimum or mean (a first pass over the frames)")
-      ->check(CLI::IsMember({"none", "min", "mean"}))
+                 "min|mean: subtract the sequence's per-pixel minimum or mean (a first pass over "
+                 "the frames)")
       ->capture_default_str()
       ->group(g_pre);
   std::optional<int> clahe;

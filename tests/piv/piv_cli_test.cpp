@@ -72,9 +72,12 @@ TEST(PivCli, PairToHdf5CsvAndPlot) {
   EXPECT_NEAR(median(uv), 2.5, 0.02);
 
   const Table csv = read_csv((d / "f.csv").string());
-  EXPECT_EQ(csv.names, (std::vector<std::string>{"frame", "t_s", "x_px", "y_px", "u_px", "v_px",
-                                                 "x_mm", "y_mm", "u_mm_s", "v_mm_s", "snr", "peak",
-                                                 "flag", "u_sigma_px", "v_sigma_px"}));
+  EXPECT_EQ(csv.names,
+            (std::vector<std::string>{
+                "frame",    "t_s",        "x_px",          "y_px",           "u_px",
+                "v_px",     "x_mm",       "y_mm",          "u_mm_s",         "v_mm_s",
+                "snr",      "peak",       "flag",          "u_sigma_px",     "v_sigma_px",
+                "speed_px", "speed_mm_s", "vorticity_1_s", "divergence_1_s", "shear_strain_1_s"}));
   ASSERT_EQ(csv.rows.size(), 165u);
   EXPECT_DOUBLE_EQ(csv.rows[0][csv.col("x_mm")], 15.5 * 0.2);
   EXPECT_DOUBLE_EQ(csv.rows[0][csv.col("t_s")], 0.5 / 100);  // middle of frames 0 and 1

@@ -1,0 +1,260 @@
+// The files people open: the XDMF sidecar (well-formed XML naming datasets that exist in the
+// HDF5 with the dimensions it states), the MATLAB v7.3 MAT-file (user block, MATLAB_class,
+// column-major layout) and the derived fields read back as written, from HDF5 and CSV.
+#include <gtest/gtest.h>
+
+#include <H5Cpp.h>
+
+#include <cmath>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "core/h5_file.hpp"
+#include "piv/derived_fields.hpp"
+#include "piv/field_reader.hpp"
+#include "piv/field_xdmf.hpp"
+#include "piv/mat_output.hpp"
+#include "tests/piv/piv_test_helpers.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace gd::piv {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string q(const fs::path& p) {
+  std::string s(1, '\'');
+  s.append(p.string());
+  s.push_back('\'');
+  return s;
+}
+
+// `frames` frames of tracers in solid-body rotation, written as f0.png, f1.png, ...
+void write_frames(const fs::path& dir, int frames, cv::Size size, std::uint64_t seed) {
+  ParticleImageGenerator g(test::default_particles(size, seed));
+  const cv::Point2d c(size.width / 2.0, size.height / 2.0);
+  for (int k = 0; k < frames; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "f%d.png", k);
+    cv::imwrite((dir / name).string(), g.render());
+    g.advance([&](cv::Point2d p) { return cv::Point2d(-0.02 * (p.y - c.y), 0.02 * (p.x - c.x)); });
+  }
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+H5Dims parse_dims(const std::string& text) {
+  H5Dims d;
+  std::istringstream in(text);
+  unsigned long long v = 0;
+  while (in >> v) d.push_back(v);
+  return d;
+}
+
+struct Case {
+  int frames;
+  cv::Size size;
+  std::string flags;
+  bool mean;
+};
+
+class FieldFiles : public ::testing::TestWithParam<Case> {};
+
+TEST_P(FieldFiles, XdmfNamesDatasetsThatExist) {
+  const Case c = GetParam();
+  gd::test::TempDir d;
+  write_frames(d.path(), c.frames, c.size, 21);
+  const auto r = gd::test::run_command(gd::test::tool("piv").string() + " " + q(d / "f%d.png") +
+                                       " -o " + q(d / "field.h5") + " --quiet " + c.flags);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const fs::path xdmf = d / "field.xdmf";
+  ASSERT_TRUE(fs::exists(xdmf));
+  EXPECT_EQ(xdmf, xdmf_path_for(d / "field.h5"));
+  if (std::system("command -v xmllint >/dev/null 2>&1") == 0) {
+    const auto lint = gd::test::run_command("xmllint --noout " + q(xdmf));
+    EXPECT_EQ(lint.exit_code, 0) << lint.err;
+  }
+  const std::string text = slurp(xdmf);
+  H5Reader h5(d / "field.h5");
+  const auto t = h5.read<double>("t");
+  const std::size_t nt = t.size();
+  ASSERT_EQ(nt, static_cast<std::size_t>(c.frames - 1));
+  // Every HDF item names a dataset of field.h5 with exactly the stated dimensions.
+  const std::regex item(
+      R"re(<DataItem Dimensions="([0-9 ]+)"[^>]*Format="HDF">([^<:]+):/([^<]+)</DataItem>)re");
+  std::set<std::string> named;
+  std::size_t items = 0;
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), item); it != std::sregex_iterator();
+       ++it) {
+    ++items;
+    const std::string file = (*it)[2], ds = (*it)[3];
+    EXPECT_EQ(file, "field.h5");
+    ASSERT_TRUE(h5.has(ds)) << ds;
+    EXPECT_EQ(h5.dims(ds), parse_dims((*it)[1])) << ds;
+    named.insert(ds);
+  }
+  EXPECT_GT(items, 0u);
+  for (const auto& ds : xdmf_field_datasets()) EXPECT_TRUE(named.count(ds)) << ds;
+  EXPECT_EQ(named.count("mean/u") == 1, c.mean);
+  if (c.mean) {
+    for (const auto& ds : xdmf_mean_datasets()) EXPECT_TRUE(named.count(ds)) << ds;
+  }
+  // One grid per field, at the field's time; the hyperslab of field k starts at k.
+  for (std::size_t k = 0; k < nt; ++k) {
+    // (snprintf, not operator+: GCC 12 warns falsely on `"x" + std::to_string(k)`.)
+    char grid[64], slab[64];
+    std::snprintf(grid, sizeof grid, "<Grid Name=\"field_%zu\"", k);
+    std::snprintf(slab, sizeof slab, ">%zu 0 0 1 1 1 1 ", k);
+    EXPECT_NE(text.find(grid), std::string::npos);
+    EXPECT_NE(text.find(slab), std::string::npos);
+  }
+  const std::regex time(R"re(<Time Value="([^"]+)"/>)re");
+  std::vector<double> times;
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), time); it != std::sregex_iterator();
+       ++it)
+    times.push_back(std::stod((*it)[1]));
+  ASSERT_EQ(times.size(), nt);
+  for (std::size_t k = 0; k < nt; ++k)
+    EXPECT_DOUBLE_EQ(times[k], std::isfinite(t[k]) ? t[k] : static_cast<double>(k));
+}
+
+TEST_P(FieldFiles, MatFileLayout) {
+  const Case c = GetParam();
+  gd::test::TempDir d;
+  write_frames(d.path(), c.frames, c.size, 22);
+  const auto r = gd::test::run_command(gd::test::tool("piv").string() + " " + q(d / "f%d.png") +
+                                       " -o " + q(d / "field.h5") + " -o " + q(d / "field.mat") +
+                                       " --quiet " + c.flags);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const FieldSeries s = read_field_h5(d / "field.h5");
+  const std::string bytes = slurp(d / "field.mat");
+  ASSERT_GT(bytes.size(), 512u);
+  EXPECT_EQ(bytes.rfind(mat::kHeaderStart, 0), 0u);
+  EXPECT_NE(bytes.substr(0, 116).find("HDF5 schema 1.00"), std::string::npos);
+  EXPECT_EQ(bytes.substr(116, 8), std::string(8, '\0'));  // no subsystem data
+  EXPECT_EQ(bytes[124], '\0');                            // version 0x0200, little-endian
+  EXPECT_EQ(bytes[125], '\x02');
+  EXPECT_EQ(bytes.substr(126, 2), "IM");
+
+  H5::H5File mat((d / "field.mat").string(), H5F_ACC_RDONLY);
+  const hsize_t block = mat.getCreatePlist().getUserblock();
+  EXPECT_EQ(block, 512u);
+  const hsize_t nx = s.fields[0].x.size(), ny = s.fields[0].y.size(), nt = s.fields.size();
+  for (const char* name : {mat::kX, mat::kY, mat::kU, mat::kV, mat::kSnr, mat::kPeak}) {
+    H5::DataSet ds = mat.openDataSet(name);
+    H5::Attribute a = ds.openAttribute(mat::kClassAttr);
+    std::string cls;
+    a.read(a.getStrType(), cls);
+    EXPECT_EQ(cls.c_str(), std::string("double")) << name;
+    EXPECT_EQ(ds.getDataType().getClass(), H5T_FLOAT) << name;
+    EXPECT_EQ(ds.getDataType().getSize(), 8u) << name;
+    const int rank = ds.getSpace().getSimpleExtentNdims();
+    std::vector<hsize_t> dims(rank);
+    ds.getSpace().getSimpleExtentDims(dims.data());
+    const bool grid = std::string(name) == mat::kX || std::string(name) == mat::kY;
+    // MATLAB ny×nx (×nt), column-major: HDF5 dims reversed.
+    const std::vector<hsize_t> want_dims =
+        grid ? std::vector<hsize_t>{nx, ny} : std::vector<hsize_t>{nt, nx, ny};
+    EXPECT_EQ(dims, want_dims) << name;
+    std::vector<double> v(ds.getSpace().getSimpleExtentNpoints());
+    ds.read(v.data(), H5::PredType::NATIVE_DOUBLE);
+    for (hsize_t k = 0; k < (grid ? 1 : nt); ++k) {
+      const VectorField& f = s.fields[k];
+      for (hsize_t i = 0; i < nx; ++i)
+        for (hsize_t j = 0; j < ny; ++j) {
+          const double got = v[(k * nx + i) * ny + j];
+          const std::size_t e = f.index(static_cast<int>(i), static_cast<int>(j));
+          const std::string n(name);
+          const double want = n == mat::kX     ? f.x[i]
+                              : n == mat::kY   ? f.y[j]
+                              : n == mat::kU   ? f.u[e]
+                              : n == mat::kV   ? f.v[e]
+                              : n == mat::kSnr ? f.snr[e]
+                                               : f.peak[e];
+          if (std::isnan(want))
+            EXPECT_TRUE(std::isnan(got));
+          else
+            EXPECT_EQ(got, want) << name << " " << k << " " << i << " " << j;
+        }
+    }
+  }
+  if (std::system("command -v h5dump >/dev/null 2>&1") == 0) {
+    const auto dump = gd::test::run_command("h5dump -B -H " + q(d / "field.mat"));
+    EXPECT_EQ(dump.exit_code, 0) << dump.err;
+    EXPECT_NE(dump.out.find("USER_BLOCK"), std::string::npos);
+    EXPECT_NE(dump.out.find("USERBLOCK_SIZE 512"), std::string::npos) << dump.out.substr(0, 800);
+    EXPECT_NE(dump.out.find("MATLAB_class"), std::string::npos);
+  }
+}
+
+// What the files hold is what derive_fields gives for the fields they hold, from HDF5 and CSV.
+TEST_P(FieldFiles, DerivedFieldsReadBack) {
+  const Case c = GetParam();
+  gd::test::TempDir d;
+  write_frames(d.path(), c.frames, c.size, 23);
+  const auto r = gd::test::run_command(gd::test::tool("piv").string() + " " + q(d / "f%d.png") +
+                                       " -o " + q(d / "field.h5") + " --csv " + q(d / "field.csv") +
+                                       " --quiet " + c.flags);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const auto& file : {d / "field.h5", d / "field.csv"}) {
+    const FieldSeries s = read_field(file);
+    ASSERT_EQ(s.derived.size(), s.fields.size()) << file;
+    for (std::size_t k = 0; k < s.fields.size(); ++k) {
+      const DerivedFields want = derive_fields(s.fields[k]);
+      const DerivedFields& got = s.derived[k];
+      EXPECT_EQ(got.per_second, want.per_second);
+      std::size_t finite = 0;
+      for (std::size_t i = 0; i < want.vorticity.size(); ++i) {
+        for (const auto& [a, b] :
+             {std::pair{&got.vorticity, &want.vorticity},
+              std::pair{&got.divergence, &want.divergence},
+              std::pair{&got.shear_strain, &want.shear_strain}, std::pair{&got.speed, &want.speed},
+              std::pair{&got.speed_mm_s, &want.speed_mm_s}}) {
+          if (std::isnan((*b)[i])) {
+            EXPECT_TRUE(std::isnan((*a)[i]));
+          } else {
+            EXPECT_DOUBLE_EQ((*a)[i], (*b)[i]) << file;
+          }
+        }
+        finite += std::isfinite(want.vorticity[i]);
+      }
+      EXPECT_GT(finite, 0u);
+      // Solid-body rotation at 0.02 rad/frame: ω = 0.04 /frame (×fps in 1/s; its sign turns
+      // with --y-up), the median of the measured field close to it.
+      std::vector<double> w;
+      for (double v : got.vorticity)
+        if (std::isfinite(v)) w.push_back(v);
+      std::nth_element(w.begin(), w.begin() + w.size() / 2, w.end());
+      const double per = (got.per_second ? 50.0 : 1.0) *
+                         (c.flags.find("--y-up") != std::string::npos ? -1.0 : 1.0);
+      EXPECT_NEAR(w[w.size() / 2], 0.04 * per, 0.004 * std::abs(per)) << file;
+    }
+  }
+  H5Reader h5(d / "field.h5");
+  EXPECT_EQ(h5.string_attribute("vorticity", "units"),
+            c.flags.find("--fps") != std::string::npos ? "1/s" : "1/frame");
+}
+
+std::string case_name(const ::testing::TestParamInfo<Case>& info) {
+  static const char* const names[] = {"PairUncalibrated", "AverageAll", "YUp"};
+  return names[info.index];
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, FieldFiles,
+    ::testing::Values(Case{2, {160, 128}, "", false},
+                      Case{4, {192, 160}, "--scale 0.2 --fps 50 --average all", true},
+                      Case{3, {128, 192}, "--scale 0.2 --fps 50 --y-up", false}),
+    case_name);
+
+}  // namespace
+}  // namespace gd::piv
