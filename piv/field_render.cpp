@@ -7,6 +7,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "core/csv_writer.hpp"
 #include "core/error.hpp"
 #include "core/frame_sink.hpp"
 #include "core/gnuplot.hpp"
@@ -132,6 +133,66 @@ cv::Mat render_overlay(const cv::Mat& frame, const VectorField& f, double vmax, 
   return out;
 }
 
+double arrow_reference(const VectorField& f, double* length_px) {
+  const double step = f.nx() > 1 ? f.x[1] - f.x[0] : 16.0;
+  double umax = 0;
+  for (std::size_t k = 0; k < f.size(); ++k)
+    if (has_value(f.flag[k])) umax = std::max(umax, std::hypot(f.u[k], f.v[k]));
+  if (length_px) *length_px = step;
+  if (!(umax > 0)) return 0.0;
+  if (f.calibration.has_scale() && f.calibration.has_fps())
+    return umax * f.calibration.mm_per_px * f.calibration.fps;
+  return umax;
+}
+
+std::string overlay_time_stamp(const VectorField& f) {
+  std::ostringstream s;
+  if (f.calibration.has_fps()) s << "t = " << format_fixed(f.time_s(), 3) << " s   ";
+  s << "frames " << f.frame_a << "-" << f.frame_b;
+  if (f.averaged > 1) s << " (" << f.averaged << " fields)";
+  return s.str();
+}
+
+void annotate_overlay(cv::Mat& bgr, const VectorField& f, double vmax) {
+  const double k = std::max(1.0, bgr.cols / 640.0);  // text and bar grow with the frame
+  const int thick = std::max(1, static_cast<int>(std::lround(k)));
+  const double font = 0.45 * k;
+  const auto text = [&](const std::string& t, cv::Point at) {
+    // Dark outline under white text: readable on any colour of the map.
+    cv::putText(bgr, t, at, cv::FONT_HERSHEY_SIMPLEX, font, cv::Scalar(0, 0, 0), thick + 2,
+                cv::LINE_AA);
+    cv::putText(bgr, t, at, cv::FONT_HERSHEY_SIMPLEX, font, cv::Scalar(255, 255, 255), thick,
+                cv::LINE_AA);
+  };
+  const int pad = static_cast<int>(8 * k);
+  text(overlay_time_stamp(f), {pad, pad + static_cast<int>(12 * k)});
+  // Colour bar along the right edge, top = vmax.
+  const int bw = static_cast<int>(12 * k), bh = std::max(20, bgr.rows * 2 / 5);
+  const int bx = bgr.cols - bw - static_cast<int>(70 * k), by = pad + static_cast<int>(20 * k);
+  if (bx > pad && by + bh < bgr.rows) {
+    for (int y = 0; y < bh; ++y) {
+      const cv::Vec3d c = colour_rgb(1.0 - static_cast<double>(y) / (bh - 1));
+      cv::line(bgr, {bx, by + y}, {bx + bw - 1, by + y}, cv::Scalar(c[2], c[1], c[0]));
+    }
+    cv::rectangle(bgr, {bx - 1, by - 1}, {bx + bw, by + bh}, cv::Scalar(255, 255, 255));
+    const int tx = bx + bw + static_cast<int>(4 * k);
+    text(format_fixed(vmax, vmax >= 10 ? 1 : 2), {tx, by + static_cast<int>(8 * k)});
+    text("0", {tx, by + bh});
+    text(display_speed_unit(f), {tx, by + bh / 2});
+  }
+  // Reference arrow, bottom left: the length of the longest arrow and what it stands for.
+  double len = 0;
+  const double ref = arrow_reference(f, &len);
+  if (ref > 0 && f.nx() > 1) {
+    const cv::Point a(pad, bgr.rows - pad - static_cast<int>(4 * k));
+    const cv::Point b(a.x + static_cast<int>(std::lround(len)), a.y);
+    cv::arrowedLine(bgr, a, b, cv::Scalar(0, 0, 0), thick + 2, cv::LINE_AA, 0, 0.3);
+    cv::arrowedLine(bgr, a, b, cv::Scalar(255, 255, 255), thick, cv::LINE_AA, 0, 0.3);
+    text(format_fixed(ref, ref >= 10 ? 1 : 2) + " " + display_speed_unit(f),
+         {b.x + static_cast<int>(6 * k), a.y + static_cast<int>(4 * k)});
+  }
+}
+
 void plot_field_png(const std::filesystem::path& png, const cv::Mat& frame, const VectorField& f,
                     double vmax_in, OutputSet* outputs) {
   const double vmax = vmax_in > 0 ? vmax_in : std::max(max_display_speed(f), 1e-12);
@@ -140,18 +201,27 @@ void plot_field_png(const std::filesystem::path& png, const cv::Mat& frame, cons
   const double k = std::min(1.0, 600.0 / std::max(full.cols, full.rows));
   cv::Mat small;
   cv::resize(full, small, cv::Size(), k, k, cv::INTER_AREA);
+  // Axes in mm when the calibration has a scale (origin and y direction as the outputs'),
+  // else in px; vectors drawn to the same scale in either.
+  const Calibration& cal = f.calibration;
+  const bool mm = cal.has_scale();
+  const auto axis = [&](double x, double y) { return mm ? cal.to_mm({x, y}) : cv::Point2d(x, y); };
+  const double sx = mm ? cal.mm_per_px : 1.0,
+               sy = mm ? (cal.y_up ? -cal.mm_per_px : cal.mm_per_px) : 1.0;
   std::vector<double> ix, iy, r, gch, b;
   for (int y = 0; y < small.rows; ++y)
     for (int x = 0; x < small.cols; ++x) {
       const cv::Vec3b c = small.at<cv::Vec3b>(y, x);
-      ix.push_back((x + 0.5) / k - 0.5);
-      iy.push_back((y + 0.5) / k - 0.5);
+      const cv::Point2d p = axis((x + 0.5) / k - 0.5, (y + 0.5) / k - 0.5);
+      ix.push_back(p.x);
+      iy.push_back(p.y);
       r.push_back(c[2]);
       gch.push_back(c[1]);
       b.push_back(c[0]);
     }
-  std::vector<double> ax, ay, adx, ady, av, rx, ry, rdx, rdy;
-  const double step = f.nx() > 1 ? f.x[1] - f.x[0] : 16.0;
+  std::vector<double> ax, ay, adx, ady, rx, ry, rdx, rdy;
+  double step = 16.0;
+  const double ref = arrow_reference(f, &step);
   double umax = 0;
   for (std::size_t q = 0; q < f.size(); ++q)
     if (has_value(f.flag[q])) umax = std::max(umax, std::hypot(f.u[q], f.v[q]));
@@ -164,12 +234,14 @@ void plot_field_png(const std::filesystem::path& png, const cv::Mat& frame, cons
       auto& Y = f.flag[q] == VectorFlag::Valid ? ay : ry;
       auto& DX = f.flag[q] == VectorFlag::Valid ? adx : rdx;
       auto& DY = f.flag[q] == VectorFlag::Valid ? ady : rdy;
-      X.push_back(f.x[i]);
-      Y.push_back(f.y[j]);
-      DX.push_back(f.u[q] * klen);
-      DY.push_back(f.v[q] * klen);
+      const cv::Point2d p = axis(f.x[i], f.y[j]);
+      X.push_back(p.x);
+      Y.push_back(p.y);
+      DX.push_back(f.u[q] * klen * sx);
+      DY.push_back(f.v[q] * klen * sy);
     }
   const double W = frame.cols, H = frame.rows;
+  const cv::Point2d lo = axis(-0.5, -0.5), hi = axis(W - 0.5, H - 0.5);
   const int width = 900, height = std::clamp(static_cast<int>(900 * H / W) + 60, 300, 1400);
   GnuplotFigure fig(width, height);
   fig.data("img", {ix, iy, r, gch, b});
@@ -187,17 +259,32 @@ void plot_field_png(const std::filesystem::path& png, const cv::Mat& frame, cons
   }
   pal << ")";
   std::ostringstream title;
-  title << "speed [" << display_speed_unit(f) << "], frames " << f.frame_a << "-" << f.frame_b;
-  if (f.averaged > 1) title << " (" << f.averaged << " fields averaged)";
+  title << "speed [" << display_speed_unit(f) << "], " << overlay_time_stamp(f);
+  const std::string unit = mm ? "mm" : "px";
+  // The picture's top row at the top: [bottom:top] reverses gnuplot's axis for y down and
+  // keeps it for y up.
+  const double y_top = lo.y, y_bottom = hi.y;
   fig << pal.str() << "set cbrange [0:" + std::to_string(vmax) + "]"
       << "set cblabel " + gnuplot_quote(std::string("speed [") + display_speed_unit(f) + "]")
       << "set title " + gnuplot_quote(title.str())
-      << "set xrange [-0.5:" + std::to_string(W - 0.5) + "]"
-      << "set yrange [" + std::to_string(H - 0.5) + ":-0.5]"
+      << "set xrange [" + std::to_string(lo.x) + ":" + std::to_string(hi.x) + "]"
+      << "set yrange [" + std::to_string(y_bottom) + ":" + std::to_string(y_top) + "]"
       << "set size ratio -1"
-      << "set xlabel 'x [px]'"
-      << "set ylabel 'y [px] (down)'"
+      << "set xlabel " + gnuplot_quote("x [" + unit + "]")
+      << "set ylabel " + gnuplot_quote("y [" + unit + "]" + (mm && cal.y_up ? " (up)" : " (down)"))
       << "set key off";
+  if (ref > 0) {
+    // Reference arrow in the lower left corner of the picture: the longest arrow's length and
+    // the speed it stands for.
+    const cv::Point2d a = axis(0.04 * W, 0.95 * H);
+    const cv::Point2d e(a.x + step * sx, a.y);
+    fig << "set arrow 1 from " + std::to_string(a.x) + "," + std::to_string(a.y) + " to " +
+               std::to_string(e.x) + "," + std::to_string(e.y) + " front lc rgb 'white' lw 2"
+        << "set label 1 " +
+               gnuplot_quote(format_fixed(ref, ref >= 10 ? 1 : 2) + " " + display_speed_unit(f)) +
+               " at " + std::to_string(e.x + 0.01 * (hi.x - lo.x)) + "," + std::to_string(a.y) +
+               " front tc rgb 'white'";
+  }
   std::string plot =
       "plot $img using 1:2:3:4:5 with rgbimage, $cb using 1:2:3 with points "
       "lc palette pt 7 ps 0";
@@ -221,7 +308,9 @@ OverlayVideo::~OverlayVideo() = default;
 void OverlayVideo::write(const cv::Mat& frame, const VectorField& f) {
   auto& m = *impl_;
   if (!(m.vmax > 0)) m.vmax = std::max(max_display_speed(f), 1e-12);
-  m.sink->write(render_overlay(frame, f, m.vmax));
+  cv::Mat out = render_overlay(frame, f, m.vmax);
+  annotate_overlay(out, f, m.vmax);
+  m.sink->write(out);
 }
 
 void OverlayVideo::commit() {

@@ -4,6 +4,7 @@
 // frames drawn with OpenCV.
 #include <filesystem>
 #include <memory>
+#include <string>
 
 #include <opencv2/core/mat.hpp>
 
@@ -25,12 +26,23 @@ double max_display_speed(const VectorField& f);
 // map over [0, vmax]) blended in where vectors have values, and arrows drawn on top.
 cv::Mat render_overlay(const cv::Mat& frame, const VectorField& f, double vmax, bool arrows = true);
 
-// PNG of one field over its frame, with axes and a speed colour bar (gnuplot, atomic).
-// vmax <= 0: the field's largest speed.
+// The longest arrow's length [px] (one grid step) and the speed it stands for, in the display
+// unit (0 when no vector has a value).
+double arrow_reference(const VectorField& f, double* length_px);
+// "t = 0.300 s   frames 0-15 (3 fields)" (no time without fps).
+std::string overlay_time_stamp(const VectorField& f);
+// Draws onto an overlay picture the time stamp (top left), a colour bar of [0, vmax] with its
+// unit (right) and the reference arrow (bottom left).
+void annotate_overlay(cv::Mat& bgr, const VectorField& f, double vmax);
+
+// PNG of one field over its frame, with a speed colour bar, a reference arrow and axes in mm
+// when the calibration has a scale (px otherwise; gnuplot, atomic). vmax <= 0: the field's
+// largest speed.
 void plot_field_png(const std::filesystem::path& png, const cv::Mat& frame, const VectorField& f,
                     double vmax = 0.0, OutputSet* outputs = nullptr);
 
-// Overlay video: one frame per field (FFV1 in .avi/.mkv, mp4v in .mp4), atomic.
+// Overlay video: one annotated frame per field (FFV1 in .avi/.mkv, mp4v in .mp4; core's video
+// sink offers no H.264 yet, docs/piv.md), atomic.
 class OverlayVideo {
  public:
   // vmax <= 0: the largest speed of the first field, kept for the whole video.

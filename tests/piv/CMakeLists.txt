@@ -4,4 +4,4 @@ gd_add_test_suite(test_piv
 target_link_libraries(test_piv PRIVATE gd_piv gd_samples ${HDF5_CXX_LIBRARIES} ${HDF5_LIBRARIES})
 add_dependencies(test_piv piv synthclip)
 target_sources(test_piv PRIVATE field_reader_test.cpp derived_fields_test.cpp field_statistics_test.cpp
-  preprocess_test.cpp field_files_test.cpp)
+  preprocess_test.cpp field_files_test.cpp field_render_test.cpp)
