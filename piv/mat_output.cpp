@@ -46,7 +46,8 @@ struct FieldMatOutput::Impl {
   AtomicPath path;
   std::unique_ptr<H5::H5File> file;
   std::vector<double> x, y;
-  std::vector<std::unique_ptr<H5::DataSet>> series;  // u, v, snr, pkh
+  std::vector<std::unique_ptr<H5::DataSet>> series;  // u, v, snr, pkh, flag
+  std::unique_ptr<H5::DataSet> time;                 // t, 1×nt
   unsigned long long rows = 0;
 
   Impl(const std::filesystem::path& p, OutputSet* set)
@@ -96,7 +97,7 @@ FieldMatOutput::FieldMatOutput(const std::filesystem::path& path, const Provenan
       set_class(ds);
     }
     const hsize_t start[3] = {0, nx, ny}, max[3] = {H5S_UNLIMITED, nx, ny}, chunk[3] = {1, nx, ny};
-    for (const char* name : {mat::kU, mat::kV, mat::kSnr, mat::kPeak}) {
+    for (const char* name : {mat::kU, mat::kV, mat::kSnr, mat::kPeak, mat::kFlag}) {
       H5::DSetCreatPropList props;
       props.setChunk(3, chunk);
       props.setDeflate(4);
@@ -105,6 +106,13 @@ FieldMatOutput::FieldMatOutput(const std::filesystem::path& path, const Provenan
       set_class(*ds);
       m.series.push_back(std::move(ds));
     }
+    // t as a 1×nt row vector: HDF5 (nt, 1).
+    const hsize_t t0[2] = {0, 1}, tmax[2] = {H5S_UNLIMITED, 1}, tchunk[2] = {1024, 1};
+    H5::DSetCreatPropList props;
+    props.setChunk(2, tchunk);
+    m.time = std::make_unique<H5::DataSet>(m.file->createDataSet(
+        mat::kT, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(2, t0, tmax), props));
+    set_class(*m.time);
   });
 }
 
@@ -113,6 +121,7 @@ FieldMatOutput::~FieldMatOutput() {
   // Discarded (a failure elsewhere): close quietly before the AtomicPath removes the partial.
   try {
     impl_->series.clear();
+    impl_->time.reset();
     impl_->file->close();
   } catch (const H5::Exception&) {
     // Nothing to report on the way out of another failure.
@@ -124,10 +133,12 @@ void FieldMatOutput::append(const VectorField& f) {
   auto& m = *impl_;
   if (f.x != m.x || f.y != m.y) throw Error(m.where(), "field grid changed");
   const hsize_t nx = m.x.size(), ny = m.y.size();
-  const std::vector<double>* src[4] = {&f.u, &f.v, &f.snr, &f.peak};
+  std::vector<double> flag(f.size());
+  for (std::size_t k = 0; k < f.size(); ++k) flag[k] = static_cast<double>(f.flag[k]);
+  const std::vector<double>* src[5] = {&f.u, &f.v, &f.snr, &f.peak, &flag};
   std::vector<double> t(nx * ny);
   m.guarded([&] {
-    for (int q = 0; q < 4; ++q) {
+    for (int q = 0; q < 5; ++q) {
       // Transposed: HDF5 [i][j] = MATLAB (j, i), i.e. column-major ny×nx.
       for (hsize_t j = 0; j < ny; ++j)
         for (hsize_t i = 0; i < nx; ++i) t[i * ny + j] = (*src[q])[j * nx + i];
@@ -139,6 +150,12 @@ void FieldMatOutput::append(const VectorField& f) {
       space.selectHyperslab(H5S_SELECT_SET, count, offset);
       ds.write(t.data(), H5::PredType::NATIVE_DOUBLE, H5::DataSpace(3, count), space);
     }
+    const double time = f.time_s();
+    const hsize_t size[2] = {m.rows + 1, 1}, offset[2] = {m.rows, 0}, count[2] = {1, 1};
+    m.time->extend(size);
+    H5::DataSpace space = m.time->getSpace();
+    space.selectHyperslab(H5S_SELECT_SET, count, offset);
+    m.time->write(&time, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(2, count), space);
   });
   ++m.rows;
 }
@@ -148,6 +165,7 @@ void FieldMatOutput::commit() {
   if (m.rows == 0) throw Error(m.where(), "no vector field to write");
   m.guarded([&] {
     m.series.clear();
+    m.time.reset();
     m.file->flush(H5F_SCOPE_GLOBAL);
     m.file->close();
   });

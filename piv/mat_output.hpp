@@ -1,10 +1,11 @@
 #pragma once
 // `-o field.mat`: the fields as a MATLAB v7.3 MAT-file (docs/piv.md, "MATLAB"), which is HDF5
 // behind a 512-byte user block whose text starts "MATLAB 7.3 MAT-file". Variables as MATPIV
-// saves them: x, y (ny×nx, meshgrid) [px], u, v (ny×nx×nt) [px/frame], snr, pkh (peak height);
-// each a double dataset with the attribute MATLAB_class = "double". MATLAB arrays are
-// column-major and HDF5's are row-major, so an ny×nx×nt array is stored with HDF5 dims
-// (nt, nx, ny), as MATLAB itself writes it. Fields are appended one at a time; atomic.
+// saves them: x, y (ny×nx, meshgrid) [px], u, v (ny×nx×nt) [px/frame], snr, pkh (peak height),
+// and ours: flag (ny×nx×nt) and t (1×nt) [s]; each a double dataset with the attribute MATLAB_class
+// = "double". MATLAB arrays are column-major and HDF5's are row-major, so an ny×nx×nt array is
+// stored with HDF5 dims (nt, nx, ny), as MATLAB itself writes it. Fields are appended one at a
+// time; atomic. read_field_mat (piv/field_reader.hpp) reads it back.
 #include <filesystem>
 #include <memory>
 
@@ -21,6 +22,8 @@ inline constexpr const char* kU = "u";
 inline constexpr const char* kV = "v";
 inline constexpr const char* kSnr = "snr";
 inline constexpr const char* kPeak = "pkh";
+inline constexpr const char* kFlag = "flag";  // as piv/vector_field.hpp's VectorFlag, in double
+inline constexpr const char* kT = "t";        // 1×nt [s], NaN without fps
 inline constexpr const char* kClassAttr = "MATLAB_class";
 inline constexpr const char* kHeaderStart = "MATLAB 7.3 MAT-file";
 inline constexpr int kUserBlock = 512;

@@ -13,6 +13,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "core/error.hpp"
 #include "core/h5_file.hpp"
 #include "piv/derived_fields.hpp"
 #include "piv/field_reader.hpp"
@@ -149,7 +150,7 @@ TEST_P(FieldFiles, MatFileLayout) {
   const hsize_t block = mat.getCreatePlist().getUserblock();
   EXPECT_EQ(block, 512u);
   const hsize_t nx = s.fields[0].x.size(), ny = s.fields[0].y.size(), nt = s.fields.size();
-  for (const char* name : {mat::kX, mat::kY, mat::kU, mat::kV, mat::kSnr, mat::kPeak}) {
+  for (const char* name : {mat::kX, mat::kY, mat::kU, mat::kV, mat::kSnr, mat::kPeak, mat::kFlag}) {
     H5::DataSet ds = mat.openDataSet(name);
     H5::Attribute a = ds.openAttribute(mat::kClassAttr);
     std::string cls;
@@ -174,12 +175,13 @@ TEST_P(FieldFiles, MatFileLayout) {
           const double got = v[(k * nx + i) * ny + j];
           const std::size_t e = f.index(static_cast<int>(i), static_cast<int>(j));
           const std::string n(name);
-          const double want = n == mat::kX     ? f.x[i]
-                              : n == mat::kY   ? f.y[j]
-                              : n == mat::kU   ? f.u[e]
-                              : n == mat::kV   ? f.v[e]
-                              : n == mat::kSnr ? f.snr[e]
-                                               : f.peak[e];
+          const double want = n == mat::kX      ? f.x[i]
+                              : n == mat::kY    ? f.y[j]
+                              : n == mat::kU    ? f.u[e]
+                              : n == mat::kV    ? f.v[e]
+                              : n == mat::kSnr  ? f.snr[e]
+                              : n == mat::kPeak ? f.peak[e]
+                                                : static_cast<double>(f.flag[e]);
           if (std::isnan(want))
             EXPECT_TRUE(std::isnan(got));
           else
@@ -187,6 +189,33 @@ TEST_P(FieldFiles, MatFileLayout) {
         }
     }
   }
+  {
+    // t, 1×nt: HDF5 (nt, 1).
+    H5::DataSet ds = mat.openDataSet(mat::kT);
+    hsize_t dims[2] = {0, 0};
+    ASSERT_EQ(ds.getSpace().getSimpleExtentNdims(), 2);
+    ds.getSpace().getSimpleExtentDims(dims);
+    EXPECT_EQ(dims[0], nt);
+    EXPECT_EQ(dims[1], 1u);
+  }
+  // read_field_mat gives back what the HDF5 holds.
+  const FieldSeries back = read_field(d / "field.mat");
+  ASSERT_EQ(back.fields.size(), s.fields.size());
+  for (std::size_t k = 0; k < nt; ++k) {
+    const VectorField &a = s.fields[k], &b = back.fields[k];
+    EXPECT_EQ(a.x, b.x);
+    EXPECT_EQ(a.y, b.y);
+    EXPECT_EQ(a.flag, b.flag);
+    for (std::size_t e = 0; e < a.size(); ++e)
+      if (has_value(a.flag[e])) {
+        EXPECT_EQ(a.u[e], b.u[e]);
+        EXPECT_EQ(a.v[e], b.v[e]);
+      }
+    if (std::isfinite(s.t_s[k])) {
+      EXPECT_EQ(back.t_s[k], s.t_s[k]);
+    }
+  }
+  EXPECT_THROW((void)read_field_mat(d / "field.h5"), Error);  // no MAT-file header
   if (std::system("command -v h5dump >/dev/null 2>&1") == 0) {
     const auto dump = gd::test::run_command("h5dump -B -H " + q(d / "field.mat"));
     EXPECT_EQ(dump.exit_code, 0) << dump.err;
