@@ -1,11 +1,15 @@
 #include "piv/field_xdmf.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <regex>
 #include <sstream>
 
 #include "core/atomic_path.hpp"
 #include "core/checked_file.hpp"
 #include "core/csv_writer.hpp"
+#include "core/error.hpp"
 #include "piv/field_names.hpp"
 
 namespace gd::piv {
@@ -107,6 +111,44 @@ void write_field_xdmf(const std::filesystem::path& path, const XdmfFieldFile& f,
   x << "</Domain>\n</Xdmf>\n";
   write_file_checked(out.partial(), x.str(), path.string());
   out.commit();
+}
+
+}  // namespace gd::piv
+
+namespace gd::piv {
+
+XdmfFieldFile read_field_xdmf(const std::filesystem::path& path,
+                              std::vector<std::string>* datasets) {
+  std::ifstream in(path);
+  if (!in) throw Error(path.string(), "cannot open");
+  std::stringstream buf;
+  buf << in.rdbuf();
+  const std::string text = buf.str();
+  if (text.find("<Xdmf") == std::string::npos) throw Error(path.string(), "not an XDMF file");
+  XdmfFieldFile f;
+  std::smatch m;
+  const std::regex topo(
+      R"re(<Topology TopologyType="2DRectMesh" Dimensions="([0-9]+) ([0-9]+)")re");
+  if (!std::regex_search(text, m, topo))
+    throw Error(path.string(), "no 2DRectMesh topology (not a piv sidecar)");
+  f.ny = std::stoi(m[1]);
+  f.nx = std::stoi(m[2]);
+  const std::regex item(R"re(Format="HDF">([^<:]+):/([^<]+)</DataItem>)re");
+  const std::regex time(R"re(<Time Value="([^"]+)"/>)re");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), item); it != std::sregex_iterator();
+       ++it) {
+    if (f.h5_name.empty()) f.h5_name = (*it)[1];
+    const std::string ds = (*it)[2];
+    if (datasets && std::find(datasets->begin(), datasets->end(), ds) == datasets->end())
+      datasets->push_back(ds);
+    if (ds == names::kXmm) f.calibrated = true;
+  }
+  if (f.h5_name.empty()) throw Error(path.string(), "names no HDF5 dataset");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), time); it != std::sregex_iterator();
+       ++it)
+    f.times.push_back(std::stod((*it)[1]));
+  f.moments = text.find("<Grid Name=\"mean\"") != std::string::npos;
+  return f;
 }
 
 }  // namespace gd::piv

@@ -29,5 +29,11 @@ const std::vector<std::string>& xdmf_field_datasets();
 const std::vector<std::string>& xdmf_mean_datasets();
 void write_field_xdmf(const std::filesystem::path& path, const XdmfFieldFile& file,
                       OutputSet* outputs = nullptr);
+// Reads back what write_field_xdmf wrote (not XDMF in general): the HDF5 file it names, the
+// grid, the times, the geometry's kind and whether the mean grid is there; `datasets` (when
+// given) receives every dataset path it names, each once, in file order. gd::Error naming the
+// file when it is not such a sidecar.
+XdmfFieldFile read_field_xdmf(const std::filesystem::path& path,
+                              std::vector<std::string>* datasets = nullptr);
 
 }  // namespace gd::piv

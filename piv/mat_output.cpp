@@ -160,6 +160,26 @@ void FieldMatOutput::append(const VectorField& f) {
   ++m.rows;
 }
 
+void FieldMatOutput::write_moments(const FieldMoments& mo) {
+  auto& m = *impl_;
+  if (mo.mean.x != m.x || mo.mean.y != m.y) throw Error(m.where(), "mean field on another grid");
+  const hsize_t nx = m.x.size(), ny = m.y.size();
+  const hsize_t dims[2] = {nx, ny};
+  std::vector<double> t(nx * ny);
+  m.guarded([&] {
+    for (const auto& [name, src] :
+         {std::pair{mat::kUMean, &mo.mean.u}, std::pair{mat::kVMean, &mo.mean.v},
+          std::pair{mat::kURms, &mo.u_rms}, std::pair{mat::kVRms, &mo.v_rms}}) {
+      for (hsize_t j = 0; j < ny; ++j)
+        for (hsize_t i = 0; i < nx; ++i) t[i * ny + j] = (*src)[j * nx + i];
+      H5::DataSet ds =
+          m.file->createDataSet(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(2, dims));
+      ds.write(t.data(), H5::PredType::NATIVE_DOUBLE);
+      set_class(ds);
+    }
+  });
+}
+
 void FieldMatOutput::commit() {
   auto& m = *impl_;
   if (m.rows == 0) throw Error(m.where(), "no vector field to write");

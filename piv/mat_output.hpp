@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "core/provenance.hpp"
+#include "piv/field_statistics.hpp"
 #include "piv/vector_field.hpp"
 
 namespace gd::piv {
@@ -24,6 +25,11 @@ inline constexpr const char* kSnr = "snr";
 inline constexpr const char* kPeak = "pkh";
 inline constexpr const char* kFlag = "flag";  // as piv/vector_field.hpp's VectorFlag, in double
 inline constexpr const char* kT = "t";        // 1×nt [s], NaN without fps
+// `--average all` (piv/field_statistics.hpp), ny×nx each.
+inline constexpr const char* kUMean = "u_mean";
+inline constexpr const char* kVMean = "v_mean";
+inline constexpr const char* kURms = "u_rms";
+inline constexpr const char* kVRms = "v_rms";
 inline constexpr const char* kClassAttr = "MATLAB_class";
 inline constexpr const char* kHeaderStart = "MATLAB 7.3 MAT-file";
 inline constexpr int kUserBlock = 512;
@@ -35,6 +41,8 @@ class FieldMatOutput {
                  const VectorField& first);
   ~FieldMatOutput();
   void append(const VectorField& f);
+  // u_mean, v_mean, u_rms, v_rms, once, before commit().
+  void write_moments(const FieldMoments& moments);
   void commit();
 
  private:

@@ -71,6 +71,11 @@ void check_job(const PivJob& job) {
   if (!job.plot.empty() && lower_ext(job.plot) != ".png")
     throw Error(job.plot, "the plot is written as PNG: name it .png");
   if (job.average < 1) throw Error("--average", "must be >= 1");
+  if (job.average_all && std::none_of(job.outputs.begin(), job.outputs.end(),
+                                      [](const std::string& o) { return is_h5(o) || is_mat(o); }))
+    throw Error("--average",
+                "'all' writes the mean and RMS into HDF5 or MAT-file outputs: give "
+                "-o FILE.h5 or -o FILE.mat");
   if (job.plot_field < 0) throw Error("--plot-field", "must be >= 0");
   if (!(job.speed_max >= 0 && std::isfinite(job.speed_max)))
     throw Error("--speed-max", "must be a finite number >= 0 (0: automatic)");
@@ -224,6 +229,7 @@ PivJobSummary run_piv_job(const PivJob& job, Provenance prov) {
   if (job.average_all) {
     const FieldMoments moments = stats.result();
     for (auto& w : h5) w->write_moments(moments);
+    for (auto& w : mat) w->write_moments(moments);
   }
   for (auto& w : h5) {
     w->commit();

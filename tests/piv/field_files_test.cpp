@@ -86,6 +86,14 @@ TEST_P(FieldFiles, XdmfNamesDatasetsThatExist) {
   }
   const std::string text = slurp(xdmf);
   H5Reader h5(d / "field.h5");
+  std::vector<std::string> listed;
+  const XdmfFieldFile back = read_field_xdmf(xdmf, &listed);
+  EXPECT_EQ(back.h5_name, "field.h5");
+  EXPECT_EQ(H5Dims{static_cast<unsigned long long>(back.nx)}, h5.dims("x"));
+  EXPECT_EQ(H5Dims{static_cast<unsigned long long>(back.ny)}, h5.dims("y"));
+  EXPECT_EQ(back.calibrated, c.flags.find("--scale") != std::string::npos);
+  EXPECT_EQ(back.moments, c.mean);
+  for (const auto& ds : listed) EXPECT_TRUE(h5.has(ds)) << ds;
   const auto t = h5.read<double>("t");
   const std::size_t nt = t.size();
   ASSERT_EQ(nt, static_cast<std::size_t>(c.frames - 1));
@@ -124,6 +132,7 @@ TEST_P(FieldFiles, XdmfNamesDatasetsThatExist) {
        ++it)
     times.push_back(std::stod((*it)[1]));
   ASSERT_EQ(times.size(), nt);
+  EXPECT_EQ(back.times, times);
   for (std::size_t k = 0; k < nt; ++k)
     EXPECT_DOUBLE_EQ(times[k], std::isfinite(t[k]) ? t[k] : static_cast<double>(k));
 }
@@ -216,6 +225,26 @@ TEST_P(FieldFiles, MatFileLayout) {
     }
   }
   EXPECT_THROW((void)read_field_mat(d / "field.h5"), Error);  // no MAT-file header
+  // --average all: the mean and RMS as ny×nx matrices, as the HDF5's mean/ and rms/.
+  EXPECT_EQ(s.moments.has_value(), c.mean);
+  if (s.moments) {
+    for (const auto& [name, want] :
+         {std::pair{mat::kUMean, &s.moments->mean.u}, std::pair{mat::kVMean, &s.moments->mean.v},
+          std::pair{mat::kURms, &s.moments->u_rms}, std::pair{mat::kVRms, &s.moments->v_rms}}) {
+      H5::DataSet ds = mat.openDataSet(name);
+      hsize_t dims[2] = {0, 0};
+      ds.getSpace().getSimpleExtentDims(dims);
+      EXPECT_EQ(dims[0], nx);
+      EXPECT_EQ(dims[1], ny);
+      std::vector<double> v(nx * ny);
+      ds.read(v.data(), H5::PredType::NATIVE_DOUBLE);
+      for (hsize_t i = 0; i < nx; ++i)
+        for (hsize_t j = 0; j < ny; ++j) {
+          const double w = (*want)[j * nx + i], g = v[i * ny + j];
+          EXPECT_TRUE(std::isnan(w) ? std::isnan(g) : g == w) << name << " " << i << "," << j;
+        }
+    }
+  }
   if (std::system("command -v h5dump >/dev/null 2>&1") == 0) {
     const auto dump = gd::test::run_command("h5dump -B -H " + q(d / "field.mat"));
     EXPECT_EQ(dump.exit_code, 0) << dump.err;

@@ -8,11 +8,13 @@
 #include <functional>
 #include <random>
 
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.hpp"
 #include "core/frame_source.hpp"
+#include "core/h5_file.hpp"
 #include "piv/field_reader.hpp"
 #include "piv/piv_job.hpp"
 #include "piv/preprocess.hpp"
@@ -206,6 +208,27 @@ TEST(Preprocess, ClaheEqualisesAShadow) {
   }
 }
 
+// The flags reach the run and are recorded in piv_settings.
+TEST(Preprocess, FlagsFromTheCommandLine) {
+  gd::test::TempDir d;
+  const std::vector<cv::Mat> frames = tracers(2);
+  for (int k = 0; k < 3; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "f%d.png", k);
+    cv::imwrite((d / name).string(), frames[k]);
+  }
+  const auto r = gd::test::run_command(
+      gd::test::tool("piv").string() + " '" + (d / "f%d.png").string() + "' -o '" +
+      (d / "f.h5").string() + "' --quiet --background mean --clahe 32 --highpass 2.5 --cap");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto settings = nlohmann::json::parse(
+      H5Reader(d / "f.h5").string_attribute("/", "piv_settings"))["preprocess"];
+  EXPECT_EQ(settings["background"], "mean");
+  EXPECT_EQ(settings["clahe_tile_px"], 32);
+  EXPECT_EQ(settings["highpass_sigma_px"], 2.5);
+  EXPECT_EQ(settings["cap"], true);
+}
+
 TEST(Preprocess, SameSizeAndDepthOut) {
   for (const int depth : {CV_8U, CV_16U}) {
     ParticleImageParams p = test::default_particles({100, 80}, 9);
@@ -233,6 +256,13 @@ TEST(Preprocess, BadValuesAreErrorsNamingTheOption) {
   s = {};
   s.background = BackgroundMode::Min;
   EXPECT_THROW(Preprocessor(s, cv::Mat()), Error);  // no background image
+  PivJob only_csv;
+  only_csv.inputs = {"a.png", "b.png"};
+  only_csv.average_all = true;
+  only_csv.outputs = {"f.csv"};
+  EXPECT_THROW(check_job(only_csv), Error);  // nowhere to write the mean
+  only_csv.outputs.push_back("f.mat");
+  EXPECT_NO_THROW(check_job(only_csv));
 
   gd::test::TempDir d;
   const std::vector<cv::Mat> frames = tracers(1);
