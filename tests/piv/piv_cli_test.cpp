@@ -278,6 +278,12 @@ TEST(PivCli, BadInputFailsClearlyAndWritesNothing) {
       {ab + " --threads 0" + out, 2, "--threads"},
       {ab + " --average 3" + out, 1, "fewer than --average"},
       {ab + " --plot " + q(d / "p.png") + " --speed-max -1", 1, "--speed-max: must be"},
+      // A failure after the HDF5, its XDMF sidecar and the MAT-file were written: none lands.
+      {ab + out + " -o " + q(d / "out.mat") + " --plot " + q(d / "p.png") + " --plot-field 3", 1,
+       "--plot-field"},
+      {ab + out + " -o " + q(d / "out.mat") + " --clahe 4", 1, "--clahe"},
+      {ab + out + " --highpass -1", 1, "--highpass"},
+      {ab + " --average all --csv " + q(d / "out.csv"), 1, "--average"},
   };
   const auto before = list_files(d.path());
   for (const auto& c : cases) {
