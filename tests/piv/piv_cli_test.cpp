@@ -72,9 +72,12 @@ TEST(PivCli, PairToHdf5CsvAndPlot) {
   EXPECT_NEAR(median(uv), 2.5, 0.02);
 
   const Table csv = read_csv((d / "f.csv").string());
-  EXPECT_EQ(csv.names, (std::vector<std::string>{"frame", "t_s", "x_px", "y_px", "u_px", "v_px",
-                                                 "x_mm", "y_mm", "u_mm_s", "v_mm_s", "snr", "peak",
-                                                 "flag", "u_sigma_px", "v_sigma_px"}));
+  EXPECT_EQ(csv.names,
+            (std::vector<std::string>{
+                "frame",    "t_s",        "x_px",          "y_px",           "u_px",
+                "v_px",     "x_mm",       "y_mm",          "u_mm_s",         "v_mm_s",
+                "snr",      "peak",       "flag",          "u_sigma_px",     "v_sigma_px",
+                "speed_px", "speed_mm_s", "vorticity_1_s", "divergence_1_s", "shear_strain_1_s"}));
   ASSERT_EQ(csv.rows.size(), 165u);
   EXPECT_DOUBLE_EQ(csv.rows[0][csv.col("x_mm")], 15.5 * 0.2);
   EXPECT_DOUBLE_EQ(csv.rows[0][csv.col("t_s")], 0.5 / 100);  // middle of frames 0 and 1
@@ -275,6 +278,12 @@ TEST(PivCli, BadInputFailsClearlyAndWritesNothing) {
       {ab + " --threads 0" + out, 2, "--threads"},
       {ab + " --average 3" + out, 1, "fewer than --average"},
       {ab + " --plot " + q(d / "p.png") + " --speed-max -1", 1, "--speed-max: must be"},
+      // A failure after the HDF5, its XDMF sidecar and the MAT-file were written: none lands.
+      {ab + out + " -o " + q(d / "out.mat") + " --plot " + q(d / "p.png") + " --plot-field 3", 1,
+       "--plot-field"},
+      {ab + out + " -o " + q(d / "out.mat") + " --clahe 4", 1, "--clahe"},
+      {ab + out + " --highpass -1", 1, "--highpass"},
+      {ab + " --average all --csv " + q(d / "out.csv"), 1, "--average"},
   };
   const auto before = list_files(d.path());
   for (const auto& c : cases) {
