@@ -1,5 +1,7 @@
 #include "tracking/components.hpp"
 
+#include <algorithm>
+
 #include <opencv2/imgproc.hpp>
 
 namespace gd::tracking {
@@ -49,6 +51,39 @@ Components find_components(const cv::Mat& mask, double min_area_px, const cv::Ma
         out.list[static_cast<std::size_t>(l - 1)].touches_border = true;
     }
   }
+  return out;
+}
+
+Components components_from_labels(cv::Mat labels, int n, const cv::Mat& zone) {
+  Components out;
+  out.list.resize(static_cast<std::size_t>(std::max(0, n)));
+  std::vector<cv::Point> lo(out.list.size(), {labels.cols, labels.rows}), hi(out.list.size());
+  std::vector<double> sx(out.list.size(), 0.0), sy(out.list.size(), 0.0);
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    const uchar* z = zone.empty() ? nullptr : zone.ptr<uchar>(y);
+    for (int x = 0; x < labels.cols; ++x) {
+      if (l[x] <= 0 || l[x] > n) continue;
+      const auto i = static_cast<std::size_t>(l[x] - 1);
+      Component& c = out.list[i];
+      c.area_px += 1.0;
+      sx[i] += x;
+      sy[i] += y;
+      lo[i] = {std::min(lo[i].x, x), std::min(lo[i].y, y)};
+      hi[i] = {std::max(hi[i].x, x), std::max(hi[i].y, y)};
+      const bool edge = x == 0 || y == 0 || x == labels.cols - 1 || y == labels.rows - 1;
+      if (edge || (z && z[x])) c.touches_border = true;
+    }
+  }
+  for (std::size_t i = 0; i < out.list.size(); ++i) {
+    Component& c = out.list[i];
+    c.label = static_cast<int>(i) + 1;
+    if (c.area_px > 0) {
+      c.bbox = cv::Rect(lo[i], hi[i] + cv::Point(1, 1));
+      c.centroid = {sx[i] / c.area_px, sy[i] / c.area_px};
+    }
+  }
+  out.labels = std::move(labels);
   return out;
 }
 

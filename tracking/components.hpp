@@ -25,6 +25,10 @@ struct Components {
 // the outermost image pixels always do.
 Components find_components(const cv::Mat& mask, double min_area_px, const cv::Mat& border_zone);
 
+// The components of a label image already numbered 1..n (CV_32S, 0 = background), with their
+// facts; `border_zone` as above.
+Components components_from_labels(cv::Mat labels, int n, const cv::Mat& border_zone);
+
 // The zone of find_components(): the image's outer ring plus the pixels next to the outside of
 // the ROI (empty ROI = the ring only).
 cv::Mat border_zone(cv::Size size, const cv::Mat& roi);

@@ -103,6 +103,13 @@ std::vector<int> FragmentTracker::update(const Components& cur, long frame, doub
   return labels;
 }
 
+std::vector<FragmentTracker::Live> FragmentTracker::live() const {
+  std::vector<Live> out;
+  for (const auto& t : tracked_)
+    if (t.alive) out.push_back({t.info.id, t.labels});
+  return out;
+}
+
 std::vector<FragmentInfo> FragmentTracker::fragments() const {
   std::vector<FragmentInfo> out;
   for (const auto& t : tracked_) out.push_back(t.info);

@@ -29,6 +29,13 @@ class FragmentTracker {
   std::vector<FragmentInfo> fragments() const;
   // Number of separate pieces of the droplet in the latest frame (before persistence).
   int pieces() const { return pieces_; }
+  // The fragments alive in the latest frame: id and components (several while a split is
+  // pending).
+  struct Live {
+    int id;
+    std::vector<int> labels;
+  };
+  std::vector<Live> live() const;
 
  private:
   struct Tracked {

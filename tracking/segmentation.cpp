@@ -59,6 +59,9 @@ Segmentation DropletSegmenter::segment(const cv::Mat& frame) {
   Segmentation out;
   cv::compare(f, white_, white_px_, cv::CMP_GT);
   if (!not_roi_.empty()) white_px_.setTo(0, not_roi_);
+  // Before the tracers are erased: the detector takes pieces of a band a particle or two thick
+  // for isolated tracers.
+  white_px_.copyTo(out.white);
   // Isolated tracers: light discs of the bulk-particle size with dark surroundings. Where more
   // than half of a box two particles wide is white no particle can be isolated: the detector
   // skips those centres (the droplet's inside).

@@ -19,6 +19,7 @@ struct Segmentation {
   cv::Mat mask;  // CV_8U, 255 = droplet
   Components components;
   std::vector<LightParticle> tracers;  // isolated light particles outside the droplet
+  cv::Mat white;  // CV_8U, 255 = white pixel (tracers included): the particle-scale view
 };
 
 class DropletSegmenter {
@@ -37,6 +38,7 @@ class DropletSegmenter {
   double dark_level() const { return dark_; }
   const PixelSettings& px() const { return px_; }
   const cv::Mat& roi() const { return roi_; }
+  const cv::Mat& border() const { return zone_; }  // find_components()' border zone
 
  private:
   void prepare(const cv::Mat& frame);

@@ -65,6 +65,12 @@ void TrackerSettings::validate() const {
   if (edges.slice_px < 1) throw Error("--slice", "must be at least 1 px");
   if (edges.inset_slices < 0) throw Error("--inset", "must not be negative");
   positive(edges.max_jump_mm, "--max-jump-mm");
+  positive(band.join_diameters, "--band-join");
+  positive(band.lobe_min_diameters, "--lobe-min");
+  if (!(band.lobe_persistence_diameters >= 0.0))
+    throw Error("--lobe-persistence", "must not be negative");
+  positive(band.criterion_diameters, "--band-criterion");
+  if (first_droplet < -1) throw Error("--droplet", "must be 'largest' or a number from 1");
   if (split_persist_frames < 1) throw Error("--split-persist", "must be at least 1 frame");
   if (min_velocity_frames < 2) throw Error("--min-velocity-frames", "must be at least 2");
   if (fit.min_points < 4) throw Error("--fit-min-points", "the fit has 3 parameters: at least 4");
@@ -95,6 +101,13 @@ nlohmann::json TrackerSettings::to_json() const {
                 {"inset_slices", edges.inset_slices},
                 {"max_jump_mm", edges.max_jump_mm}};
   j["origin"] = to_string(origin);
+  j["band"] = {{"join_droplet_diameters", band.join_diameters},
+               {"lobe_min_droplet_diameters", band.lobe_min_diameters},
+               {"lobe_persistence_droplet_diameters", band.lobe_persistence_diameters},
+               {"criterion_droplet_diameters", band.criterion_diameters}};
+  j["first_droplet"] = first_droplet == 0    ? nlohmann::json("the only one")
+                       : first_droplet == -1 ? nlohmann::json("largest")
+                                             : nlohmann::json(first_droplet);
   j["split_persist_frames"] = split_persist_frames;
   j["min_velocity_frames"] = min_velocity_frames;
   j["fit"] = {{"min_points", fit.min_points},

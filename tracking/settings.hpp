@@ -58,6 +58,15 @@ struct EdgeSettings {
   double max_jump_mm = 5.0;     // an edge moving farther than this in one frame is not trusted
 };
 
+// Bands and splits at particle resolution (tracking/droplet_bodies.hpp), in droplet-particle
+// diameters d.
+struct BandSettings {
+  double join_diameters = 1.0;  // parts joined by a band at least this wide are one body
+  double lobe_min_diameters = 4.0;
+  double lobe_persistence_diameters = 1.0;
+  double criterion_diameters = 10.0;  // Fig. 3: below ~10 d the immobilized zone vanishes
+};
+
 enum class OriginMode { BottomCentre, Centre };
 const char* to_string(OriginMode m);
 OriginMode origin_from_string(const std::string& s);
@@ -79,7 +88,11 @@ struct TrackerSettings {
   SegmentationSettings segmentation;
   EdgeSettings edges;
   OriginMode origin = OriginMode::BottomCentre;
+  BandSettings band;
   int split_persist_frames = 3;  // a split counts once the pieces stay apart this long
+  // Which droplet of the first frame to track when it holds several: 0 = none (an error
+  // naming the frame and the count), k ≥ 1 = the k-th from the left, -1 = the largest.
+  int first_droplet = 0;
   int min_velocity_frames = 5;
   FitSettings fit;
   int mask_stride = 5;     // masks.h5 keeps every n-th frame's mask ...

@@ -11,11 +11,30 @@ inline constexpr const char* kAlphaPng = "alpha.png";
 inline constexpr const char* kTrajectoriesPng = "trajectories.png";
 
 // edges.csv columns, in file order.
-inline constexpr const char* kEdgeColumns[] = {
-    "repetition", "frame",      "t_s",       "left_x_px",   "left_y_px",
-    "right_x_px", "right_y_px", "left_x_mm", "left_y_mm",   "right_x_mm",
-    "right_y_mm", "y_h_mm",     "alpha_deg", "n_fragments", "droplet_area_mm2",
-    "n_tracers",  "edge_flag"};
+inline constexpr const char* kEdgeColumns[] = {"repetition",
+                                               "frame",
+                                               "t_s",
+                                               "left_x_px",
+                                               "left_y_px",
+                                               "right_x_px",
+                                               "right_y_px",
+                                               "left_x_mm",
+                                               "left_y_mm",
+                                               "right_x_mm",
+                                               "right_y_mm",
+                                               "y_h_mm",
+                                               "alpha_deg",
+                                               "n_fragments",
+                                               "droplet_area_mm2",
+                                               "n_tracers",
+                                               "edge_flag",
+                                               "band_mm",
+                                               "band_droplet_diameters",
+                                               "band_fragment"};
+// The band columns (tracking/droplet_bodies.hpp): empty (NaN) while no fragment has two lobes.
+inline constexpr const char* kBandMm = "band_mm";
+inline constexpr const char* kBandDiameters = "band_droplet_diameters";
+inline constexpr const char* kBandFragment = "band_fragment";
 // alpha_mean.csv columns.
 inline constexpr const char* kAlphaMeanColumns[] = {"y_h_mm", "alpha_mean_deg", "alpha_std_deg",
                                                     "repetitions"};
@@ -65,6 +84,13 @@ inline constexpr const char* kFrame = "frame";
 inline constexpr const char* kParent = "parent";
 inline constexpr const char* kChildren = "children";
 inline constexpr const char* kGeneration = "generation";
+// The band (per split event, per repetition and, one value per repetition, at the top).
+inline constexpr const char* kBandBelowTimeS = "band_below_criterion_time_s";
+inline constexpr const char* kBandBelowFrame = "band_below_criterion_frame";
+inline constexpr const char* kBandCriterion = "band_criterion_droplet_diameters";
+inline constexpr const char* kDetachmentTimeS = "detachment_time_s";
+inline constexpr const char* kDetachmentFrame = "detachment_frame";
+inline constexpr const char* kBandMinMm = "band_min_mm";
 }  // namespace summary
 
 }  // namespace gd::tracking::names

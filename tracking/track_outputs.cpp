@@ -64,7 +64,10 @@ json splits_json(const std::vector<SplitEvent>& splits, int run, bool with_run) 
               {"frame", e.frame},
               {"parent", e.parent},
               {"children", e.children},
-              {"generation", e.generation}};
+              {"generation", e.generation},
+              {names::summary::kBandBelowTimeS, num(e.band_below_time_s)},
+              {names::summary::kBandBelowFrame,
+               e.band_below_frame < 0 ? json() : json(e.band_below_frame)}};
     if (with_run) j["repetition"] = run;
     a.push_back(j);
   }
@@ -83,6 +86,25 @@ json fragments_json(const std::vector<FragmentInfo>& fr) {
   return a;
 }
 
+// The first split of the initial droplet (frame -1: none).
+SplitEvent detachment(const RepetitionResult& r) {
+  for (const auto& e : r.splits)
+    if (e.generation == 1) return e;
+  SplitEvent none;
+  none.frame = -1;
+  return none;
+}
+
+// The thinnest band measured before the first split (NaN: never two lobes).
+double band_min_px(const RepetitionResult& r) {
+  const long end = detachment(r).frame;
+  double m = kNaN;
+  for (const auto& rec : r.records)
+    if ((end < 0 || rec.frame < end) && std::isfinite(rec.band_px) && !(rec.band_px >= m))
+      m = rec.band_px;
+  return m;
+}
+
 std::string fmt(double v, int prec = 3) {
   return format_fixed(v, prec);
 }
@@ -97,11 +119,26 @@ void write_edges_csv(const fs::path& path, const TrackReport& rep, const Provena
   for (std::size_t i = 0; i < rep.repetitions.size(); ++i)
     for (const auto& r : rep.repetitions[i].records) {
       const cv::Point2d lm = cal.to_mm(r.left.px), rm = cal.to_mm(r.right.px);
-      csv.row({static_cast<double>(i), static_cast<double>(r.frame), r.t_s, r.left.px.x,
-               r.left.px.y, r.right.px.x, r.right.px.y, lm.x, lm.y, rm.x, rm.y,
-               r.y_h_px * cal.mm_per_px, r.alpha_deg, static_cast<double>(r.n_fragments),
-               r.droplet_area_px * cal.mm_per_px * cal.mm_per_px, static_cast<double>(r.n_tracers),
-               static_cast<double>(static_cast<int>(r.flag))});
+      csv.row({static_cast<double>(i),
+               static_cast<double>(r.frame),
+               r.t_s,
+               r.left.px.x,
+               r.left.px.y,
+               r.right.px.x,
+               r.right.px.y,
+               lm.x,
+               lm.y,
+               rm.x,
+               rm.y,
+               r.y_h_px * cal.mm_per_px,
+               r.alpha_deg,
+               static_cast<double>(r.n_fragments),
+               r.droplet_area_px * cal.mm_per_px * cal.mm_per_px,
+               static_cast<double>(r.n_tracers),
+               static_cast<double>(static_cast<int>(r.flag)),
+               r.band_px * cal.mm_per_px,
+               r.band_px / rep.repetitions[i].droplet_px,
+               r.band_fragment < 0 ? kNaN : static_cast<double>(r.band_fragment)});
     }
   csv.commit();
 }
@@ -150,6 +187,15 @@ json summary_json(const TrackReport& rep, const TrackerSettings& s, const Calibr
       splits.push_back(e);
   j[names::summary::kSplits] = splits;
   j[names::summary::kNRepetitions] = rep.repetitions.size();
+  // The band's timeline (Fig. 1, Fig. 3), one value per repetition.
+  json below = json::array(), detach = json::array();
+  for (const auto& r : rep.repetitions) {
+    below.push_back(num(r.band_below_time_s));
+    detach.push_back(num(detachment(r).time_s));
+  }
+  j[names::summary::kBandCriterion] = s.band.criterion_diameters;
+  j[names::summary::kBandBelowTimeS] = below;
+  j[names::summary::kDetachmentTimeS] = detach;
   json repetitions = json::array();
   for (std::size_t i = 0; i < rep.repetitions.size(); ++i) {
     const RepetitionResult& r = rep.repetitions[i];
@@ -176,6 +222,13 @@ json summary_json(const TrackReport& rep, const TrackerSettings& s, const Calibr
            {"value", r.fraction_threshold}}},
          {"dark_level", r.dark_level},
          {"max_fragments", max_frag},
+         {names::summary::kBandBelowTimeS, num(r.band_below_time_s)},
+         {names::summary::kBandBelowFrame,
+          r.band_below_frame < 0 ? json() : json(r.band_below_frame)},
+         {names::summary::kDetachmentTimeS, num(detachment(r).time_s)},
+         {names::summary::kDetachmentFrame,
+          detachment(r).frame < 0 ? json() : json(detachment(r).frame)},
+         {names::summary::kBandMinMm, num(band_min_px(r) * cal.mm_per_px)},
          {"no_split", r.no_split},
          {"fit_last_frame", r.fit_last_frame},
          {"fit", fit_json(r.fit)},

@@ -37,6 +37,10 @@ std::vector<SplitEvent> splits_from_json(const json& a) {
     s.parent = e.value(key::kParent, 0);
     s.generation = e.value(key::kGeneration, 1);
     if (e.contains(key::kChildren)) s.children = e[key::kChildren].get<std::vector<int>>();
+    s.band_below_time_s = num(e, key::kBandBelowTimeS);
+    s.band_below_frame = e.contains(key::kBandBelowFrame) && e[key::kBandBelowFrame].is_number()
+                             ? e[key::kBandBelowFrame].get<long>()
+                             : -1;
     out.push_back(s);
   }
   return out;
@@ -128,6 +132,9 @@ TrackOutput read_track_output(const fs::path& folder) {
     run.fit = fit_from_json(r.value(key::kFit, json::object()));
     run.velocities = velocities_from_json(r.value("velocities", json::object()));
     run.splits = splits_from_json(r.value(key::kSplits, json::array()));
+    run.band_below_time_s = num(r, key::kBandBelowTimeS);
+    run.detachment_time_s = num(r, key::kDetachmentTimeS);
+    run.band_min_mm = num(r, key::kBandMinMm);
     for (auto& e : run.splits) e.time_s = std::isfinite(e.time_s) ? e.time_s : kNaN;
     out.repetitions.push_back(std::move(run));
   }
@@ -160,10 +167,16 @@ TrackOutput read_track_output(const fs::path& folder) {
     rec.droplet_area_px = area / (s * s);
     rec.n_tracers = static_cast<int>(csv.column("n_tracers")[i]);
     rec.flag = static_cast<EdgeFlag>(static_cast<int>(csv.column("edge_flag")[i]));
+    const double band_mm = csv.column(names::kBandMm)[i];
+    const double fragment = csv.column(names::kBandFragment)[i];
+    rec.band_px = band_mm / s;
+    rec.band_fragment = std::isfinite(fragment) ? static_cast<int>(fragment) : -1;
     auto& r = out.repetitions[ri];
     r.records.push_back(rec);
     r.y_h_mm.push_back(yh);
     r.area_mm2.push_back(area);
+    r.band_mm.push_back(band_mm);
+    r.band_diameters.push_back(csv.column(names::kBandDiameters)[i]);
   }
   return out;
 }

@@ -21,6 +21,10 @@ struct TrackRepetitionData {
   std::string input;
   std::vector<FrameRecord> records;  // px as written; y_h_px, area in px from the calibration
   std::vector<double> y_h_mm, area_mm2;
+  std::vector<double> band_mm, band_diameters;  // the band per frame (NaN: no two lobes)
+  double band_below_time_s = kNaN;              // first time below the band criterion (10 d)
+  double detachment_time_s = kNaN;              // the first split
+  double band_min_mm = kNaN;                    // thinnest band before the first split
   cv::Point2d origin_px{kNaN, kNaN}, centroid0_px{kNaN, kNaN};
   cv::Size frame_size;
   std::string stop_reason;

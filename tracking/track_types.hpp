@@ -36,6 +36,10 @@ struct FrameRecord {
   int n_fragments = 0;      // droplet components this frame (all descendants of the droplet)
   double droplet_area_px = 0.0;
   int n_tracers = 0;  // isolated light particles found outside the droplet
+  // The thinnest band holding a fragment's lobes together (tracking/droplet_bodies.hpp), px;
+  // NaN while no fragment has two lobes, 0 once a fragment's lobes are apart.
+  double band_px = kNaN;
+  int band_fragment = -1;  // the fragment it belongs to
   bool usable() const { return flag == EdgeFlag::Ok && left.valid() && right.valid(); }
 };
 
@@ -68,6 +72,10 @@ struct SplitEvent {
   int parent = 0;
   std::vector<int> children;
   int generation = 1;  // generation of the children: 1 = first split, 2 = second, ...
+  // First frame the parent's band was thinner than the settings' band criterion (10 droplet
+  // diameters: the immobilized zone vanishes, Metzger et al., Fig. 3); -1: never measured so.
+  long band_below_frame = -1;
+  double band_below_time_s = kNaN;
 };
 
 struct FragmentInfo {

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <sstream>
 
 #include "core/error.hpp"
 #include "core/progress.hpp"
+#include "tracking/droplet_bodies.hpp"
 #include "tracking/edge_velocity.hpp"
 #include "tracking/exp_fit.hpp"
 #include "tracking/fragment_tracker.hpp"
@@ -39,6 +41,37 @@ std::string mm2(double px_area, double mm_per_px) {
   return s.str();
 }
 
+// The droplet to track among the first frame's bodies (TrackerSettings::first_droplet).
+const Component* first_droplet(const Components& c, int choice, const std::string& input,
+                               long frame) {
+  std::vector<const Component*> all;
+  for (const auto& k : c.list)
+    if (k.area_px > 0) all.push_back(&k);
+  std::sort(all.begin(), all.end(),
+            [](const Component* a, const Component* b) { return a->centroid.x < b->centroid.x; });
+  if (all.empty()) return nullptr;
+  if (choice == -1) return c.largest();
+  if (choice == 0 && all.size() == 1) return all.front();
+  std::ostringstream where;
+  where.precision(0);
+  where << std::fixed;
+  for (std::size_t i = 0; i < all.size(); ++i)
+    where << (i ? ", " : "") << i + 1 << ": (" << all[i]->centroid.x << ", " << all[i]->centroid.y
+          << ") px";
+  if (choice == 0)
+    throw Error::at_frame(input, frame,
+                          std::to_string(all.size()) +
+                              " droplets in the first frame, not joined by a band one "
+                              "droplet-particle diameter wide (centroids, left to right: " +
+                              where.str() + "); track one with --droplet 1.." +
+                              std::to_string(all.size()) + " or --droplet largest");
+  if (choice > static_cast<int>(all.size()))
+    throw Error::at_frame(input, frame,
+                          "--droplet " + std::to_string(choice) + ": the first frame holds " +
+                              std::to_string(all.size()) + " droplet(s) (" + where.str() + ")");
+  return all[static_cast<std::size_t>(choice - 1)];
+}
+
 }  // namespace
 
 Tracker::Tracker(TrackerSettings settings, Calibration calibration, cv::Mat roi, cv::Mat background)
@@ -66,6 +99,11 @@ RepetitionResult Tracker::track(FrameSource& src, const TrackSinks& sinks,
   FragmentTracker fragments(s_.split_persist_frames);
   Progress progress("track " + src.name(), available, opt.quiet);
   const double jump_px = seg.px().max_jump_px;
+  const BodyParams body_params{seg.px().droplet_px, s_.band.join_diameters,
+                               s_.band.lobe_min_diameters, s_.band.lobe_persistence_diameters};
+  const double criterion_px = s_.band.criterion_diameters * seg.px().droplet_px;
+  std::map<int, std::pair<long, double>> band_below;  // fragment id -> first frame, time
+  res.droplet_px = seg.px().droplet_px;
   EdgePoint last_left, last_right;
   long last_frame = 0;
   bool started = false;
@@ -76,13 +114,15 @@ RepetitionResult Tracker::track(FrameSource& src, const TrackSinks& sinks,
     rec.frame = f->index;
     rec.t_s = cal_.has_fps() ? cal_.time_s(f->index) : f->time_s;
     const Segmentation sg = seg.segment(f->image);
+    const Bodies bodies = find_bodies(sg.white, sg.components, body_params, seg.border());
+    const Components& comps = bodies.components;
     std::vector<int> family;
     if (!started) {
       res.frame_size = f->image.size();
       res.white_threshold = seg.white_threshold();
       res.fraction_threshold = seg.fraction_threshold();
       res.dark_level = seg.dark_level();
-      const Component* drop = sg.components.largest();
+      const Component* drop = first_droplet(comps, s_.first_droplet, src.name(), f->index);
       if (!drop)
         throw Error::at_frame(src.name(), f->index,
                               "no droplet found: no white region reaches the minimum area of " +
@@ -94,23 +134,37 @@ RepetitionResult Tracker::track(FrameSource& src, const TrackSinks& sinks,
                               "the droplet touches the image border (or the ROI edge): its "
                               "leading edges would be cut off; start with the droplet inside "
                               "the view");
-      fragments.start(sg.components, drop->label, f->index, rec.t_s);
+      fragments.start(comps, drop->label, f->index, rec.t_s);
       family = {drop->label};
       res.initial_area_px = drop->area_px;
       res.centroid0_px = drop->centroid;
     } else {
-      family = fragments.update(sg.components, f->index, rec.t_s);
+      family = fragments.update(comps, f->index, rec.t_s);
     }
     rec.n_fragments = static_cast<int>(family.size());
+    // The band: per live fragment, the thinnest neck holding its lobes together.
+    for (const auto& fr : fragments.live()) {
+      std::vector<int> lobes;
+      for (std::size_t i = 0; i < bodies.lobes.size(); ++i)
+        if (std::find(fr.labels.begin(), fr.labels.end(), bodies.lobes[i].body) != fr.labels.end())
+          lobes.push_back(static_cast<int>(i));
+      const double b = band_width_px(bodies, lobes);
+      if (std::isfinite(b) && !(b >= rec.band_px)) {
+        rec.band_px = b;
+        rec.band_fragment = fr.id;
+      }
+      if (std::isfinite(b) && b < criterion_px && !band_below.count(fr.id))
+        band_below[fr.id] = {f->index, rec.t_s};
+    }
     rec.n_tracers = static_cast<int>(sg.tracers.size());
     bool border = false;
     for (int l : family) {
-      const Component& c = sg.components.list[static_cast<std::size_t>(l - 1)];
+      const Component& c = comps.list[static_cast<std::size_t>(l - 1)];
       rec.droplet_area_px += c.area_px;
       border = border || c.touches_border;
     }
     const EdgePair edges = leading_edges(
-        bottom_profile(sg.components.labels, family), s_.edges.slice_px, s_.edges.inset_slices,
+        bottom_profile(comps.labels, family), s_.edges.slice_px, s_.edges.inset_slices,
         s_.edges.anchored_slices ? SliceGrid::Anchored : SliceGrid::Fixed);
     rec.left = edges.left;
     rec.right = edges.right;
@@ -165,6 +219,15 @@ RepetitionResult Tracker::track(FrameSource& src, const TrackSinks& sinks,
                                 std::to_string(s_.fit.min_points) + " (--fit-min-points)");
   res.last_frame = to_8bit(res.last_frame);
   res.splits = fragments.splits();
+  if (const auto it = band_below.find(0); it != band_below.end()) {
+    res.band_below_frame = it->second.first;
+    res.band_below_time_s = it->second.second;
+  }
+  for (auto& e : res.splits)
+    if (const auto it = band_below.find(e.parent); it != band_below.end()) {
+      e.band_below_frame = it->second.first;
+      e.band_below_time_s = it->second.second;
+    }
   res.fragments = fragments.fragments();
   return res;
 }

@@ -35,6 +35,10 @@ struct RepetitionResult {
   double initial_area_px = 0.0;
   std::vector<SplitEvent> splits;
   std::vector<FragmentInfo> fragments;
+  // First frame the initial droplet's band was thinner than the band criterion (-1: never).
+  double droplet_px = kNaN;  // droplet-particle diameter, the band's unit
+  long band_below_frame = -1;
+  double band_below_time_s = kNaN;
   double white_threshold = 0.0, fraction_threshold = 0.0, dark_level = 0.0;
   std::string stop_reason;  // empty: ran to the end of the footage
   cv::Mat last_frame;       // 8-bit, for the trajectory plot

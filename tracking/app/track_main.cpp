@@ -126,6 +126,21 @@ int main(int argc, char** argv) {
                  "frames the pieces must stay apart before a split counts")
       ->group(e)
       ->capture_default_str();
+  app.add_option("--band-join", s.band.join_diameters,
+                 "parts joined by a band at least this many droplet-particle diameters wide "
+                 "are one droplet (no split)")
+      ->group(e)
+      ->capture_default_str();
+  app.add_option("--band-criterion", s.band.criterion_diameters,
+                 "band thickness [droplet-particle diameters] whose first crossing summary.json "
+                 "reports (Fig. 3: below ~10 the immobilized zone vanishes)")
+      ->group(e)
+      ->capture_default_str();
+  std::string first_droplet;
+  app.add_option("--droplet", first_droplet,
+                 "which droplet of the first frame to track when it holds several: K (the "
+                 "K-th from the left) or 'largest'; without it, several are an error")
+      ->group(e);
   app.add_option("--first", ropt.first_frame, "first frame to track")
       ->group(e)
       ->check(gd::non_negative_number());
@@ -177,6 +192,21 @@ int main(int argc, char** argv) {
     s.segmentation.fraction = Threshold::parse(fraction, "--fraction-threshold");
     s.segmentation.lighting = lighting_from_string(lighting);
     s.origin = origin_from_string(origin);
+    if (first_droplet == "largest") {
+      s.first_droplet = -1;
+    } else if (!first_droplet.empty()) {
+      std::size_t used = 0;
+      int k = 0;
+      try {
+        k = std::stoi(first_droplet, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != first_droplet.size() || k < 1)
+        throw gd::UsageError("--droplet: must be 'largest' or a number from 1, not '" +
+                             first_droplet + "'");
+      s.first_droplet = k;
+    }
     s.edges.anchored_slices = slice_grid_from_string(slice_grid) == SliceGrid::Anchored;
     s.fit.require_split = !fit_without_split;
     if (fit_range.size() == 2) {

@@ -1,0 +1,138 @@
+#include "tests/tracking/band_clip.hpp"
+
+#include <cmath>
+#include <random>
+
+#include "core/error.hpp"
+
+namespace gd::testing {
+
+BandClip::BandClip(BandClipParams p) : p_(p) {
+  std::mt19937_64 rng(p_.seed);
+  const double db = p_.bulk_mm / p_.mm_per_px;
+  const auto n =
+      static_cast<std::size_t>(p_.bulk_area_fraction * p_.size.area() / (M_PI * db * db / 4.0));
+  std::uniform_real_distribution<double> ux(0.0, p_.size.width), uy(0.0, p_.size.height), u(0, 1);
+  // Hard discs by random sequential addition (a brute-force neighbour check is fast enough for
+  // the few thousand of a test clip).
+  for (std::size_t tries = 0; bulk_.size() < n && tries < 30 * n; ++tries) {
+    const cv::Point2d q(ux(rng), uy(rng));
+    bool free = true;
+    for (const auto& b : bulk_)
+      if (std::abs(b.x - q.x) < db && cv::norm(b - q) < db) {
+        free = false;
+        break;
+      }
+    if (!free) continue;
+    bulk_.push_back(q);
+    tracer_.push_back(u(rng) < p_.tracer_fraction);
+  }
+}
+
+std::vector<BandClip::Disc> BandClip::lobes(int f) const {
+  const double s = p_.mm_per_px, r = p_.lobe_radius_mm / s;
+  const double half = r + (p_.gap_mm / 2.0 + p_.apart_mm_per_frame * f) / s;
+  const cv::Point2d c(0.4 * p_.size.width, 0.3 * p_.size.height + p_.sink_mm_per_frame * f / s);
+  std::vector<Disc> out{{{c.x - half, c.y}, r}, {{c.x + half, c.y}, r}};
+  if (p_.second_droplet_mm > 0)
+    out.push_back(
+        {{c.x + half + r + 3.0 * p_.second_droplet_mm / s, c.y}, p_.second_droplet_mm / s});
+  return out;
+}
+
+double BandClip::band_px(int f) const {
+  const double t =
+      p_.band_start_mm / p_.mm_per_px * (1.0 - static_cast<double>(f) / p_.band_zero_frame);
+  return t >= droplet_px() ? t : 0.0;
+}
+
+int BandClip::detachment_frame() const {
+  for (int f = 0;; ++f)
+    if (band_px(f) <= 0.0) return f;
+}
+
+cv::Rect2d BandClip::band(int f) const {
+  const double t = band_px(f);
+  if (t <= 0) return {};
+  const auto l = lobes(f);
+  const double yc = l[0].c.y + p_.band_offset_mm / p_.mm_per_px;
+  return {l[0].c.x, yc - t / 2.0, l[1].c.x - l[0].c.x, t};
+}
+
+cv::Mat BandClip::render(int f) const {
+  const double d = droplet_px(), db = p_.bulk_mm / p_.mm_per_px;
+  const gd::Appearance a = gd::Appearance::flat_discs();
+  cv::Mat acc(p_.size, CV_64F, cv::Scalar(a.background));
+  const auto discs = lobes(f);
+  const cv::Rect2d b = band(f);
+  auto in_droplet = [&](cv::Point2d q, double margin) {
+    for (const auto& k : discs)
+      if (cv::norm(q - k.c) < k.r + margin) return true;
+    return b.area() > 0 && q.x > b.x - margin && q.x < b.x + b.width + margin &&
+           q.y > b.y - margin && q.y < b.y + b.height + margin;
+  };
+  std::mt19937_64 rng(p_.seed * 1000003ULL + static_cast<std::uint64_t>(f));
+  std::normal_distribution<double> jit(0.0, 0.3);
+  for (std::size_t i = 0; i < bulk_.size(); ++i) {
+    const cv::Point2d q = bulk_[i] + cv::Point2d(jit(rng), jit(rng));
+    if (in_droplet(q, db / 2.0)) continue;
+    gd::draw_bead_max(acc, q, db, tracer_[i] ? a.tracer : a.bulk, a);
+  }
+  // Lobes: a hexagonal packing of whole particles inside each disc.
+  const double pitch = d * std::sqrt(3.0) / 2.0;
+  std::normal_distribution<double> small(0.0, 0.05 * d);
+  for (const auto& k : discs)
+    for (double y = k.c.y - k.r; y <= k.c.y + k.r; y += pitch) {
+      const long row = std::lround((y - k.c.y) / pitch);
+      for (double x = k.c.x - k.r + (row % 2 ? d / 2.0 : 0.0); x <= k.c.x + k.r; x += d) {
+        const cv::Point2d q(x + small(rng), y + small(rng));
+        if (cv::norm(q - k.c) <= k.r - d / 2.0) gd::draw_bead_max(acc, q, d, a.droplet, a);
+      }
+    }
+  // The band: rows of touching particles spread evenly so that the outer rows' outlines lie on
+  // the band's edges.
+  if (b.area() > 0) {
+    const int rows = static_cast<int>(std::ceil((b.height - d) / pitch - 1e-9)) + 1;
+    const double step = rows > 1 ? (b.height - d) / (rows - 1) : 0.0;
+    for (int i = 0; i < rows; ++i) {
+      const double y = b.y + d / 2.0 + i * step;
+      for (double x = b.x + (i % 2 ? d / 2.0 : 0.0); x <= b.x + b.width; x += d)
+        gd::draw_bead_max(acc, {x + small(rng), y}, d, a.droplet, a);
+    }
+  }
+  gd::SensorModel sensor{6.0, 0, p_.seed * 7919ULL};
+  return gd::expose(acc, sensor, static_cast<std::uint64_t>(f));
+}
+
+namespace {
+
+class Source : public gd::FrameSource {
+ public:
+  explicit Source(std::shared_ptr<const BandClip> c)
+      : FrameSource("band clip", c->params().fps), clip_(std::move(c)) {
+    size_ = clip_->params().size;
+    depth_ = CV_8U;
+  }
+  std::optional<gd::Frame> next() override {
+    if (next_ >= clip_->params().frames) return std::nullopt;
+    return at(next_++);
+  }
+  gd::Frame at(long i) override {
+    if (i < 0 || i >= clip_->params().frames) throw gd::Error(name_, "frame out of range");
+    return make_frame(clip_->render(static_cast<int>(i)), i, name_);
+  }
+  long size() const override { return clip_->params().frames; }
+  bool random_access() const override { return true; }
+
+ private:
+  std::shared_ptr<const BandClip> clip_;
+  long next_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<gd::FrameSource> band_source(std::shared_ptr<const BandClip> clip) {
+  return std::make_unique<Source>(std::move(clip));
+}
+
+}  // namespace gd::testing
