@@ -85,6 +85,14 @@ TEST(TrackReader, RoundTripOfOneAndOfSeveralRuns) {
         EXPECT_NEAR(x.y_h_px, y.y_h_px, 1e-9);
         EXPECT_EQ(x.n_fragments, y.n_fragments);
         EXPECT_EQ(x.flag, y.flag);
+        EXPECT_EQ(std::isfinite(x.band_px), std::isfinite(y.band_px)) << "band, frame " << k;
+        if (std::isfinite(x.band_px)) {
+          EXPECT_NEAR(x.band_px, y.band_px, 1e-9);
+        }
+        EXPECT_EQ(x.band_fragment, y.band_fragment);
+        if (std::isfinite(x.band_px)) {
+          EXPECT_NEAR(b.band_diameters[k] * a.droplet_px, x.band_px, 1e-9);
+        }
       }
       ASSERT_EQ(b.splits.size(), a.splits.size());
       for (std::size_t k = 0; k < a.splits.size(); ++k) {
@@ -92,7 +100,15 @@ TEST(TrackReader, RoundTripOfOneAndOfSeveralRuns) {
         EXPECT_DOUBLE_EQ(b.splits[k].time_s, a.splits[k].time_s);
         EXPECT_EQ(b.splits[k].children, a.splits[k].children);
         EXPECT_EQ(b.splits[k].generation, a.splits[k].generation);
+        EXPECT_EQ(b.splits[k].band_below_frame, a.splits[k].band_below_frame);
+        expect_same_number(b.splits[k].band_below_time_s, a.splits[k].band_below_time_s,
+                           "band below");
       }
+      // The band's timeline: the clip's band narrows from its lobes' size to nothing.
+      expect_same_number(b.band_below_time_s, a.band_below_time_s, "band below (repetition)");
+      ASSERT_FALSE(a.splits.empty());
+      EXPECT_DOUBLE_EQ(b.detachment_time_s, a.splits.front().time_s);
+      EXPECT_TRUE(std::isfinite(b.band_min_mm));
       expect_same_number(b.fit.alpha_asym_deg, a.fit.alpha_asym_deg, "run alpha_asym");
       const MaskFrames m = read_masks(tmp / "out" / names::kMasksH5, static_cast<int>(r));
       EXPECT_EQ(m.subsample, 2);
