@@ -14,6 +14,7 @@
 #include "tests/tracking/band_clip.hpp"
 #include "tracking/droplet_bodies.hpp"
 #include "tracking/segmentation.hpp"
+#include "tracking/track_reader.hpp"
 #include "tracking/track_report.hpp"
 #include "tracking/tracker.hpp"
 
@@ -22,6 +23,7 @@ namespace {
 using namespace gd::tracking;
 using gd::testing::BandClip;
 using gd::testing::BandClipParams;
+namespace fs = std::filesystem;
 
 // Two discs of radius r joined by a horizontal band `t` px thick; white = the shape.
 cv::Mat two_lobes(int r, int t, int gap) {
@@ -173,6 +175,39 @@ TEST(BandSplit, FirstFrameWithTwoDropletsIsNotReducedToOne) {
     EXPECT_TRUE(std::isnan(right.records.front().band_px));
     EXPECT_TRUE(std::isfinite(left.records.front().band_px));
   }
+}
+
+TEST(BandSplit, TrackCliNamesTheDropletsAndPicksOne) {
+  gd::test::TempDir tmp;
+  BandClipParams p;
+  p.second_droplet_mm = 6.0;
+  p.band_start_mm = 9.0;
+  p.frames = 8;
+  p.seed = 23;
+  const BandClip clip(p);
+  const std::string video = (tmp / "two.avi").string();
+  {
+    gd::FrameSinkOptions o;
+    o.fps = p.fps;
+    auto sink = gd::create_frame_sink(video, o);
+    for (int f = 0; f < p.frames; ++f) sink->write(clip.render(f));
+    sink->commit();
+  }
+  const std::string track =
+      gd::test::tool("track").string() + " -q " + video + " --scale 0.39 --fit-min-points 4 -o ";
+  const auto bad = gd::test::run_command(track + (tmp / "a").string());
+  EXPECT_EQ(bad.exit_code, 1) << bad.err;
+  EXPECT_NE(bad.err.find("2 droplets in the first frame"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("--droplet 1..2"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(tmp / "a"));
+  const auto usage = gd::test::run_command(track + (tmp / "b").string() + " --droplet 0");
+  EXPECT_EQ(usage.exit_code, 2) << usage.err;
+  // Exit 3: tracked and written, but a clip of 8 frames has no alpha(y_h) to fit.
+  const auto ok = gd::test::run_command(track + (tmp / "c").string() + " --droplet largest");
+  EXPECT_TRUE(ok.exit_code == 0 || ok.exit_code == 3) << ok.err;
+  const TrackOutput out = read_track_output(tmp / "c");
+  ASSERT_EQ(out.repetitions.size(), 1u);
+  EXPECT_TRUE(std::isfinite(out.repetitions[0].band_mm.front()));  // the two-lobe one
 }
 
 // Writes the bench's clips (bench/RESULTS.md, "Tracker", split time before/after): run with
