@@ -6,9 +6,9 @@
 // The segmentation's components come from a box-filtered white fraction opened and closed with
 // a disc two bulk diameters wide: that mask cuts any band thinner than about three droplet
 // particles and bridges gaps of a few particles, so its components cannot say when a band is
-// gone. Here the droplet region is taken at particle resolution instead: the white pixels
-// (isolated tracers erased) closed with a disc of one droplet-particle diameter d, which fills
-// the gaps between touching particles. On that region F:
+// gone. Here the droplet region F is taken at particle resolution instead:
+//  - F is where a disc of diameter d covers at least a third of the white it covers inside the
+//    droplet, which bridges the notches between touching particles but no gap wider than d/2;
 //  - the local width at a pixel is 2·DT − 1 px, DT its Euclidean distance to the nearest pixel
 //    outside F;
 //  - a lobe is a maximum of DT holding a disc of `lobe_min_diameters`·d across that stands at
@@ -17,6 +17,7 @@
 //  - the neck between two lobes is the widest path between them: the largest width w such
 //    that a disc w across can travel from one to the other inside F (the saddle of the merge
 //    tree). Lobes in separate parts of F are joined by a neck of width 0.
+// (F is taken at twice the pixel resolution for the widths, and only near the components.)
 // Two lobes are one body when their neck is at least `join_diameters`·d wide. The components
 // are regrouped accordingly: components joined by such a neck become one body, a component
 // holding lobes of several bodies is cut between them (each pixel to the nearest core).
@@ -49,11 +50,11 @@ struct Neck {
 
 struct Bodies {
   Components components;    // the regrouped components (bodies), labelled 1..n
-  std::vector<Lobe> lobes;  // every lobe of F that lies in a body
+  std::vector<Lobe> lobes;  // every lobe of F near the components (body 0: in none)
   // The merge tree's necks: a spanning forest of the lobes; the widest path between two lobes
   // runs along it, and its width is the narrowest neck on the way.
   std::vector<Neck> necks;
-  cv::Mat region;  // F, CV_8U 0/255
+  cv::Mat region;  // F, CV_8U 0/255 (near the components only)
 };
 
 // `white`: CV_8U, non-zero = white pixel; `coarse`: the segmentation's components; `zone`: as

@@ -66,9 +66,9 @@ void TrackerSettings::validate() const {
   if (edges.inset_slices < 0) throw Error("--inset", "must not be negative");
   positive(edges.max_jump_mm, "--max-jump-mm");
   positive(band.join_diameters, "--band-join");
-  positive(band.lobe_min_diameters, "--lobe-min");
+  positive(band.lobe_min_diameters, "band.lobe_min_diameters");
   if (!(band.lobe_persistence_diameters >= 0.0))
-    throw Error("--lobe-persistence", "must not be negative");
+    throw Error("band.lobe_persistence_diameters", "must not be negative");
   positive(band.criterion_diameters, "--band-criterion");
   if (first_droplet < -1) throw Error("--droplet", "must be 'largest' or a number from 1");
   if (split_persist_frames < 1) throw Error("--split-persist", "must be at least 1 frame");
