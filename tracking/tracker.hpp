@@ -1,6 +1,7 @@
 #pragma once
-// One run of the tracker over footage, streamed frame by frame: segmentation, fragments and
-// splits, bottom profile and leading edges, α and y_h. Only the per-frame records (and the
+// One run of the tracker over footage, streamed frame by frame: segmentation, bodies and bands
+// at particle resolution (droplet_bodies), fragments and splits, bottom profile and leading
+// edges, α and y_h. Only the per-frame records (and the
 // previous frame's labels) are kept, so memory does not grow with the video's length beyond
 // them; masks and overlay frames go to their sinks as they are made.
 #include <functional>
