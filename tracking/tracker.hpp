@@ -1,6 +1,7 @@
 #pragma once
-// One run of the tracker over footage, streamed frame by frame: segmentation, fragments and
-// splits, bottom profile and leading edges, α and y_h. Only the per-frame records (and the
+// One run of the tracker over footage, streamed frame by frame: segmentation, bodies and bands
+// at particle resolution (droplet_bodies), fragments and splits, bottom profile and leading
+// edges, α and y_h. Only the per-frame records (and the
 // previous frame's labels) are kept, so memory does not grow with the video's length beyond
 // them; masks and overlay frames go to their sinks as they are made.
 #include <functional>
@@ -35,6 +36,10 @@ struct RepetitionResult {
   double initial_area_px = 0.0;
   std::vector<SplitEvent> splits;
   std::vector<FragmentInfo> fragments;
+  // First frame the initial droplet's band was thinner than the band criterion (-1: never).
+  double droplet_px = kNaN;  // droplet-particle diameter, the band's unit
+  long band_below_frame = -1;
+  double band_below_time_s = kNaN;
   double white_threshold = 0.0, fraction_threshold = 0.0, dark_level = 0.0;
   std::string stop_reason;  // empty: ran to the end of the footage
   cv::Mat last_frame;       // 8-bit, for the trajectory plot
