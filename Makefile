@@ -44,7 +44,12 @@ fuzz:
 	cmake --build $(FUZZ_BUILD) -j$(JOBS) --target gd_fuzz gd_video
 	./fuzz/run-all $(FUZZ_BUILD)/bin $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
-demo: build
+# The demo needs only the tools, not the test suite: building them alone saves a third of the
+# build on 2 cores (bench/RESULTS.md, "make demo").
+DEMO_TOOLS = sim piv track validate synthclip frames
+demo: deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+	cmake --build $(BUILD) -j$(JOBS) --target $(DEMO_TOOLS)
 	./scripts/demo
 
 bench: build

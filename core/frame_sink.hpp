@@ -13,8 +13,9 @@ class OutputSet;
 
 struct FrameSinkOptions {
   double fps = 50.0;
-  // Video codec: "ffv1" (lossless, .avi/.mkv), "mjpg", "mp4v"; empty = lossless FFV1 for
-  // .avi/.mkv, mp4v for .mp4/.mov.
+  // Video codec: "ffv1" (lossless), "mjpg", "mp4v" or "h264" (padded to even sizes by repeating
+  // the last row/column); empty = lossless FFV1 for .avi/.mkv, mp4v for .mp4/.mov (closer to
+  // the footage than x264 at OpenCV's default rate; overlays ask for h264, which browsers play).
   std::string codec;
   int mjpg_quality = 95;
   // The run's outputs, committed together (core/output_set.hpp); null = commit on its own.

@@ -299,10 +299,21 @@ struct OverlayVideo::Impl {
   double vmax;
 };
 
+namespace {
+// An overlay is for watching: as .mp4 or .mov it is H.264, which browsers and slides play;
+// elsewhere the sink's default (lossless FFV1, or a PNG folder).
+std::string overlay_codec(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".mp4" || ext == ".mov" ? "h264" : "";
+}
+}  // namespace
+
 OverlayVideo::OverlayVideo(const std::filesystem::path& path, double fps, double vmax,
                            OutputSet* outputs)
     : impl_(std::make_unique<Impl>(
-          Impl{create_frame_sink(path, {fps > 0 ? fps : 10.0, "", 95, outputs}), vmax})) {}
+          Impl{create_frame_sink(path, {fps > 0 ? fps : 10.0, overlay_codec(path), 95, outputs}),
+               vmax})) {}
 OverlayVideo::~OverlayVideo() = default;
 
 void OverlayVideo::write(const cv::Mat& frame, const VectorField& f) {

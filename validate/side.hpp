@@ -1,5 +1,5 @@
 #pragma once
-// One side of a validation ("simulation" or "experiment"): its repetitions, each a repetition of a
+// One side of a validation ("simulation" or "experiment"): its repetitions, each one video of a
 // `track` output folder with, optionally, the PIV fields of the same footage. A side is given
 // as output folders (read through the track and piv readers) or as footage, which is analysed
 // here with the same tracker and PIV settings for both sides (run_track_job, run_piv_job).

@@ -77,7 +77,8 @@ int main(int argc, char** argv) {
                  "per-frame statistics: .json (summary), .csv, .h5; repeatable");
   app.add_option("--convert", convert,
                  "write the frames to a video (.avi/.mkv/.mp4), .tif stack or PNG folder");
-  app.add_option("--codec", codec, "video codec for --convert: ffv1 (lossless), mjpg, mp4v");
+  app.add_option("--codec", codec,
+                 "video codec for --convert: ffv1 (lossless), mjpg, mp4v (default for .mp4), h264");
   app.add_option("--first", first, "first frame index")->check(gd::non_negative_number());
   app.add_option("--count", count, "number of frames (default: all)")->check(gd::positive_number());
   app.add_option("--stride", stride, "take every n-th frame")->check(gd::positive_number());

@@ -32,11 +32,18 @@ class VideoSink final : public FrameSink {
     if (!writer_.isOpened()) open(m);
     if (m.size() != size_ || m.type() != type_)
       throw Error(where, "frame " + std::to_string(n_) + " differs in size or type from the first");
-    if (mjpg_ && m.channels() == 1) {
-      cv::cvtColor(m, bgr_, cv::COLOR_GRAY2BGR);
+    const cv::Mat* frame = &m;
+    if (pad_ != cv::Size()) {
+      // libx264 codes 4:2:0 chroma, which needs even sizes: without this it silently crops the
+      // last row or column; the copy repeats it instead, so no pixel of the frame is lost.
+      cv::copyMakeBorder(m, padded_, 0, pad_.height, 0, pad_.width, cv::BORDER_REPLICATE);
+      frame = &padded_;
+    }
+    if (mjpg_ && frame->channels() == 1) {
+      cv::cvtColor(*frame, bgr_, cv::COLOR_GRAY2BGR);
       writer_.write(bgr_);
     } else {
-      writer_.write(m);
+      writer_.write(*frame);
     }
     ++n_;
   }
@@ -67,13 +74,16 @@ class VideoSink final : public FrameSink {
     const int fourcc = codec_ == "ffv1"   ? cv::VideoWriter::fourcc('F', 'F', 'V', '1')
                        : codec_ == "mjpg" ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G')
                        : codec_ == "mp4v" ? cv::VideoWriter::fourcc('m', 'p', '4', 'v')
+                       : codec_ == "h264" ? cv::VideoWriter::fourcc('a', 'v', 'c', '1')
                                           : -1;
     if (fourcc < 0)
-      throw Error(out_.final_path().string(), "unknown codec '" + codec_ + "' (ffv1, mjpg, mp4v)");
+      throw Error(out_.final_path().string(),
+                  "unknown codec '" + codec_ + "' (ffv1, mjpg, mp4v, h264)");
+    if (codec_ == "h264") pad_ = {first.cols % 2, first.rows % 2};
     mjpg_ = codec_ == "mjpg";
     const bool colour = mjpg_ || first.channels() == 3;
     writer_.open(out_.partial().string(), mjpg_ ? cv::CAP_OPENCV_MJPEG : cv::CAP_FFMPEG, fourcc,
-                 opt_.fps, first.size(), colour);
+                 opt_.fps, first.size() + pad_, colour);
     if (!writer_.isOpened())
       throw Error(out_.final_path().string(), "cannot open video writer (codec " + codec_ + ")");
     if (mjpg_) writer_.set(cv::VIDEOWRITER_PROP_QUALITY, opt_.mjpg_quality);
@@ -87,7 +97,8 @@ class VideoSink final : public FrameSink {
   cv::VideoWriter writer_;
   cv::Size size_;
   int type_ = -1;
-  cv::Mat bgr_;
+  cv::Mat bgr_, padded_;
+  cv::Size pad_;  // rows and columns added to reach the codec's even size (H.264)
   bool mjpg_ = false;
   long n_ = 0;
 };

@@ -164,6 +164,35 @@ TEST(FrameSource, MjpgVideoWithinStatedTolerance) {
   EXPECT_EQ(n, 5);
 }
 
+// H.264 (the overlays' codec for .mp4: it plays in browsers): every frame lands, an odd size is
+// padded to the next even one by repeating the last row and column, and each decoded frame is
+// much closer to its own original than to the next one (x264 at OpenCV's default rate is lossy:
+// a mean error of 4-5 counts on these sharp particle images, mp4v's is under 4).
+TEST(FrameSource, H264IsPaddedToEvenSizesAndKeepsEveryFrame) {
+  for (const cv::Size size : {cv::Size(128, 96), cv::Size(65, 47)}) {
+    TempDir tmp;
+    const auto frames = clip(CV_8U, 6, size);
+    write_all(tmp / "clip.mp4", frames, {50.0, "h264"});
+    const auto probe = gd::test::run_command(
+        "ffprobe -v error -select_streams v:0 -show_entries stream=codec_name -of csv=p=0 " +
+        (tmp / "clip.mp4").string());
+    EXPECT_EQ(probe.out, "h264\n") << probe.err;
+    auto src = gd::open_frames((tmp / "clip.mp4").string());
+    long n = 0;
+    while (auto f = src->next()) {
+      ASSERT_EQ(f->image.cols, size.width + size.width % 2);
+      ASSERT_EQ(f->image.rows, size.height + size.height % 2);
+      const cv::Mat got = f->image(cv::Rect({0, 0}, size));
+      const auto k = static_cast<std::size_t>(n);
+      const double own = cv::norm(got, frames[k], cv::NORM_L1);
+      const double other = cv::norm(got, frames[(k + 1) % frames.size()], cv::NORM_L1);
+      EXPECT_LT(own, 0.5 * other) << "frame " << n;
+      ++n;
+    }
+    EXPECT_EQ(n, 6);
+  }
+}
+
 TEST(FrameSource, ColourImagesBecomeGrey) {
   TempDir tmp;
   cv::Mat bgr(20, 30, CV_8UC3, cv::Scalar(10, 100, 200));

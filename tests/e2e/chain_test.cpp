@@ -1,7 +1,7 @@
-// End-to-end chains as a user repetitions them: make footage for both sides, `validate` it (which
+// End-to-end chains as a user runs them: make footage for both sides, `validate` it (which
 // repetitions track and piv on the footage through the libraries), and check the report and the
-// verdicts. Each chain is one entry of kChains: a chain on the `ci` preset (simulate, render,
-// validate against the bundled reference) is one more entry with its own steps.
+// verdicts. Each chain is one entry of kChains; the last one is the `ci` preset's (simulate,
+// render, validate against the bundled reference).
 #include <fstream>
 #include <map>
 #include <string>
@@ -68,6 +68,20 @@ const std::vector<Chain> kChains = {
       {"split_count", "agree"},
       {"piv_rms", "not comparable"}},
      {}},
+    // The whole chain on the `ci` preset: the CFD-DEM simulation (gas and vibration) filmed while
+    // it runs, then validated against the bundled reference, another repetition of the same
+    // preset (seed 2, data_samples/ci_reference). Two repetitions of a 20 mm bed differ in their
+    // noise (the bulk PIV fields and the small sideways spread disagree between seeds, measured
+    // in bench/RESULTS.md), so only what the case is about is asserted: the droplet's shape and
+    // leading edges agree, neither splits, and the 0.3 s clip is too short for Fig. 1's timeline.
+    {"ci_preset",
+     {"{bin}/sim -q run {src}/sim/scene/presets/ci.toml --no-cache -o {out}/run.h5 "
+      "--render {out}/sim.avi --truth {out}/truth.h5 --scale 0.1"},
+     "--simulation {out}/sim.avi --simulation-scale 0.1 --experiment "
+     "{src}/data_samples/ci_reference/clip.avi --experiment-scale 0.1 --piv-stride 1 "
+     "--piv-windows 32,16 --paper ci",
+     {{"mask_iou", "agree"}, {"trajectory_rms", "agree"}, {"split_count", "agree"}},
+     {{"fig1_cap_1.7s", "not comparable"}, {"fig1_detached_7.5s", "not comparable"}}},
 };
 
 std::string expand(std::string s, const fs::path& out) {

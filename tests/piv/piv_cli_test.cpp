@@ -177,6 +177,15 @@ TEST(PivCli, RoiPolygonMaskAndOverlayVideo) {
   auto video = open_frames((d / "o.avi").string());
   EXPECT_EQ(video->frame_size(), cv::Size(256, 192));
   EXPECT_TRUE(video->next().has_value());
+  // As .mp4 the overlay is H.264, which a browser plays.
+  ASSERT_EQ(run_command(piv() + " " + q(d / "a.png") + " " + q(d / "b.png") + " -q --overlay " +
+                        q(d / "o.mp4"))
+                .exit_code,
+            0);
+  const auto probe = run_command(
+      "ffprobe -v error -select_streams v:0 -show_entries stream=codec_name -of csv=p=0 " +
+      q(d / "o.mp4"));
+  EXPECT_EQ(probe.out, "h264\n") << probe.err;
 }
 
 TEST(PivCli, ThreadCountGivesIdenticalFiles) {

@@ -1,4 +1,4 @@
-// The `track` CLI as a user repetitions it: the output folder's files and their content, several
+// The `track` CLI as a user runs it: the output folder's files and their content, several
 // repetitions, bad input with its messages and exit codes, and streaming memory.
 #include <cmath>
 #include <fstream>

@@ -33,7 +33,7 @@ class ValidateCases : public ::testing::Test {
     p.frames = 130;
     p.second_split_start = 80;
     p.second_split_frame = 95;
-    // CTest repetitions every test in its own process: the case is made once per build of this
+    // CTest runs every test in its own process: the case is made once per build of this
     // binary (its modification time names the cache), atomically, and then only read.
     const fs::path exe = fs::read_symlink("/proc/self/exe");
     const auto stamp = fs::last_write_time(exe).time_since_epoch().count();
