@@ -10,6 +10,9 @@
 #include <png.h>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/error.hpp"
 
 namespace gd {
 
@@ -122,6 +125,17 @@ ImageRead read_image(const std::string& file) {
     out.error = e.msg;
   }
   return out;
+}
+
+cv::Mat read_grey_image(const std::string& file, const std::string& what) {
+  ImageRead r = read_image(file);
+  if (r.image.empty())
+    throw Error(file,
+                "cannot read the " + what + " image" + (r.error.empty() ? "" : ": " + r.error));
+  if (r.image.channels() > 1)
+    cv::cvtColor(r.image, r.image,
+                 r.image.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
+  return r.image;
 }
 
 }  // namespace gd

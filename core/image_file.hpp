@@ -19,4 +19,8 @@ struct ImageRead {
 
 ImageRead read_image(const std::string& file);
 
+// The image as one grey channel (colour converted, alpha dropped), 8- or 16-bit; throws
+// gd::Error naming the file ("cannot read the WHAT image: why") when it does not decode.
+cv::Mat read_grey_image(const std::string& file, const std::string& what);
+
 }  // namespace gd

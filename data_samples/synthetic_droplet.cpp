@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "core/frame_sink.hpp"
+#include "core/generated_source.hpp"
 
 namespace gd::samples {
 
@@ -195,35 +196,11 @@ cv::Mat SyntheticDropletClip::render(int frame) const {
   return gd::expose(acc, sensor, static_cast<std::uint64_t>(frame));
 }
 
-namespace {
-
-class ClipSource : public gd::FrameSource {
- public:
-  explicit ClipSource(std::shared_ptr<const SyntheticDropletClip> c)
-      : FrameSource("synthetic droplet", c->params().fps), clip_(std::move(c)) {
-    size_ = clip_->params().size;
-    depth_ = CV_8U;
-  }
-  std::optional<gd::Frame> next() override {
-    if (next_ >= clip_->params().frames) return std::nullopt;
-    return at(next_++);
-  }
-  gd::Frame at(long i) override {
-    if (i < 0 || i >= clip_->params().frames) throw gd::Error(name_, "frame out of range");
-    return make_frame(clip_->render(static_cast<int>(i)), i, name_);
-  }
-  long size() const override { return clip_->params().frames; }
-  bool random_access() const override { return true; }
-
- private:
-  std::shared_ptr<const SyntheticDropletClip> clip_;
-  long next_ = 0;
-};
-
-}  // namespace
-
 std::unique_ptr<gd::FrameSource> droplet_source(std::shared_ptr<const SyntheticDropletClip> clip) {
-  return std::make_unique<ClipSource>(std::move(clip));
+  const auto& p = clip->params();
+  return std::make_unique<gd::GeneratedSource>(
+      "synthetic droplet", p.fps, p.size, p.frames,
+      [clip](long i) { return clip->render(static_cast<int>(i)); });
 }
 
 void write_clip(const SyntheticDropletClip& clip, const std::string& path, int frames) {

@@ -19,12 +19,7 @@ std::string size_text(cv::Size s) {
 
 cv::Mat read_mask(const std::string& path, cv::Size frame_size) {
   if (!std::filesystem::is_regular_file(path)) throw Error(path, "no such mask file");
-  ImageRead r = read_image(path);
-  if (r.image.empty())
-    throw Error(path, "cannot read the mask image" + (r.error.empty() ? "" : ": " + r.error));
-  cv::Mat m = r.image;
-  if (m.channels() > 1)
-    cv::cvtColor(m, m, m.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
+  const cv::Mat m = read_grey_image(path, "mask");
   if (m.size() != frame_size)
     throw Error(path, "mask is " + size_text(m.size()) + " px but the frames are " +
                           size_text(frame_size) + " px");

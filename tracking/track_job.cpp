@@ -26,12 +26,7 @@ namespace fs = std::filesystem;
 namespace {
 
 cv::Mat read_mask(const std::string& file, bool excludes) {
-  ImageRead r = read_image(file);
-  if (r.image.empty())
-    throw Error(file, "cannot read the mask image" + (r.error.empty() ? "" : ": " + r.error));
-  cv::Mat m = r.image;
-  if (m.channels() > 1)
-    cv::cvtColor(m, m, m.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
+  const cv::Mat m = read_grey_image(file, "mask");
   cv::Mat roi = excludes ? (m == 0) : (m != 0);
   if (cv::countNonZero(roi) == 0) throw Error(file, "the mask leaves no pixel to analyse");
   return roi;

@@ -4,6 +4,7 @@
 #include <random>
 
 #include "core/error.hpp"
+#include "core/generated_source.hpp"
 
 namespace gd::testing {
 
@@ -104,35 +105,11 @@ cv::Mat BandClip::render(int f) const {
   return gd::expose(acc, sensor, static_cast<std::uint64_t>(f));
 }
 
-namespace {
-
-class Source : public gd::FrameSource {
- public:
-  explicit Source(std::shared_ptr<const BandClip> c)
-      : FrameSource("band clip", c->params().fps), clip_(std::move(c)) {
-    size_ = clip_->params().size;
-    depth_ = CV_8U;
-  }
-  std::optional<gd::Frame> next() override {
-    if (next_ >= clip_->params().frames) return std::nullopt;
-    return at(next_++);
-  }
-  gd::Frame at(long i) override {
-    if (i < 0 || i >= clip_->params().frames) throw gd::Error(name_, "frame out of range");
-    return make_frame(clip_->render(static_cast<int>(i)), i, name_);
-  }
-  long size() const override { return clip_->params().frames; }
-  bool random_access() const override { return true; }
-
- private:
-  std::shared_ptr<const BandClip> clip_;
-  long next_ = 0;
-};
-
-}  // namespace
-
 std::unique_ptr<gd::FrameSource> band_source(std::shared_ptr<const BandClip> clip) {
-  return std::make_unique<Source>(std::move(clip));
+  const auto& p = clip->params();
+  return std::make_unique<gd::GeneratedSource>(
+      "band clip", p.fps, p.size, p.frames,
+      [clip](long i) { return clip->render(static_cast<int>(i)); });
 }
 
 }  // namespace gd::testing
