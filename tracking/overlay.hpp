@@ -1,6 +1,7 @@
 #pragma once
-// The overlay video's frames: the footage (8-bit grey) with the droplet's outline, the two
-// leading edges and the origin of α drawn in.
+// The overlay video's frames: the footage in colour (8-bit BGR) with the droplet's outline
+// (green), the tracers (blue), the left and right leading edges (red, amber), the origin of α
+// with its legs (white) and a time stamp with α drawn in.
 #include <vector>
 
 #include <opencv2/core/mat.hpp>

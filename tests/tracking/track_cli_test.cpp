@@ -61,6 +61,12 @@ TEST(TrackCli, WritesTheOutputFolder) {
   EXPECT_TRUE(gd::test::list_files(out).size() == 7u) << "nothing partial left";
   EXPECT_TRUE(fs::exists(out / ".granudrop-output"));
   EXPECT_FALSE(gd::test::has_partials(tmp.path()));
+  // The overlay is in colour (outline, edges and origin told apart by colour), not grey.
+  const auto probe = gd::test::run_command(
+      "ffprobe -v error -select_streams v:0 -show_entries stream=pix_fmt -of csv=p=0 " +
+      (out / "overlay.avi").string());
+  EXPECT_EQ(probe.exit_code, 0) << probe.err;
+  EXPECT_EQ(probe.out.find("gray"), std::string::npos) << probe.out;
 
   const auto cols = csv_columns(out / "edges.csv");
   for (const char* c :
