@@ -15,3 +15,8 @@ target_link_libraries(gd_piv PUBLIC gd_core PRIVATE PkgConfig::FFTW3F ${HDF5_CXX
 
 add_executable(piv app/piv_main.cpp)
 target_link_libraries(piv PRIVATE gd_piv)
+# GCC 12 warns -Wmaybe-uninitialized inside libstdc++'s std::regex (std::function in its NFA state)
+# at -O2 with the sanitizers: a false positive of GCC 12 in the library, not in our code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(field_xdmf.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()
