@@ -94,6 +94,18 @@ struct Case {
   int zero_frame;
   double lobe_mm, gap_mm, mm_per_px, apart;
   std::uint64_t seed;
+  BandClipParams params(int frames_after_zero) const {
+    BandClipParams p;
+    p.band_start_mm = band_mm;
+    p.band_zero_frame = zero_frame;
+    p.lobe_radius_mm = lobe_mm;
+    p.gap_mm = gap_mm;
+    p.mm_per_px = mm_per_px;
+    p.apart_mm_per_frame = apart;
+    p.seed = seed;
+    p.frames = zero_frame + frames_after_zero;
+    return p;
+  }
 };
 
 TEST(BandSplit, LinearlyThinningBandSplitsAtDetachmentAndIsMeasured) {
@@ -108,15 +120,7 @@ TEST(BandSplit, LinearlyThinningBandSplitsAtDetachmentAndIsMeasured) {
       {12.0, 70, 11.0, 2.5, 0.42, 0.02, 35},
   };
   for (const Case& c : cases) {
-    BandClipParams p;
-    p.band_start_mm = c.band_mm;
-    p.band_zero_frame = c.zero_frame;
-    p.lobe_radius_mm = c.lobe_mm;
-    p.gap_mm = c.gap_mm;
-    p.mm_per_px = c.mm_per_px;
-    p.apart_mm_per_frame = c.apart;
-    p.seed = c.seed;
-    p.frames = c.zero_frame + 8;
+    const BandClipParams p = c.params(8);
     auto clip = std::make_shared<BandClip>(p);
     const RepetitionResult r = track(clip, s);
     const double d = clip->droplet_px();
@@ -225,16 +229,8 @@ TEST(BandSplitBench, DISABLED_WriteClips) {
   };
   int k = 0;
   for (const Case& c : cases) {
-    BandClipParams p;
-    p.band_start_mm = c.band_mm;
-    p.band_zero_frame = c.zero_frame;
-    p.lobe_radius_mm = c.lobe_mm;
-    p.gap_mm = c.gap_mm;
-    p.mm_per_px = c.mm_per_px;
-    p.apart_mm_per_frame = c.apart;
-    p.seed = c.seed;
+    BandClipParams p = c.params(10);
     p.sink_mm_per_frame = std::min(0.3, 15.0 / c.zero_frame);
-    p.frames = c.zero_frame + 10;
     const BandClip clip(p);
     const std::string base = std::string(dir) + "/case" + std::to_string(++k);
     gd::FrameSinkOptions o;
