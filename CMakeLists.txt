@@ -18,7 +18,8 @@ option(GD_FUZZ "Build the libFuzzer targets under fuzz/ (clang; `make fuzz`)" OF
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
-# Only core/video (the plugin) links videoio; everything else uses opencv_core, _imgproc, _imgcodecs.
+# Only core/video (the codec plugin) links videoio and imgcodecs; the tools link opencv_core and
+# _imgproc only (core/image_file.hpp says why). Tests and benchmarks may use imgcodecs directly.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
@@ -28,6 +29,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 pkg_check_modules(TIFF REQUIRED IMPORTED_TARGET libtiff-4)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_package(PNG REQUIRED)  # PNG frames through libpng directly (core/image_file.hpp)
 
 add_library(gd_warnings INTERFACE)

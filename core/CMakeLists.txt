@@ -8,27 +8,28 @@ target_link_libraries(gd_frames_base PUBLIC gd_warnings opencv_core opencv_imgpr
 
 # Video I/O as a plugin loaded on first use: OpenCV's videoio drags in FFmpeg and ~100 more
 # libraries whose loading would otherwise slow every process start (core/video/video_plugin.hpp).
-add_library(gd_video MODULE video/video_plugin.cpp video/video_sink.cpp video/video_source.cpp)
+add_library(gd_video MODULE video/image_codecs.cpp video/video_plugin.cpp video/video_sink.cpp
+  video/video_source.cpp)
 set_target_properties(gd_video PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib
                                           CXX_VISIBILITY_PRESET hidden)
-target_link_libraries(gd_video PRIVATE gd_frames_base opencv_videoio)
+target_link_libraries(gd_video PRIVATE gd_frames_base opencv_videoio opencv_imgcodecs)
 add_library(gd_video_runtime INTERFACE)
 add_dependencies(gd_video_runtime gd_video)
 
 add_library(gd_core
   bead_drawing.cpp calibration.cpp cli.cpp csv_reader.cpp csv_writer.cpp frame_sink.cpp
   frame_source.cpp gnuplot.cpp h5_file.cpp image_file.cpp image_list_source.cpp interrupt.cpp json_writer.cpp
-  piv_grid.cpp progress.cpp provenance.cpp suggest.cpp synthetic_particles.cpp
-  tiff_stack_source.cpp video_backend.cpp ${GD_VERSION_CPP})
+  piv_grid.cpp png_codec.cpp progress.cpp provenance.cpp suggest.cpp synthetic_particles.cpp
+  tiff_file.cpp tiff_stack_source.cpp video_backend.cpp ${GD_VERSION_CPP})
 add_dependencies(gd_core gd_version_gen)
 target_include_directories(gd_core PUBLIC ${PROJECT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(gd_core PUBLIC ${HDF5_DEFINITIONS}
   PRIVATE GD_VIDEO_PLUGIN_BUILD_PATH="${CMAKE_BINARY_DIR}/lib/gd_video.so")
 target_link_libraries(gd_core
-  PUBLIC gd_frames_base gd_warnings opencv_core opencv_imgproc opencv_imgcodecs Eigen3::Eigen
+  PUBLIC gd_frames_base gd_warnings opencv_core opencv_imgproc Eigen3::Eigen
          CLI11::CLI11 nlohmann_json::nlohmann_json PkgConfig::TOMLPP OpenMP::OpenMP_CXX
          gd_video_runtime ${CMAKE_DL_LIBS}
-  PRIVATE ${HDF5_LIBRARIES} ${HDF5_CXX_LIBRARIES} PkgConfig::TIFF PNG::PNG)
+  PRIVATE ${HDF5_LIBRARIES} ${HDF5_CXX_LIBRARIES} PkgConfig::TIFF PNG::PNG PkgConfig::STB)
 
 add_executable(frames app/frames_main.cpp)
 target_link_libraries(frames PRIVATE gd_core)

@@ -4,13 +4,14 @@
 #include <cstdio>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/atomic_path.hpp"
 #include "core/checked_file.hpp"
 #include "core/error.hpp"
 #include "core/io_error.hpp"
+#include "core/png_codec.hpp"
+#include "core/tiff_file.hpp"
 #include "core/video_backend.hpp"
 
 namespace gd {
@@ -50,10 +51,8 @@ class PngSequenceSink final : public FrameSink {
     checker_.check(m, out_.final_path().string(), n_);
     char name[32];
     std::snprintf(name, sizeof name, "frame_%05ld.png", n_);
-    // Encoded in memory and written through checked calls: cv::imwrite reports a full disk as
-    // success with an empty file.
-    if (!cv::imencode(".png", m, png_))
-      throw Error((out_.final_path() / name).string(), "cannot encode PNG");
+    // Encoded in memory and written through checked calls, so a full disk is an error.
+    png_ = encode_png(m, (out_.final_path() / name).string());
     write_file_checked(out_.partial() / name,
                        std::string_view(reinterpret_cast<const char*>(png_.data()), png_.size()),
                        (out_.final_path() / name).string());
@@ -69,8 +68,8 @@ class PngSequenceSink final : public FrameSink {
   long n_ = 0;
 };
 
-// OpenCV 4.6 has no page-at-a-time TIFF writer, so the stack is held until commit; use a PNG
-// sequence or a video for long clips.
+// The stack is held until commit (one libtiff pass writes it, and a failed write leaves only the
+// partial); use a PNG sequence or a video for long clips.
 class TiffStackSink final : public FrameSink {
  public:
   TiffStackSink(const fs::path& file, OutputSet* set)
@@ -82,10 +81,15 @@ class TiffStackSink final : public FrameSink {
   void commit() override {
     if (pages_.empty()) throw Error(out_.final_path().string(), "no frames to write");
     const std::string where = out_.final_path().string();
-    if (!cv::imwritemulti(out_.partial().string(), pages_))
-      throw Error(where, write_failure_reason(out_.partial(), 0, "cannot write the TIFF stack"));
-    // libtiff's errors on a full disk do not all reach imwritemulti's result: read it back.
-    if (cv::imcount(out_.partial().string(), cv::IMREAD_UNCHANGED) != pages_.size())
+    write_tiff_stack(out_.partial(), pages_, where);
+    // libtiff's errors on a full disk do not all reach its return values: read it back.
+    long pages = 0;
+    try {
+      pages = tiff_page_count(out_.partial().string());
+    } catch (const Error&) {
+      pages = -1;
+    }
+    if (pages != static_cast<long>(pages_.size()))
       throw Error(where,
                   write_failure_reason(out_.partial(), 0, "the written TIFF stack is incomplete"));
     sync_file_checked(out_.partial(), where);

@@ -1,22 +1,20 @@
 #pragma once
-// One still image read from a file, the way every tool reads frames, masks and backgrounds.
-// PNG goes through libpng with the tool's own handlers, so libpng's warnings (a bad CRC in an
-// ancillary chunk, an odd colour profile: recoverable, the pixels are fine) never reach stderr
-// ahead of the tool's own line, and a broken file is reported with libpng's reason. Every other
-// format goes through OpenCV's imgcodecs, whose logging the CLI silences (core/cli).
+// One still image read from a file, the way every tool reads frames, masks and backgrounds,
+// without loading OpenCV's imgcodecs (~140 shared libraries, 0.15–0.3 s at every process
+// start): PNG through libpng (core/png_codec), TIFF through libtiff (core/tiff_file), BMP and
+// 8-bit binary PNM through stb_image (Debian's libstb); any other format, or a layout those leave
+// out, through the codec plugin (OpenCV's imgcodecs inside gd_video.so, loaded only then).
 #include <string>
 
 #include <opencv2/core/mat.hpp>
 
+#include "core/png_codec.hpp"
+
 namespace gd {
 
-struct ImageRead {
-  // PNG: 8- or 16-bit, grey or BGR, alpha dropped; other formats as imgcodecs decodes them
-  // (IMREAD_ANYDEPTH | IMREAD_ANYCOLOR). Empty on failure.
-  cv::Mat image;
-  std::string error;  // why it failed ("" when it did not, or when the decoder gave no reason)
-};
-
+// 8- or 16-bit, grey or BGR (alpha dropped), as OpenCV's IMREAD_ANYDEPTH | IMREAD_ANYCOLOR
+// gives it; a TIFF's first page. Empty image (and `error` when the decoder gave a reason) on
+// failure.
 ImageRead read_image(const std::string& file);
 
 // The image as one grey channel (colour converted, alpha dropped), 8- or 16-bit; throws

@@ -63,6 +63,37 @@ void fill_or_zero(int nx, int ny, std::vector<double>& u, std::vector<double>& v
     if (std::isnan(u[k]) || std::isnan(v[k])) u[k] = v[k] = 0.0;
 }
 
+// The mean of `dense` (CV_32F) over each window of `g`, in double: per row of windows, the
+// column sums over the band's rows, then each window's w column sums. About w·W adds per row of
+// windows: cheaper than an integral image of the frame (cv::integral's 32F→64F path was 14 % of
+// a Demo3 run).
+void window_means(const cv::Mat& dense, const WindowGrid& g, std::vector<double>& out,
+                  int threads) {
+  const int w = g.size;
+  const double inv = 1.0 / (static_cast<double>(w) * w);
+  out.assign(g.count(), 0.0);
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+    std::vector<double> col;
+#pragma omp for schedule(static)
+    for (int j = 0; j < g.ny; ++j) {
+      const int y0 = g.y0(j);
+      const int x_lo = g.x0(0), x_hi = g.x0(g.nx - 1) + w;
+      col.assign(static_cast<std::size_t>(x_hi - x_lo), 0.0);
+      for (int y = y0; y < y0 + w; ++y) {
+        const float* row = dense.ptr<float>(y) + x_lo;
+        for (int x = 0; x < x_hi - x_lo; ++x) col[static_cast<std::size_t>(x)] += row[x];
+      }
+      for (int i = 0; i < g.nx; ++i) {
+        const int a = g.x0(i) - x_lo;
+        double sum = 0;
+        for (int x = a; x < a + w; ++x) sum += col[static_cast<std::size_t>(x)];
+        out[g.nx * static_cast<std::size_t>(j) + i] = sum * inv;
+      }
+    }
+  }
+}
+
 }  // namespace
 
 struct PivEngine::PassOutput {
@@ -310,22 +341,8 @@ VectorField PivEngine::process(const cv::Mat& a8, const cv::Mat& b8) const {
         // makes the vector the window mean of the displacement, the quantity a PIV vector
         // stands for, without the curvature term (N²/24)∇²u the centre value leaves in vortex
         // cores and rings (docs/piv.md, "Where the accuracy went").
-        cv::Mat sx, sy;
-        cv::integral(dx, sx, CV_64F);
-        cv::integral(dy, sy, CV_64F);
-        const int w = next.size;
-        const double inv = 1.0 / (static_cast<double>(w) * w);
-        auto box = [&](const cv::Mat& s, int x0, int y0) {
-          return (s.at<double>(y0 + w, x0 + w) - s.at<double>(y0, x0 + w) -
-                  s.at<double>(y0 + w, x0) + s.at<double>(y0, x0)) *
-                 inv;
-        };
-        for (int j = 0; j < next.ny; ++j)
-          for (int i = 0; i < next.nx; ++i) {
-            const std::size_t k = next.nx * static_cast<std::size_t>(j) + i;
-            pred_x[k] = box(sx, next.x0(i), next.y0(j));
-            pred_y[k] = box(sy, next.x0(i), next.y0(j));
-          }
+        window_means(dx, next, pred_x, threads_);
+        window_means(dy, next, pred_y, threads_);
       }
       const ImageInterpolation interp =
           p + 2 == passes ? s_.deform_interpolation : s_.predictor_interpolation;

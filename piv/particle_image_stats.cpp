@@ -28,16 +28,22 @@ ParticleImageStats estimate_particle_images(const cv::Mat& frame, const cv::Mat&
   const double r2 = 0.25 * (r.at<float>(0, 2) + r.at<float>(2, 0) + r.at<float>(0, w - 2) +
                             r.at<float>(h - 2, 0));
   if (r1 > 0 && r2 > 0 && r1 > r2) s.diameter_px = std::sqrt(12.0 / std::log(r1 / r2));
-  // Density: local maxima (3x3, or the particle size when larger) brighter than mean + 2σ.
+  // Density: local maxima (3x3, or the particle size when larger) brighter than mean + 2σ, in
+  // the same central crop (the whole frame cost 6 % of a Demo3 run; a 512 px square holds
+  // thousands of particles at PIV densities) unless the mask leaves too little of it.
+  cv::Rect area_rect = crop;
+  if (!mask.empty() && cv::countNonZero(mask(crop) == 0) < crop.area() / 4)
+    area_rect = cv::Rect(0, 0, f.cols, f.rows);
+  const cv::Mat fa = f(area_rect);
   cv::Scalar mean, sd;
-  const cv::Mat keep = mask.empty() ? cv::Mat() : cv::Mat(mask == 0);
-  cv::meanStdDev(f, mean, sd, keep);
+  const cv::Mat keep = mask.empty() ? cv::Mat() : cv::Mat(mask(area_rect) == 0);
+  cv::meanStdDev(fa, mean, sd, keep);
   const int k = std::max(3, static_cast<int>(std::lround(s.diameter_px)) | 1);
   cv::Mat smooth, dil;
-  cv::GaussianBlur(f, smooth, cv::Size(3, 3), 0.8);
+  cv::GaussianBlur(fa, smooth, cv::Size(3, 3), 0.8);
   cv::dilate(smooth, dil, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k)));
   cv::Mat peaks = (smooth >= dil) & (smooth > mean[0] + 2 * sd[0]);
-  double area = static_cast<double>(f.total());
+  double area = static_cast<double>(fa.total());
   if (!mask.empty()) {
     peaks &= keep;
     area = static_cast<double>(cv::countNonZero(keep));

@@ -1,6 +1,6 @@
 # Tests mirror the modules: tests/<module>/ holds that module's tests and its own CMakeLists.
 add_library(gd_test_support STATIC support/test_support.cpp)
-target_link_libraries(gd_test_support PUBLIC gd_core GTest::gtest)
+target_link_libraries(gd_test_support PUBLIC gd_core GTest::gtest opencv_imgcodecs)
 target_compile_definitions(gd_test_support PUBLIC
   GD_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GD_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 

@@ -5,12 +5,12 @@
 #include <sstream>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/checked_file.hpp"
 #include "core/csv_writer.hpp"
 #include "core/error.hpp"
+#include "core/png_codec.hpp"
 
 namespace gd::tracking {
 
@@ -150,8 +150,7 @@ cv::Mat render_zone_picture(const SpeedMap& shown, const ZoneResult& z, const Dr
 
 void write_zone_picture(const std::filesystem::path& png, const cv::Mat& picture,
                         const std::string& display) {
-  std::vector<std::uint8_t> bytes;
-  if (!cv::imencode(".png", picture, bytes)) throw Error(display, "cannot encode the PNG");
+  const std::vector<std::uint8_t> bytes = encode_png(picture, display);
   write_file_checked(
       png, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), display);
 }

@@ -4,14 +4,15 @@
 #include <fstream>
 #include <sstream>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "core/checked_file.hpp"
 #include "core/csv_writer.hpp"
 #include "core/error.hpp"
 #include "core/frame_source.hpp"
 #include "core/gnuplot.hpp"
 #include "core/json_writer.hpp"
+#include "core/png_codec.hpp"
 #include "tracking/track_names.hpp"
 
 namespace gd::validate {
@@ -243,8 +244,11 @@ cv::Mat frame_picture(const Repetition& rep, long frame) {
   return img;
 }
 
+// Through checked writes: a full disk is an error, not an empty picture.
 void write_picture(const fs::path& path, const cv::Mat& img) {
-  if (!cv::imwrite(path.string(), img)) throw Error(path.string(), "cannot write the image");
+  const std::vector<std::uint8_t> png = encode_png(img, path.string());
+  write_file_checked(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()),
+                     path.string());
 }
 
 // A path inside the report's partial folder as it will be named once the report is complete.

@@ -6,4 +6,4 @@ target_link_libraries(piv_correlator_bench PRIVATE gd_piv benchmark::benchmark)
 # One synthetic pair with its exact per-pixel displacement, for the side-by-side accuracy
 # benchmark ./accuracy (ours against OpenPIV-python, same images, same scoring).
 add_executable(piv_accuracy_case accuracy_case.cpp)
-target_link_libraries(piv_accuracy_case PRIVATE gd_samples)
+target_link_libraries(piv_accuracy_case PRIVATE gd_samples opencv_imgcodecs)

@@ -1,7 +1,8 @@
 #pragma once
-// The video plugin (gd_video.so): everything that needs OpenCV's videoio, which pulls in
-// FFmpeg and ~100 more shared libraries. Loading them costs ~0.08 s of CPU at every process
-// start, so the tools load the plugin only when a video is actually read or written
+// The codec plugin (gd_video.so): everything that needs OpenCV's videoio or imgcodecs, which
+// pull in FFmpeg, GDAL, GDCM and ~140 more shared libraries. Loading them costs 0.15–0.3 s at
+// every process start, so the tools load the plugin only when a video, or an image in a format
+// core does not decode itself (JPEG, say; core/image_file.hpp), is actually read or written
 // (core/video_backend.cpp).
 #include <filesystem>
 #include <memory>
@@ -9,6 +10,7 @@
 
 #include "core/frame_sink.hpp"
 #include "core/frame_source.hpp"
+#include "core/png_codec.hpp"
 
 namespace gd {
 
@@ -17,15 +19,19 @@ struct VideoBackend {
   std::unique_ptr<FrameSource> (*open_source)(const std::string& file, const FrameSourceOptions&);
   std::unique_ptr<FrameSink> (*create_sink)(const std::filesystem::path& path,
                                             const FrameSinkOptions&);
+  // A still image through imgcodecs (IMREAD_ANYDEPTH | IMREAD_ANYCOLOR); page >= 0: that page
+  // of a multi-page file.
+  ImageRead (*read_image)(const std::string& file, long page);
 };
 
-inline constexpr int kVideoBackendAbi = 1;
-inline constexpr const char* kVideoBackendSymbol = "gd_video_backend_v1";
+inline constexpr int kVideoBackendAbi = 2;
+inline constexpr const char* kVideoBackendSymbol = "gd_video_backend_v2";
 
 namespace video {
 std::unique_ptr<FrameSource> open_video_source(const std::string& file, const FrameSourceOptions&);
 std::unique_ptr<FrameSink> create_video_sink(const std::filesystem::path& path,
                                              const FrameSinkOptions&);
+ImageRead read_image_file(const std::string& file, long page);
 }  // namespace video
 
 }  // namespace gd

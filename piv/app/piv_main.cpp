@@ -1,8 +1,11 @@
 // `piv`: particle image velocimetry on an image pair or on footage — MATPIV 1.6.1 'multin'
 // multipass by default (docs/architecture.md, PIV), window deformation on request.
 #include <malloc.h>
+#include <sys/mman.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -36,6 +39,17 @@ std::vector<int> parse_windows(const std::string& text) {
   return w;
 }
 
+void advise_heap_for_huge_pages(std::size_t bytes) {
+  // malloc/free on purpose: the block must come from, and go back to, malloc's heap.
+  void* p = std::malloc(bytes);
+  if (p == nullptr) return;
+  constexpr std::uintptr_t kHuge = 2u << 20;
+  const auto a = (reinterpret_cast<std::uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1);
+  const auto e = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kHuge - 1);
+  if (e > a) madvise(reinterpret_cast<void*>(a), e - a, MADV_HUGEPAGE);
+  std::free(p);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -44,6 +58,11 @@ int main(int argc, char** argv) {
   // a fifth of a Demo3 run's time (perf). Keep such blocks on the heap instead.
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  // Even on the heap, a 1280×1024 pair touches ~70 MB for the first time: 18,000 page faults, 14 %
+  // of its CPU time on a VM (perf). Growing the heap by one block advised for transparent huge
+  // pages (the kernel's default is "madvise") and handing it back to malloc makes those faults
+  // 2 MB each (bench/RESULTS.md: −18 % CPU on Demo3). Untouched, the block costs nothing.
+  advise_heap_for_huge_pages(128 << 20);
   CLI::App app{
       "piv: particle image velocimetry. Windows 64,64,32,32 px at 50 % overlap with symmetric "
       "window deformation, a cubic predictor and one refining pass by default; --offset "
