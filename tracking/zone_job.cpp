@@ -7,11 +7,13 @@
 #include "core/atomic_path.hpp"
 #include "core/csv_writer.hpp"
 #include "core/error.hpp"
+#include "core/h5_file.hpp"
 #include "core/json_writer.hpp"
 #include "core/output_set.hpp"
 #include "core/progress.hpp"
 #include "piv/field_reader.hpp"
 #include "tracking/droplet_underside.hpp"
+#include "tracking/track_names.hpp"
 #include "tracking/track_reader.hpp"
 #include "tracking/zone_names.hpp"
 #include "tracking/zone_picture.hpp"
@@ -67,6 +69,51 @@ std::vector<std::size_t> pictured(const ZoneJob& job, std::size_t n) {
   return out;
 }
 
+// The tracker's droplet masks of this repetition with their times, when masks.h5 holds any
+// (a track run keeps every --mask-stride-th frame's); none: the chord alone is the underside.
+struct TimedMasks {
+  MaskFrames frames;
+  std::vector<double> t_s;
+  std::vector<const FrameRecord*> record;  // the mask frame's tracked edges (null: unusable)
+};
+TimedMasks timed_masks(const fs::path& track, int repetition,
+                       const std::vector<FrameRecord>& records, double frame_dt) {
+  TimedMasks m;
+  const fs::path file = track / names::kMasksH5;
+  std::error_code ec;
+  if (!fs::exists(file, ec)) return m;
+  {
+    const H5Reader h5(file);
+    const std::string g = names::kMaskRepetitionPrefix + std::to_string(repetition) + "/";
+    if (!h5.has(g + names::kMaskMasks) || !h5.has(g + names::kMaskFrame)) return m;
+  }
+  m.frames = read_masks(file, repetition);
+  for (long f : m.frames.frame) {
+    double t = static_cast<double>(f) * frame_dt;
+    const FrameRecord* rec = nullptr;
+    for (const FrameRecord& r : records)
+      if (r.frame == f) {
+        if (std::isfinite(r.t_s)) t = r.t_s;
+        if (r.usable()) rec = &r;
+      }
+    m.t_s.push_back(t);
+    m.record.push_back(rec);
+  }
+  return m;
+}
+
+// The usable mask nearest in time to t, when it is at most one mask interval away; -1: none.
+long mask_near(const TimedMasks& m, double t, double frame_dt) {
+  long best = -1;
+  double gap = std::max(1, m.frames.stride) * frame_dt + 1e-9;
+  for (std::size_t k = 0; k < m.t_s.size(); ++k)
+    if (const double d = std::abs(m.t_s[k] - t); m.record[k] && d <= gap) {
+      gap = d;
+      best = static_cast<long>(k);
+    }
+  return best;
+}
+
 }  // namespace
 
 ZoneJobResult run_zone_job(const ZoneJob& job, Provenance prov) {
@@ -115,6 +162,8 @@ ZoneJobResult run_zone_job(const ZoneJob& job, Provenance prov) {
       t_first = std::isnan(t_first) ? r.t_s : std::min(t_first, r.t_s);
       t_last = std::isnan(t_last) ? r.t_s : std::max(t_last, r.t_s);
     }
+  const TimedMasks masks = timed_masks(job.track, job.repetition, records, frame_dt);
+  long from_mask = 0;
   const std::vector<std::size_t> pics = pictured(job, n);
   std::vector<ZoneRow> rows;
   json pic_names = json::array();
@@ -134,7 +183,13 @@ ZoneJobResult run_zone_job(const ZoneJob& job, Provenance prov) {
     const double written = k < series.t_s.size() ? series.t_s[k] : kNaN;
     row.t_s = std::isfinite(written) ? written
                                      : 0.5 * static_cast<double>(f.frame_a + f.frame_b) * frame_dt;
-    const DropletUnderside u = underside_at(records, row.t_s, frame_dt);
+    DropletUnderside u = underside_at(records, row.t_s, frame_dt);
+    if (const long mk = mask_near(masks, row.t_s, frame_dt); mk >= 0 && u.valid()) {
+      const FrameRecord& r = *masks.record[static_cast<std::size_t>(mk)];
+      follow_mask(u, masks.frames.masks[static_cast<std::size_t>(mk)], masks.frames.subsample,
+                  r.left.px, r.right.px);
+      ++from_mask;
+    }
     const SpeedGrid grid = smooth_in_time(grids, k, job.settings.smooth_fields);
     const ZoneResult z = find_immobilized_zone(grid, u, job.settings, cal.mm_per_px);
     row.area_mm2 = z.area_mm2;
@@ -187,6 +242,7 @@ ZoneJobResult run_zone_job(const ZoneJob& job, Provenance prov) {
   s[key::kTrackInput] = job.track;
   s[key::kRepetition] = job.repetition;
   s[key::kFields] = rows.size();
+  s[key::kFieldsUndersideFromMask] = from_mask;
   s[key::kGridSpacing] = {grids.front().dx * cal.mm_per_px, grids.front().dy * cal.mm_per_px};
   json counts = json::object();
   long with_zone = 0;
@@ -206,8 +262,10 @@ ZoneJobResult run_zone_job(const ZoneJob& job, Provenance prov) {
   s[key::kMeanArea] = with_zone ? json(sum_area / with_zone) : json();
   s["flag_legend"] = "0 ok, 1 no droplet, 2 no zone, 3 border (lower bounds)";
   s["definition"] =
-      "connected bulk slower than threshold_mm_s below the chord between the leading edges and "
-      "between them, touching the chord within touch_spacings PIV grid spacings (docs/zone.md)";
+      "connected bulk slower than threshold_mm_s below the droplet's underside (its lowest "
+      "pixel per column in the nearest tracked mask, else the chord between the leading edges) "
+      "and between the edges, touching the underside within touch_spacings PIV grid spacings "
+      "(docs/zone.md)";
   write_zone_csv(dir / zone_names::kZoneCsv, rows, prov);
   s[key::kPictures] = pic_names;
   write_json(dir / zone_names::kSummaryJson, s, prov);

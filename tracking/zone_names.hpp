@@ -30,6 +30,8 @@ inline constexpr const char* kMaxArea = "max_area_mm2";
 inline constexpr const char* kMeanArea = "mean_area_mm2";
 inline constexpr const char* kPictures = "pictures";
 inline constexpr const char* kGridSpacing = "grid_spacing_mm";
+// Fields whose underside followed the droplet mask of a nearby frame (the rest: the chord).
+inline constexpr const char* kFieldsUndersideFromMask = "n_fields_underside_from_mask";
 }  // namespace summary
 
 }  // namespace gd::tracking::zone_names

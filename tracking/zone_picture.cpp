@@ -87,7 +87,14 @@ cv::Mat render_zone_picture(const SpeedMap& shown, const ZoneResult& z, const Dr
     cv::drawContours(map, contours, -1, kZone, 2, cv::LINE_AA);
   }
   if (u.valid()) {
-    cv::line(map, to_pic(u.left), to_pic(u.right), kDroplet, 2, cv::LINE_AA);
+    // The underside the zone was measured against: the mask's profile where it has one.
+    std::vector<cv::Point> line;
+    const double step = u.follows_mask()
+                            ? (u.right.x - u.left.x) / static_cast<double>(u.rise.size())
+                            : (u.right.x - u.left.x) / 2;
+    for (double x = u.left.x; x < u.right.x; x += step) line.push_back(to_pic({x, u.y_at(x)}));
+    line.push_back(to_pic(u.right));
+    cv::polylines(map, line, false, kDroplet, 2, cv::LINE_AA);
     cv::circle(map, to_pic(u.left), 5, kDroplet, cv::FILLED, cv::LINE_AA);
     cv::circle(map, to_pic(u.right), 5, kDroplet, cv::FILLED, cv::LINE_AA);
   }

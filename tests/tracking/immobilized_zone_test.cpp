@@ -46,7 +46,8 @@ ZoneJob job_for(const ZoneCase& c, const fs::path& out) {
 // Runs the job, reads the folder back and checks every field against the truth; returns the
 // worst relative area error.
 double check_case(const ZoneCaseParams& p, const std::string& what, double area_tol = 0.10,
-                  double spacings = 1.0) {
+                  double spacings = 1.0, double width_spacings = 0.0) {
+  if (width_spacings <= 0) width_spacings = spacings;
   gd::test::TempDir tmp;
   const ZoneCase c = make_zone_case(tmp / "case", p);
   run_zone_job(job_for(c, tmp / "zone"), prov());
@@ -62,7 +63,7 @@ double check_case(const ZoneCaseParams& p, const std::string& what, double area_
                              << c.area_mm2[k] << " mm^2";
     EXPECT_LE(std::abs(r.depth_mm - c.depth_mm[k]), spacings * c.spacing_mm)
         << what << " field " << k << ": depth " << r.depth_mm << " against " << c.depth_mm[k];
-    EXPECT_LE(std::abs(r.width_mm - c.width_mm[k]), spacings * c.spacing_mm)
+    EXPECT_LE(std::abs(r.width_mm - c.width_mm[k]), width_spacings * c.spacing_mm)
         << what << " field " << k << ": width " << r.width_mm << " against " << c.width_mm[k];
     worst_depth = std::max(worst_depth, std::abs(r.depth_mm - c.depth_mm[k]) / c.spacing_mm);
     worst_width = std::max(worst_width, std::abs(r.width_mm - c.width_mm[k]) / c.spacing_mm);
@@ -104,6 +105,46 @@ TEST(ImmobilizedZone, HoldsUnderPivNoiseAtTheDefaultThreshold) {
                             real ? 0.10 : 0.15, real ? 1.0 : 1.5));
     }
     std::cout << "worst relative area error (noise " << noise << " px/frame): " << worst << "\n";
+  }
+}
+
+// A concave cap (Figs. 1–3: the hollow under the cap's middle is bulk, part of the zone): with
+// the tracker's masks the underside follows the droplet's lowest pixels and the zone includes
+// the hollow; with the chord alone the hollow is lost.
+TEST(ImmobilizedZone, ConcaveCapIsFollowedThroughTheTrackersMasks) {
+  double worst = 0;
+  for (std::uint64_t seed = 21; seed <= 25; ++seed) {
+    ZoneCaseParams p;
+    p.seed = seed;
+    p.concave_px = 24.0;
+    p.write_masks = true;
+    // Width within 2 spacings, not 1: where the curved underside meets the chord at the span's
+    // ends, the 16 px grid's interpolation leaves a sliver of slow bulk along it (seed 24: 11.8 mm
+    // wider, under 2 % of the area; docs/zone.md, Tests).
+    worst = std::max(worst, check_case(p, "concave seed " + std::to_string(seed), 0.10, 1.0, 2.0));
+  }
+  std::cout << "worst relative area error (concave cap, masks): " << worst << "\n";
+  // The same case without masks: the chord cuts the hollow off.
+  gd::test::TempDir tmp;
+  ZoneCaseParams p;
+  p.seed = 21;
+  p.concave_px = 24.0;
+  for (bool masks : {false, true}) {
+    p.write_masks = masks;
+    const ZoneCase c = make_zone_case(tmp / ("case" + std::to_string(masks)), p);
+    const ZoneJobResult r =
+        run_zone_job(job_for(c, tmp / ("zone" + std::to_string(masks))), prov());
+    double err = 0;
+    for (std::size_t k = 0; k < r.rows.size(); ++k)
+      err = std::max(err, (c.area_mm2[k] - r.rows[k].area_mm2) / c.area_mm2[k]);
+    EXPECT_EQ(r.summary[gd::tracking::zone_names::summary::kFieldsUndersideFromMask].get<long>(),
+              masks ? static_cast<long>(r.rows.size()) : 0L);
+    if (!masks) {
+      EXPECT_GT(err, 0.12) << "the chord alone should lose the hollow";
+    } else {
+      EXPECT_LT(err, 0.10);
+    }
+    std::cout << (masks ? "with" : "without") << " masks: area short by up to " << err << "\n";
   }
 }
 

@@ -23,6 +23,11 @@ constexpr double kRamp = 4.0;
 struct Droplet {
   double xc, y0, hs, a, b;  // centre of the chord, half span, still semi-axes [px]
   double tilt;              // of the chord [rad]; > 0: the right edge lower
+  double hollow = 0;        // rise of the underside's middle above the chord [px]
+  // The underside, η along the chord's normal (negative: above the chord).
+  double eta_under(double xi) const {
+    return std::abs(xi) < hs ? -hollow * (1.0 - (xi / hs) * (xi / hs)) : 0.0;
+  }
   // Chord and normal (pointing under the droplet) directions.
   cv::Point2d e() const { return {std::cos(tilt), std::sin(tilt)}; }
   cv::Point2d n() const { return {-std::sin(tilt), std::cos(tilt)}; }
@@ -31,10 +36,10 @@ struct Droplet {
 };
 
 struct Motion {
-  double xc0, y00, vx, vy, hs0, dhs, fa, b0, db, tilt;
+  double xc0, y00, vx, vy, hs0, dhs, fa, b0, db, tilt, hollow = 0;
   Droplet at(double t) const {
     const double hs = hs0 + dhs * t;
-    return {xc0 + vx * t, y00 + vy * t, hs, fa * hs, b0 + db * t, tilt};
+    return {xc0 + vx * t, y00 + vy * t, hs, fa * hs, b0 + db * t, tilt, hollow};
   }
 };
 
@@ -47,19 +52,44 @@ cv::Point2d velocity(const Droplet& d, double x, double y, double thr, double bu
                     vr = d.right() + 30 * d.e() - 20 * d.n();
   const cv::Point2d p(x, y);
   const cv::Point2d c = cv::norm(p - vl) < cv::norm(p - vr) ? vl : vr;
-  if (eta >= 0) {
+  if (eta >= d.eta_under(xi)) {
     // The transition crosses the threshold exactly on the half-ellipse, linear in r from 0 at
     // r = 1 - 1/k to the bulk's speed: with k = 4 and semi-axes of 40-90 px that is 2-4 grid
     // spacings, as wide as PIV with 32 px windows sees any transition.
     const double r = std::hypot(xi / d.a, eta / d.b);
     if (still) speed = std::clamp(thr * (1.0 + kRamp * (r - 1.0)), 0.0, bulk);
-  } else if (std::abs(xi) <= d.hs + 10 && eta >= -60) {
+  } else if (std::abs(xi) <= d.hs + 10 && eta >= d.eta_under(xi) - 60) {
     speed = 0.05;  // droplet particles follow the walls (Fig. 2b)
   } else {
     speed = bulk * std::min(1.0, cv::norm(p - c) / 40.0);  // slow vortex centres beside it
   }
   const double th = std::atan2(y - c.y, x - c.x) + M_PI / 2;
   return {speed * std::cos(th), speed * std::sin(th)};
+}
+
+// Area between the chord and a concave underside inside the still ellipse [px²].
+double hollow_area(const Droplet& d) {
+  if (d.hollow <= 0) return 0.0;
+  const double lim = std::min(d.a, d.hs), h = lim / 4000.0;
+  double sum = 0;
+  for (double xi = -lim + h / 2; xi < lim; xi += h) {
+    const double ellipse = -d.b * std::sqrt(std::max(0.0, 1.0 - (xi / d.a) * (xi / d.a)));
+    sum += -std::max(d.eta_under(xi), ellipse) * h;
+  }
+  return sum;
+}
+
+// The droplet as the tracker would segment it: a band above the underside over the span.
+cv::Mat droplet_mask(const Droplet& d, cv::Size size) {
+  cv::Mat m = cv::Mat::zeros(size, CV_8U);
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      const cv::Point2d q = cv::Point2d(x, y) - cv::Point2d(d.xc, d.y0);
+      const double xi = q.dot(d.e()), eta = q.dot(d.n());
+      if (std::abs(xi) <= d.hs && eta < d.eta_under(xi) && eta > d.eta_under(xi) - 50)
+        m.at<std::uint8_t>(y, x) = 255;
+    }
+  return m;
 }
 
 // Horizontal extent of the half-ellipse under a tilted chord [px].
@@ -91,6 +121,7 @@ ZoneCase make_zone_case(const fs::path& dir, const ZoneCaseParams& p) {
   m.b0 = U(40, 70);
   m.db = U(-10, 10);
   m.tilt = p.max_tilt_deg * M_PI / 180 * U(-1, 1);
+  m.hollow = p.concave_px;
   std::normal_distribution<double> noise(0.0, p.noise_px > 0 ? p.noise_px : 1.0);
 
   Calibration cal;
@@ -114,9 +145,9 @@ ZoneCase make_zone_case(const fs::path& dir, const ZoneCaseParams& p) {
     f.frame_separation = p.stride;
     const double t = 0.5 * static_cast<double>(f.frame_a + f.frame_b) / p.fps;
     const Droplet d = m.at(t);
-    out.area_mm2.push_back(M_PI * d.a * d.b / 2 * p.mm_per_px * p.mm_per_px);
-    // Depth is measured vertically from the chord: η / cos(tilt) at the deepest point.
-    out.depth_mm.push_back(d.b / std::cos(d.tilt) * p.mm_per_px);
+    out.area_mm2.push_back((M_PI * d.a * d.b / 2 + hollow_area(d)) * p.mm_per_px * p.mm_per_px);
+    // Depth is measured vertically from the underside: η / cos(tilt) at the deepest point.
+    out.depth_mm.push_back((d.b + d.hollow) / std::cos(d.tilt) * p.mm_per_px);
     out.width_mm.push_back(half_ellipse_width(d) * p.mm_per_px);
     for (int j = 0; j < f.ny(); ++j)
       for (int i = 0; i < f.nx(); ++i) {
@@ -193,6 +224,9 @@ ZoneCase make_zone_case(const fs::path& dir, const ZoneCaseParams& p) {
              track_prov);
   MaskWriter masks(out.track / names::kMasksH5, track_prov, 2, 5);
   masks.begin_repetition(0, rep.frame_size);
+  if (p.write_masks)
+    for (long fr = 0; fr < frames; fr += 5)
+      masks.add(fr, droplet_mask(m.at(static_cast<double>(fr) / p.fps), rep.frame_size));
   masks.commit();
   return out;
 }

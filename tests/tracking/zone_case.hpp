@@ -22,13 +22,18 @@ struct ZoneCaseParams {
   bool calibrated_piv = true;    // false: the PIV file carries no calibration (px/frame only)
   double max_tilt_deg = 0.0;     // the chord tilts by up to this, drawn per seed
   long piv_frame_offset = 0;     // first source frame of the PIV fields (0: the track's first)
+  // A concave cap: the underside's middle rises this far above the chord [px] (a parabola
+  // through the edges); the still region fills the hollow too (use with max_tilt_deg = 0).
+  double concave_px = 0.0;
+  bool write_masks = false;  // the droplet's masks in masks.h5, every 5th frame, 2× subsampled
 };
 
 struct ZoneCase {
   std::filesystem::path piv, track;
   std::filesystem::path piv_csv;  // the same fields through piv's CSV writer
   double spacing_mm = 0.0;
-  // Per field: the still half-ellipse's area π·a·b/2, depth b and width 2a, in mm.
+  // Per field: the still region's area (the half-ellipse π·a·b/2 plus the hollow of a concave
+  // cap), depth (b, + concave_px: from the underside) and width 2a, in mm.
   std::vector<double> area_mm2, depth_mm, width_mm;
 };
 
