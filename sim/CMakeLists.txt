@@ -10,6 +10,11 @@ add_library(gd_sim
   io/run_lock.cpp io/run_store.cpp io/runner.cpp io/snapshot.cpp io/state_io.cpp
   io/stop_signal.cpp io/umf_sweep.cpp io/xdmf.cpp)
 target_link_libraries(gd_sim PUBLIC gd_core)
+
+# `sim sweep` (docs/sweep.md): sweep files, the sweep folder, local and Slurm execution. Jobs run
+# as `sim run` subprocesses, so this library needs only the scenario and packing code.
+add_library(gd_sim_sweep sweep/sweep_spec.cpp sweep/sweep_runner.cpp sweep/slurm_script.cpp)
+target_link_libraries(gd_sim_sweep PUBLIC gd_sim)
 # No FMA contraction: the serial and threaded force loops must round identically so results do
 # not depend on the thread count (sim/dem/hertz_mindlin.hpp).
 target_compile_options(gd_sim PRIVATE -ffp-contract=off -fno-math-errno)
@@ -25,5 +30,5 @@ add_executable(sim app/sim_main.cpp)
 # GCC 12 reports a false maybe-uninitialized inside Eigen's ConjugateGradient when it inlines the
 # AVX-512 packet code; the warning is in Eigen, not in the solver.
 set_source_files_properties(gas/vans_solver.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
-target_link_libraries(sim PRIVATE gd_sim gd_sim_render)
+target_link_libraries(sim PRIVATE gd_sim gd_sim_render gd_sim_sweep)
 target_compile_definitions(sim PRIVATE GD_PRESETS_DIR="${PROJECT_SOURCE_DIR}/sim/scene/presets")

@@ -1,6 +1,7 @@
 // `sim`: the simulator of the vibro-fluidized bed (CFD-DEM). Subcommands: run (a scenario to a
 // run file, or --resume an interrupted one), prepare (only the packing), check (validate a
-// scenario and show what it resolves to), umf (minimum fluidization velocity by a sweep).
+// scenario and show what it resolves to), umf (minimum fluidization velocity by a sweep), sweep
+// (campaigns of runs: locally N at a time or as a Slurm array, docs/sweep.md).
 #include <omp.h>
 
 #include <algorithm>
@@ -22,6 +23,9 @@
 #include "sim/render/live_render.hpp"
 #include "sim/scene/packing.hpp"
 #include "sim/scene/scenario.hpp"
+#include "sim/sweep/slurm_script.hpp"
+#include "sim/sweep/sweep_runner.hpp"
+#include "sim/sweep/sweep_spec.hpp"
 
 namespace fs = std::filesystem;
 
@@ -142,6 +146,82 @@ void warn_if_still(const gd::sim::Scenario& sc) {
                  "settled\n";
 }
 
+struct SweepCli {
+  std::string file, dir, status, time;
+  std::vector<std::string> run_job;  // DIR K
+  int jobs = 0;
+  bool slurm = false, check = false;
+};
+
+// `sim sweep`: validates the whole sweep before anything is written or run.
+int sweep_command(const SweepCli& c, int threads, bool quiet, const gd::Provenance& prov) {
+  namespace sw = gd::sim::sweep;
+  sw::RunOptions opt;
+  opt.jobs = c.jobs > 0 ? c.jobs : 1;
+  opt.threads = threads;
+  opt.quiet = quiet;
+  opt.packing_cache = [](const std::string& text) -> fs::path {
+    const auto sc = gd::sim::parse_scenario(text, "scenario.toml");
+    if (sc.packing.method != gd::sim::PackingMethod::Pour) return {};
+    const fs::path d = cache_dir(sc, "", false);
+    return d.empty() ? fs::path() : gd::sim::packing_cache_file(sc, d);
+  };
+  const bool building = !c.file.empty() || !c.dir.empty() || c.slurm || c.check;
+  if (!c.status.empty()) {
+    if (building || !c.run_job.empty())
+      throw gd::UsageError("sweep --status DIR takes no sweep file, -o, --slurm or --run-job");
+    const auto m = sw::read_manifest(c.status);
+    sw::print_status(std::cout, c.status, m);
+    return 0;
+  }
+  if (!c.run_job.empty()) {
+    if (building) throw gd::UsageError("sweep --run-job DIR K takes no sweep file, -o or --slurm");
+    const std::string& k = c.run_job[1];
+    if (k.empty() || k.find_first_not_of("0123456789") != std::string::npos || k.size() > 9)
+      throw gd::UsageError("--run-job " + c.run_job[0] + " " + k +
+                           ": the job number must be a whole number (0, 1, ...)");
+    const auto m = sw::read_manifest(c.run_job[0]);
+    return sw::run_job(c.run_job[0], m, std::stoul(k), opt);
+  }
+  if (c.file.empty())
+    throw gd::UsageError("sweep: give a sweep file (or --status DIR, or --run-job DIR K)");
+  if (!c.time.empty() && !c.slurm) throw gd::UsageError("--time goes with --slurm");
+  if (!c.time.empty()) sw::check_slurm_time(c.time);
+  sw::Spec spec;
+  try {
+    spec = sw::load_spec(c.file, presets_dir());
+  } catch (const gd::Error& e) {
+    throw gd::UsageError(e.what());
+  }
+  if (c.check) {
+    if (!c.dir.empty() || c.slurm)
+      throw gd::UsageError("--check writes nothing: give no -o or --slurm");
+    std::cout << spec.jobs.size() << " jobs of " << c.file << " (sweep " << spec.hash << ")\n";
+    for (std::size_t i = 0; i < spec.jobs.size(); ++i) {
+      const auto& j = spec.jobs[i];
+      std::cout << i << "  " << j.name << "  " << j.base_file.string();
+      for (const auto& o : j.overrides) std::cout << "  --set " << o;
+      std::cout << "\n";
+    }
+    return 0;
+  }
+  if (c.dir.empty()) throw gd::UsageError("sweep: give the sweep folder with -o DIR");
+  const auto m = sw::prepare_sweep_dir(spec, c.dir, prov);
+  if (c.slurm) {
+    sw::SlurmOptions so;
+    so.sim = fs::read_symlink("/proc/self/exe");
+    so.max_parallel = c.jobs;
+    so.cpus_per_task = threads > 0 ? threads : 1;
+    so.time = c.time;
+    const fs::path script = sw::write_slurm_script(c.dir, m, so);
+    if (!quiet)
+      std::cerr << "sim: " << script.string() << ": " << m.jobs.size()
+                << " array tasks; submit with `sbatch " << script.string() << "`\n";
+    return 0;
+  }
+  return sw::run_local(c.dir, m, opt);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -230,6 +310,26 @@ int main(int argc, char** argv) {
   CLI::App* presets = app.add_subcommand(
       "presets", "list the scenario presets (the paper's figures) with one line each");
 
+  SweepCli sweep_cli;
+  CLI::App* swp = app.add_subcommand(
+      "sweep", "a campaign of runs (a grid or cases x repetitions) locally or as a Slurm array");
+  swp->add_option("sweep", sweep_cli.file, "sweep file (TOML, docs/sweep.md)");
+  swp->add_option("-o,--output", sweep_cli.dir,
+                  "sweep folder: new, empty, or this sweep file's earlier folder (continued)");
+  swp->add_option("--jobs", sweep_cli.jobs,
+                  "runs at a time (default 1; threads each: cores / N unless --threads); with "
+                  "--slurm the array's %max")
+      ->check(CLI::Range(1, 100000));
+  swp->add_flag("--slurm", sweep_cli.slurm,
+                "write DIR/sweep.slurm (an sbatch array, one task per job) and run nothing");
+  swp->add_option("--time", sweep_cli.time, "with --slurm: each task's limit (e.g. 12:00:00)");
+  swp->add_option("--status", sweep_cli.status, "show the state of every job of a sweep folder");
+  swp->add_option("--run-job", sweep_cli.run_job,
+                  "DIR K: run job K of a sweep folder alone (what a Slurm array task does)")
+      ->expected(2);
+  swp->add_flag("--check", sweep_cli.check,
+                "expand and validate the sweep file and list its jobs; write nothing");
+
   int exit_code = 0;
   const int rc = gd::run_cli("sim", app, argc, argv, [&] {
     if (threads > 0) omp_set_num_threads(threads);
@@ -266,6 +366,10 @@ int main(int argc, char** argv) {
       if (!common.quiet)
         std::cerr << "sim: " << output << ": " << p.particles.size() << " particles, surface at "
                   << p.surface << " m" << (p.from_cache ? " (from the cache)" : "") << "\n";
+      return;
+    }
+    if (*swp) {
+      exit_code = sweep_command(sweep_cli, threads, common.quiet, prov);
       return;
     }
     if (*presets) {
