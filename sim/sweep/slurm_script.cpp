@@ -66,7 +66,6 @@ std::string slurm_script(const fs::path& dir_in, const Manifest& m, const SlurmO
   // writes its checkpoint well before the SIGKILL.
   s << "#SBATCH --signal=B:TERM@120\n"
     << "#SBATCH --output=" << (dir / "slurm" / "%x_%A_%a.out").string() << "\n"
-    << "#SBATCH --error=" << (dir / "slurm" / "%x_%A_%a.out").string() << "\n"
     << "set -euo pipefail\n"
     << "exec " << shell_quote(opt.sim.string()) << " --threads \"${SLURM_CPUS_PER_TASK:-"
     << opt.cpus_per_task << "}\" sweep --run-job " << shell_quote(dir.string())

@@ -133,18 +133,15 @@ std::string read_all(const fs::path& p) {
   return s.str();
 }
 
-// The last line of `log` after byte `from` that says what went wrong, for the summary.
+// The last error line of `log` after byte `from` (a killed run leaves none).
 std::string last_error_line(const fs::path& log, std::uintmax_t from) {
   std::ifstream f(log, std::ios::binary);
   if (!f) return {};
   f.seekg(static_cast<std::streamoff>(from));
-  std::string line, error, last;
-  while (std::getline(f, line)) {
-    if (line.empty()) continue;
-    last = line;
+  std::string line, error;
+  while (std::getline(f, line))
     if (line.find("error:") != std::string::npos) error = line;
-  }
-  return error.empty() ? last : error;
+  return error;
 }
 
 // The simulated time of the newest thermo line (`sim: t 0.1234 s ...`) after byte `from`.
@@ -602,6 +599,7 @@ class Scheduler {
     const ManifestJob& job = m_.jobs[c.job];
     const double wall = std::chrono::duration<double>(Clock::now() - c.started).count();
     done_ += job.duration - c.t_now;
+    force_report_ = true;
     clear_line();
     if (status != -1 && exit_reason(status).empty()) {
       ++completed_;
@@ -633,8 +631,10 @@ class Scheduler {
     if (opt_.quiet) return;
     const auto now = Clock::now();
     const double since = std::chrono::duration<double>(now - last_report_).count();
-    if (!final && since < (terminal_ ? 1.0 : 30.0)) return;
+    // A log gets a line every 30 s and one after each job that ends.
+    if (!final && !force_report_ && since < (terminal_ ? 1.0 : 30.0)) return;
     if (final && !terminal_) return;
+    force_report_ = false;
     last_report_ = now;
     const double elapsed = std::chrono::duration<double>(now - start_).count();
     const double made = done_ - base_;
@@ -664,7 +664,7 @@ class Scheduler {
   std::vector<std::pair<std::size_t, std::string>> failed_;
   std::size_t completed_ = 0;
   double total_ = 0, done_ = 0, base_ = 0;  // simulated seconds: all, reached, at start
-  bool stopping_ = false, waiting_msg_ = false, drawn_ = false;
+  bool stopping_ = false, waiting_msg_ = false, drawn_ = false, force_report_ = false;
   int stop_signal_ = 0;
   Clock::time_point start_, last_report_{};
 };

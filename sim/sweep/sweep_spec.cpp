@@ -418,6 +418,10 @@ Spec parse_spec(const std::string& text, const fs::path& file_in, const fs::path
           job.duration = sc.duration;
         } catch (const Error& e) {
           if (point.empty()) throw;
+          // Name the grid value when the key is a grid key, else the job (its name holds them).
+          for (const auto& [k, v] : point)
+            if (e.where() == where + ": " + k)
+              throw Error(e.where(), e.reason() + " (grid value " + literal(*v) + ")");
           throw Error(e.where(), e.reason() + " (job " + job.name + ")");
         }
         spec.jobs.push_back(std::move(job));

@@ -12,3 +12,8 @@ gd_add_test_suite(test_sim_render render_analysis_test.cpp render_camera_test.cp
   render_presets_test.cpp)
 target_link_libraries(test_sim_render PRIVATE gd_sim_render gd_piv gd_tracking)
 add_dependencies(test_sim_render sim frames)
+
+# `sim sweep` (sim/sweep/): sweep files, local runs, a killed job, the Slurm array script.
+gd_add_test_suite(test_sim_sweep sweep_test.cpp)
+target_link_libraries(test_sim_sweep PRIVATE gd_sim_sweep)
+add_dependencies(test_sim_sweep sim)
