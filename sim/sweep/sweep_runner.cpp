@@ -483,8 +483,8 @@ class Scheduler {
     std::vector<std::size_t> queue = todo;
     while (true) {
       if (const int sig = interrupt_signal(); sig != 0 && !stopping_) stop(sig);
-      if (!stopping_) start_jobs(queue);
       reap();
+      if (!stopping_) start_jobs(queue);
       if (children_.empty() && (queue.empty() || stopping_)) break;
       if (children_.empty() && !waiting_msg_) {
         // Only jobs locked by other processes are left (a killed sweep's children still
