@@ -669,6 +669,43 @@ class Scheduler {
   Clock::time_point start_, last_report_{};
 };
 
+// Array tasks of one sweep run in separate processes, often at once: two that would prepare the
+// same packing take turns (a flock on DIR/slurm/<packing>.lock), so the second reads the first's
+// packing from the cache instead of failing on its locked cache file after a whole preparation.
+class PackingTurn {
+ public:
+  PackingTurn(const fs::path& dir, const fs::path& packing, const std::string& job, bool quiet) {
+    std::error_code ec;
+    if (packing.empty() || fs::exists(packing, ec)) return;
+    fs::create_directories(dir / "slurm", ec);
+    const fs::path lock = dir / "slurm" / (packing.filename().string() + ".lock");
+    bool told = false;
+    while (!fs::exists(packing, ec)) {
+      throw_if_interrupted();
+      const int fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+      if (fd < 0) return;  // no turn-taking possible: the job then runs as it would alone
+      if (::flock(fd, LOCK_EX | LOCK_NB) == 0) {
+        fd_ = fd;
+        return;
+      }
+      ::close(fd);
+      if (!told && !quiet)
+        std::cerr << "sim sweep: " << job << ": waiting for another job preparing its packing ("
+                  << packing.string() << ")\n";
+      told = true;
+      std::this_thread::sleep_for(std::chrono::seconds(1));
+    }
+  }
+  ~PackingTurn() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  PackingTurn(const PackingTurn&) = delete;
+  PackingTurn& operator=(const PackingTurn&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 }  // namespace
 
 int run_local(const fs::path& dir_in, const Manifest& m, const RunOptions& opt) {
@@ -723,6 +760,16 @@ int run_job(const fs::path& dir_in, const Manifest& m, std::size_t index, const 
   RunOptions o = opt;
   o.jobs = 1;
   const int threads = opt.threads > 0 ? opt.threads : cores();
+  install_interrupt_handlers();
+  fs::path packing;
+  if (!s.resumable && opt.packing_cache) {
+    try {
+      packing = opt.packing_cache(read_all(dir / job.scenario));
+    } catch (const std::exception&) {
+      // The job itself will report it.
+    }
+  }
+  const PackingTurn turn(dir, packing, job.name, opt.quiet);
   Scheduler sched(dir, m, o, threads);
   const int rc = sched.run({index});
   if (rc == 1) throw Error(job.name, sched.failed().front().second);

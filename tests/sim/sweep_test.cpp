@@ -36,12 +36,14 @@ fs::path presets() {
   return gd::test::source_dir() / "sim" / "scene" / "presets";
 }
 
-// Prepared packings are shared by the tests and kept between runs of the suite (they are keyed
-// by every parameter of the preparation, as a user's cache is), so only a first run pays the
-// `ci` preset's pours.
+// Prepared packings are kept between runs of the suite (they are keyed by every parameter of
+// the preparation, as a user's cache is), so only a first run pays the `ci` preset's pours; one
+// folder per test, so tests that ctest runs at once never prepare the same packing together.
 std::string cache_env() {
+  const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
   return "GD_CACHE_DIR=" +
-         (gd::test::tool("sim").parent_path().parent_path() / "test-cache" / "sweep").string();
+         (gd::test::tool("sim").parent_path().parent_path() / "test-cache" / "sweep" / test)
+             .string();
 }
 
 std::string sim_cmd() {
@@ -334,15 +336,22 @@ TEST(SweepCli, SlurmArrayScriptRunsOneTaskUnderBash) {
   for (const auto& e : fs::directory_iterator(dir / "jobs"))
     EXPECT_FALSE(fs::exists(e.path() / "run.h5")) << e.path();
 
-  // Array task 2 as Slurm would start it.
-  const auto task = gd::test::run_command(cache_env() + " SLURM_ARRAY_TASK_ID=2 bash " +
-                                          (dir / "sweep.slurm").string());
-  ASSERT_EQ(task.exit_code, 0) << task.err;
+  // Array tasks 0 and 2 as Slurm would start them, at once. They share their packing (same bed,
+  // same seed): one prepares it while the other waits for it (sim sweep --run-job).
+  const std::string script_path = (dir / "sweep.slurm").string();
+  const pid_t t0 = spawn_shell("SLURM_ARRAY_TASK_ID=0 " + cache_env() + " bash " + script_path,
+                               tmp / "task0.log");
+  const pid_t t2 = spawn_shell("SLURM_ARRAY_TASK_ID=2 " + cache_env() + " bash " + script_path,
+                               tmp / "task2.log");
+  ASSERT_GT(t0, 0);
+  ASSERT_GT(t2, 0);
+  EXPECT_EQ(wait_exit(t0), 0) << read(tmp / "task0.log");
+  EXPECT_EQ(wait_exit(t2), 0) << read(tmp / "task2.log");
   const auto m = manifest(dir);
   for (std::size_t k = 0; k < 4; ++k)
-    EXPECT_EQ(fs::exists(dir / m["jobs"][k]["output"].get<std::string>()), k == 2) << k;
+    EXPECT_EQ(fs::exists(dir / m["jobs"][k]["output"].get<std::string>()), k == 0 || k == 2) << k;
   const auto st = gd::test::run_command(sim_cmd() + " sweep --status " + dir.string());
-  EXPECT_NE(st.out.find("4 jobs: 1 done, 0 running, 0 interrupted, 3 pending, 0 failed"),
+  EXPECT_NE(st.out.find("4 jobs: 2 done, 0 running, 0 interrupted, 2 pending, 0 failed"),
             std::string::npos)
       << st.out;
   // The task again: done, nothing rerun.
