@@ -232,7 +232,8 @@ int main(int argc, char** argv) {
   gd::add_common_options(app, common,
                          "sim run sim/scene/presets/paper_bed.toml -o run.h5 --set run.duration=2\n"
                          "  sim run --resume run.h5          (after a crash, SIGINT or SIGTERM)\n"
-                         "  sim check scenario.toml          (validate, print the resolved setup)");
+                         "  sim check scenario.toml          (validate, print the resolved setup)\n"
+                         "  sim sweep sweep.toml -o DIR --jobs 2   (a campaign, docs/sweep.md)");
   int threads = 0;
   app.add_option("--threads", threads,
                  "OpenMP threads (default: all cores); results do not depend on it")

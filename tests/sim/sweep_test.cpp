@@ -299,6 +299,26 @@ TEST(SweepCli, SurvivesAKilledJobAndDoesNotRerunFinishedOnes) {
   EXPECT_NE(log.find("run --resume run.h5"), std::string::npos) << log;
   const H5Reader r1(dir / "jobs" / "r1" / "run.h5");
   EXPECT_DOUBLE_EQ(r1.number_attribute("/", "time"), 0.1);
+
+  // The whole sweep SIGKILLed mid-run: its children get SIGTERM (PR_SET_PDEATHSIG) and
+  // checkpoint; the same command again resumes both.
+  const fs::path dir2 = tmp / "out2";
+  const std::string cmd2 =
+      sim_cmd() + " sweep " + (tmp / "sweep.toml").string() + " -o " + dir2.string() + " --jobs 2";
+  const pid_t sweep2 = spawn_shell(cmd2, tmp / "second.log");
+  ASSERT_GT(sweep2, 0);
+  ASSERT_TRUE(wait_for(dir2 / "jobs" / "r1" / "run.h5.parts" / "checkpoint-000002.h5", 60))
+      << read(tmp / "second.log");
+  ASSERT_EQ(kill(sweep2, SIGKILL), 0);
+  EXPECT_EQ(wait_exit(sweep2), 128 + SIGKILL);
+  const auto third = gd::test::run_command(cmd2);
+  ASSERT_EQ(third.exit_code, 0) << third.err;
+  for (const char* job : {"r1", "r2"}) {
+    const std::string jlog = read(dir2 / "jobs" / job / "log.txt");
+    EXPECT_NE(jlog.find("stopped by signal 15"), std::string::npos) << jlog;
+    EXPECT_NE(jlog.find("run --resume run.h5"), std::string::npos) << jlog;
+    EXPECT_TRUE(fs::is_regular_file(dir2 / "jobs" / job / "run.h5")) << job;
+  }
 }
 
 TEST(SweepCli, SlurmArrayScriptRunsOneTaskUnderBash) {
