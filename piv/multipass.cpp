@@ -109,6 +109,7 @@ PivSettings deformation_settings() {
   s.refine = 1;
   s.deform_interpolation = ImageInterpolation::BSpline5;
   s.predictor_interpolation = ImageInterpolation::Bilinear;
+  s.predictor_correlation = CorrelationMode::Circular;
   s.pass_global = 0;
   s.pass_local = 0;
   s.pass_normalized_median = 3.0;
@@ -161,9 +162,17 @@ PivEngine::PivEngine(cv::Size frame_size, PivSettings settings, cv::Mat mask, cv
           m[static_cast<std::size_t>(j) * g.nx + i] =
               mask.at<std::uint8_t>(g.y0(j) + w / 2, g.x0(i) + w / 2) != 0;
     masked_.push_back(std::move(m));
-    if (!correlators_.count(w))
-      correlators_[w] = std::make_unique<FftCorrelator>(w, s_.correlation);
   }
+  for (std::size_t p = 0; p < grids_.size(); ++p) {
+    const auto key = std::make_pair(grids_[p].size, mode_of(static_cast<int>(p)));
+    if (!correlators_.count(key))
+      correlators_[key] = std::make_unique<FftCorrelator>(key.first, key.second);
+  }
+}
+
+CorrelationMode PivEngine::mode_of(int pass) const {
+  const bool last = pass + 1 == static_cast<int>(grids_.size());
+  return s_.deform && pass > 0 && !last ? s_.predictor_correlation : s_.correlation;
 }
 
 PivEngine::~PivEngine() = default;
@@ -174,13 +183,15 @@ nlohmann::json PivEngine::describe() const {
   j["overlap"] = s_.overlap;
   j["step_px"] = final_grid().step;
   j["correlation"] = name(s_.correlation);
-  j["fft_size_px"] = correlators_.at(final_grid().size)->padded();
+  j["fft_size_px"] =
+      correlators_.at({final_grid().size, mode_of(static_cast<int>(grids_.size()) - 1)})->padded();
   j["subpixel"] = name(s_.subpixel);
   j["overlap_weight_correction"] = s_.overlap_weight_correction;
   j["offset"] = s_.deform ? "symmetric window deformation" : "integer offset of window B (MATPIV)";
   if (s_.deform) {
     j["deform_interpolation"] = name(s_.deform_interpolation);
     j["deform_interpolation_before_last"] = name(s_.predictor_interpolation);
+    j["deform_correlation_before_last"] = name(s_.predictor_correlation);
     j["deform_predictor"] = s_.cubic_predictor ? "cubic" : "bilinear";
     j["deform_refine_passes"] = s_.refine;
     j["predictor_at_vector"] = s_.window_mean_predictor ? "window mean" : "window centre";
@@ -204,7 +215,7 @@ void PivEngine::run_pass(int pass, const cv::Mat& a, const cv::Mat& b,
                          const std::vector<double>& pred_x, const std::vector<double>& pred_y,
                          PassOutput& out) const {
   const WindowGrid& g = grids_[pass];
-  const FftCorrelator& corr = *correlators_.at(g.size);
+  const FftCorrelator& corr = *correlators_.at({g.size, mode_of(pass)});
   const bool last = pass + 1 == static_cast<int>(grids_.size());
   const std::vector<char>& masked = masked_[pass];
   PeakOptions po;

@@ -43,6 +43,10 @@ struct PivSettings {
   // For the deformations before the last pass, which only improve the predictor the last pass
   // corrects: the last pass's interpolation bias is what reaches the vectors (docs/piv.md).
   ImageInterpolation predictor_interpolation = ImageInterpolation::BSpline;
+  // The correlation of the deformed passes before the last: their residual displacement is a
+  // fraction of a pixel, where circular correlation (OpenPIV's, no zero padding: 2.25× fewer FFT
+  // points) finds the same peak; the first pass and the last keep `correlation`.
+  CorrelationMode predictor_correlation = CorrelationMode::Linear;
   bool cubic_predictor = true;  // deformation predictor: cubic (true) or bilinear between centres
   int refine = 0;               // extra deformation passes at the last window size
   bool window_mean_predictor = true;    // add the predictor's window mean, not its centre value
@@ -97,7 +101,8 @@ class PivEngine {
   int threads_;
   std::vector<WindowGrid> grids_;
   std::vector<std::vector<char>> masked_;  // per pass, per vector
-  std::map<int, std::unique_ptr<FftCorrelator>> correlators_;
+  std::map<std::pair<int, CorrelationMode>, std::unique_ptr<FftCorrelator>> correlators_;
+  CorrelationMode mode_of(int pass) const;
 };
 
 }  // namespace gd::piv

@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
   gd::piv::PivJob job;
   job.settings = gd::piv::deformation_settings();
   std::string windows = "64,64,32,32", correlation = "linear", subpixel = "gaussian",
-              interp = "bspline5", pred_interp = "bilinear", csv;
+              interp = "bspline5", pred_interp = "bilinear", pred_corr = "circular", csv;
   bool no_replace = false, matpiv_peak = false;
   app.add_option("input", job.inputs,
                  "two images (A B), or one video, image folder, pattern, glob or TIFF stack")
@@ -145,6 +145,12 @@ int main(int argc, char** argv) {
   app.add_option("--predictor-interp", pred_interp,
                  "image interpolation of the deformations before the last pass")
       ->check(CLI::IsMember({"bspline5", "bspline", "bilinear"}))
+      ->capture_default_str()
+      ->group(g_piv);
+  app.add_option("--predictor-correlation", pred_corr,
+                 "correlation of the deformed passes before the last (circular: no zero padding, "
+                 "2.25x fewer FFT points; the first and last passes use --correlation)")
+      ->check(CLI::IsMember({"linear", "circular"}))
       ->capture_default_str()
       ->group(g_piv);
   app.add_option("--deform-interp", interp,
@@ -286,6 +292,8 @@ int main(int argc, char** argv) {
     };
     job.settings.deform_interpolation = interpolation(interp);
     job.settings.predictor_interpolation = interpolation(pred_interp);
+    job.settings.predictor_correlation = pred_corr == "linear" ? gd::piv::CorrelationMode::Linear
+                                                               : gd::piv::CorrelationMode::Circular;
     job.settings.overlap_weight_correction = !matpiv_peak;
     job.settings.post.replace = !no_replace;
     if (!csv.empty()) job.outputs.push_back(csv);
