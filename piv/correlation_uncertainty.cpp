@@ -38,21 +38,24 @@ double window_mean(const cv::Mat& m, int x, int y, int n) {
 cv::Point2d correlation_uncertainty(const cv::Mat& a, const cv::Mat& b, int xa, int ya, int xb,
                                     int yb, int n, int sx, int sy) {
   const double ma = window_mean(a, xa, ya, n), mb = window_mean(b, xb, yb, n);
-  // B (mean subtracted) with a one-pixel zero border, so lags s ± 1 need no bounds tests; the
-  // zero padding is that of the linear correlation.
+  // A and B (mean subtracted) with a one-pixel zero border, so A's lags ±1 and B's lags s ± 1
+  // near the window need no bounds tests; the zero padding is that of the linear correlation.
   const int m = n + 2;
-  std::vector<double> bb(static_cast<std::size_t>(m) * m, 0.0);
+  std::vector<double> aa(static_cast<std::size_t>(m) * m, 0.0), bb(aa.size(), 0.0);
   for (int j = 0; j < n; ++j) {
-    const float* r = b.ptr<float>(yb + j) + xb;
-    for (int i = 0; i < n; ++i) bb[static_cast<std::size_t>(j + 1) * m + i + 1] = r[i] - mb;
+    const float* ra = a.ptr<float>(ya + j) + xa;
+    const float* rb = b.ptr<float>(yb + j) + xb;
+    for (int i = 0; i < n; ++i) {
+      aa[static_cast<std::size_t>(j + 1) * m + i + 1] = ra[i] - ma;
+      bb[static_cast<std::size_t>(j + 1) * m + i + 1] = rb[i] - mb;
+    }
   }
   auto bv = [&](int i, int j) {  // B' at window coordinates (i, j), 0 outside
     if (i < -1 || j < -1 || i > n || j > n) return 0.0;
     return bb[static_cast<std::size_t>(j + 1) * m + i + 1];
   };
-  auto av = [&](int i, int j) {  // A', 0 outside the window
-    if (i < 0 || j < 0 || i >= n || j >= n) return 0.0;
-    return static_cast<double>(a.at<float>(ya + j, xa + i)) - ma;
+  auto av = [&](int i, int j) {  // A' at (i, j) in [-1, n]², 0 outside the window
+    return aa[static_cast<std::size_t>(j + 1) * m + i + 1];
   };
   // Per pixel, Wieneke's contribution A(i) B(i+1) − A(i+1) B(i): summed it is C(+1) − C(−1),
   // and it vanishes pixel by pixel when B matches A, so its spread is what the mismatch
@@ -60,7 +63,13 @@ cv::Point2d correlation_uncertainty(const cv::Mat& a, const cv::Mat& b, int xa, 
   double c0 = 0;
   AxisSums x, y;
   const int m1 = n + 1;
-  std::vector<double> dx(static_cast<std::size_t>(m1) * m1), dy(dx.size());
+  // With kReach = 0 the variance of the sum is Σ (d − d̄)², kept as Σd and Σd² (no buffers).
+  std::vector<double> dx, dy;
+  if constexpr (kReach > 0) {
+    dx.resize(static_cast<std::size_t>(m1) * m1);
+    dy.resize(dx.size());
+  }
+  double sx1 = 0, sx2 = 0, sy1 = 0, sy2 = 0;
   for (int j = -1; j < n; ++j)
     for (int i = -1; i < n; ++i) {
       const int bi = i + sx, bj = j + sy;
@@ -72,11 +81,19 @@ cv::Point2d correlation_uncertainty(const cv::Mat& a, const cv::Mat& b, int xa, 
       x.c_minus += xm;
       y.c_plus += yp;
       y.c_minus += ym;
-      dx[static_cast<std::size_t>(j + 1) * m1 + i + 1] = xp - xm;
-      dy[static_cast<std::size_t>(j + 1) * m1 + i + 1] = yp - ym;
+      const double ex = xp - xm, ey = yp - ym;
+      if constexpr (kReach > 0) {
+        dx[static_cast<std::size_t>(j + 1) * m1 + i + 1] = ex;
+        dy[static_cast<std::size_t>(j + 1) * m1 + i + 1] = ey;
+      } else {
+        sx1 += ex;
+        sx2 += ex * ex;
+        sy1 += ey;
+        sy2 += ey * ey;
+      }
     }
   // σ² of the sum: the contributions of neighbouring pixels are correlated (a particle image
-  // spans a few pixels), so the variance takes their covariance within kReach pixels, not
+  // spans a few pixels), so the variance may take their covariance within kReach pixels, not
   // only the diagonal Σ (d − d̄)² of independent pixels.
   auto var_sum = [&](const std::vector<double>& d) {
     double mean = 0;
@@ -92,8 +109,14 @@ cv::Point2d correlation_uncertainty(const cv::Mat& a, const cv::Mat& b, int xa, 
       }
     return std::max(0.0, v);
   };
-  x.var_sum = var_sum(dx);
-  y.var_sum = var_sum(dy);
+  if constexpr (kReach > 0) {
+    x.var_sum = var_sum(dx);
+    y.var_sum = var_sum(dy);
+  } else {
+    const double cnt = static_cast<double>(m1) * m1;
+    x.var_sum = std::max(0.0, sx2 - sx1 * sx1 / cnt);
+    y.var_sum = std::max(0.0, sy2 - sy1 * sy1 / cnt);
+  }
   return {axis_sigma(x, c0), axis_sigma(y, c0)};
 }
 
