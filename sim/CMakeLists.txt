@@ -3,13 +3,14 @@
 add_library(gd_sim
   dem/cell_verlet_search.cpp dem/contact_history.cpp dem/energy.cpp dem/hertz_mindlin.cpp
   dem/integrator.cpp dem/materials.cpp dem/neighbor_list.cpp dem/simulation.cpp dem/system.cpp
-  dem/vibration.cpp dem/walls.cpp
+  dem/decomposition.cpp dem/vibration.cpp dem/walls.cpp
   gas/drag_law.cpp gas/gas_factory.cpp gas/koch_hill_drag.cpp gas/schiller_naumann_drag.cpp
   gas/vans_gas.cpp gas/vans_solver.cpp gas/void_fraction.cpp
   scene/lattice.cpp scene/packing.cpp scene/scenario.cpp scene/toml_reader.cpp
   io/run_lock.cpp io/run_store.cpp io/runner.cpp io/snapshot.cpp io/state_io.cpp
-  io/stop_signal.cpp io/umf_sweep.cpp io/xdmf.cpp)
-target_link_libraries(gd_sim PUBLIC gd_core)
+  io/stop_signal.cpp io/umf_sweep.cpp io/xdmf.cpp
+  parallel/communicator.cpp)
+target_link_libraries(gd_sim PUBLIC gd_core PRIVATE MPI::MPI_CXX)
 # No FMA contraction: the serial and threaded force loops must round identically so results do
 # not depend on the thread count (sim/dem/hertz_mindlin.hpp).
 target_compile_options(gd_sim PRIVATE -ffp-contract=off -fno-math-errno)

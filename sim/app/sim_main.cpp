@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -18,6 +20,7 @@
 #include "sim/gas/gas_grid.hpp"
 #include "sim/io/runner.hpp"
 #include "sim/io/umf_sweep.hpp"
+#include "sim/parallel/communicator.hpp"
 #include "sim/render/camera_options.hpp"
 #include "sim/render/live_render.hpp"
 #include "sim/scene/packing.hpp"
@@ -231,6 +234,8 @@ int main(int argc, char** argv) {
       "presets", "list the scenario presets (the paper's figures) with one line each");
 
   int exit_code = 0;
+  // `sim run` under mpirun/srun: one run decomposed over the ranks (docs/parallel.md).
+  std::optional<gd::sim::MpiSession> mpi;
   const int rc = gd::run_cli("sim", app, argc, argv, [&] {
     if (threads > 0) omp_set_num_threads(threads);
     gd::Provenance prov = gd::Provenance::for_tool("sim", argc, argv);
@@ -282,9 +287,17 @@ int main(int argc, char** argv) {
                   << r.frames / std::max(1e-9, r.wall_seconds) << " frames/s\n";
       return;
     }
+    mpi.emplace();
     gd::sim::RunOptions opt;
-    opt.quiet = common.quiet;
+    opt.comm = mpi->communicator();
+    // Only rank 0 reports: the others would repeat its lines.
+    opt.quiet = common.quiet || !opt.comm.root();
     opt.provenance = prov;
+    if (opt.comm.parallel() && !render_out.empty())
+      throw gd::UsageError("--render films on one rank only: run on " +
+                           std::to_string(opt.comm.size()) +
+                           " ranks without it, then film the run with `sim render RUN.h5 -o " +
+                           render_out + "`");
     gd::sim::RunReport rep;
     if (!resume.empty()) {
       if (!scenario_path.empty() || !sets.empty() || !output.empty())
@@ -305,7 +318,7 @@ int main(int argc, char** argv) {
       if (output.empty()) throw gd::UsageError("run: give the output file with -o run.h5");
       check_h5_name(output);
       const auto sc = gd::sim::load_scenario(scenario_path, sets);
-      if (!common.quiet) warn_if_still(sc);
+      if (!opt.quiet) warn_if_still(sc);
       opt.output = output;
       opt.cache_dir = cache_dir(sc, cli_cache, no_cache);
       std::unique_ptr<gd::sim::render::LiveRender> live;
@@ -325,6 +338,8 @@ int main(int argc, char** argv) {
       if (live && rep.completed) live->finish();
     }
     if (!rep.completed) {
+      exit_code = 128 + rep.signal;
+      if (!opt.comm.root()) return;
       std::cerr << "sim: stopped by signal " << rep.signal << " at step " << rep.step
                 << " (t = " << rep.time
                 << " s); checkpoint written. Continue with: sim run --resume "
@@ -333,14 +348,15 @@ int main(int argc, char** argv) {
         std::cerr << "sim: the clip " << render_out
                   << " was not written; once the run is complete, film it with: sim render "
                   << opt.output.string() << " -o " << render_out << "\n";
-      exit_code = 128 + rep.signal;
       return;
     }
-    if (!common.quiet)
+    if (!opt.quiet)
       std::cerr << "sim: " << opt.output.string() << ": " << rep.particles << " particles, "
                 << rep.step << " steps (t = " << rep.time << " s), " << rep.snapshots
                 << " snapshots, " << rep.particle_steps_per_s << " particle-steps/s"
                 << (rep.packing_from_cache ? ", packing from the cache" : "") << "\n";
   });
+  // An error on one rank: the others may wait for it in a collective.
+  if (rc != 0 && mpi) mpi->abort(rc);
   return rc != 0 ? rc : exit_code;
 }

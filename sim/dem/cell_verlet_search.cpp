@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 namespace gd::sim {
 
@@ -26,15 +27,11 @@ struct Grid {
   }
 };
 
-Grid fit_grid(const System& s, double cell) {
-  Vec3 lo = s.x[0], hi = s.x[0];
-  for (const auto& p : s.x) {
-    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
-    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
-  }
-  // A stray particle far away must not blow up the cell count: coarsen until the grid has at
-  // most a few cells per particle.
-  const double limit = 4.0 * static_cast<double>(s.size()) + 1000.0;
+// Cells of edge ≥ `cell` over [lo, hi]; coarsened where there would be more than a few cells
+// per particle (a few particles in a large box, where the per-build cell sweep would dominate).
+// `particles` is the count over all ranks, so every rank picks the same grid.
+Grid make_grid(Vec3 lo, Vec3 hi, double cell, double particles) {
+  const double max_cells = 4.0 * particles + 1000.0;
   Grid g;
   g.lo = lo;
   for (;;) {
@@ -42,7 +39,7 @@ Grid fit_grid(const System& s, double cell) {
       return std::max(1.0, std::floor((b - a) / cell) + 1.0);
     };
     const double cx = cells(lo.x, hi.x), cy = cells(lo.y, hi.y), cz = cells(lo.z, hi.z);
-    if (cx * cy * cz <= limit) {
+    if (cx * cy * cz <= max_cells) {
       g.nx = static_cast<int>(cx);
       g.ny = static_cast<int>(cy);
       g.nz = static_cast<int>(cz);
@@ -52,6 +49,24 @@ Grid fit_grid(const System& s, double cell) {
   }
   g.inv_size = 1.0 / cell;
   return g;
+}
+
+// The container box, or without one the particles' extent over all ranks.
+Grid fit_grid(const System& s, const Box& box, const Communicator& comm, double cell) {
+  std::int64_t owned = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) owned += !s.ghost(i);
+  const auto particles = static_cast<double>(comm.sum(owned));
+  if (box.width > 0 && box.height > 0 && box.thickness > 0)
+    return make_grid({0, 0, 0}, {box.width, box.height, box.thickness}, cell, particles);
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  Vec3 lo{inf, inf, inf}, hi{-inf, -inf, -inf};
+  for (const auto& p : s.x) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+  }
+  lo = {-comm.max(-lo.x), -comm.max(-lo.y), -comm.max(-lo.z)};
+  hi = {comm.max(hi.x), comm.max(hi.y), comm.max(hi.z)};
+  return make_grid(lo, hi, cell, particles);
 }
 
 // The 13 forward neighbor cells of the half stencil (higher linear index), as (dx, dy, dz).
@@ -70,14 +85,15 @@ std::array<std::array<int, 3>, 13> half_stencil() {
 }  // namespace
 
 bool CellVerletSearch::needs_rebuild(const System& s, const NeighborList& nl, int threads) const {
-  if (!nl.built_for(s)) return true;
+  if (comm_.any(!nl.built_for(s))) return true;
   const double limit = 0.25 * skin_ * skin_;
   const auto n = static_cast<long>(s.size());
   double worst = 0;
 #pragma omp parallel for schedule(static) reduction(max \
                                                     : worst) num_threads(threads) if (threads > 1)
   for (long i = 0; i < n; ++i) worst = std::max(worst, norm2(s.x[i] - nl.x_ref[i]));
-  return worst > limit;
+  // The maximum is exact, so every rank takes the same decision as one rank would.
+  return comm_.max(worst) > limit;
 }
 
 void CellVerletSearch::build(System& s, const WallSet& walls, const ContactHistory& history,
@@ -85,6 +101,11 @@ void CellVerletSearch::build(System& s, const WallSet& walls, const ContactHisto
   const std::size_t n = s.size();
   nl.skin = skin_;
   ++nl.builds;
+  double r_max = 0;
+  for (double r : s.radius) r_max = std::max(r_max, r);
+  r_max = comm_.max(r_max);
+  // Collective: every rank takes part in the grid's reductions, even one without particles.
+  const Grid g = fit_grid(s, box_, comm_, 2 * r_max + skin_);
   if (n == 0) {
     nl.offset.assign(1, 0);
     nl.wall_offset.assign(1, 0);
@@ -96,11 +117,9 @@ void CellVerletSearch::build(System& s, const WallSet& walls, const ContactHisto
     nl.build_transposed(0);
     return;
   }
-  const double r_max = *std::max_element(s.radius.begin(), s.radius.end());
-  const Grid g = fit_grid(s, 2 * r_max + skin_);
   const int n_cells = g.nx * g.ny * g.nz;
 
-  // Bin and sort by cell (stable counting sort).
+  // Bin and sort by (cell, id): a counting sort by cell, then each cell by id.
   cell_.resize(n);
   cell_start_.assign(static_cast<std::size_t>(n_cells) + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
@@ -118,6 +137,12 @@ void CellVerletSearch::build(System& s, const WallSet& walls, const ContactHisto
       order_[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_[i])]++)] =
           static_cast<std::int32_t>(i);
   }
+  for (std::size_t c = 0; c < static_cast<std::size_t>(n_cells); ++c)
+    if (cell_start_[c + 1] - cell_start_[c] > 1)
+      std::sort(order_.begin() + cell_start_[c], order_.begin() + cell_start_[c + 1],
+                [&](std::int32_t p, std::int32_t q) {
+                  return s.id[static_cast<std::size_t>(p)] < s.id[static_cast<std::size_t>(q)];
+                });
   s.permute(order_);
   for (std::size_t c = 0; c < static_cast<std::size_t>(n_cells); ++c)
     for (auto p = cell_start_[c]; p < cell_start_[c + 1]; ++p)
@@ -131,7 +156,9 @@ void CellVerletSearch::build(System& s, const WallSet& walls, const ContactHisto
     const int iz = c % g.nz, ix = (c / g.nz) % g.nx, iy = c / (g.nz * g.nx);
     const Vec3 xi = s.x[i];
     const double ri = s.radius[i] + skin_;
+    const bool gi = s.ghost(i);
     const auto test = [&](std::int32_t j) {
+      if (gi && s.ghost(static_cast<std::size_t>(j))) return;
       const double cut = ri + s.radius[static_cast<std::size_t>(j)];
       if (norm2(xi - s.x[static_cast<std::size_t>(j)]) < cut * cut) emit(j);
     };
@@ -156,7 +183,7 @@ void CellVerletSearch::build(System& s, const WallSet& walls, const ContactHisto
     nl.offset[static_cast<std::size_t>(i) + 1] = count;
     int wc = 0;
     for (const auto& w : walls.walls())
-      if (w.distance(s.x[static_cast<std::size_t>(i)]) <
+      if (!s.ghost(static_cast<std::size_t>(i)) && w.distance(s.x[static_cast<std::size_t>(i)]) <
           s.radius[static_cast<std::size_t>(i)] + skin_)
         ++wc;
     nl.wall_offset[static_cast<std::size_t>(i) + 1] = wc;
@@ -170,7 +197,9 @@ void CellVerletSearch::build(System& s, const WallSet& walls, const ContactHisto
   nl.wall_index.resize(static_cast<std::size_t>(nl.wall_offset[n]));
   nl.wall_history.resize(nl.wall_index.size());
 
-  const HistoryLookup lookup(history, n);
+  std::int32_t id_end = 0;
+  for (auto id : s.id) id_end = std::max(id_end, id + 1);
+  const HistoryLookup lookup(history, static_cast<std::size_t>(id_end));
 #pragma omp parallel for schedule(dynamic, 256) num_threads(threads) if (threads > 1)
   for (long li = 0; li < ln; ++li) {
     const auto i = static_cast<std::size_t>(li);
@@ -183,7 +212,7 @@ void CellVerletSearch::build(System& s, const WallSet& walls, const ContactHisto
     });
     auto kw = static_cast<std::size_t>(nl.wall_offset[i]);
     for (std::size_t w = 0; w < walls.size(); ++w)
-      if (walls[w].distance(s.x[i]) < s.radius[i] + skin_) {
+      if (!s.ghost(i) && walls[w].distance(s.x[i]) < s.radius[i] + skin_) {
         nl.wall_index[kw] = static_cast<std::int32_t>(w);
         nl.wall_history[kw] =
             history.empty() ? Vec3{} : lookup.wall(s.id[i], static_cast<std::int32_t>(w));

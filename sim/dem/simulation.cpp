@@ -6,6 +6,7 @@
 #include <chrono>
 
 #include "sim/dem/cell_verlet_search.hpp"
+#include "sim/dem/decomposition.hpp"
 #include "sim/dem/hertz_mindlin.hpp"
 #include "sim/dem/integrator.hpp"
 #include "sim/gas/no_gas.hpp"
@@ -37,7 +38,7 @@ Simulation::Simulation(System s, Materials materials, WallSet walls, DemSettings
       materials_(std::move(materials)),
       walls_(std::move(walls)),
       settings_(settings),
-      search_(std::make_unique<CellVerletSearch>(settings.skin)),
+      search_(std::make_unique<CellVerletSearch>(settings.skin, settings.box)),
       contacts_(std::make_unique<HertzMindlinHistory>(settings.history_reset ==
                                                       HistoryReset::Separation)),
       gas_(gas ? std::move(gas) : std::make_unique<NoGas>()),
@@ -74,8 +75,36 @@ void Simulation::rebuild() {
   if (settings_.history_reset == HistoryReset::Rebuild && nl_.built_for(sys_))
     nl_.forget_separated();
   ContactHistory h = nl_.built_for(sys_) ? nl_.export_history(sys_) : std::move(pending_history_);
+  if (decomp_) {
+    double r_max = 0;
+    for (double r : sys_.radius) r_max = std::max(r_max, r);
+    decomp_->redistribute(sys_, h, comm_.max(r_max), settings_.skin);
+  }
   search_->build(sys_, walls_, h, nl_, threads());
+  if (decomp_) decomp_->index_ghosts(sys_);
   pending_history_ = {};
+}
+
+void Simulation::set_communicator(Communicator comm) {
+  comm_ = comm;
+  search_ = std::make_unique<CellVerletSearch>(settings_.skin, settings_.box, comm);
+  decomp_ = comm.parallel() ? std::make_unique<Decomposition>(comm, settings_.box) : nullptr;
+  nl_ = {};
+  ready_ = false;
+}
+
+std::size_t Simulation::owned_size() const {
+  return sys_.size() - ghost_size();
+}
+
+std::size_t Simulation::ghost_size() const {
+  std::size_t g = 0;
+  for (auto r : sys_.ghost_rank) g += r >= 0;
+  return g;
+}
+
+std::size_t Simulation::global_size() const {
+  return static_cast<std::size_t>(comm_.sum(static_cast<std::int64_t>(owned_size())));
 }
 
 // F_i = F_c,i + F_fp,i + m_i g_eff(t): the right-hand side of eq. (1).
@@ -106,6 +135,8 @@ void Simulation::step(ContactStats* stats) {
   const int nthreads = threads();
   // Half kick with F(t), drift to x(t + dt),
   timed(times_.integrate, [&] { VelocityVerlet::initial(sys_, dt, nthreads); });
+  // (ghosts: their owners' new x, v, ω; what the drift made of them here is overwritten)
+  if (decomp_) timed(times_.neighbors, [&] { decomp_->refresh(sys_); });
   ++step_;
   // the neighbours of the new positions,
   timed(times_.neighbors, [&] {
@@ -125,13 +156,23 @@ void Simulation::run(long steps) {
   for (long k = 0; k < steps; ++k) step();
 }
 
-void Simulation::restore(System s, NeighborList nl, long step) {
-  sys_ = std::move(s);
-  nl_ = std::move(nl);
-  nl_.build_transposed(sys_.size());
+void Simulation::restore(System s, const std::vector<Vec3>& x_ref_by_id, ContactHistory history,
+                         long step, long builds) {
+  // Rank 0 holds every particle; the rebuild hands them out.
+  std::vector<Vec3> x_now(comm_.root() ? s.size() : 0);
+  for (std::size_t i = 0; i < x_now.size(); ++i) {
+    x_now[static_cast<std::size_t>(s.id[i])] = s.x[i];
+    s.x[i] = x_ref_by_id[static_cast<std::size_t>(s.id[i])];
+  }
+  sys_ = comm_.root() ? std::move(s) : System{};
+  nl_ = {};
+  pending_history_ = comm_.root() ? std::move(history) : ContactHistory{};
+  rebuild();
+  nl_.builds = builds;
+  comm_.broadcast(x_now);
+  for (std::size_t i = 0; i < sys_.size(); ++i) sys_.x[i] = x_now[static_cast<std::size_t>(sys_.id[i])];
   nl_.mark_touching(sys_);
   step_ = step;
-  pending_history_ = {};
   ready_ = true;
 }
 
@@ -140,6 +181,120 @@ void Simulation::reset_particles(System s, ContactHistory history) {
   nl_ = {};
   pending_history_ = std::move(history);
   ready_ = false;
+}
+
+namespace {
+
+struct PairEntry {
+  std::int32_t a, b;
+  Vec3 xi;
+};
+
+struct ContactEntry {
+  std::int32_t a, b;
+  double fn;
+};
+
+struct OwnedState {
+  System::Particle p;
+  Vec3 x_ref;
+  std::int32_t coordination;
+  double fn_sum;
+};
+
+}  // namespace
+
+GatheredState Simulation::gather(const ContactStats* stats) const {
+  std::vector<OwnedState> mine;
+  mine.reserve(owned_size());
+  const bool with_ref = nl_.x_ref.size() == sys_.size();
+  for (std::size_t i = 0; i < sys_.size(); ++i)
+    if (!sys_.ghost(i))
+      mine.push_back({sys_.particle(i), with_ref ? nl_.x_ref[i] : sys_.x[i],
+                      stats ? stats->coordination[i] : 0, stats ? stats->fn_sum[i] : 0.0});
+  // Each pair once: on the rank that owns its owner-side particle.
+  std::vector<PairEntry> pairs, walls;
+  std::vector<ContactEntry> contacts;
+  const bool built = nl_.built_for(sys_);
+  const Vec3 zero{};
+  for (std::size_t i = 0; built && i < sys_.size(); ++i) {
+    if (sys_.ghost(i)) continue;
+    for (auto k = nl_.offset[i]; k < nl_.offset[i + 1]; ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      const std::int32_t b = sys_.id[static_cast<std::size_t>(nl_.partner[uk])];
+      if (nl_.history[uk] != zero) pairs.push_back({sys_.id[i], b, nl_.history[uk]});
+      if (stats && uk < stats->pair_touch.size() && stats->pair_touch[uk])
+        contacts.push_back({sys_.id[i], b, stats->pair_fn[uk]});
+    }
+    for (auto k = nl_.wall_offset[i]; k < nl_.wall_offset[i + 1]; ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      if (nl_.wall_history[uk] != zero)
+        walls.push_back({sys_.id[i], nl_.wall_index[uk], nl_.wall_history[uk]});
+      const auto& w = walls_[static_cast<std::size_t>(nl_.wall_index[uk])];
+      if (stats && w.distance(sys_.x[i]) < sys_.radius[i])
+        contacts.push_back({sys_.id[i], -1 - nl_.wall_index[uk], stats->wall_fn[uk]});
+    }
+  }
+  std::vector<OwnedState> all = comm_.gather(mine);
+  std::vector<PairEntry> all_pairs = comm_.gather(pairs), all_walls = comm_.gather(walls);
+  std::vector<ContactEntry> all_contacts = comm_.gather(contacts);
+  GatheredState g;
+  if (!comm_.root()) return g;
+  std::sort(all.begin(), all.end(),
+            [](const OwnedState& a, const OwnedState& b) { return a.p.id < b.p.id; });
+  const auto by_ids = [](const auto& u, const auto& v) {
+    return u.a != v.a ? u.a < v.a : u.b < v.b;
+  };
+  std::sort(all_pairs.begin(), all_pairs.end(), by_ids);
+  std::sort(all_walls.begin(), all_walls.end(), by_ids);
+  std::sort(all_contacts.begin(), all_contacts.end(), by_ids);
+  g.system.reserve(all.size());
+  for (const auto& o : all) {
+    g.system.push(o.p);
+    g.x_ref.push_back(o.x_ref);
+    g.coordination.push_back(o.coordination);
+    g.fn_sum.push_back(o.fn_sum);
+  }
+  g.system.ghost_rank.clear();
+  for (const auto& e : all_pairs) {
+    g.history.a.push_back(e.a);
+    g.history.b.push_back(e.b);
+    g.history.xi.push_back(e.xi);
+  }
+  for (const auto& e : all_walls) {
+    g.history.wall_particle.push_back(e.a);
+    g.history.wall_index.push_back(e.b);
+    g.history.wall_xi.push_back(e.xi);
+  }
+  for (const auto& c : all_contacts) {
+    g.contact_pairs.push_back(c.a);
+    g.contact_pairs.push_back(c.b);
+    g.contact_fn.push_back(c.fn);
+  }
+  return g;
+}
+
+Thermo Simulation::thermo(const ContactStats& st) const {
+  Thermo t;
+  double ke = 0, worst = 0;
+  long contacts = 0;
+  for (std::size_t i = 0; i < sys_.size(); ++i)
+    if (!sys_.ghost(i)) ke += 0.5 * sys_.mass[i] * norm2(sys_.v[i]);
+  for (std::size_t i = 0; i < sys_.size() && i + 1 < nl_.offset.size(); ++i) {
+    if (sys_.ghost(i)) continue;
+    for (auto k = nl_.offset[i]; k < nl_.offset[i + 1]; ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      if (uk >= st.pair_touch.size() || !st.pair_touch[uk]) continue;
+      ++contacts;
+      const auto j = static_cast<std::size_t>(nl_.partner[uk]);
+      const double d = sys_.radius[i] + sys_.radius[j] - norm(sys_.x[i] - sys_.x[j]);
+      worst = std::max(worst, d / (2 * std::min(sys_.radius[i], sys_.radius[j])));
+    }
+  }
+  t.kinetic_energy = comm_.sum(ke);
+  t.contacts = static_cast<long>(comm_.sum(static_cast<std::int64_t>(contacts)));
+  t.max_overlap = comm_.max(worst);
+  return t;
 }
 
 std::size_t Simulation::bytes() const {

@@ -14,8 +14,11 @@
 #include "sim/dem/vibration.hpp"
 #include "sim/dem/walls.hpp"
 #include "sim/gas/gas_coupling.hpp"
+#include "sim/parallel/communicator.hpp"
 
 namespace gd::sim {
+
+class Decomposition;
 
 // Wall-clock seconds spent in each part of the step (for the benchmark's breakdown).
 struct PhaseTimes {
@@ -39,6 +42,28 @@ struct DemSettings {
   // Threads are used only with at least this many particles each (smaller systems run faster
   // on one); results are the same either way.
   long min_particles_per_thread = 2000;
+};
+
+// The whole state in id order on rank 0 (what snapshots, checkpoints and run.h5 store), made
+// by Simulation::gather(); empty on the other ranks.
+struct GatheredState {
+  System system;            // id order
+  std::vector<Vec3> x_ref;  // positions at the last neighbour-list build, id order
+  ContactHistory history;   // non-zero histories, sorted by ids
+  // With stats: per particle (id order), and the touching contacts sorted by ids (b = −1 − wall
+  // index for walls) with their normal force.
+  std::vector<std::int32_t> coordination;
+  std::vector<double> fn_sum;
+  std::vector<std::int32_t> contact_pairs;
+  std::vector<double> contact_fn;
+};
+
+// Run-wide figures of the thermo line (sums over ranks: diagnostics, their last bits depend on
+// the rank count).
+struct Thermo {
+  double kinetic_energy = 0;  // [J]
+  long contacts = 0;
+  double max_overlap = 0;  // relative to the smaller diameter
 };
 
 class Simulation {
@@ -74,9 +99,25 @@ class Simulation {
   // What the gas coupling is told at time t.
   CouplingContext coupling_context(double interval) const;
 
-  // Restores a checkpointed state exactly: particles in their stored order, the neighbor list
-  // with its histories, forces, and the step count.
-  void restore(System s, NeighborList nl, long step);
+  // Restores a checkpointed state exactly (collective). `s` (rank 0; empty elsewhere) in any
+  // order with its current positions, `x_ref` its positions at the last build (by id), the
+  // histories by id: the neighbour list is rebuilt from x_ref (the same pairs in the same order
+  // as the original build), then the current positions are put back. The rank count may differ
+  // from the run that wrote it.
+  void restore(System s, const std::vector<Vec3>& x_ref_by_id, ContactHistory history, long step,
+               long builds);
+  // Runs on the ranks of `comm` (before setup()); the serial world by default.
+  void set_communicator(Communicator comm);
+  const Communicator& communicator() const { return comm_; }
+  // Collective: the state on rank 0 (`stats` for the per-contact figures, when given).
+  GatheredState gather(const ContactStats* stats) const;
+  // Collective: the thermo figures over all ranks.
+  Thermo thermo(const ContactStats& stats) const;
+  // Particles over all ranks, and those owned here.
+  std::size_t global_size() const;
+  std::size_t owned_size() const;
+  // Ghost particles held here (0 on one rank).
+  std::size_t ghost_size() const;
   // Replaces the particles (packing preparation); forgets the neighbor list.
   void reset_particles(System s, ContactHistory history = {});
   ContactHistory history() const { return nl_.export_history(sys_); }
@@ -98,6 +139,8 @@ class Simulation {
   std::unique_ptr<GasCoupling> gas_;
   NeighborList nl_;
   ContactHistory pending_history_;
+  Communicator comm_;
+  std::unique_ptr<Decomposition> decomp_;
   long step_ = 0;
   bool ready_ = false;
   PhaseTimes times_;

@@ -49,6 +49,7 @@ void System::add(Vec3 pos, double r, double density, std::int32_t type_index) {
   inv_inertia.push_back(0);
   type.push_back(type_index);
   id.push_back(static_cast<std::int32_t>(id.size()));
+  if (!ghost_rank.empty()) ghost_rank.push_back(-1);
   set_mass_from_density(size() - 1, density);
 }
 
@@ -66,12 +67,44 @@ void System::permute(const std::vector<std::int32_t>& order) {
   for (auto* a : {&radius, &mass, &inv_mass, &inv_inertia}) apply_order(*a, order, t1);
   apply_order(type, order);
   apply_order(id, order);
+  if (ghost_rank.size() == order.size()) apply_order(ghost_rank, order);
+}
+
+System::Particle System::particle(std::size_t i) const {
+  return {x[i],      v[i],    omega[i],    f[i],           torque[i],    f_fluid[i],
+          radius[i], mass[i], inv_mass[i], inv_inertia[i], type[i],      id[i]};
+}
+
+void System::push(const Particle& p, std::int32_t ghost_from) {
+  if (ghost_rank.size() != size()) ghost_rank.assign(size(), -1);
+  x.push_back(p.x);
+  v.push_back(p.v);
+  omega.push_back(p.omega);
+  f.push_back(p.f);
+  torque.push_back(p.torque);
+  f_fluid.push_back(p.f_fluid);
+  radius.push_back(p.radius);
+  mass.push_back(p.mass);
+  inv_mass.push_back(p.inv_mass);
+  inv_inertia.push_back(p.inv_inertia);
+  type.push_back(p.type);
+  id.push_back(p.id);
+  ghost_rank.push_back(ghost_from);
+}
+
+void System::keep_only(const std::vector<char>& keep) {
+  for (auto* a : {&x, &v, &omega, &f, &torque, &f_fluid}) compact(*a, keep);
+  for (auto* a : {&radius, &mass, &inv_mass, &inv_inertia}) compact(*a, keep);
+  compact(type, keep);
+  compact(id, keep);
+  if (ghost_rank.size() == keep.size()) compact(ghost_rank, keep);
 }
 
 void System::remove_if_not(const std::vector<char>& keep) {
   for (auto* a : {&x, &v, &omega, &f, &torque, &f_fluid}) compact(*a, keep);
   for (auto* a : {&radius, &mass, &inv_mass, &inv_inertia}) compact(*a, keep);
   compact(type, keep);
+  if (ghost_rank.size() == keep.size()) compact(ghost_rank, keep);
   id.resize(x.size());
   for (std::size_t i = 0; i < id.size(); ++i) id[i] = static_cast<std::int32_t>(i);
 }

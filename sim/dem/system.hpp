@@ -22,8 +22,24 @@ struct System {
   std::vector<double> inv_inertia;  // 1/I, I = 2/5 m r² (solid sphere); 0 when frozen
   std::vector<std::int32_t> type;
   std::vector<std::int32_t> id;
+  // Domain decomposition (sim/dem/decomposition.hpp): for a ghost, a copy of a particle another
+  // rank owns, that rank; -1 for a particle owned here. Empty: all owned (one rank).
+  std::vector<std::int32_t> ghost_rank;
+
+  // One particle's every field, for the exchanges between ranks.
+  struct Particle {
+    Vec3 x, v, omega, f, torque, f_fluid;
+    double radius, mass, inv_mass, inv_inertia;
+    std::int32_t type, id;
+  };
 
   std::size_t size() const { return x.size(); }
+  bool ghost(std::size_t i) const { return i < ghost_rank.size() && ghost_rank[i] >= 0; }
+  Particle particle(std::size_t i) const;
+  // Appends p as owned (ghost_from < 0) or as a ghost of rank ghost_from.
+  void push(const Particle& p, std::int32_t ghost_from = -1);
+  // Keeps only particles with keep[i] != 0, ids unchanged.
+  void keep_only(const std::vector<char>& keep);
   void reserve(std::size_t n);
   // Appends an at-rest particle of the given density; its id is its index.
   void add(Vec3 pos, double r, double density, std::int32_t type_index);

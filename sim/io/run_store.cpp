@@ -276,12 +276,23 @@ RunStore RunStore::open(const fs::path& output, const Provenance& prov) {
   return s;
 }
 
-void RunStore::restore(Simulation& sim) const {
+RunStore::State RunStore::read_state(Simulation& sim) const {
   const H5Reader r(current_ck_);
-  System sys = read_system(r, "state", sim.materials(), current_ck_.string());
-  NeighborList nl = read_neighbors(r, "neighbors", sys.size(), current_ck_.string());
+  if (!r.has("state/x_ref"))
+    throw Error(current_ck_.string(),
+                "a checkpoint of an older granudrop (particles in internal order, no "
+                "state/x_ref): finish the run with that version, or start it afresh");
+  State st;
+  st.system = read_system(r, "state", sim.materials(), current_ck_.string());
+  // Id order: row k is particle k (read_system checked the ids are 0..N-1).
+  for (std::size_t i = 0; i < st.system.size(); ++i)
+    if (st.system.id[i] != static_cast<std::int32_t>(i))
+      throw Error(current_ck_.string() + ": state/id", "not in id order");
+  st.x_ref = read_positions(r, "state/x_ref", st.system.size(), current_ck_.string());
+  st.history = read_history(r, "history");
+  st.builds = static_cast<long>(r.number_attribute("/", "builds"));
   sim.gas().load(r, "gas");
-  sim.restore(std::move(sys), std::move(nl), info_.step);
+  return st;
 }
 
 H5Writer& RunStore::segment() {
@@ -302,7 +313,7 @@ void RunStore::commit_segment(long snapshots) {
   info_.snapshots = snapshots;
 }
 
-void RunStore::checkpoint(const Simulation& sim, long snapshots) {
+void RunStore::checkpoint(const Simulation& sim, const GatheredState& g, long snapshots) {
   // The segment first: a checkpoint must never refer to snapshots that are not on disk.
   commit_segment(snapshots);
   info_.step = sim.step_count();
@@ -311,8 +322,10 @@ void RunStore::checkpoint(const Simulation& sim, long snapshots) {
   // checkpoint whole.
   const fs::path path = checkpoint_path(info_.segments);
   H5Writer w(path, part_provenance(prov_));
-  write_system(w, "state", sim.system(), true);
-  write_neighbors(w, "neighbors", sim.neighbors());
+  write_system(w, "state", g.system, true);
+  write_positions(w, "state/x_ref", g.x_ref);
+  write_history(w, "history", g.history);
+  w.attribute("/", "builds", static_cast<double>(sim.neighbors().builds));
   sim.gas().save(w, "gas");
   w.attribute("/", "step", static_cast<double>(info_.step));
   w.attribute("/", "snapshots", static_cast<double>(info_.snapshots));
@@ -333,8 +346,8 @@ void RunStore::checkpoint(const Simulation& sim, long snapshots) {
   current_ck_ = path;
 }
 
-void RunStore::finish(const Simulation& sim, long snapshots, const SnapshotOptions& opt,
-                      bool quiet) {
+void RunStore::finish(const Simulation& sim, std::size_t particles, long snapshots,
+                      const SnapshotOptions& opt, bool quiet) {
   if (segment_) commit_segment(snapshots);
   Progress progress("sim: assembling " + output_.filename().string(), snapshots, quiet,
                     "snapshots");
@@ -367,14 +380,14 @@ void RunStore::finish(const Simulation& sim, long snapshots, const SnapshotOptio
   }
   out.write("snapshots/time", times, "s");
   out.write("snapshots/step", steps, "1");
-  out.attribute("/", "particles", static_cast<double>(sim.system().size()));
+  out.attribute("/", "particles", static_cast<double>(particles));
   out.attribute("/", "steps", static_cast<double>(sim.step_count()));
   out.attribute("/", "time", sim.time());
   out.commit();
   progress.finish();
   const fs::path xdmf = fs::path(output_).replace_extension(".xdmf");
   const auto* vans = dynamic_cast<const VansGas*>(&sim.gas());
-  write_xdmf(xdmf, output_.filename().string(), sim.system().size(), index, opt.double_precision,
+  write_xdmf(xdmf, output_.filename().string(), particles, index, opt.double_precision,
              vans ? &vans->grid() : nullptr);
   fs::remove_all(dir_);
   checkpoints_ = 0;

@@ -4,9 +4,10 @@
 //   <run.h5>.parts/lock                  held (flock) by the one process running it (run_lock.hpp)
 //   <run.h5>.parts/segment-000001.h5 …   the snapshots taken between two checkpoints, each
 //                                        segment written atomically when its checkpoint is
-//   <run.h5>.parts/checkpoint-000003.h5  the complete state after segment 3 (particles in their
-//                                        internal order, the Verlet list with its contact
-//                                        histories, forces); the newest two are kept, so a
+//   <run.h5>.parts/checkpoint-000003.h5  the complete state after segment 3 (particles in id
+//                                        order with forces and their positions at the last
+//                                        neighbour-list build, contact histories by id), so it
+//                                        resumes on any number of ranks; the newest two are kept, so a
 //                                        damaged newest segment or checkpoint can be redone
 //                                        from the one before
 // A resumed run checks the segments and checkpoints, sets damaged ones aside (renamed
@@ -59,15 +60,23 @@ class RunStore {
   const CheckpointInfo& info() const { return info_; }
   // The checkpoint restore() reads.
   const std::filesystem::path& checkpoint_file() const { return current_ck_; }
-  void restore(Simulation& sim) const;
+  // Reads the checkpoint's state (and the gas's, into sim.gas()) for Simulation::restore.
+  struct State {
+    System system;
+    std::vector<Vec3> x_ref;
+    ContactHistory history;
+    long builds = 0;
+  };
+  State read_state(Simulation& sim) const;
 
   // The segment the next snapshots go to.
   H5Writer& segment();
-  // Commits the current segment and records the state `sim` is in.
-  void checkpoint(const Simulation& sim, long snapshots);
+  // Commits the current segment and records the state `sim` is in (`g`: sim.gather()).
+  void checkpoint(const Simulation& sim, const GatheredState& g, long snapshots);
   // Assembles the output file and its XDMF sidecar (`snapshots` written in all), removes the
   // parts.
-  void finish(const Simulation& sim, long snapshots, const SnapshotOptions& opt, bool quiet);
+  void finish(const Simulation& sim, std::size_t particles, long snapshots,
+              const SnapshotOptions& opt, bool quiet);
   // After a failure: removes what this process wrote after its last checkpoint (all of the
   // folder when no checkpoint was written yet); the checkpoints stay so the run can be resumed.
   void discard();

@@ -25,39 +25,28 @@ SnapshotOptions snapshot_options(const Scenario& sc) {
 }
 
 // A blown-up run (a time step far too large for the contacts, say) stops with an error
-// instead of writing NaN snapshots.
+// instead of writing NaN snapshots (on every rank: the ranks agree).
 void check_finite(const Simulation& sim) {
   const System& s = sim.system();
-  for (std::size_t i = 0; i < s.size(); ++i)
-    if (!std::isfinite(s.x[i].x) || !std::isfinite(s.x[i].y) || !std::isfinite(s.x[i].z) ||
-        !std::isfinite(s.v[i].x) || !std::isfinite(s.v[i].y) || !std::isfinite(s.v[i].z))
-      throw Error("step " + std::to_string(sim.step_count()),
-                  "particle " + std::to_string(s.id[i]) +
-                      " has a non-finite position or velocity (the simulation blew up)");
+  std::string what;
+  for (std::size_t i = 0; i < s.size() && what.empty(); ++i)
+    if (!s.ghost(i) &&
+        (!std::isfinite(s.x[i].x) || !std::isfinite(s.x[i].y) || !std::isfinite(s.x[i].z) ||
+         !std::isfinite(s.v[i].x) || !std::isfinite(s.v[i].y) || !std::isfinite(s.v[i].z)))
+      what = "particle " + std::to_string(s.id[i]);
+  if (!sim.communicator().any(!what.empty())) return;
+  throw Error("step " + std::to_string(sim.step_count()),
+              (what.empty() ? std::string("a particle on another rank") : what) +
+                  " has a non-finite position or velocity (the simulation blew up)");
 }
 
 // The LIGGGHTS-style thermo line printed with each snapshot: time, kinetic energy, contacts,
 // the largest overlap relative to the smaller diameter, the gas solver's state and the rate.
-void print_thermo(const Simulation& sim, const ContactStats& st, double rate) {
-  const System& s = sim.system();
-  double ke = 0;
-  for (std::size_t i = 0; i < s.size(); ++i) ke += 0.5 * s.mass[i] * norm2(s.v[i]);
-  long contacts = 0;
-  double worst = 0;
-  const NeighborList& nl = sim.neighbors();
-  for (std::size_t i = 0; i < s.size() && i + 1 < nl.offset.size(); ++i)
-    for (auto k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
-      const auto uk = static_cast<std::size_t>(k);
-      if (uk >= st.pair_touch.size() || !st.pair_touch[uk]) continue;
-      ++contacts;
-      const auto j = static_cast<std::size_t>(nl.partner[uk]);
-      const double d = s.radius[i] + s.radius[j] - norm(s.x[i] - s.x[j]);
-      worst = std::max(worst, d / (2 * std::min(s.radius[i], s.radius[j])));
-    }
+void print_thermo(const Simulation& sim, const Thermo& th, double rate) {
   char buf[256];
   std::snprintf(buf, sizeof buf,
                 "sim: t %.4f s  KE %.4g J  contacts %ld  max overlap %.3g d  %.3g particle-steps/s",
-                sim.time(), ke, contacts, worst, rate);
+                sim.time(), th.kinetic_energy, th.contacts, th.max_overlap, rate);
   std::string line = buf;
   if (sim.gas().name() != "none") {
     const GasStatus g = sim.gas().status();
@@ -68,17 +57,43 @@ void print_thermo(const Simulation& sim, const ContactStats& st, double rate) {
   std::cerr << line << "\n";
 }
 
+// The gas grid is not decomposed yet (docs/parallel.md).
+void check_decomposable(const Scenario& sc, const Communicator& comm) {
+  if (comm.parallel() && sc.gas.model != "none")
+    throw Error(sc.file.empty() ? std::string("scenario") : sc.file,
+                "gas.model = \"" + sc.gas.model +
+                    "\" runs on one rank only for now (the gas is not decomposed over MPI ranks): "
+                    "start it without mpirun, or with -np 1");
+}
+
+// Collective: the checkpoint of the current state (rank 0 writes it).
+void checkpoint(RunStore* store, const Simulation& sim, long snapshots) {
+  const GatheredState g = sim.gather(nullptr);
+  if (store) store->checkpoint(sim, g, snapshots);
+}
+
+std::string to_string(const std::vector<char>& v) {
+  return {v.begin(), v.end()};
+}
+
+// Rank 0's string on every rank.
+std::string broadcast(const Communicator& comm, const std::string& s) {
+  std::vector<char> v(s.begin(), s.end());
+  comm.broadcast(v);
+  return to_string(v);
+}
+
 Simulation make_simulation(const Scenario& sc, System s, ContactHistory h) {
   return Simulation(std::move(s), sc.materials(), sc.walls(), sc.dem_settings(),
                     make_gas(sc.gas, sc.box, sc.dt), std::move(h));
 }
 
 // A failure after a checkpoint keeps it (RunStore::discard): the error says how to go on.
-[[noreturn]] void rethrow_resumable(const RunStore& store, const RunOptions& opt) {
+[[noreturn]] void rethrow_resumable(const RunStore* store, const RunOptions& opt) {
   try {
     throw;
   } catch (const Error& e) {
-    if (!store.resumable()) throw;
+    if (!store || !store->resumable()) throw;
     throw Error(e.where(), e.reason() + "; the checkpoints are kept in " +
                                RunStore::parts_dir(opt.output).string() +
                                ": continue with `sim run --resume " + opt.output.string() + "`");
@@ -86,15 +101,17 @@ Simulation make_simulation(const Scenario& sc, System s, ContactHistory h) {
 }
 
 // The time loop. A failure (an exception) removes only what came after the last checkpoint.
-RunReport advance(const Scenario& sc, Simulation& sim, RunStore& store, long snapshots,
+RunReport advance(const Scenario& sc, Simulation& sim, RunStore* store, long snapshots,
                   const RunOptions& opt) {
   install_stop_handlers();
   const SnapshotOptions so = snapshot_options(sc);
   const long every = sc.output.snapshot_every, ck = sc.output.checkpoint_every;
+  const Communicator& comm = sim.communicator();
+  const bool quiet = opt.quiet || !comm.root();
   RunReport rep;
-  rep.particles = sim.system().size();
+  rep.particles = sim.global_size();
   try {
-    Progress progress("sim", sc.steps - sim.step_count(), opt.quiet, "steps");
+    Progress progress("sim", sc.steps - sim.step_count(), quiet, "steps");
     const auto t0 = std::chrono::steady_clock::now();
     const long first = sim.step_count();
     while (sim.step_count() < sc.steps) {
@@ -104,13 +121,16 @@ RunReport advance(const Scenario& sc, Simulation& sim, RunStore& store, long sna
         ContactStats st;
         sim.step(&st);
         check_finite(sim);
-        write_snapshot(store.segment(), snapshots++, sim, st, so);
-        if (!opt.quiet) {
+        const GatheredState g = sim.gather(&st);
+        if (store) write_snapshot(store->segment(), snapshots, sim, g, so);
+        ++snapshots;
+        const Thermo th = sim.thermo(st);
+        if (!quiet) {
           const double wall =
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-          print_thermo(sim, st,
+          print_thermo(sim, th,
                        wall > 0 ? static_cast<double>(next - first) *
-                                      static_cast<double>(sim.system().size()) / wall
+                                      static_cast<double>(rep.particles) / wall
                                 : 0.0);
         }
       } else {
@@ -118,13 +138,15 @@ RunReport advance(const Scenario& sc, Simulation& sim, RunStore& store, long sna
       }
       if (opt.on_step) opt.on_step(sim);
       progress.advance();
-      const int sig = stop_requested();
+      // Every rank stops at the same step (mpirun forwards the signal to all of them).
+      int sig = stop_requested();
+      if (comm.parallel()) sig = static_cast<int>(comm.max(static_cast<double>(sig)));
       if (sig && next < sc.steps) {
-        store.checkpoint(sim, snapshots);
+        checkpoint(store, sim, snapshots);
         rep.signal = sig;
         break;
       }
-      if (ck > 0 && next % ck == 0 && next < sc.steps) store.checkpoint(sim, snapshots);
+      if (ck > 0 && next % ck == 0 && next < sc.steps) checkpoint(store, sim, snapshots);
     }
     rep.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const long done = sim.step_count() - first;
@@ -137,10 +159,11 @@ RunReport advance(const Scenario& sc, Simulation& sim, RunStore& store, long sna
     rep.snapshots = snapshots;
     if (rep.signal) return rep;
     progress.finish();
-    store.finish(sim, snapshots, so, opt.quiet);
+    if (store) store->finish(sim, rep.particles, snapshots, so, opt.quiet);
+    comm.barrier();  // the run is complete when rank 0 has written it
     rep.completed = true;
   } catch (...) {
-    store.discard();
+    if (store) store->discard();
     rethrow_resumable(store, opt);
   }
   return rep;
@@ -149,46 +172,78 @@ RunReport advance(const Scenario& sc, Simulation& sim, RunStore& store, long sna
 }  // namespace
 
 RunReport run_scenario(const Scenario& sc, const RunOptions& opt) {
+  const Communicator& comm = opt.comm;
+  check_decomposable(sc, comm);
   Provenance prov = opt.provenance;
   prov.extra["scenario"] = sc.text;
   prov.extra["scenario_overrides"] = sc.overrides_text();
   // Lock the run and refuse to clobber an interrupted one before spending time on the packing.
-  RunStore store = RunStore::create(opt.output, sc, prov);
+  // Rank 0 alone touches files; it prepares the packing and hands the particles out at the
+  // first neighbour-list build.
+  std::optional<RunStore> store;
+  if (comm.root()) store.emplace(RunStore::create(opt.output, sc, prov));
   long snapshots = 0;
   std::optional<Simulation> simulation;
   bool from_cache = false;
   try {
-    Packing packing = prepare_packing(sc, {opt.cache_dir, opt.quiet});
-    from_cache = packing.from_cache;
-    // Moved, not copied: the packing's arrays would otherwise stay allocated for the whole run.
-    simulation.emplace(make_simulation(sc, system_from_packing(std::move(packing.particles), sc),
-                                       std::move(packing.history)));
+    System particles;
+    ContactHistory history;
+    if (comm.root()) {
+      Packing packing = prepare_packing(sc, {opt.cache_dir, opt.quiet});
+      from_cache = packing.from_cache;
+      // Moved, not copied: the packing's arrays would otherwise stay allocated for the run.
+      particles = system_from_packing(std::move(packing.particles), sc);
+      history = std::move(packing.history);
+    }
+    simulation.emplace(make_simulation(sc, std::move(particles), std::move(history)));
     Simulation& sim = *simulation;
+    sim.set_communicator(comm);
     ContactStats st;
     sim.setup(&st);
-    H5Writer& seg = store.segment();
-    write_particle_constants(seg, sim);
-    write_snapshot(seg, snapshots++, sim, st, snapshot_options(sc));
-    store.checkpoint(sim, snapshots);  // step 0: a run can always be resumed
+    const GatheredState g = sim.gather(&st);
+    if (store) {
+      H5Writer& seg = store->segment();
+      write_particle_constants(seg, sim, g);
+      write_snapshot(seg, snapshots, sim, g, snapshot_options(sc));
+    }
+    ++snapshots;
+    checkpoint(store ? &*store : nullptr, sim, snapshots);  // step 0: a run can always resume
     if (opt.on_step) opt.on_step(sim);
   } catch (...) {
-    store.discard();
+    if (store) store->discard();
     throw;
   }
-  RunReport rep = advance(sc, *simulation, store, snapshots, opt);
+  RunReport rep = advance(sc, *simulation, store ? &*store : nullptr, snapshots, opt);
   rep.packing_from_cache = from_cache;
   return rep;
 }
 
 RunReport resume_run(const RunOptions& opt) {
-  RunStore store = RunStore::open(opt.output, opt.provenance);
-  for (const auto& line : store.repairs()) std::cerr << "sim: warning: " << line << "\n";
-  const std::string where = store.checkpoint_file().string() + " (scenario)";
-  const Scenario sc =
-      parse_scenario(store.info().scenario, where, split_overrides(store.info().overrides));
+  const Communicator& comm = opt.comm;
+  std::optional<RunStore> store;
+  std::string scenario, overrides, where = opt.output.string();
+  if (comm.root()) {
+    store.emplace(RunStore::open(opt.output, opt.provenance));
+    for (const auto& line : store->repairs()) std::cerr << "sim: warning: " << line << "\n";
+    scenario = store->info().scenario;
+    overrides = store->info().overrides;
+    where = store->checkpoint_file().string();
+  }
+  scenario = broadcast(comm, scenario);
+  overrides = broadcast(comm, overrides);
+  const Scenario sc = parse_scenario(scenario, where + " (scenario)", split_overrides(overrides));
+  check_decomposable(sc, comm);
   Simulation sim = make_simulation(sc, System{}, {});
-  store.restore(sim);
-  return advance(sc, sim, store, store.info().snapshots, opt);
+  sim.set_communicator(comm);
+  RunStore::State st;
+  std::vector<long> counts(3, 0);  // step, builds, snapshots
+  if (store) {
+    st = store->read_state(sim);
+    counts = {store->info().step, st.builds, store->info().snapshots};
+  }
+  comm.broadcast(counts);
+  sim.restore(std::move(st.system), st.x_ref, std::move(st.history), counts[0], counts[1]);
+  return advance(sc, sim, store ? &*store : nullptr, counts[2], opt);
 }
 
 }  // namespace gd::sim

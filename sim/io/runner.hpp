@@ -7,6 +7,7 @@
 
 #include "core/provenance.hpp"
 #include "sim/dem/simulation.hpp"
+#include "sim/parallel/communicator.hpp"
 #include "sim/scene/scenario.hpp"
 
 namespace gd::sim {
@@ -18,6 +19,8 @@ struct RunOptions {
   Provenance provenance;
   // Called after setup and after every step (`sim run --render` watches the run through it).
   std::function<void(const Simulation&)> on_step;
+  // The ranks the run is decomposed over (docs/parallel.md); rank 0 alone writes files.
+  Communicator comm;
 };
 
 struct RunReport {
@@ -26,7 +29,7 @@ struct RunReport {
   long step = 0;
   double time = 0;
   long snapshots = 0;
-  std::size_t particles = 0;
+  std::size_t particles = 0;  // over all ranks
   double wall_seconds = 0;  // stepping only
   double particle_steps_per_s = 0;
   bool packing_from_cache = false;

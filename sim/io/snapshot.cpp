@@ -33,39 +33,20 @@ void write_scalar(H5Writer& w, const std::string& name, const std::vector<double
 }
 
 template <class T>
-void write_all(H5Writer& w, const std::string& g, const Simulation& sim, const ContactStats& st,
+void write_all(H5Writer& w, const std::string& g, const GatheredState& gs,
                const SnapshotOptions& opt) {
-  const System& s = sim.system();
+  const System& s = gs.system;
   write_vec3<T>(w, g + "/x", s.x, s.id, "m");
   write_vec3<T>(w, g + "/v", s.v, s.id, "m/s");
   write_vec3<T>(w, g + "/omega", s.omega, s.id, "rad/s");
   std::vector<std::int32_t> coord(s.size());
   for (std::size_t i = 0; i < s.size(); ++i)
-    coord[static_cast<std::size_t>(s.id[i])] = st.coordination[i];
+    coord[static_cast<std::size_t>(s.id[i])] = gs.coordination[i];
   w.write(g + "/coordination", coord, "1");
-  write_scalar<T>(w, g + "/fn", st.fn_sum, s.id, "N");
+  write_scalar<T>(w, g + "/fn", gs.fn_sum, s.id, "N");
   if (!opt.contacts) return;
-  const NeighborList& nl = sim.neighbors();
-  std::vector<std::int32_t> pairs;
-  std::vector<T> fn;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    for (auto k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
-      const auto uk = static_cast<std::size_t>(k);
-      if (!st.pair_touch[uk]) continue;
-      pairs.push_back(s.id[i]);
-      pairs.push_back(s.id[static_cast<std::size_t>(nl.partner[uk])]);
-      fn.push_back(static_cast<T>(st.pair_fn[uk]));
-    }
-    for (auto k = nl.wall_offset[i]; k < nl.wall_offset[i + 1]; ++k) {
-      const auto uk = static_cast<std::size_t>(k);
-      const auto& w_ = sim.walls()[static_cast<std::size_t>(nl.wall_index[uk])];
-      if (w_.distance(s.x[i]) >= s.radius[i]) continue;
-      pairs.push_back(s.id[i]);
-      pairs.push_back(-1 - nl.wall_index[uk]);
-      fn.push_back(static_cast<T>(st.wall_fn[uk]));
-    }
-  }
-  w.write<std::int32_t>(g + "/contacts/pairs", pairs, {fn.size(), 2}, "1");
+  std::vector<T> fn(gs.contact_fn.begin(), gs.contact_fn.end());
+  w.write<std::int32_t>(g + "/contacts/pairs", gs.contact_pairs, {fn.size(), 2}, "1");
   w.write<T>(g + "/contacts/fn", fn, {fn.size()}, "N");
 }
 
@@ -77,8 +58,8 @@ std::string snapshot_group(long index) {
   return buf;
 }
 
-void write_particle_constants(H5Writer& w, const Simulation& sim) {
-  const System& s = sim.system();
+void write_particle_constants(H5Writer& w, const Simulation& sim, const GatheredState& gs) {
+  const System& s = gs.system;
   std::vector<double> r(s.size()), m(s.size());
   std::vector<std::int32_t> t(s.size());
   for (std::size_t i = 0; i < s.size(); ++i) {
@@ -103,14 +84,14 @@ void write_particle_constants(H5Writer& w, const Simulation& sim) {
   w.attribute(kParticleType, kAttrTypeNames, names);
 }
 
-void write_snapshot(H5Writer& w, long index, const Simulation& sim, const ContactStats& st,
+void write_snapshot(H5Writer& w, long index, const Simulation& sim, const GatheredState& gs,
                     const SnapshotOptions& opt) {
   const std::string g = snapshot_group(index);
   if (opt.double_precision)
-    write_all<double>(w, g, sim, st, opt);
+    write_all<double>(w, g, gs, opt);
   else
-    write_all<float>(w, g, sim, st, opt);
-  sim.gas().write_snapshot(w, g + "/gas", sim.system(), opt.double_precision);
+    write_all<float>(w, g, gs, opt);
+  sim.gas().write_snapshot(w, g + "/gas", gs.system, opt.double_precision);
   const double t = sim.time();
   w.attribute(g, "time", t);
   w.attribute(g, "step", static_cast<double>(sim.step_count()));

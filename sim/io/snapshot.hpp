@@ -37,8 +37,10 @@ struct SnapshotOptions {
 
 std::string snapshot_group(long index);
 // Per particle (indexed by id): radius, mass, type; per type: diameter, density, and the names.
-void write_particle_constants(H5Writer& w, const Simulation& sim);
-void write_snapshot(H5Writer& w, long index, const Simulation& sim, const ContactStats& stats,
+// `g`: the state gathered on rank 0 (Simulation::gather), which alone writes.
+void write_particle_constants(H5Writer& w, const Simulation& sim, const GatheredState& g);
+// `g` gathered with the stats of the step.
+void write_snapshot(H5Writer& w, long index, const Simulation& sim, const GatheredState& g,
                     const SnapshotOptions& opt);
 
 // Reading a run file (tests, `sim render`).

@@ -95,38 +95,13 @@ ContactHistory read_history(const H5Reader& r, const std::string& g) {
   return h;
 }
 
-void write_neighbors(H5Writer& w, const std::string& g, const NeighborList& nl) {
-  w.write(g + "/offset", nl.offset, "1");
-  w.write(g + "/partner", nl.partner, "1");
-  write_vec3(w, g + "/history", nl.history, "m");
-  w.write(g + "/wall_offset", nl.wall_offset, "1");
-  w.write(g + "/wall_index", nl.wall_index, "1");
-  write_vec3(w, g + "/wall_history", nl.wall_history, "m");
-  write_vec3(w, g + "/x_ref", nl.x_ref, "m");
-  w.attribute(g + "/offset", "skin", nl.skin);
-  w.attribute(g + "/offset", "builds", static_cast<double>(nl.builds));
+void write_positions(H5Writer& w, const std::string& name, const std::vector<Vec3>& x) {
+  write_vec3(w, name, x, "m");
 }
 
-NeighborList read_neighbors(const H5Reader& r, const std::string& g, std::size_t n,
-                            const std::string& where) {
-  NeighborList nl;
-  nl.offset = r.read<std::int32_t>(g + "/offset");
-  nl.partner = r.read<std::int32_t>(g + "/partner");
-  nl.wall_offset = r.read<std::int32_t>(g + "/wall_offset");
-  nl.wall_index = r.read<std::int32_t>(g + "/wall_index");
-  if (nl.offset.size() != n + 1 || nl.wall_offset.size() != n + 1 ||
-      static_cast<std::size_t>(nl.offset.back()) != nl.partner.size() ||
-      static_cast<std::size_t>(nl.wall_offset.back()) != nl.wall_index.size())
-    throw Error(where + ": " + g, "inconsistent neighbor list");
-  for (auto j : nl.partner)
-    if (j < 0 || static_cast<std::size_t>(j) >= n)
-      throw Error(where + ": " + g, "bad partner index");
-  nl.history = read_vec3(r, g + "/history", nl.partner.size(), where);
-  nl.wall_history = read_vec3(r, g + "/wall_history", nl.wall_index.size(), where);
-  nl.x_ref = read_vec3(r, g + "/x_ref", n, where);
-  nl.skin = r.number_attribute(g + "/offset", "skin");
-  nl.builds = static_cast<long>(r.number_attribute(g + "/offset", "builds"));
-  return nl;
+std::vector<Vec3> read_positions(const H5Reader& r, const std::string& name, std::size_t n,
+                                 const std::string& where) {
+  return read_vec3(r, name, n, where);
 }
 
 System sorted_by_id(const System& s) {

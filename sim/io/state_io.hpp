@@ -3,8 +3,9 @@
 //   <group>/x, v, omega, f, torque, f_fluid  (N, 3) float64 [m, m/s, rad/s, N, N m, N]
 //   <group>/radius (N) float64 [m], type (N) int32, id (N) int32
 //   <group>/history/{a, b, xi, wall_particle, wall_index, wall_xi}  contact history by id
-// Arrays are stored in the order given (internal, cell-sorted order for checkpoints so a
-// resumed run is bit-identical; id order for packings).
+// Arrays are stored in the order given (id order for checkpoints and packings; a checkpoint
+// adds state/x_ref, the positions at the last neighbour-list build, from which a resumed run
+// rebuilds the same list on any number of ranks).
 #include <string>
 
 #include "core/h5_file.hpp"
@@ -25,10 +26,10 @@ System read_system(const H5Reader& r, const std::string& group, const Materials&
 void write_history(H5Writer& w, const std::string& group, const ContactHistory& h);
 ContactHistory read_history(const H5Reader& r, const std::string& group);
 
-// The Verlet list exactly as it is (CSR, histories, reference positions).
-void write_neighbors(H5Writer& w, const std::string& group, const NeighborList& nl);
-NeighborList read_neighbors(const H5Reader& r, const std::string& group, std::size_t n,
-                            const std::string& where);
+// Per-particle (N, 3) arrays, as write_system stores them (checkpoints' state/x_ref).
+void write_positions(H5Writer& w, const std::string& name, const std::vector<Vec3>& x);
+std::vector<Vec3> read_positions(const H5Reader& r, const std::string& name, std::size_t n,
+                                 const std::string& where);
 
 // System in id order (packings and "file" inputs need no internal order).
 System sorted_by_id(const System& s);

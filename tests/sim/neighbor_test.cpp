@@ -113,15 +113,20 @@ TEST(Neighbors, TangentialHistorySurvivesRebuildAndReordering) {
   NeighborList nla = nl;
   law.compute(a, nla, {}, m, 1e-5, nullptr);
 
-  // Same state, particles in the opposite order, list rebuilt from the id-keyed history.
+  // Same state, particles in the opposite order, list rebuilt from the id-keyed history stored
+  // from the other side (b, a, −ξ), as a rank holding the pair the other way round would.
   System b = s;
   b.permute({1, 0});
+  ContactHistory flipped = before;
+  std::swap(flipped.a, flipped.b);
+  flipped.xi[0] = -flipped.xi[0];
   NeighborList nlb;
-  search.build(b, {}, before, nlb);
+  search.build(b, {}, flipped, nlb);
   ASSERT_EQ(nlb.pair_count(), 1u);
-  // Both in one cell, which keeps their relative order: the pair's owner is now the other one.
+  // Both in one cell: sorted by id whatever the previous order (the canonical order).
   ASSERT_EQ(before.a[0], 0);
-  ASSERT_EQ(b.id[0], 1);
+  ASSERT_EQ(b.id[0], 0);
+  ASSERT_EQ(flipped.a[0], 1);
   law.compute(b, nlb, {}, m, 1e-5, nullptr);
   for (std::size_t i = 0; i < 2; ++i)
     for (std::size_t j = 0; j < 2; ++j)

@@ -1,0 +1,101 @@
+#pragma once
+// The one place the simulator talks MPI (docs/architecture.md, Layout: parallel). A
+// Communicator is either the serial one-rank world (every operation is a copy or a no-op, no MPI
+// call at all) or MPI_COMM_WORLD of a run started by a launcher (mpirun, srun). The DEM code
+// sees ranks, reductions and byte exchanges only; <mpi.h> stays in communicator.cpp.
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
+#include <vector>
+
+namespace gd::sim {
+
+class Communicator {
+ public:
+  // The serial world: rank 0 of 1.
+  Communicator() = default;
+  // MPI_COMM_WORLD; MpiSession must be alive.
+  static Communicator world();
+
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  bool parallel() const { return size_ > 1; }
+  bool root() const { return rank_ == 0; }
+
+  double max(double v) const;
+  std::int64_t sum(std::int64_t v) const;
+  double sum(double v) const;  // order-dependent: diagnostics only
+  bool any(bool v) const;
+  // Element-wise exact integer sums (reproducible whatever the rank count).
+  void sum_in_place(std::vector<std::int64_t>& v) const;
+  void barrier() const;
+
+  // All-to-all of trivially copyable items: send[r] goes to rank r; returns what each rank sent
+  // here, indexed by source.
+  template <class T>
+  std::vector<std::vector<T>> exchange(const std::vector<std::vector<T>>& send) const {
+    static_assert(std::is_trivially_copyable_v<T>);
+    std::vector<std::vector<char>> bytes(send.size()), got;
+    for (std::size_t r = 0; r < send.size(); ++r) {
+      bytes[r].resize(send[r].size() * sizeof(T));
+      if (!send[r].empty()) std::memcpy(bytes[r].data(), send[r].data(), bytes[r].size());
+    }
+    got = exchange_bytes(bytes);
+    std::vector<std::vector<T>> out(got.size());
+    for (std::size_t r = 0; r < got.size(); ++r) {
+      out[r].resize(got[r].size() / sizeof(T));
+      if (!out[r].empty()) std::memcpy(out[r].data(), got[r].data(), got[r].size());
+    }
+    return out;
+  }
+  // Rank 0's v, on every rank.
+  template <class T>
+  void broadcast(std::vector<T>& v) const {
+    static_assert(std::is_trivially_copyable_v<T>);
+    if (!parallel()) return;
+    std::vector<char> b(v.size() * sizeof(T));
+    if (!v.empty()) std::memcpy(b.data(), v.data(), b.size());
+    broadcast_bytes(b);
+    v.resize(b.size() / sizeof(T));
+    if (!v.empty()) std::memcpy(v.data(), b.data(), b.size());
+  }
+  // Every rank's items, concatenated in rank order, on rank 0 (empty elsewhere).
+  template <class T>
+  std::vector<T> gather(const std::vector<T>& v) const {
+    static_assert(std::is_trivially_copyable_v<T>);
+    std::vector<char> b(v.size() * sizeof(T));
+    if (!v.empty()) std::memcpy(b.data(), v.data(), b.size());
+    const std::vector<char> all = gather_bytes(b);
+    std::vector<T> out(all.size() / sizeof(T));
+    if (!out.empty()) std::memcpy(out.data(), all.data(), all.size());
+    return out;
+  }
+
+ private:
+  Communicator(int rank, int size) : rank_(rank), size_(size) {}
+  std::vector<std::vector<char>> exchange_bytes(const std::vector<std::vector<char>>& send) const;
+  std::vector<char> gather_bytes(const std::vector<char>& v) const;
+  void broadcast_bytes(std::vector<char>& v) const;
+  int rank_ = 0, size_ = 1;
+};
+
+// MPI_Init / MPI_Finalize for the lifetime of `sim run`. MPI is started only when a launcher
+// started this process (launched_by_mpi()): a plain `sim run` stays a serial one-rank world and
+// pays nothing (an Open MPI singleton start costs about half a second).
+class MpiSession {
+ public:
+  MpiSession();
+  ~MpiSession();
+  MpiSession(const MpiSession&) = delete;
+  MpiSession& operator=(const MpiSession&) = delete;
+  bool active() const { return active_; }
+  Communicator communicator() const { return active_ ? Communicator::world() : Communicator{}; }
+  // Ends every rank after an error on one of them (the others may wait in a collective).
+  void abort(int code) const;
+  static bool launched_by_mpi();
+
+ private:
+  bool active_ = false;
+};
+
+}  // namespace gd::sim
