@@ -294,10 +294,9 @@ int main(int argc, char** argv) {
     opt.quiet = common.quiet || !opt.comm.root();
     opt.provenance = prov;
     if (opt.comm.parallel() && !render_out.empty())
-      throw gd::UsageError("--render films on one rank only: run on " +
-                           std::to_string(opt.comm.size()) +
-                           " ranks without it, then film the run with `sim render RUN.h5 -o " +
-                           render_out + "`");
+      throw gd::UsageError(
+          "--render films on one rank only: run on " + std::to_string(opt.comm.size()) +
+          " ranks without it, then film the run with `sim render RUN.h5 -o " + render_out + "`");
     gd::sim::RunReport rep;
     if (!resume.empty()) {
       if (!scenario_path.empty() || !sets.empty() || !output.empty())
@@ -354,7 +353,11 @@ int main(int argc, char** argv) {
       std::cerr << "sim: " << opt.output.string() << ": " << rep.particles << " particles, "
                 << rep.step << " steps (t = " << rep.time << " s), " << rep.snapshots
                 << " snapshots, " << rep.particle_steps_per_s << " particle-steps/s"
-                << (rep.packing_from_cache ? ", packing from the cache" : "") << "\n";
+                << (rep.packing_from_cache ? ", packing from the cache" : "")
+                << (rep.ranks > 1 ? ", " + std::to_string(rep.ranks) + " ranks (" +
+                                        std::to_string(rep.migrations) + " migrations)"
+                                  : std::string())
+                << "\n";
   });
   // An error on one rank: the others may wait for it in a collective.
   if (rc != 0 && mpi) mpi->abort(rc);

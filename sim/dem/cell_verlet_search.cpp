@@ -183,8 +183,9 @@ void CellVerletSearch::build(System& s, const WallSet& walls, const ContactHisto
     nl.offset[static_cast<std::size_t>(i) + 1] = count;
     int wc = 0;
     for (const auto& w : walls.walls())
-      if (!s.ghost(static_cast<std::size_t>(i)) && w.distance(s.x[static_cast<std::size_t>(i)]) <
-          s.radius[static_cast<std::size_t>(i)] + skin_)
+      if (!s.ghost(static_cast<std::size_t>(i)) &&
+          w.distance(s.x[static_cast<std::size_t>(i)]) <
+              s.radius[static_cast<std::size_t>(i)] + skin_)
         ++wc;
     nl.wall_offset[static_cast<std::size_t>(i) + 1] = wc;
   }

@@ -25,8 +25,8 @@ struct Kinematics {
 };
 
 // Bins per rank of the load-balance histogram: cuts fall on bin edges, so this is the
-// granularity of the balance (1/64 of a rank's share of the width on average).
-constexpr int kBinsPerRank = 64;
+// granularity of the balance (1/256 of a rank's share of the width on average).
+constexpr int kBinsPerRank = 256;
 
 }  // namespace
 
@@ -51,7 +51,7 @@ void Decomposition::ranks_near(double x, int& first, int& last) const {
 std::vector<double> Decomposition::cuts() const {
   std::vector<double> c;
   for (std::size_t r = 0; r < bin_cut_.size(); ++r)
-    c.push_back(r == 0                      ? -std::numeric_limits<double>::infinity()
+    c.push_back(r == 0                     ? -std::numeric_limits<double>::infinity()
                 : r + 1 == bin_cut_.size() ? std::numeric_limits<double>::infinity()
                                            : lo_ + (hi_ - lo_) * bin_cut_[r] / bins_);
   return c;
@@ -109,6 +109,7 @@ void Decomposition::redistribute(System& s, ContactHistory& history, double r_ma
   for (std::size_t i = 0; i < s.size(); ++i) {
     const int d = owner(s.x[i].x);
     dest[s.id[i]] = d;
+    migrated_ += distributed_ && d != me;
     out[static_cast<std::size_t>(d)].push_back(s.particle(i));
   }
   std::vector<std::vector<PairEntry>> hp(nru);
@@ -124,6 +125,7 @@ void Decomposition::redistribute(System& s, ContactHistory& history, double r_ma
     if (const auto d = dest.find(history.wall_particle[e]); d != dest.end())
       hw[static_cast<std::size_t>(d->second)].push_back(
           {history.wall_particle[e], history.wall_index[e], history.wall_xi[e]});
+  distributed_ = true;
   const auto in = comm_.exchange(out);
   const auto in_hp = comm_.exchange(hp);
   const auto in_hw = comm_.exchange(hw);

@@ -29,6 +29,8 @@ class Decomposition {
   // Copies x, v, ω of every owned particle that is a ghost elsewhere to those ranks.
   void refresh(System& s) const;
   std::size_t ghosts() const { return ghost_count_; }
+  // Particles this rank handed to another at the rebuilds so far (not the first hand-out).
+  long migrated() const { return migrated_; }
   // Where the cuts are [m] (size() + 1 values, ±infinity at the ends), for the report.
   std::vector<double> cuts() const;
 
@@ -44,6 +46,8 @@ class Decomposition {
   std::vector<int> bin_cut_;  // rank r owns bins [bin_cut_[r], bin_cut_[r + 1])
   std::vector<std::vector<std::int32_t>> send_, recv_;  // local indices, per rank
   std::size_t ghost_count_ = 0;
+  long migrated_ = 0;
+  bool distributed_ = false;
 };
 
 }  // namespace gd::sim

@@ -103,6 +103,10 @@ std::size_t Simulation::ghost_size() const {
   return g;
 }
 
+long Simulation::migrations() const {
+  return static_cast<long>(comm_.sum(static_cast<std::int64_t>(decomp_ ? decomp_->migrated() : 0)));
+}
+
 std::size_t Simulation::global_size() const {
   return static_cast<std::size_t>(comm_.sum(static_cast<std::int64_t>(owned_size())));
 }
@@ -170,7 +174,8 @@ void Simulation::restore(System s, const std::vector<Vec3>& x_ref_by_id, Contact
   rebuild();
   nl_.builds = builds;
   comm_.broadcast(x_now);
-  for (std::size_t i = 0; i < sys_.size(); ++i) sys_.x[i] = x_now[static_cast<std::size_t>(sys_.id[i])];
+  for (std::size_t i = 0; i < sys_.size(); ++i)
+    sys_.x[i] = x_now[static_cast<std::size_t>(sys_.id[i])];
   nl_.mark_touching(sys_);
   step_ = step;
   ready_ = true;

@@ -118,6 +118,8 @@ class Simulation {
   std::size_t owned_size() const;
   // Ghost particles held here (0 on one rank).
   std::size_t ghost_size() const;
+  // Collective: particles that changed rank at neighbour-list rebuilds so far, over all ranks.
+  long migrations() const;
   // Replaces the particles (packing preparation); forgets the neighbor list.
   void reset_particles(System s, ContactHistory history = {});
   ContactHistory history() const { return nl_.export_history(sys_); }

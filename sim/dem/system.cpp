@@ -71,8 +71,8 @@ void System::permute(const std::vector<std::int32_t>& order) {
 }
 
 System::Particle System::particle(std::size_t i) const {
-  return {x[i],      v[i],    omega[i],    f[i],           torque[i],    f_fluid[i],
-          radius[i], mass[i], inv_mass[i], inv_inertia[i], type[i],      id[i]};
+  return {x[i],      v[i],    omega[i],    f[i],           torque[i], f_fluid[i],
+          radius[i], mass[i], inv_mass[i], inv_inertia[i], type[i],   id[i]};
 }
 
 void System::push(const Particle& p, std::int32_t ghost_from) {

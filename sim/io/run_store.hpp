@@ -7,8 +7,8 @@
 //   <run.h5>.parts/checkpoint-000003.h5  the complete state after segment 3 (particles in id
 //                                        order with forces and their positions at the last
 //                                        neighbour-list build, contact histories by id), so it
-//                                        resumes on any number of ranks; the newest two are kept, so a
-//                                        damaged newest segment or checkpoint can be redone
+//                                        resumes on any number of ranks; the newest two are kept,
+//                                        so a damaged newest segment or checkpoint can be redone
 //                                        from the one before
 // A resumed run checks the segments and checkpoints, sets damaged ones aside (renamed
 // *.damaged, reported), drops what came after the newest good checkpoint and continues from it

@@ -156,6 +156,8 @@ RunReport advance(const Scenario& sc, Simulation& sim, RunStore* store, long sna
             : 0;
     rep.step = sim.step_count();
     rep.time = sim.time();
+    rep.ranks = comm.size();
+    rep.migrations = sim.migrations();
     rep.snapshots = snapshots;
     if (rep.signal) return rep;
     progress.finish();

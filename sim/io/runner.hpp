@@ -30,9 +30,11 @@ struct RunReport {
   double time = 0;
   long snapshots = 0;
   std::size_t particles = 0;  // over all ranks
-  double wall_seconds = 0;  // stepping only
+  double wall_seconds = 0;    // stepping only
   double particle_steps_per_s = 0;
   bool packing_from_cache = false;
+  int ranks = 1;
+  long migrations = 0;  // particles that changed rank at rebuilds (several ranks)
 };
 
 RunReport run_scenario(const Scenario& sc, const RunOptions& opt);

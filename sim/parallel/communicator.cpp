@@ -4,8 +4,8 @@
 
 #include <cstdlib>
 #include <limits>
-#include <string>
 #include <stdexcept>
+#include <string>
 
 namespace gd::sim {
 
@@ -60,9 +60,9 @@ bool Communicator::any(bool v) const {
 
 void Communicator::sum_in_place(std::vector<std::int64_t>& v) const {
   if (!parallel() || v.empty()) return;
-  check(MPI_Allreduce(MPI_IN_PLACE, v.data(), to_int(v.size()), MPI_INT64_T, MPI_SUM,
-                      MPI_COMM_WORLD),
-        "MPI_Allreduce");
+  check(
+      MPI_Allreduce(MPI_IN_PLACE, v.data(), to_int(v.size()), MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD),
+      "MPI_Allreduce");
 }
 
 void Communicator::barrier() const {

@@ -7,6 +7,11 @@ gd_add_test_suite(test_sim_gas gas_solver_test.cpp gas_particle_test.cpp gas_run
 add_dependencies(test_sim_gas sim)
 target_link_libraries(test_sim_gas PRIVATE gd_sim)
 
+# `mpirun -np N sim run` (sim/dem/decomposition.hpp): launches mpirun on the sim binary.
+gd_add_test_suite(test_sim_mpi decomposition_test.cpp)
+add_dependencies(test_sim_mpi sim)
+target_link_libraries(test_sim_mpi PRIVATE gd_sim)
+
 # The camera (sim/render/): geometry and determinism, and the analysis tools on rendered clips.
 gd_add_test_suite(test_sim_render render_analysis_test.cpp render_camera_test.cpp
   render_presets_test.cpp)
