@@ -61,6 +61,7 @@ CouplingContext Simulation::coupling_context(double interval) const {
   c.g_eff = effective_gravity(time());
   c.vibration = settings_.vibration;
   c.threads = threads();
+  c.comm = comm_;
   return c;
 }
 

@@ -11,6 +11,7 @@
 #include "sim/dem/system.hpp"
 #include "sim/dem/vibration.hpp"
 #include "sim/dem/walls.hpp"
+#include "sim/parallel/communicator.hpp"
 
 namespace gd::sim {
 
@@ -22,6 +23,9 @@ struct CouplingContext {
   Vec3 g_eff;           // gravity in the container frame at t [m/s²]
   Vibration vibration;  // of the container
   int threads = 1;
+  // The ranks of a decomposed run: `couple` sums over the particles owned here (not the
+  // ghosts, System::ghost) and over the ranks; the grid is replicated.
+  Communicator comm;
 };
 
 // One line of run feedback (the thermo line's gas columns).

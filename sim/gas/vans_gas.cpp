@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "core/error.hpp"
+#include "sim/parallel/fixed_sum.hpp"
 
 namespace gd::sim {
 
@@ -27,6 +28,18 @@ FlowSettings flow_settings(const GasSettings& gs) {
   f.tolerance = gs.tolerance;
   f.max_iterations = gs.max_iterations;
   return f;
+}
+
+// Per-particle vectors each rank filled for its own particles only: the sum is exact.
+void sum_disjoint(const Communicator& comm, std::vector<Vec3>& v) {
+  std::vector<double> f(3 * v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    f[3 * i] = v[i].x;
+    f[3 * i + 1] = v[i].y;
+    f[3 * i + 2] = v[i].z;
+  }
+  comm.sum_in_place(f);
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = {f[3 * i], f[3 * i + 1], f[3 * i + 2]};
 }
 
 double volume(double r) {
@@ -86,22 +99,32 @@ void VansGas::couple(System& s, const CouplingContext& ctx) {
   eps_prev_.swap(eps_next_);
   us_prev_.swap(us_next_);
   ksl_prev_.swap(ksl_next_);
+  const Communicator& comm = ctx.comm;
   vf_->weights(s, g, pc_, nt);
-  const VoidFractionResult vr = void_fraction(s, g, pc_, gs_.alpha_min, eps_next_);
-  std::vector<double> wsum(ncell, 0.0);
-  us_next_.assign(ncell, Vec3{});
+  const VoidFractionResult vr = void_fraction(s, g, pc_, gs_.alpha_min, eps_next_, comm);
+  // The particle→cell sums over the owned particles and the ranks, in fixed point (the same
+  // bits for any order and rank count): volumes to 2^-60 V_c, volume × velocity to
+  // 2^-62 · 4 V_c · 1000 m/s.
+  const double vc = g.cell_volume();
+  FixedSum wsum_fx(ncell, 4 * vc, "gas: particle volume"), us_fx(3 * ncell, 4e3 * vc, "gas: Us");
   const auto stride = static_cast<std::size_t>(pc_.stride);
   for (std::size_t i = 0; i < np; ++i) {
+    if (s.ghost(i)) continue;
     const double vp = volume(s.radius[i]);
     for (std::size_t q = 0; q < pc_.count[i]; ++q) {
       const std::size_t c = pc_.cell[i * stride + q];
       const double w = pc_.weight[i * stride + q] * vp;
-      wsum[c] += w;
-      us_next_[c] += w * s.v[i];
+      wsum_fx.add(c, w);
+      us_fx.add(3 * c, w * s.v[i].x);
+      us_fx.add(3 * c + 1, w * s.v[i].y);
+      us_fx.add(3 * c + 2, w * s.v[i].z);
     }
   }
+  const std::vector<double> wsum = wsum_fx.total(comm), usum = us_fx.total(comm);
+  us_next_.assign(ncell, Vec3{});
   for (std::size_t c = 0; c < ncell; ++c)
-    if (wsum[c] > 0) us_next_[c] = (1 / wsum[c]) * us_next_[c];
+    if (wsum[c] > 0)
+      us_next_[c] = (1 / wsum[c]) * Vec3{usum[3 * c], usum[3 * c + 1], usum[3 * c + 2]};
   if (first) {
     // No volume source from particles that "appear" at t = 0 (CFDEM's start-up rule).
     eps_prev_ = eps_next_;
@@ -117,14 +140,20 @@ void VansGas::couple(System& s, const CouplingContext& ctx) {
     gradp[c] = solver_.pressure_gradient(c);
     visc[c] = solver_.viscous_term(c);
   }
-  kdrag_.resize(np);
-  uf_.resize(np);
-  fexp_.resize(np);
+  // Per particle id over all ranks: each rank fills its owned ones, and a sum with the others'
+  // zeros is exact, so every rank ends with every particle's (the snapshot's drag needs them).
+  std::int64_t owned = 0;
+  for (std::size_t i = 0; i < np; ++i) owned += !s.ghost(i);
+  const auto nid = static_cast<std::size_t>(comm.sum(owned));
+  kdrag_.assign(nid, 0.0);
+  uf_.assign(nid, Vec3{});
+  fexp_.assign(nid, Vec3{});
   const double rho = gs_.density;
   const long n = static_cast<long>(np);
 #pragma omp parallel for schedule(static) num_threads(nt) if (nt > 1)
   for (long li = 0; li < n; ++li) {
     const auto i = static_cast<std::size_t>(li);
+    if (s.ghost(i)) continue;
     const auto id = static_cast<std::size_t>(s.id[i]);
     const std::size_t c = g.cell_index(s.x[i]);
     const double vp = volume(s.radius[i]);
@@ -136,13 +165,28 @@ void VansGas::couple(System& s, const CouplingContext& ctx) {
     // Model A: −V_p ∇p and V_p ∇·τ on the particles only (p kinematic, hence ρ).
     fexp_[id] = (vp * rho) * (visc[c] - gradp[c]);
   }
-  // 3. Ksl as CFDEM's implicitCouple: |Σ_p w_pc F_p| / |U_c − Us_c| / V_c.
-  std::vector<Vec3> fsum(ncell, Vec3{});
+  // 3. Ksl as CFDEM's implicitCouple: |Σ_p w_pc F_p| / |U_c − Us_c| / V_c (the force sums in
+  // fixed point to 2^-62 · 16 N).
+  FixedSum f_fx(3 * ncell, 16.0, "gas: drag sum");
   for (std::size_t i = 0; i < np; ++i) {
+    if (s.ghost(i)) continue;
     const auto id = static_cast<std::size_t>(s.id[i]);
     const Vec3 f = kdrag_[id] * (uf_[id] - s.v[i]);
-    for (std::size_t q = 0; q < pc_.count[i]; ++q)
-      fsum[pc_.cell[i * stride + q]] += pc_.weight[i * stride + q] * f;
+    for (std::size_t q = 0; q < pc_.count[i]; ++q) {
+      const std::size_t c = pc_.cell[i * stride + q];
+      const Vec3 wf = pc_.weight[i * stride + q] * f;
+      f_fx.add(3 * c, wf.x);
+      f_fx.add(3 * c + 1, wf.y);
+      f_fx.add(3 * c + 2, wf.z);
+    }
+  }
+  const std::vector<double> fs = f_fx.total(comm);
+  std::vector<Vec3> fsum(ncell);
+  for (std::size_t c = 0; c < ncell; ++c) fsum[c] = {fs[3 * c], fs[3 * c + 1], fs[3 * c + 2]};
+  if (comm.parallel()) {
+    comm.sum_in_place(kdrag_);
+    sum_disjoint(comm, uf_);
+    sum_disjoint(comm, fexp_);
   }
   ksl_next_.assign(ncell, 0.0);
   if (gs_.two_way)
@@ -179,7 +223,7 @@ void VansGas::couple(System& s, const CouplingContext& ctx) {
 }
 
 void VansGas::apply(System& s, int threads) const {
-  if (kdrag_.size() != s.size()) return;  // not coupled yet
+  if (couplings_ == 0 || kdrag_.size() < s.size()) return;  // not coupled yet
   const long n = static_cast<long>(s.size());
 #pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (long li = 0; li < n; ++li) {
@@ -294,7 +338,7 @@ void VansGas::write_snapshot(H5Writer& w, const std::string& group, const System
     pa[c] = gs_.density * solver_.p[c];
   }
   std::vector<double> drag(3 * s.size(), 0.0);
-  if (kdrag_.size() == s.size())
+  if (kdrag_.size() == s.size() && couplings_ > 0)
     for (std::size_t i = 0; i < s.size(); ++i) {
       const auto id = static_cast<std::size_t>(s.id[i]);
       const Vec3 f = kdrag_[id] * (uf_[id] - s.v[i]);

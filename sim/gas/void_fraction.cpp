@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "core/error.hpp"
+#include "sim/parallel/fixed_sum.hpp"
 
 namespace gd::sim {
 
@@ -104,14 +105,18 @@ std::unique_ptr<VoidFractionModel> make_void_fraction(const std::string& name) {
 }
 
 VoidFractionResult void_fraction(const System& s, const GasGrid& g, const ParticleCells& pc,
-                                 double alpha_min, std::vector<double>& eps) {
-  std::vector<double> solid(g.cells(), 0.0);
+                                 double alpha_min, std::vector<double>& eps,
+                                 const Communicator& comm) {
+  // A cell holds at most its own volume of solid (a few times over with overlaps).
+  FixedSum sum(g.cells(), 4 * g.cell_volume(), "void fraction");
   for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s.ghost(i)) continue;
     const double vp = 4.0 / 3.0 * std::numbers::pi * std::pow(s.radius[i], 3);
     const std::size_t base = i * static_cast<std::size_t>(pc.stride);
     for (std::size_t q = 0; q < pc.count[i]; ++q)
-      solid[pc.cell[base + q]] += pc.weight[base + q] * vp;
+      sum.add(pc.cell[base + q], pc.weight[base + q] * vp);
   }
+  const std::vector<double> solid = sum.total(comm);
   VoidFractionResult res;
   eps.resize(g.cells());
   const double vc = g.cell_volume();

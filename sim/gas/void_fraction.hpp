@@ -10,6 +10,7 @@
 
 #include "sim/dem/system.hpp"
 #include "sim/gas/gas_grid.hpp"
+#include "sim/parallel/communicator.hpp"
 
 namespace gd::sim {
 
@@ -51,9 +52,11 @@ struct VoidFractionResult {
   long floored_cells = 0;
 };
 
-// ε_c = max(1 − Σ_p w_pc V_p / V_c, alpha_min), summed in particle order (serially, so the
-// result does not depend on the thread count).
+// ε_c = max(1 − Σ_p w_pc V_p / V_c, alpha_min), the sum over the particles owned here and over
+// the ranks of `comm`, in fixed point (sim/parallel/fixed_sum.hpp: a quantum of 2^-60 V_c), so
+// the result depends neither on the order, the thread count nor the rank count.
 VoidFractionResult void_fraction(const System& s, const GasGrid& g, const ParticleCells& pc,
-                                 double alpha_min, std::vector<double>& eps);
+                                 double alpha_min, std::vector<double>& eps,
+                                 const Communicator& comm = {});
 
 }  // namespace gd::sim

@@ -57,15 +57,6 @@ void print_thermo(const Simulation& sim, const Thermo& th, double rate) {
   std::cerr << line << "\n";
 }
 
-// The gas grid is not decomposed yet (docs/parallel.md).
-void check_decomposable(const Scenario& sc, const Communicator& comm) {
-  if (comm.parallel() && sc.gas.model != "none")
-    throw Error(sc.file.empty() ? std::string("scenario") : sc.file,
-                "gas.model = \"" + sc.gas.model +
-                    "\" runs on one rank only for now (the gas is not decomposed over MPI ranks): "
-                    "start it without mpirun, or with -np 1");
-}
-
 // Collective: the checkpoint of the current state (rank 0 writes it).
 void checkpoint(RunStore* store, const Simulation& sim, long snapshots) {
   const GatheredState g = sim.gather(nullptr);
@@ -175,7 +166,6 @@ RunReport advance(const Scenario& sc, Simulation& sim, RunStore* store, long sna
 
 RunReport run_scenario(const Scenario& sc, const RunOptions& opt) {
   const Communicator& comm = opt.comm;
-  check_decomposable(sc, comm);
   Provenance prov = opt.provenance;
   prov.extra["scenario"] = sc.text;
   prov.extra["scenario_overrides"] = sc.overrides_text();
@@ -233,8 +223,8 @@ RunReport resume_run(const RunOptions& opt) {
   }
   scenario = broadcast(comm, scenario);
   overrides = broadcast(comm, overrides);
+  where = broadcast(comm, where);
   const Scenario sc = parse_scenario(scenario, where + " (scenario)", split_overrides(overrides));
-  check_decomposable(sc, comm);
   Simulation sim = make_simulation(sc, System{}, {});
   sim.set_communicator(comm);
   RunStore::State st;
@@ -244,6 +234,11 @@ RunReport resume_run(const RunOptions& opt) {
     counts = {store->info().step, st.builds, store->info().snapshots};
   }
   comm.broadcast(counts);
+  // The gas is replicated: every rank reads its state (rank 0 did in read_state).
+  if (!comm.root()) {
+    const H5Reader r(where);
+    sim.gas().load(r, "gas");
+  }
   sim.restore(std::move(st.system), st.x_ref, std::move(st.history), counts[0], counts[1]);
   return advance(sc, sim, store ? &*store : nullptr, counts[2], opt);
 }

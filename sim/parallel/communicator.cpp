@@ -65,6 +65,13 @@ void Communicator::sum_in_place(std::vector<std::int64_t>& v) const {
       "MPI_Allreduce");
 }
 
+void Communicator::sum_in_place(std::vector<double>& v) const {
+  if (!parallel() || v.empty()) return;
+  check(
+      MPI_Allreduce(MPI_IN_PLACE, v.data(), to_int(v.size()), MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD),
+      "MPI_Allreduce");
+}
+
 void Communicator::barrier() const {
   if (parallel()) check(MPI_Barrier(MPI_COMM_WORLD), "MPI_Barrier");
 }

@@ -28,6 +28,9 @@ class Communicator {
   bool any(bool v) const;
   // Element-wise exact integer sums (reproducible whatever the rank count).
   void sum_in_place(std::vector<std::int64_t>& v) const;
+  // Element-wise double sums: exact only where at most one rank holds a non-zero (as when each
+  // rank fills the entries of its own particles).
+  void sum_in_place(std::vector<double>& v) const;
   void barrier() const;
 
   // All-to-all of trivially copyable items: send[r] goes to rank r; returns what each rank sent

@@ -52,16 +52,19 @@ std::string mpirun(int np, const std::string& args) {
 
 // A poured bed of ~900 particles with a droplet, shaken hard (Γ ≈ 5) so that particles move
 // across the slabs; 2,000 steps. The packing is prepared once and cached in the test's folder.
-void write_bed(const fs::path& p, double duration = 0.02) {
+// With `gas`, fluidized by the VANS gas on a 5 x 8 x 1 grid of 6 mm cells, replicated on every
+// rank.
+void write_bed(const fs::path& p, double duration = 0.02, bool gas = false) {
   std::ofstream f(p);
   f << "[run]\nduration = " << duration
     << "\n"
-       "[box]\nwidth = 0.030\nheight = 0.05\nthickness = 0.006\n"
+       "[box]\nwidth = 0.030\nheight = 0.048\nthickness = 0.006\n"
        "[vibration]\namplitude = 0.002\nfrequency = 25\n"
        "[packing]\nmethod = \"pour\"\nheight = 0.020\ncache_dir = \"cache\"\n"
        "[droplet]\nsize = 0.008\ndepth = 0.010\n"
        "[output]\nsnapshot_interval = 0.0025\ncheckpoint_interval = 0.0025\n"
        "double_precision = true\ncontacts = true\n";
+  if (gas) f << "[gas]\nmodel = \"vans\"\nU = 1.2\ncell_size = 0.006\ndt = 1e-4\n";
 }
 
 // Every snapshot array of two run files, compared bit for bit.
@@ -78,6 +81,9 @@ void expect_same_snapshots(const fs::path& a, const fs::path& b) {
       return r.h5().read<std::int32_t>(snapshot_group(static_cast<long>(k)) + "/contacts/pairs");
     };
     EXPECT_EQ(pairs(ra), pairs(rb)) << "contact pairs of snapshot " << k;
+    if (!ra.has(snapshot_group(static_cast<long>(k)) + "/gas")) continue;
+    for (const char* name : {"gas/eps", "gas/p", "gas/superficial_velocity", "gas/drag"})
+      EXPECT_EQ(ra.array(k, name), rb.array(k, name)) << name << " of snapshot " << k;
   }
 }
 
@@ -108,6 +114,26 @@ TEST(Decomposition, BedWithDropletIsBitIdenticalOn1_2And4Ranks) {
       EXPECT_GT(migrations(r.err), 0) << r.err;
     }
   }
+}
+
+// The same with the gas: the particle→cell sums are made over each rank's own particles in
+// fixed point and summed over the ranks, so every rank solves the same gas.
+TEST(Decomposition, FluidizedBedIsBitIdenticalOn2And4Ranks) {
+  TempDir tmp;
+  write_bed(tmp / "s.toml", 0.01, true);
+  const std::string s = (tmp / "s.toml").string();
+  const auto plain =
+      gd::test::run_command(sim_tool() + " run " + s + " -q -o " + (tmp / "plain.h5").string());
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  for (int np : {2, 4}) {
+    const fs::path out = tmp / ("np" + std::to_string(np) + ".h5");
+    const auto r = gd::test::run_command(mpirun(np, "run " + s + " -q -o " + out.string()));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    SCOPED_TRACE(std::to_string(np) + " ranks");
+    expect_same_snapshots(tmp / "plain.h5", out);
+  }
+  const RunReader run(tmp / "plain.h5");
+  ASSERT_TRUE(run.has(snapshot_group(1) + "/gas/drag"));
 }
 
 // A block of three spheres launched along the floor (kinetic friction with the floor, and
@@ -246,7 +272,8 @@ void kill_and_resume(const TempDir& tmp, const std::vector<std::string>& start, 
 
 TEST(Decomposition, CheckpointsResumeOnAnotherRankCount) {
   TempDir tmp;
-  write_bed(tmp / "s.toml", 0.03);
+  // With the gas: a resumed rank reads the gas state too.
+  write_bed(tmp / "s.toml", 0.015, true);
   const std::string s = (tmp / "s.toml").string();
   const fs::path full = tmp / "full.h5";
   const auto r =
