@@ -354,6 +354,8 @@ int main(int argc, char** argv) {
                 << rep.step << " steps (t = " << rep.time << " s), " << rep.snapshots
                 << " snapshots, " << rep.particle_steps_per_s << " particle-steps/s"
                 << (rep.packing_from_cache ? ", packing from the cache" : "")
+                << (rep.gas_seconds > 0 ? ", gas " + std::to_string(rep.gas_seconds) + " s"
+                                        : std::string())
                 << (rep.ranks > 1 ? ", " + std::to_string(rep.ranks) + " ranks (" +
                                         std::to_string(rep.migrations) + " migrations)"
                                   : std::string())

@@ -104,6 +104,7 @@ RunReport advance(const Scenario& sc, Simulation& sim, RunStore* store, long sna
   try {
     Progress progress("sim", sc.steps - sim.step_count(), quiet, "steps");
     const auto t0 = std::chrono::steady_clock::now();
+    const double gas0 = sim.phase_times().gas;
     const long first = sim.step_count();
     while (sim.step_count() < sc.steps) {
       const long next = sim.step_count() + 1;
@@ -148,6 +149,7 @@ RunReport advance(const Scenario& sc, Simulation& sim, RunStore* store, long sna
     rep.step = sim.step_count();
     rep.time = sim.time();
     rep.ranks = comm.size();
+    rep.gas_seconds = comm.max(sim.phase_times().gas - gas0);
     rep.migrations = sim.migrations();
     rep.snapshots = snapshots;
     if (rep.signal) return rep;

@@ -34,7 +34,8 @@ struct RunReport {
   double particle_steps_per_s = 0;
   bool packing_from_cache = false;
   int ranks = 1;
-  long migrations = 0;  // particles that changed rank at rebuilds (several ranks)
+  double gas_seconds = 0;  // of the stepping, in the gas coupling (the most of any rank)
+  long migrations = 0;     // particles that changed rank at rebuilds (several ranks)
 };
 
 RunReport run_scenario(const Scenario& sc, const RunOptions& opt);

@@ -3,7 +3,7 @@
 //   /snapshots/<k:06d>/x, v, omega      (N, 3) [m, m/s, rad/s], container frame
 //   /snapshots/<k:06d>/coordination     (N) int32   particle–particle contacts
 //   /snapshots/<k:06d>/fn               (N) [N]     Σ |F_n| over the particle's contacts
-//   /snapshots/<k:06d>/contacts/pairs   (M, 2) int32 ids (b = −1 − wall index for walls)
+//   /snapshots/<k:06d>/contacts/pairs   (M, 2) int32 ids (b = −1 − wall index for walls), sorted
 //   /snapshots/<k:06d>/contacts/fn      (M) [N]     normal force of each contact (optional)
 //   /snapshots/<k:06d>/gas/eps, p          (nz, ny, nx) void fraction, gauge pressure [Pa]
 //   /snapshots/<k:06d>/gas/superficial_velocity (nz, ny, nx, 3) ε·u_f [m/s] (cell centres)
