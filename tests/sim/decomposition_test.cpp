@@ -6,6 +6,7 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -15,6 +16,7 @@
 #include <thread>
 
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
 #include "sim/io/snapshot.hpp"
 #include "tests/support/test_support.hpp"
@@ -296,6 +298,39 @@ TEST(Decomposition, CheckpointsResumeOnAnotherRankCount) {
     kill_and_resume(tmp, {sim_tool(), "run", s, "-q", "-o", part.string()}, 3, part);
     expect_same_snapshots(full, part);
   }
+}
+
+// A checkpoint of the earlier format (internal order, the Verlet list stored, no state/x_ref)
+// is refused with one line, and the parts are left as they are.
+TEST(Decomposition, RefusesAnOldFormatCheckpoint) {
+  TempDir tmp;
+  write_bed(tmp / "s.toml", 0.015);
+  const fs::path part = tmp / "a.h5";
+  const pid_t pid = spawn_group(
+      {sim_tool(), "run", (tmp / "s.toml").string(), "-q", "-o", part.string()}, tmp / "log");
+  ASSERT_GT(pid, 0);
+  ASSERT_TRUE(wait_for(fs::path(part.string() + ".parts") / "segment-000002.h5"));
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be killed";
+  int stripped = 0;
+  for (const auto& f : fs::directory_iterator(part.string() + ".parts")) {
+    if (f.path().filename().string().rfind("checkpoint-", 0) != 0) continue;
+    const hid_t h = H5Fopen(f.path().c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(h, 0);
+    EXPECT_GE(H5Ldelete(h, "state/x_ref", H5P_DEFAULT), 0);
+    H5Fclose(h);
+    ++stripped;
+  }
+  ASSERT_GT(stripped, 0);
+  const auto before = gd::test::list_files(part.string() + ".parts");
+  const auto r = gd::test::run_command(sim_tool() + " run -q --resume " + part.string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("a checkpoint of an older granudrop"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(gd::test::list_files(part.string() + ".parts"), before);
+  EXPECT_FALSE(fs::exists(part));
 }
 
 TEST(Decomposition, RefusesWhatIsNotDecomposed) {
