@@ -11,6 +11,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <regex>
 #include <sstream>
 #include <thread>
@@ -298,6 +299,37 @@ TEST(Decomposition, CheckpointsResumeOnAnotherRankCount) {
     kill_and_resume(tmp, {sim_tool(), "run", s, "-q", "-o", part.string()}, 3, part);
     expect_same_snapshots(full, part);
   }
+}
+
+// SIGUSR1 to mpirun (which forwards it to every rank as it is; a batch system's warning signal)
+// stops all ranks at the same step with one checkpoint, from which the run resumes exactly.
+TEST(Decomposition, Sigusr1ToMpirunCheckpointsAndResumes) {
+  TempDir tmp;
+  write_bed(tmp / "s.toml", 0.03);  // long enough to be still running when signalled
+  const std::string s = (tmp / "s.toml").string();
+  const fs::path full = tmp / "full.h5", part = tmp / "part.h5";
+  ASSERT_EQ(gd::test::run_command(sim_tool() + " run " + s + " -q -o " + full.string()).exit_code,
+            0);
+  std::vector<std::string> start = mpirun_args(2);
+  for (const std::string& a : {sim_tool(), std::string("run"), s, std::string("-o"), part.string()})
+    start.push_back(a);
+  const pid_t pid = spawn_group(start, tmp / "log");
+  ASSERT_GT(pid, 0);
+  ASSERT_TRUE(wait_for(fs::path(part.string() + ".parts") / "segment-000002.h5"));
+  kill(pid, SIGUSR1);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  std::ifstream log(tmp / "log");
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  ASSERT_EQ(WEXITSTATUS(status), 128 + SIGUSR1) << text;
+  // One line from rank 0 only.
+  const std::string stop = "checkpoint written. Continue with: sim run --resume";
+  ASSERT_NE(text.find(stop), std::string::npos) << text;
+  EXPECT_EQ(text.find(stop), text.rfind(stop)) << text;
+  const auto r = gd::test::run_command(sim_tool() + " run -q --resume " + part.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expect_same_snapshots(full, part);
 }
 
 // A checkpoint of the earlier format (internal order, the Verlet list stored, no state/x_ref)
