@@ -348,7 +348,11 @@ TEST(Decomposition, RefusesAnOldFormatCheckpoint) {
   ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be killed";
   int stripped = 0;
   for (const auto& f : fs::directory_iterator(part.string() + ".parts")) {
-    if (f.path().filename().string().rfind("checkpoint-", 0) != 0) continue;
+    // Whole checkpoints only (a kill may leave one half written, as *.partial).
+    const std::string name = f.path().filename().string();
+    if (name.rfind("checkpoint-", 0) != 0 || name.find(".partial") != std::string::npos ||
+        name.find(".damaged") != std::string::npos)
+      continue;
     const hid_t h = H5Fopen(f.path().c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     ASSERT_GE(h, 0);
     EXPECT_GE(H5Ldelete(h, "state/x_ref", H5P_DEFAULT), 0);
