@@ -333,7 +333,7 @@ TEST(Decomposition, Sigusr1ToMpirunCheckpointsAndResumes) {
 }
 
 // A checkpoint of the earlier format (internal order, the Verlet list stored, no state/x_ref)
-// is refused with one line, and the parts are left as they are.
+// is refused with one line, and its checkpoints are kept.
 TEST(Decomposition, RefusesAnOldFormatCheckpoint) {
   TempDir tmp;
   write_bed(tmp / "s.toml", 0.015);
@@ -365,7 +365,11 @@ TEST(Decomposition, RefusesAnOldFormatCheckpoint) {
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("a checkpoint of an older granudrop"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_EQ(gd::test::list_files(part.string() + ".parts"), before);
+  // The checkpoints stay (what came after the newest one is dropped, as on any resumption).
+  const auto after = gd::test::list_files(part.string() + ".parts");
+  for (const auto& f : before)
+    if (f.rfind("checkpoint-", 0) == 0 && f.find(".partial") == std::string::npos)
+      EXPECT_NE(std::find(after.begin(), after.end(), f), after.end()) << f;
   EXPECT_FALSE(fs::exists(part));
 }
 
