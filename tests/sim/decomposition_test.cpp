@@ -367,9 +367,10 @@ TEST(Decomposition, RefusesAnOldFormatCheckpoint) {
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   // The checkpoints stay (what came after the newest one is dropped, as on any resumption).
   const auto after = gd::test::list_files(part.string() + ".parts");
-  for (const auto& f : before)
-    if (f.rfind("checkpoint-", 0) == 0 && f.find(".partial") == std::string::npos)
-      EXPECT_NE(std::find(after.begin(), after.end(), f), after.end()) << f;
+  for (const auto& f : before) {
+    if (f.rfind("checkpoint-", 0) != 0 || f.find(".partial") != std::string::npos) continue;
+    EXPECT_NE(std::find(after.begin(), after.end(), f), after.end()) << f;
+  }
   EXPECT_FALSE(fs::exists(part));
 }
 
