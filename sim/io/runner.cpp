@@ -150,6 +150,7 @@ RunReport advance(const Scenario& sc, Simulation& sim, RunStore* store, long sna
     rep.time = sim.time();
     rep.ranks = comm.size();
     rep.gas_seconds = comm.max(sim.phase_times().gas - gas0);
+    if (sim.gas().name() == "none") rep.gas_seconds = 0;
     rep.migrations = sim.migrations();
     rep.snapshots = snapshots;
     if (rep.signal) return rep;
