@@ -3,7 +3,7 @@
 //   /snapshots/<k:06d>/x, v, omega      (N, 3) [m, m/s, rad/s], container frame
 //   /snapshots/<k:06d>/coordination     (N) int32   particle–particle contacts
 //   /snapshots/<k:06d>/fn               (N) [N]     Σ |F_n| over the particle's contacts
-//   /snapshots/<k:06d>/contacts/pairs   (M, 2) int32 ids (b = −1 − wall index for walls)
+//   /snapshots/<k:06d>/contacts/pairs   (M, 2) int32 ids (b = −1 − wall index for walls), sorted
 //   /snapshots/<k:06d>/contacts/fn      (M) [N]     normal force of each contact (optional)
 //   /snapshots/<k:06d>/gas/eps, p          (nz, ny, nx) void fraction, gauge pressure [Pa]
 //   /snapshots/<k:06d>/gas/superficial_velocity (nz, ny, nx, 3) ε·u_f [m/s] (cell centres)
@@ -37,8 +37,10 @@ struct SnapshotOptions {
 
 std::string snapshot_group(long index);
 // Per particle (indexed by id): radius, mass, type; per type: diameter, density, and the names.
-void write_particle_constants(H5Writer& w, const Simulation& sim);
-void write_snapshot(H5Writer& w, long index, const Simulation& sim, const ContactStats& stats,
+// `g`: the state gathered on rank 0 (Simulation::gather), which alone writes.
+void write_particle_constants(H5Writer& w, const Simulation& sim, const GatheredState& g);
+// `g` gathered with the stats of the step.
+void write_snapshot(H5Writer& w, long index, const Simulation& sim, const GatheredState& g,
                     const SnapshotOptions& opt);
 
 // Reading a run file (tests, `sim render`).
