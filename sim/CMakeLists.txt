@@ -9,6 +9,8 @@ add_library(gd_sim
   scene/lattice.cpp scene/packing.cpp scene/scenario.cpp scene/toml_reader.cpp
   io/run_lock.cpp io/run_store.cpp io/runner.cpp io/snapshot.cpp io/state_io.cpp
   io/stop_signal.cpp io/umf_sweep.cpp io/xdmf.cpp)
+# gas.Umf = "measure" and its cache (docs/umf-cache.md); `sim check`'s run estimate.
+target_sources(gd_sim PRIVATE io/umf_cache.cpp io/run_estimate.cpp)
 target_link_libraries(gd_sim PUBLIC gd_core)
 
 # `sim sweep` (docs/sweep.md): sweep files, the sweep folder, local and Slurm execution. Jobs run

@@ -17,7 +17,10 @@
 #include "core/error.hpp"
 #include "sim/dem/materials.hpp"
 #include "sim/gas/gas_grid.hpp"
+#include "sim/io/run_estimate.hpp"
+#include "sim/io/run_store.hpp"
 #include "sim/io/runner.hpp"
+#include "sim/io/umf_cache.hpp"
 #include "sim/io/umf_sweep.hpp"
 #include "sim/render/camera_options.hpp"
 #include "sim/render/live_render.hpp"
@@ -271,6 +274,12 @@ int main(int argc, char** argv) {
   check->add_option("--set", sets, "override a scenario key (repeatable)")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  check->add_option("--cache-dir", cli_cache,
+                    "folder of prepared packings, Umf entries and the machine calibration");
+  check->add_flag("--no-cache", no_cache, "read and write no cache (calibrates afresh)");
+  bool no_estimate = false;
+  check->add_flag("--no-estimate", no_estimate,
+                  "no wall-time and memory estimate (skips the machine calibration)");
 
   CLI::App* umf = app.add_subcommand(
       "umf", "minimum fluidization velocity of a scenario's bed by a defluidization sweep");
@@ -338,7 +347,19 @@ int main(int argc, char** argv) {
     if (*check) {
       const auto sc = gd::sim::load_scenario(scenario_path, sets);
       warn_if_still(sc);
-      std::cout << summary(sc).dump(2) << "\n";
+      auto j = summary(sc);
+      const fs::path cdir = cache_dir(sc, cli_cache, no_cache);
+      const auto umf_rec = gd::sim::peek_umf(sc, cdir);
+      if (sc.gas.model != "none") gd::sim::add_umf_json(j["gas"], umf_rec);
+      if (!no_estimate) {
+        const fs::path cal_dir =
+            no_cache ? fs::path() : (cli_cache.empty() ? default_cache_dir() : fs::path(cli_cache));
+        const auto est = gd::sim::estimate_run(sc, cdir, umf_rec,
+                                               gd::sim::calibrate_machine(cal_dir, common.quiet));
+        j["estimate"] = gd::sim::estimate_json(est);
+        if (!common.quiet) std::cerr << gd::sim::describe_estimate(est);
+      }
+      std::cout << j.dump(2) << "\n";
       return;
     }
     if (*umf) {
@@ -409,10 +430,15 @@ int main(int argc, char** argv) {
       if (scenario_path.empty()) throw gd::UsageError("run: give a scenario file (or --resume)");
       if (output.empty()) throw gd::UsageError("run: give the output file with -o run.h5");
       check_h5_name(output);
-      const auto sc = gd::sim::load_scenario(scenario_path, sets);
-      if (!common.quiet) warn_if_still(sc);
+      const auto sc0 = gd::sim::load_scenario(scenario_path, sets);
+      if (!common.quiet) warn_if_still(sc0);
       opt.output = output;
-      opt.cache_dir = cache_dir(sc, cli_cache, no_cache);
+      opt.cache_dir = cache_dir(sc0, cli_cache, no_cache);
+      // gas.Umf = "measure": refuse an unusable output before the sweep, not after it.
+      if (sc0.umf.measure) gd::sim::RunStore::check_fresh(output);
+      const auto umf_rec = gd::sim::resolve_umf(sc0, opt.cache_dir, common.quiet);
+      const auto sc = gd::sim::with_umf(sc0, umf_rec);
+      for (const auto& [k, v] : gd::sim::umf_attributes(sc, umf_rec)) opt.provenance.extra[k] = v;
       std::unique_ptr<gd::sim::render::LiveRender> live;
       if (!render_out.empty()) {
         gd::sim::render::finish_camera_options(cam_run);

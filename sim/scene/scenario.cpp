@@ -137,6 +137,21 @@ void check_time_step(const TomlReader& r, const Scenario& sc) {
   }
 }
 
+// [umf]: the sweep behind gas.Umf = "measure" (and umf.source, which `sim run` records).
+void read_umf_spec(TomlReader& r, UmfSpec& u) {
+  u.u_max = r.number("umf.u_max", u.u_max);
+  u.u_min = r.number("umf.u_min", u.u_min);
+  u.points = static_cast<int>(r.integer("umf.points", u.points));
+  u.relax = r.number("umf.relax", u.relax);
+  u.source = r.string("umf.source", u.source);
+  if (!(u.u_min > 0)) r.fail("umf.u_min", "must be > 0");
+  if (!(u.u_max > u.u_min)) r.fail("umf.u_max", "must be above umf.u_min");
+  if (u.points < 2) r.fail("umf.points", "must be >= 2");
+  if (!(u.relax > 0)) r.fail("umf.relax", "must be > 0");
+  if (u.source != "given" && u.source != "measured" && u.source != "cached")
+    r.fail("umf.source", "one of given, measured, cached (recorded by sim run)");
+}
+
 // [gas]: the CFD-DEM coupling (sim/gas/gas_settings.hpp). Needs the types, box and run.dt.
 void read_gas(TomlReader& r, Scenario& sc) {
   GasSettings& g = sc.gas;
@@ -158,19 +173,35 @@ void read_gas(TomlReader& r, Scenario& sc) {
   g.two_way = r.boolean("gas.two_way", g.two_way);
   const auto U = r.optional_number("gas.U");
   const auto ratio = r.optional_number("gas.U_over_Umf");
-  const auto umf = r.optional_number("gas.Umf");
+  // gas.Umf: a number [m/s], or "measure" (resolved by sim/io/umf_cache before the run).
+  std::optional<double> umf;
+  if (r.is_string("gas.Umf")) {
+    const std::string w = r.string("gas.Umf", "");
+    if (w != "measure") r.fail("gas.Umf", "a velocity in m/s or \"measure\" (got \"" + w + "\")");
+    sc.umf.measure = true;
+  } else {
+    umf = r.optional_number("gas.Umf");
+  }
+  read_umf_spec(r, sc.umf);
   if (g.model == "none") return;
   if (!(g.density > 0 && std::isfinite(g.density))) r.fail("gas.density", "must be > 0");
   if (!(g.viscosity > 0 && std::isfinite(g.viscosity))) r.fail("gas.viscosity", "must be > 0");
   if (U && ratio) r.fail("gas.U_over_Umf", "give either gas.U or gas.U_over_Umf, not both");
   if (ratio) {
     if (!(*ratio > 0 && std::isfinite(*ratio))) r.fail("gas.U_over_Umf", "must be > 0");
-    if (!umf) r.fail("gas.Umf", "required with gas.U_over_Umf (measure it with `sim umf`)");
-    if (!(*umf > 0 && std::isfinite(*umf))) r.fail("gas.Umf", "must be > 0");
     g.U_over_Umf = *ratio;
-    g.Umf = *umf;
-    g.U = *ratio * *umf;
+    // With "measure", U stays 0 until sim/io/umf_cache resolves Umf (a scenario run unresolved
+    // is refused there).
+    if (!sc.umf.measure) {
+      if (!umf)
+        r.fail("gas.Umf",
+               "required with gas.U_over_Umf: a velocity, or \"measure\" (or `sim umf` by hand)");
+      if (!(*umf > 0 && std::isfinite(*umf))) r.fail("gas.Umf", "must be > 0");
+      g.Umf = *umf;
+      g.U = *ratio * *umf;
+    }
   } else {
+    if (sc.umf.measure) r.fail("gas.Umf", "\"measure\" goes with gas.U_over_Umf");
     if (!U) r.fail("gas.U", "required with gas.model = \"vans\" (or gas.U_over_Umf)");
     if (!(*U > 0 && std::isfinite(*U))) r.fail("gas.U", "must be > 0 (got " + fmt(*U) + " m/s)");
     g.U = *U;

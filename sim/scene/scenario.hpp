@@ -58,6 +58,20 @@ struct OutputSpec {
   bool double_precision = false;  // snapshot arrays as float64 instead of float32
 };
 
+// gas.Umf = "measure": the defluidization sweep run on the scenario's own packing before the run
+// ([umf] keys; the defaults are `sim umf`'s, sim/io/umf_sweep.hpp), its result cached beside the
+// packing (sim/io/umf_cache.hpp).
+struct UmfSpec {
+  bool measure = false;
+  double u_max = 1.6;  // [m/s]
+  double u_min = 0.4;  // [m/s]
+  int points = 13;
+  double relax = 0.1;  // [s] per velocity
+  // How a numeric gas.Umf came about: "given" (by hand), or "measured" / "cached" when `sim run`
+  // resolved "measure" and recorded the value as --set overrides of the run.
+  std::string source = "given";
+};
+
 struct Scenario {
   std::string file;                    // where it came from (for errors)
   std::string text;                    // the scenario file as given, stored in outputs
@@ -82,6 +96,7 @@ struct Scenario {
   std::uint64_t seed = 1;
   std::string gas_model = "none";  // = gas.model
   GasSettings gas;
+  UmfSpec umf;
   PackingSpec packing;
   DropletSpec droplet;
   std::vector<ExplicitParticle> particles;

@@ -120,6 +120,11 @@ bool TomlReader::has(const std::string& key) {
   return find(key) != nullptr;
 }
 
+bool TomlReader::is_string(const std::string& key) {
+  const toml::node* n = find(key);
+  return n && n->is_string();
+}
+
 std::optional<double> TomlReader::optional_number(const std::string& key) {
   const toml::node* n = find(key);
   if (!n) return std::nullopt;

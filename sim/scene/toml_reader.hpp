@@ -31,6 +31,8 @@ class TomlReader {
   std::string string(const std::string& key, const std::string& fallback);
   std::optional<std::array<double, 3>> vector3(const std::string& key);
   bool has(const std::string& key);
+  // True when the key is present and holds a string (keys that take a number or a word).
+  bool is_string(const std::string& key);
   // Names of the sub-tables of a table (e.g. the types), sorted; marks the table as used.
   std::vector<std::string> table_keys(const std::string& key);
   // Length of an array of tables ("particles"), 0 if absent; marks the array as used.
