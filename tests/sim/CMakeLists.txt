@@ -17,3 +17,8 @@ add_dependencies(test_sim_render sim frames)
 gd_add_test_suite(test_sim_sweep sweep_test.cpp)
 target_link_libraries(test_sim_sweep PRIVATE gd_sim_sweep)
 add_dependencies(test_sim_sweep sim)
+
+# gas.Umf = "measure" and its cache; `sim check`'s run estimate against measured runs.
+gd_add_test_suite(test_sim_check umf_cache_test.cpp run_estimate_test.cpp)
+target_link_libraries(test_sim_check PRIVATE gd_sim)
+add_dependencies(test_sim_check sim)

@@ -1,0 +1,207 @@
+// gas.Umf = "measure" (sim/io/umf_cache.hpp): the first run sweeps the `ci` bed and caches its
+// Umf beside the packing, the next one reuses it, a changed gas key or a damaged entry sweeps
+// again, --no-cache writes nothing; run.h5 records the Umf and where it came from.
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "core/error.hpp"
+#include "sim/io/umf_cache.hpp"
+#include "sim/scene/scenario.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace gd::sim {
+namespace {
+
+namespace fs = std::filesystem;
+using gd::test::TempDir;
+
+fs::path ci_preset() {
+  return gd::test::source_dir() / "sim/scene/presets/ci.toml";
+}
+
+// A short sweep (5 points, 0.02 s each: about a second on 2 cores) and a 0.01 s run.
+const std::string kMeasure =
+    " --set gas.Umf=measure --set umf.u_max=2.0 --set umf.u_min=0.6 --set umf.points=5"
+    " --set umf.relax=0.02 --set run.duration=0.01 --set output.snapshot_interval=0.005";
+
+struct Timed {
+  gd::test::ProcessResult r;
+  double seconds = 0;
+};
+
+Timed sim(const std::string& args) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Timed t;
+  t.r = gd::test::run_command(gd::test::tool("sim").string() + " " + args);
+  t.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return t;
+}
+
+std::vector<fs::path> umf_entries(const fs::path& dir) {
+  std::vector<fs::path> v;
+  if (!fs::is_directory(dir)) return v;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename().string().rfind("umf-", 0) == 0) v.push_back(e.path());
+  return v;
+}
+
+std::string run_args(const TempDir& tmp, const std::string& out, const std::string& extra = "") {
+  return "run " + ci_preset().string() + " -o " + (tmp / out).string() + " --cache-dir " +
+         (tmp / "cache").string() + kMeasure + extra;
+}
+
+TEST(UmfCache, FirstRunMeasuresTheNextReusesAChangedGasKeyMeasuresAgain) {
+  TempDir tmp;
+  const Timed a = sim(run_args(tmp, "a.h5"));
+  ASSERT_EQ(a.r.exit_code, 0) << a.r.err;
+  EXPECT_NE(a.r.err.find("m/s measured"), std::string::npos) << a.r.err;
+  ASSERT_EQ(umf_entries(tmp / "cache").size(), 1u);
+  const UmfRecord ra = read_umf_record(tmp / "a.h5");
+  EXPECT_EQ(ra.source, "measured");
+  ASSERT_GT(ra.umf, 0.6);
+  ASSERT_LT(ra.umf, 5.0);
+  EXPECT_GT(ra.mean_eps, 0.3);
+  EXPECT_LT(ra.mean_eps, 0.7);
+  EXPECT_DOUBLE_EQ(ra.U_over_Umf, 0.95);
+  EXPECT_EQ(ra.key_hash.size(), 16u);
+
+  // `sim check` says what the next run will do: use the cached value.
+  const Timed c = sim("check " + ci_preset().string() + " --no-estimate --cache-dir " +
+                      (tmp / "cache").string() + kMeasure);
+  ASSERT_EQ(c.r.exit_code, 0) << c.r.err;
+  const auto j = nlohmann::json::parse(c.r.out);
+  EXPECT_EQ(j["gas"]["Umf"]["source"], "cached");
+  EXPECT_EQ(j["gas"]["Umf"]["value_m_s"].get<double>(), ra.umf);
+
+  const Timed b = sim(run_args(tmp, "b.h5"));
+  ASSERT_EQ(b.r.exit_code, 0) << b.r.err;
+  EXPECT_NE(b.r.err.find("from the cache"), std::string::npos) << b.r.err;
+  EXPECT_EQ(b.r.err.find("measured"), std::string::npos) << b.r.err;
+  EXPECT_EQ(b.r.err.find("sim umf"), std::string::npos) << "no sweep progress expected";
+  const UmfRecord rb = read_umf_record(tmp / "b.h5");
+  EXPECT_EQ(rb.source, "cached");
+  EXPECT_EQ(rb.umf, ra.umf);  // bit for bit: %.17g round-trips
+  EXPECT_EQ(rb.key_hash, ra.key_hash);
+  // The sweep is most of the first run's time (the packing came from the cache both times).
+  EXPECT_LT(b.seconds, a.seconds) << "cached " << b.seconds << " s, measured " << a.seconds;
+
+  // A gas key the sweep depends on: a new entry, a new measurement.
+  const Timed d = sim(run_args(tmp, "d.h5", " --set gas.eps_clamp=0.3"));
+  ASSERT_EQ(d.r.exit_code, 0) << d.r.err;
+  EXPECT_NE(d.r.err.find("m/s measured"), std::string::npos) << d.r.err;
+  EXPECT_EQ(umf_entries(tmp / "cache").size(), 2u);
+  EXPECT_EQ(read_umf_record(tmp / "d.h5").source, "measured");
+}
+
+// The resolved scenario: U from the record, "measure" gone, the source kept for the run file.
+TEST(UmfCache, TheResolvedScenarioCarriesTheValueAsOverrides) {
+  const Scenario sc0 = load_scenario(ci_preset(), {"gas.Umf=measure"});
+  EXPECT_TRUE(sc0.umf.measure);
+  EXPECT_EQ(sc0.gas.U, 0.0);
+  UmfRecord r;
+  r.source = "cached";
+  r.umf = 1.2345678901234567;
+  r.mean_eps = 0.47;
+  r.key_hash = "0123456789abcdef";
+  const Scenario sc = with_umf(sc0, r);
+  EXPECT_FALSE(sc.umf.measure);
+  EXPECT_EQ(sc.umf.source, "cached");
+  EXPECT_EQ(sc.gas.Umf, r.umf);
+  EXPECT_DOUBLE_EQ(sc.gas.U, 0.95 * r.umf);
+  // What a resumed run re-parses from run.h5: the same scenario.
+  const Scenario again = parse_scenario(sc.text, "stored", split_overrides(sc.overrides_text()));
+  EXPECT_EQ(again.gas.U, sc.gas.U);
+  const auto attrs = umf_attributes(sc, r);
+  EXPECT_EQ(attrs.at(kUmfAttrSource), "cached");
+  EXPECT_EQ(std::stod(attrs.at(kUmfAttrValue)), r.umf);
+  EXPECT_EQ(attrs.at(kUmfAttrKey), r.key_hash);
+  // "measure" needs U_over_Umf; an unknown word is refused naming the key.
+  EXPECT_THROW(parse_scenario("[gas]\nmodel = \"vans\"\nU = 1.0\nUmf = \"measure\"\n", "s"), Error);
+  try {
+    parse_scenario("[gas]\nmodel = \"vans\"\nU_over_Umf = 0.9\nUmf = \"later\"\n", "s.toml");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("s.toml: gas.Umf"), std::string::npos) << e.what();
+  }
+}
+
+TEST(UmfCache, ACorruptEntryIsReportedAndMeasuredAgain) {
+  TempDir tmp;
+  const Timed a = sim(run_args(tmp, "a.h5"));
+  ASSERT_EQ(a.r.exit_code, 0) << a.r.err;
+  const auto entries = umf_entries(tmp / "cache");
+  ASSERT_EQ(entries.size(), 1u);
+  const double first = read_umf_record(tmp / "a.h5").umf;
+  for (const std::string junk :
+       {"{\"format\": \"granudrop umf cache 1\", \"umf_m_s\": ", "not json at all"}) {
+    std::ofstream(entries[0], std::ios::trunc) << junk;
+    const Timed b = sim(run_args(tmp, "b.h5"));
+    ASSERT_EQ(b.r.exit_code, 0) << b.r.err;
+    EXPECT_NE(b.r.err.find("warning"), std::string::npos) << b.r.err;
+    EXPECT_NE(b.r.err.find("corrupt Umf cache entry"), std::string::npos) << b.r.err;
+    EXPECT_NE(b.r.err.find("m/s measured"), std::string::npos) << b.r.err;
+    const UmfRecord rb = read_umf_record(tmp / "b.h5");
+    EXPECT_EQ(rb.source, "measured");
+    EXPECT_EQ(rb.umf, first);  // the same packing and sweep: the same bits
+    fs::remove(tmp / "b.h5");
+    fs::remove(tmp / "b.xdmf");
+  }
+  // The entry was rewritten whole: the next run reads it.
+  const Timed c = sim(run_args(tmp, "c.h5"));
+  ASSERT_EQ(c.r.exit_code, 0) << c.r.err;
+  EXPECT_NE(c.r.err.find("from the cache"), std::string::npos) << c.r.err;
+  // An entry whose value is not a velocity is not used either.
+  auto j = nlohmann::json::parse(std::ifstream(entries[0]));
+  j["umf_m_s"] = -1.0;
+  std::ofstream(entries[0], std::ios::trunc) << j.dump();
+  const Timed d = sim("check " + ci_preset().string() + " --no-estimate --cache-dir " +
+                      (tmp / "cache").string() + kMeasure);
+  ASSERT_EQ(d.r.exit_code, 0) << d.r.err;
+  const auto cj = nlohmann::json::parse(d.r.out);
+  EXPECT_EQ(cj["gas"]["Umf"]["source"], "will be measured");
+  EXPECT_NE(cj["gas"]["Umf"]["note"].get<std::string>().find("corrupt"), std::string::npos);
+}
+
+TEST(UmfCache, NoCacheMeasuresAndWritesNothing) {
+  TempDir tmp;
+  fs::create_directories(tmp / "cache");
+  const Timed a = sim(run_args(tmp, "a.h5", " --no-cache"));
+  ASSERT_EQ(a.r.exit_code, 0) << a.r.err;
+  EXPECT_NE(a.r.err.find("m/s measured"), std::string::npos) << a.r.err;
+  EXPECT_EQ(a.r.err.find("cached in"), std::string::npos) << a.r.err;
+  EXPECT_TRUE(gd::test::list_files(tmp / "cache").empty());
+  EXPECT_EQ(read_umf_record(tmp / "a.h5").source, "measured");
+}
+
+TEST(UmfCache, GivenUmfIsRecordedAndBadValuesNameTheKey) {
+  TempDir tmp;
+  const Timed a = sim("run " + ci_preset().string() + " -q -o " + (tmp / "a.h5").string() +
+                      " --no-cache --set run.duration=0.002 --set output.snapshot_interval=0.001"
+                      " --set packing.method=lattice --set droplet.enabled=false");
+  ASSERT_EQ(a.r.exit_code, 0) << a.r.err;
+  const UmfRecord r = read_umf_record(tmp / "a.h5");
+  EXPECT_EQ(r.source, "given");
+  EXPECT_DOUBLE_EQ(r.umf, 1.54);  // the preset's
+  const std::string check = "check " + ci_preset().string() + " --no-estimate --no-cache";
+  const Timed bad = sim(check + " --set gas.Umf=soon");
+  EXPECT_NE(bad.r.exit_code, 0);
+  EXPECT_NE(bad.r.err.find("gas.Umf"), std::string::npos) << bad.r.err;
+  EXPECT_NE(bad.r.err.find("\"measure\""), std::string::npos) << bad.r.err;
+  const Timed bad_points = sim(check + " --set gas.Umf=measure --set umf.points=1");
+  EXPECT_NE(bad_points.r.exit_code, 0);
+  EXPECT_NE(bad_points.r.err.find("umf.points"), std::string::npos) << bad_points.r.err;
+  // A run that cannot write its output fails before the sweep, leaving nothing.
+  fs::create_directories(tmp / "taken.h5");
+  const Timed clash = sim("run " + ci_preset().string() + " -o " + (tmp / "taken.h5").string() +
+                          " --cache-dir " + (tmp / "cache").string() + kMeasure);
+  EXPECT_NE(clash.r.exit_code, 0);
+  EXPECT_LT(clash.seconds, 3.0);
+  EXPECT_TRUE(umf_entries(tmp / "cache").empty());
+}
+
+}  // namespace
+}  // namespace gd::sim
