@@ -6,10 +6,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <numbers>
 #include <sstream>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -50,6 +52,8 @@ constexpr double kRunOverheadBytes = 3.7e6;
 // scenario, provenance, particle constants' headers, the index), measured on the `ci` run.
 constexpr double kSnapshotOverheadBytes = 7e3;
 constexpr double kFileOverheadBytes = 64e3;
+// The share of a snapshot's bytes that stays resident per snapshot written (see estimate_run).
+constexpr double kWrittenSnapshotResidentFraction = 0.5;
 // Gas per cell: the solver's ε (3 arrays), Ksl, Us, face velocities and their scratch (12
 // doubles), p, the blend's previous and next ε, Ksl and Us (10 doubles), the 7-point matrix
 // (row-major CSR: 7 × 12 B) with its incomplete-Cholesky factor (about as large) and the CG
@@ -90,6 +94,11 @@ double status_kib(const char* field) {
   while (std::getline(in, line))
     if (line.rfind(f, 0) == 0) return std::stod(line.substr(f.size())) * 1024.0;
   return 0;
+}
+
+double load_average() {
+  double l[1] = {0};
+  return getloadavg(l, 1) == 1 ? l[0] : 0.0;
 }
 
 // The calibration bed: a touching simple-cubic lattice of TABLE I bulk particles (about 1,600)
@@ -170,6 +179,7 @@ MachineCalibration measure_calibration() {
   c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // The calibration's own arrays are gone; what stays resident is the process itself.
   c.baseline_rss_bytes = current_rss_bytes();
+  c.load_average = load_average();
   return c;
 }
 
@@ -191,6 +201,7 @@ bool read_calibration(const fs::path& file, const std::string& key, MachineCalib
     c.gas_s_per_cell_coupling = j.at("gas_s_per_cell_coupling").get<double>();
     c.baseline_rss_bytes = j.at("baseline_rss_bytes").get<double>();
     c.seconds = j.at("seconds").get<double>();
+    c.load_average = j.at("load_average").get<double>();
   } catch (const nlohmann::json::exception&) {
     return false;
   }
@@ -280,9 +291,10 @@ MachineCalibration calibrate_machine(const fs::path& cache_dir, bool quiet) {
   const std::string cpu = cpu_model();
   const int threads = omp_get_max_threads();
   const std::string key = calibration_key(cpu, threads);
+  // Named by CPU and thread count only: a new build replaces its entry instead of adding one.
   char name[48];
   std::snprintf(name, sizeof name, "calibration-%016llx.json",
-                static_cast<unsigned long long>(fnv1a64(key)));
+                static_cast<unsigned long long>(fnv1a64(cpu + "\n" + std::to_string(threads))));
   const fs::path file = cache_dir.empty() ? fs::path() : cache_dir / name;
   MachineCalibration c;
   c.cpu = cpu;
@@ -293,8 +305,9 @@ MachineCalibration calibrate_machine(const fs::path& cache_dir, bool quiet) {
       c.file = file;
       return c;
     }
-    std::cerr << "sim: warning: " << file.string()
-              << ": unusable machine calibration; measuring it again\n";
+    if (!quiet)
+      std::cerr << "sim: " << file.string()
+                << ": calibration of another build or damaged; measuring it again\n";
   }
   if (!quiet) std::cerr << "sim: calibrating this machine (" << threads << " threads)...\n";
   c = measure_calibration();
@@ -308,6 +321,7 @@ MachineCalibration calibrate_machine(const fs::path& cache_dir, bool quiet) {
     j["gas_s_per_cell_coupling"] = c.gas_s_per_cell_coupling;
     j["baseline_rss_bytes"] = c.baseline_rss_bytes;
     j["seconds"] = c.seconds;
+    j["load_average"] = c.load_average;
     try {
       fs::create_directories(cache_dir);
       AtomicPath out(file);
@@ -328,6 +342,8 @@ RunEstimate estimate_run(const Scenario& sc, const fs::path& packing_cache_dir,
                          const UmfRecord& umf, const MachineCalibration& cal) {
   RunEstimate e;
   e.calibration = cal;
+  e.load_average = load_average();
+  e.cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   e.particles = count_particles(sc, packing_cache_dir, e.particles_from, e.packing_to_prepare);
   const double n = static_cast<double>(e.particles);
   double d_max = 0;
@@ -377,6 +393,14 @@ RunEstimate estimate_run(const Scenario& sc, const fs::path& packing_cache_dir,
   // in id order) and HDF5's filter buffer for it, 2 × 24 B per particle at most; the gas fields
   // likewise per cell.
   m.snapshot_buffers = n * 2 * 24 + (gas ? gas_cells * 2 * 24 : 0.0);
+  // Measured on the `demo` bed (docs/sim-check.md): the resident size grows by half a snapshot's
+  // bytes per snapshot in the open segment (until the next checkpoint commits it) and by another
+  // half per snapshot of the whole run (the assembly of run.h5 copying every snapshot group).
+  const long per_segment = sc.output.checkpoint_every > 0
+                               ? std::max(1L, (sc.output.checkpoint_every + every - 1) / every)
+                               : e.snapshots;
+  m.written_snapshots = kWrittenSnapshotResidentFraction * per_snap *
+                        static_cast<double>(std::min(e.snapshots, per_segment) + e.snapshots);
 
   const double t_dem = static_cast<double>(e.steps) * n * cal.dem_s_per_particle_step;
   const double t_gas = static_cast<double>(e.couplings) * (n * cal.gas_s_per_particle_coupling +
@@ -417,13 +441,16 @@ nlohmann::json estimate_json(const RunEstimate& e) {
                        {"neighbour_list", e.memory.neighbours},
                        {"gas", e.memory.gas},
                        {"snapshot_buffers", e.memory.snapshot_buffers},
+                       {"written_snapshots", e.memory.written_snapshots},
                        {"total", e.memory.total()},
                        {"uncertainty", 0.3}};
   j["wall_seconds"] = {{"run", e.run_seconds},
                        {"umf_sweep", e.sweep_seconds},
                        {"total", e.run_seconds + e.sweep_seconds},
                        {"uncertainty", e.uncertainty},
-                       {"packing_preparation_included", false}};
+                       {"packing_preparation_included", false},
+                       {"load_average_now", e.load_average},
+                       {"cores", e.cores}};
   const MachineCalibration& c = e.calibration;
   j["calibration"] = {{"cpu", c.cpu},
                       {"threads", c.threads},
@@ -431,6 +458,7 @@ nlohmann::json estimate_json(const RunEstimate& e) {
                       {"gas_s_per_particle_coupling", c.gas_s_per_particle_coupling},
                       {"gas_s_per_cell_coupling", c.gas_s_per_cell_coupling},
                       {"baseline_rss_bytes", c.baseline_rss_bytes},
+                      {"load_average", c.load_average},
                       {"from_cache", c.from_cache},
                       {"file", c.file.string()}};
   return j;
@@ -458,6 +486,16 @@ std::string describe_estimate(const RunEstimate& e) {
   if (e.sweep_seconds > 0) s << " (" << human_seconds(e.sweep_seconds) << " of it the Umf sweep)";
   if (e.packing_to_prepare) s << ", plus preparing the packing (not cached yet)";
   s << "\n";
+  // The rates are this machine's when calibrated; other work on it since slows the run down.
+  const double busy = e.load_average / e.cores, then = e.calibration.load_average / e.cores;
+  if (busy > 1 && busy > then + 0.25) {
+    char b[160];
+    std::snprintf(b, sizeof b,
+                  "sim: the machine is busier now (load %.1f on %d cores) than when calibrated "
+                  "(%.1f): expect longer\n",
+                  e.load_average, e.cores, e.calibration.load_average);
+    s << b;
+  }
   return s.str();
 }
 

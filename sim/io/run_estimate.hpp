@@ -26,6 +26,7 @@ struct MachineCalibration {
   double gas_s_per_cell_coupling = 0;      // the VANS solve per cell
   double baseline_rss_bytes = 0;           // the process, libraries and threads, no run arrays
   double seconds = 0;                      // how long the calibration took
+  double load_average = 0;                 // 1-minute load when calibrated (shared machines)
   bool from_cache = false;
   std::filesystem::path file;  // the cache entry ("" = not cached)
 };
@@ -36,7 +37,10 @@ MachineCalibration calibrate_machine(const std::filesystem::path& cache_dir, boo
 
 struct MemoryEstimate {
   double baseline = 0, particles = 0, neighbours = 0, gas = 0, snapshot_buffers = 0;
-  double total() const { return baseline + particles + neighbours + gas + snapshot_buffers; }
+  double written_snapshots = 0;  // what stays resident of the snapshots written (measured)
+  double total() const {
+    return baseline + particles + neighbours + gas + snapshot_buffers + written_snapshots;
+  }
 };
 
 struct RunEstimate {
@@ -52,6 +56,8 @@ struct RunEstimate {
   double run_seconds = 0;    // stepping, snapshots included
   double sweep_seconds = 0;  // the Umf sweep when gas.Umf = "measure" will be measured
   double uncertainty = 0;    // relative, of run_seconds + sweep_seconds
+  double load_average = 0;   // 1-minute load now
+  int cores = 1;
   MachineCalibration calibration;
 };
 

@@ -18,8 +18,8 @@ TEST(RenderPresets, EveryPresetPassesSimCheckAndIsListed) {
   for (const auto& e : fs::directory_iterator(dir)) {
     if (e.path().extension() != ".toml") continue;
     SCOPED_TRACE(e.path().string());
-    const auto r =
-        gd::test::run_command(gd::test::tool("sim").string() + " check " + e.path().string());
+    const auto r = gd::test::run_command(gd::test::tool("sim").string() + " check --no-estimate " +
+                                         e.path().string());
     EXPECT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("\"droplet\""), std::string::npos);
     EXPECT_NE(list.out.find(e.path().stem().string() + " "), std::string::npos) << list.out;

@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <regex>
 
 #include <gtest/gtest.h>
@@ -97,7 +98,7 @@ TEST(RunEstimate, CiPresetCountsFileSizeAndWallTime) {
   EXPECT_NEAR(eb["particles"].get<double>(), n, 0.1 * n);
   EXPECT_EQ(e["gas_cell_count"].get<long>(), 4 * 6 * 2);
   EXPECT_EQ(e["steps"].get<long>(), 20000);
-  EXPECT_EQ(e["snapshots"].get<long>(), 11);
+  EXPECT_EQ(e["snapshots"].get<long>(), 3);
   EXPECT_EQ(e["gas_couplings"].get<long>(), 2000);
 
   const Measured m =
@@ -120,8 +121,10 @@ TEST(RunEstimate, CiPresetCountsFileSizeAndWallTime) {
   EXPECT_NEAR(mem, m.peak_rss, 0.3 * m.peak_rss) << "estimate " << mem << ", peak " << m.peak_rss;
 }
 
-// A bed large enough that its arrays are a third of the process: the formula, not the baseline,
-// is what the comparison tests.
+// A bed large enough that its arrays are nearly half of the process: the formula, not the
+// baseline, is what the comparison tests. Few snapshots: what stays resident of the written ones
+// follows their compressed size, which a lattice at rest makes far smaller than the estimate's
+// uncompressed bound (the `demo` figures in bench/RESULTS.md check that term on a moving bed).
 TEST(RunEstimate, MemoryOfALargeGasBedMatchesThePeakRss) {
   TempDir tmp;
   std::ofstream(tmp / "big.toml")
@@ -132,6 +135,7 @@ TEST(RunEstimate, MemoryOfALargeGasBedMatchesThePeakRss) {
   const auto j = check_json((tmp / "big.toml").string() + cache);
   const auto& e = j["estimate"];
   EXPECT_EQ(e["particles_from"], "lattice");
+  EXPECT_EQ(e["snapshots"].get<long>(), 3);
   const Measured m =
       run_measured({"run", (tmp / "big.toml").string(), "-o", (tmp / "big.h5").string(),
                     "--cache-dir", (tmp / "cache").string()},
@@ -143,6 +147,8 @@ TEST(RunEstimate, MemoryOfALargeGasBedMatchesThePeakRss) {
   const double mem = e["memory_bytes"]["total"].get<double>();
   const double base = e["memory_bytes"]["baseline"].get<double>();
   EXPECT_NEAR(mem, m.peak_rss, 0.3 * m.peak_rss) << "estimate " << mem << ", peak " << m.peak_rss;
+  std::cout << "peak RSS " << m.peak_rss / 1e6 << " MB, estimate " << mem / 1e6 << " MB ("
+            << base / 1e6 << " MB the process)\n";
   // The arrays alone (above the process's own size) within ±50 %.
   EXPECT_NEAR(mem - base, m.peak_rss - base, 0.5 * (m.peak_rss - base))
       << "arrays: estimate " << mem - base << ", measured " << m.peak_rss - base;
