@@ -257,6 +257,9 @@ void add_umf_json(nlohmann::json& gas, const UmfRecord& r) {
   if (!r.cache_file.empty()) u["cache_file"] = r.cache_file.string();
   if (!r.note.empty()) u["note"] = r.note;
   gas["Umf"] = u;
+  // U of a "measure" scenario is known only once Umf is: the cached value's, or not yet.
+  if (r.source == "cached") gas["U_m_s"] = r.umf * r.U_over_Umf;
+  if (r.source == "will be measured") gas["U_m_s"] = nullptr;
 }
 
 Scenario with_umf(const Scenario& sc, const UmfRecord& r) {

@@ -59,7 +59,8 @@ UmfRecord resolve_umf(const Scenario& sc, const std::filesystem::path& cache_dir
 // The --set overrides that make a "measure" scenario the resolved one (empty when nothing to do).
 std::vector<std::string> umf_overrides(const UmfRecord& r);
 
-// `sim check`'s view of the record: source, value, cache entry and note, into a JSON object.
+// `sim check`'s view of the record: source, value, cache entry and note, into a JSON object
+// (gas.Umf); gas.U_m_s becomes null while Umf is still to be measured.
 void add_umf_json(nlohmann::json& gas, const UmfRecord& r);
 
 // The scenario with the record's overrides applied (the scenario itself when there are none).
