@@ -98,7 +98,7 @@ TEST(RunEstimate, CiPresetCountsFileSizeAndWallTime) {
   EXPECT_NEAR(eb["particles"].get<double>(), n, 0.1 * n);
   EXPECT_EQ(e["gas_cell_count"].get<long>(), 4 * 6 * 2);
   EXPECT_EQ(e["steps"].get<long>(), 20000);
-  EXPECT_EQ(e["snapshots"].get<long>(), 3);
+  EXPECT_EQ(e["snapshots"].get<long>(), 11);
   EXPECT_EQ(e["gas_couplings"].get<long>(), 2000);
 
   const Measured m =
