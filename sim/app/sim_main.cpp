@@ -425,6 +425,9 @@ int main(int argc, char** argv) {
             resume + " -o " + render_out + "`");
       check_h5_name(resume);
       opt.output = resume;
+      for (const auto& [k, v] :
+           gd::sim::umf_attributes_of_parts(gd::sim::RunStore::parts_dir(resume)))
+        opt.provenance.extra[k] = v;
       rep = gd::sim::resume_run(opt);
     } else {
       if (scenario_path.empty()) throw gd::UsageError("run: give a scenario file (or --resume)");

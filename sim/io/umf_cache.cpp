@@ -282,6 +282,38 @@ std::map<std::string, std::string> umf_attributes(const Scenario& resolved, cons
   return a;
 }
 
+std::map<std::string, std::string> umf_attributes_of_parts(const fs::path& parts) {
+  std::error_code ec;
+  fs::path newest;
+  for (const auto& e : fs::directory_iterator(parts, ec)) {
+    const std::string n = e.path().filename().string();
+    // checkpoint-NNNNNN.h5 only: not a partial or a damaged one set aside.
+    if (n.rfind("checkpoint-", 0) == 0 && n.size() == 20 && e.path().extension() == ".h5" &&
+        (newest.empty() || n > newest.filename().string()))
+      newest = e.path();
+  }
+  if (newest.empty()) return {};
+  try {
+    const H5Reader h(newest);
+    const std::string ov = h.has_attribute("/", "scenario_overrides")
+                               ? h.string_attribute("/", "scenario_overrides")
+                               : std::string();
+    auto overrides = split_overrides(ov);
+    const Scenario sc =
+        parse_scenario(h.string_attribute("/", "scenario"), newest.string(), overrides);
+    UmfRecord r;
+    // The key is the unresolved scenario's: without the two overrides with_umf appended.
+    if (sc.umf.source != "given" && overrides.size() >= 2) {
+      overrides.resize(overrides.size() - 2);
+      r.key_hash = hex16(fnv1a64(umf_cache_key(
+          parse_scenario(h.string_attribute("/", "scenario"), newest.string(), overrides))));
+    }
+    return umf_attributes(sc, r);
+  } catch (const Error&) {
+    return {};  // the resumption itself reports what is wrong with the checkpoint
+  }
+}
+
 UmfRecord read_umf_record(const fs::path& run_file) {
   const H5Reader h(run_file);
   const auto num = [](const std::string& s) { return s.empty() ? 0.0 : std::stod(s); };

@@ -68,6 +68,11 @@ Scenario with_umf(const Scenario& sc, const UmfRecord& r);
 
 // The run.h5 attributes of a resolved scenario (as provenance extras).
 std::map<std::string, std::string> umf_attributes(const Scenario& resolved, const UmfRecord& r);
+// The attributes for `sim run --resume` of the run whose parts folder this is: from the stored
+// scenario of its newest checkpoint (value, source, ratio and key hash; the mean ε is not stored
+// there). Empty when there is nothing readable.
+std::map<std::string, std::string> umf_attributes_of_parts(const std::filesystem::path& parts);
+
 // The record a run file carries: its umf_* attributes, or, for a file without them (a resumed
 // run, whose provenance is the resuming process's), the stored scenario and its overrides.
 UmfRecord read_umf_record(const std::filesystem::path& run_file);

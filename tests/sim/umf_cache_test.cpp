@@ -1,17 +1,25 @@
 // gas.Umf = "measure" (sim/io/umf_cache.hpp): the first run sweeps the `ci` bed and caches its
 // Umf beside the packing, the next one reuses it, a changed gas key or a damaged entry sweeps
 // again, --no-cache writes nothing; run.h5 records the Umf and where it came from.
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
+#include "core/h5_file.hpp"
 #include "sim/io/umf_cache.hpp"
 #include "sim/scene/scenario.hpp"
 #include "tests/support/test_support.hpp"
+
+extern char** environ;
 
 namespace gd::sim {
 namespace {
@@ -47,6 +55,23 @@ std::vector<fs::path> umf_entries(const fs::path& dir) {
   for (const auto& e : fs::directory_iterator(dir))
     if (e.path().filename().string().rfind("umf-", 0) == 0) v.push_back(e.path());
   return v;
+}
+
+pid_t spawn_shell(const std::string& cmd, const fs::path& log) {
+  const std::string line = "exec " + cmd + " > " + log.string() + " 2>&1";
+  const char* argv[] = {"/bin/sh", "-c", line.c_str(), nullptr};
+  pid_t pid = -1;
+  return posix_spawn(&pid, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ) == 0
+             ? pid
+             : -1;
+}
+
+bool wait_for(const fs::path& p) {
+  for (int i = 0; i < 6000; ++i) {
+    if (fs::exists(p)) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
 }
 
 std::string run_args(const TempDir& tmp, const std::string& out, const std::string& extra = "") {
@@ -164,6 +189,35 @@ TEST(UmfCache, ACorruptEntryIsReportedAndMeasuredAgain) {
   const auto cj = nlohmann::json::parse(d.r.out);
   EXPECT_EQ(cj["gas"]["Umf"]["source"], "will be measured");
   EXPECT_NE(cj["gas"]["Umf"]["note"].get<std::string>().find("corrupt"), std::string::npos);
+}
+
+// A measured run killed mid-way and resumed: the same U (from the stored overrides, no second
+// sweep) and the same umf_* attributes in the assembled file.
+TEST(UmfCache, AResumedRunKeepsItsMeasuredUmf) {
+  TempDir tmp;
+  const std::string part = (tmp / "part.h5").string();
+  const std::string cmd =
+      gd::test::tool("sim").string() + " " +
+      run_args(tmp, "part.h5", " --set run.duration=0.1 --set output.checkpoint_interval=0.005");
+  const pid_t pid = spawn_shell(cmd, tmp / "log");
+  ASSERT_GT(pid, 0);
+  ASSERT_TRUE(wait_for(tmp / "part.h5.parts" / "segment-000003.h5"));
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be killed";
+  const Timed r = sim("run --resume " + part);
+  ASSERT_EQ(r.r.exit_code, 0) << r.r.err;
+  EXPECT_EQ(r.r.err.find("Umf"), std::string::npos) << "no sweep on resume: " << r.r.err;
+  const auto entries = umf_entries(tmp / "cache");
+  ASSERT_EQ(entries.size(), 1u);
+  const auto j = nlohmann::json::parse(std::ifstream(entries[0]));
+  const H5Reader h(part);
+  ASSERT_TRUE(h.has_attribute("/", kUmfAttrSource));  // written by the resuming process
+  const UmfRecord rec = read_umf_record(part);
+  EXPECT_EQ(rec.source, "measured");
+  EXPECT_EQ(rec.umf, j["umf_m_s"].get<double>());
+  EXPECT_EQ(entries[0].filename().string(), "umf-" + rec.key_hash + ".json");
 }
 
 TEST(UmfCache, NoCacheMeasuresAndWritesNothing) {
