@@ -368,6 +368,11 @@ int main(int argc, char** argv) {
       if (!umf_plot.empty() && fs::path(umf_plot).extension() != ".png")
         throw gd::UsageError(umf_plot + ": the plot must be a .png");
       const auto sc = gd::sim::load_scenario(scenario_path, sets);
+      // The scenario's [umf] keys (what gas.Umf = "measure" sweeps with) unless given here.
+      if (umf->count("--u-max") == 0) umf_opt.u_max = sc.umf.u_max;
+      if (umf->count("--u-min") == 0) umf_opt.u_min = sc.umf.u_min;
+      if (umf->count("--points") == 0) umf_opt.points = sc.umf.points;
+      if (umf->count("--relax") == 0) umf_opt.relax = sc.umf.relax;
       umf_opt.cache_dir = cache_dir(sc, cli_cache, no_cache);
       umf_opt.quiet = common.quiet;
       const auto r = gd::sim::umf_sweep(sc, umf_opt);
