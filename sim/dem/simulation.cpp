@@ -211,13 +211,35 @@ struct OwnedState {
 }  // namespace
 
 GatheredState Simulation::gather(const ContactStats* stats) const {
-  std::vector<OwnedState> mine;
-  mine.reserve(owned_size());
   const bool with_ref = nl_.x_ref.size() == sys_.size();
-  for (std::size_t i = 0; i < sys_.size(); ++i)
-    if (!sys_.ghost(i))
-      mine.push_back({sys_.particle(i), with_ref ? nl_.x_ref[i] : sys_.x[i],
-                      stats ? stats->coordination[i] : 0, stats ? stats->fn_sum[i] : 0.0});
+  std::vector<OwnedState> mine;
+  // One rank: the particles go straight into the id-ordered copy (no intermediate list of
+  // every particle's state), so a snapshot holds one extra copy of the particles, not three.
+  GatheredState direct;
+  if (!comm_.parallel()) {
+    std::vector<std::int32_t> order;
+    order.reserve(owned_size());
+    for (std::size_t i = 0; i < sys_.size(); ++i)
+      if (!sys_.ghost(i)) order.push_back(static_cast<std::int32_t>(i));
+    std::sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) {
+      return sys_.id[static_cast<std::size_t>(a)] < sys_.id[static_cast<std::size_t>(b)];
+    });
+    direct.system.reserve(order.size());
+    for (const std::int32_t k : order) {
+      const auto i = static_cast<std::size_t>(k);
+      direct.system.push(sys_.particle(i));
+      direct.x_ref.push_back(with_ref ? nl_.x_ref[i] : sys_.x[i]);
+      direct.coordination.push_back(stats ? stats->coordination[i] : 0);
+      direct.fn_sum.push_back(stats ? stats->fn_sum[i] : 0.0);
+    }
+    direct.system.ghost_rank.clear();
+  } else {
+    mine.reserve(owned_size());
+    for (std::size_t i = 0; i < sys_.size(); ++i)
+      if (!sys_.ghost(i))
+        mine.push_back({sys_.particle(i), with_ref ? nl_.x_ref[i] : sys_.x[i],
+                        stats ? stats->coordination[i] : 0, stats ? stats->fn_sum[i] : 0.0});
+  }
   // Each pair once: on the rank that owns its owner-side particle.
   std::vector<PairEntry> pairs, walls;
   std::vector<ContactEntry> contacts;
@@ -241,10 +263,13 @@ GatheredState Simulation::gather(const ContactStats* stats) const {
         contacts.push_back({sys_.id[i], -1 - nl_.wall_index[uk], stats->wall_fn[uk]});
     }
   }
-  std::vector<OwnedState> all = comm_.gather(mine);
-  std::vector<PairEntry> all_pairs = comm_.gather(pairs), all_walls = comm_.gather(walls);
-  std::vector<ContactEntry> all_contacts = comm_.gather(contacts);
-  GatheredState g;
+  // One rank holds everything already: moved, not copied through the byte buffers of a
+  // gather (for 39k particles that was 40 MB of peak memory, bench/RESULTS.md).
+  const auto collect = [&](auto& v) { return comm_.parallel() ? comm_.gather(v) : std::move(v); };
+  std::vector<OwnedState> all = collect(mine);
+  std::vector<PairEntry> all_pairs = collect(pairs), all_walls = collect(walls);
+  std::vector<ContactEntry> all_contacts = collect(contacts);
+  GatheredState g = std::move(direct);
   if (!comm_.root()) return g;
   std::sort(all.begin(), all.end(),
             [](const OwnedState& a, const OwnedState& b) { return a.p.id < b.p.id; });
@@ -254,14 +279,16 @@ GatheredState Simulation::gather(const ContactStats* stats) const {
   std::sort(all_pairs.begin(), all_pairs.end(), by_ids);
   std::sort(all_walls.begin(), all_walls.end(), by_ids);
   std::sort(all_contacts.begin(), all_contacts.end(), by_ids);
-  g.system.reserve(all.size());
-  for (const auto& o : all) {
-    g.system.push(o.p);
-    g.x_ref.push_back(o.x_ref);
-    g.coordination.push_back(o.coordination);
-    g.fn_sum.push_back(o.fn_sum);
+  if (comm_.parallel()) {
+    g.system.reserve(all.size());
+    for (const auto& o : all) {
+      g.system.push(o.p);
+      g.x_ref.push_back(o.x_ref);
+      g.coordination.push_back(o.coordination);
+      g.fn_sum.push_back(o.fn_sum);
+    }
+    g.system.ghost_rank.clear();
   }
-  g.system.ghost_rank.clear();
   for (const auto& e : all_pairs) {
     g.history.a.push_back(e.a);
     g.history.b.push_back(e.b);
