@@ -1,7 +1,7 @@
 # CFD-DEM simulator of the vibro-fluidized bed: the DEM core (dem/), the gas coupling
 # interface (gas/), scenarios and packings (scene/), snapshots and checkpoints (io/).
 add_library(gd_sim
-  dem/cell_verlet_search.cpp dem/contact_history.cpp dem/energy.cpp dem/hertz_mindlin.cpp
+  dem/cell_verlet_search.cpp dem/dem_factory.cpp dem/contact_history.cpp dem/energy.cpp dem/hertz_mindlin.cpp
   dem/integrator.cpp dem/materials.cpp dem/neighbor_list.cpp dem/simulation.cpp dem/system.cpp
   dem/decomposition.cpp dem/vibration.cpp dem/walls.cpp
   gas/drag_law.cpp gas/gas_factory.cpp gas/koch_hill_drag.cpp gas/schiller_naumann_drag.cpp

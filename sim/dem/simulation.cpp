@@ -7,6 +7,7 @@
 
 #include "sim/dem/cell_verlet_search.hpp"
 #include "sim/dem/decomposition.hpp"
+#include "sim/dem/dem_factory.hpp"
 #include "sim/dem/hertz_mindlin.hpp"
 #include "sim/dem/integrator.hpp"
 #include "sim/gas/no_gas.hpp"
@@ -38,9 +39,8 @@ Simulation::Simulation(System s, Materials materials, WallSet walls, DemSettings
       materials_(std::move(materials)),
       walls_(std::move(walls)),
       settings_(settings),
-      search_(std::make_unique<CellVerletSearch>(settings.skin, settings.box)),
-      contacts_(std::make_unique<HertzMindlinHistory>(settings.history_reset ==
-                                                      HistoryReset::Separation)),
+      search_(make_neighbor_search(settings)),
+      contacts_(make_contact_model(settings)),
       gas_(gas ? std::move(gas) : std::make_unique<NoGas>()),
       pending_history_(std::move(history)) {}
 

@@ -5,6 +5,7 @@
 // sim/dem/vibration.hpp). Each part is a small interface: neighbor search, contact law, walls,
 // gas coupling.
 #include <memory>
+#include <string>
 
 #include "sim/dem/contact_model.hpp"
 #include "sim/dem/materials.hpp"
@@ -39,6 +40,9 @@ struct DemSettings {
   Box box;                    // the container (what a gas grid covers)
   double skin = 0.34e-3;      // Verlet skin [m]
   HistoryReset history_reset = HistoryReset::Separation;
+  // The modules (sim/dem/dem_factory.hpp): scenario keys contact.model, neighbor.search.
+  std::string contact_model = "hertz_mindlin";
+  std::string neighbor_search = "cell_verlet";
   // Threads are used only with at least this many particles each (smaller systems run faster
   // on one); results are the same either way.
   long min_particles_per_thread = 2000;

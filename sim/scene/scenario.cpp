@@ -8,12 +8,17 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "sim/dem/dem_factory.hpp"
 #include "sim/gas/gas_grid.hpp"
 #include "sim/scene/toml_reader.hpp"
 
 namespace gd::sim {
 
 namespace {
+
+bool contains(const std::vector<std::string>& names, const std::string& n) {
+  return std::find(names.begin(), names.end(), n) != names.end();
+}
 
 std::string fmt(double v) {
   std::ostringstream s;
@@ -310,6 +315,14 @@ Scenario read(TomlReader& r, const std::string& name, std::string text) {
   else
     r.fail("contact.history_reset",
            "expected \"separation\" or \"rebuild\", got \"" + reset + "\"");
+  sc.contact_model = r.string("contact.model", sc.contact_model);
+  if (!contains(contact_model_names(), sc.contact_model))
+    r.fail("contact.model", "unknown contact law \"" + sc.contact_model +
+                                "\" (known: " + quoted_names(contact_model_names()) + ")");
+  sc.neighbor_search = r.string("neighbor.search", sc.neighbor_search);
+  if (!contains(neighbor_search_names(), sc.neighbor_search))
+    r.fail("neighbor.search", "unknown neighbour search \"" + sc.neighbor_search +
+                                  "\" (known: " + quoted_names(neighbor_search_names()) + ")");
   sc.rayleigh_fraction = r.number("contact.rayleigh_fraction", sc.rayleigh_fraction);
   if (!(sc.rayleigh_fraction > 0 && sc.rayleigh_fraction <= 1))
     r.fail("contact.rayleigh_fraction", "must be in (0, 1]");
@@ -480,6 +493,8 @@ DemSettings Scenario::dem_settings() const {
   d.box = box;
   d.skin = skin;
   d.history_reset = history_reset;
+  d.contact_model = contact_model;
+  d.neighbor_search = neighbor_search;
   return d;
 }
 

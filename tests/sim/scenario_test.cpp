@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "core/error.hpp"
+#include "sim/dem/dem_factory.hpp"
+#include "sim/dem/simulation.hpp"
 #include "sim/scene/scenario.hpp"
 #include "tests/support/test_support.hpp"
 
@@ -252,6 +254,29 @@ TEST(Scenario, PresetsParse) {
   }
   const Scenario sc = load_scenario(gd::test::source_dir() / "sim/scene/presets/paper_bed.toml");
   EXPECT_NEAR(sc.vibration.gamma(sc.g), 0.40, 0.01);
+}
+
+// The contact law and the neighbour search are chosen by name through the DEM factories
+// (sim/dem/dem_factory.hpp); the defaults are the implementations in use, and an unknown name is
+// an error naming the key and the known names.
+TEST(Scenario, ModulesAreChosenByNameThroughTheFactories) {
+  const gd::sim::Scenario sc = gd::sim::parse_scenario("", "s.toml");
+  EXPECT_EQ(sc.dem_settings().contact_model, "hertz_mindlin");
+  EXPECT_EQ(sc.dem_settings().neighbor_search, "cell_verlet");
+  EXPECT_NE(gd::sim::make_contact_model(sc.dem_settings()), nullptr);
+  EXPECT_NE(gd::sim::make_neighbor_search(sc.dem_settings()), nullptr);
+  const std::string c = error_of("[contact]\nmodel = \"hooke\"\n");
+  EXPECT_NE(
+      c.find("s.toml: contact.model: unknown contact law \"hooke\" (known: \"hertz_mindlin\")"),
+      std::string::npos)
+      << c;
+  const std::string n = error_of("[neighbor]\nsearch = \"brute\"\n");
+  EXPECT_NE(n.find("s.toml: neighbor.search: unknown neighbour search \"brute\""),
+            std::string::npos)
+      << n;
+  gd::sim::DemSettings d;
+  d.contact_model = "hooke";
+  EXPECT_THROW(gd::sim::make_contact_model(d), gd::Error);
 }
 
 }  // namespace

@@ -1,0 +1,26 @@
+#pragma once
+// Picks the DEM modules a scenario names (ExaMiniMD-style module choice, like
+// sim/gas/gas_factory.hpp for the gas): the contact law (`contact.model`) and the neighbour
+// search (`neighbor.search`). Adding an implementation is one file and one line here.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/dem/contact_model.hpp"
+#include "sim/dem/neighbor_search.hpp"
+
+namespace gd::sim {
+
+struct DemSettings;
+
+// The names each factory knows, for validation and for messages.
+const std::vector<std::string>& contact_model_names();
+const std::vector<std::string>& neighbor_search_names();
+// "a", "b" (for messages).
+std::string quoted_names(const std::vector<std::string>& names);
+
+// gd::Error naming the key for a name the factory does not know.
+std::unique_ptr<ContactModel> make_contact_model(const DemSettings& settings);
+std::unique_ptr<NeighborSearch> make_neighbor_search(const DemSettings& settings);
+
+}  // namespace gd::sim
