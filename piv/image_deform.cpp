@@ -1,5 +1,6 @@
 #include "piv/image_deform.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <span>
 #include <vector>
@@ -42,6 +43,56 @@ void prefilter_line(double* c, int n, std::span<const double> poles) {
   }
 }
 
+// The prefilter down every column of a row-major image, run across the rows so that each step
+// reads and writes whole row segments (no transposes): per column the operations and their order
+// are prefilter_line's, so the result is bit-identical to filtering the transpose's rows, and the
+// columns split among threads (the transposes were serial: on 2 threads the quintic pass's
+// prefilter was a fifth of Demo3's wall time).
+void prefilter_columns(cv::Mat& c, std::span<const double> poles, int threads) {
+  const int n = c.rows, w = c.cols;
+  if (n < 2) return;
+  double lambda = 1.0;
+  for (double z : poles) lambda *= (1.0 - z) * (1.0 - 1.0 / z);
+  const int parts = std::max(1, std::min(threads, w / 64));
+#pragma omp parallel for num_threads(parts) schedule(static)
+  for (int part = 0; part < parts; ++part) {
+    const int x0 = w * part / parts, m = w * (part + 1) / parts - x0;
+    auto row = [&](int y) { return c.ptr<double>(y) + x0; };
+    for (int y = 0; y < n; ++y) {
+      double* r = row(y);
+      for (int x = 0; x < m; ++x) r[x] *= lambda;
+    }
+    std::vector<double> sum(static_cast<std::size_t>(m));
+    for (double z : poles) {
+      const int horizon =
+          std::min(n, static_cast<int>(std::ceil(std::log(1e-10) / std::log(std::abs(z)))));
+      std::copy(row(0), row(0) + m, sum.begin());
+      double zk = z;
+      for (int k = 1; k < horizon; ++k) {
+        const double* r = row(k);
+        for (int x = 0; x < m; ++x) sum[static_cast<std::size_t>(x)] += zk * r[x];
+        zk *= z;
+      }
+      std::copy(sum.begin(), sum.end(), row(0));
+      for (int k = 1; k < n; ++k) {
+        double* r = row(k);
+        const double* p = row(k - 1);
+        for (int x = 0; x < m; ++x) r[x] += z * p[x];
+      }
+      {
+        double* r = row(n - 1);
+        const double* p = row(n - 2);
+        for (int x = 0; x < m; ++x) r[x] = (z / (z * z - 1.0)) * (r[x] + z * p[x]);
+      }
+      for (int k = n - 2; k >= 0; --k) {
+        double* r = row(k);
+        const double* q = row(k + 1);
+        for (int x = 0; x < m; ++x) r[x] = z * (q[x] - r[x]);
+      }
+    }
+  }
+}
+
 constexpr double kCubicPoles[] = {-0.26794919243112270};  // √3 − 2
 constexpr double kQuinticPoles[] = {-0.43057534709997379, -0.04309628820326465};
 
@@ -75,19 +126,28 @@ cv::Mat bspline_coefficients(const cv::Mat& img, int threads, ImageInterpolation
   const std::span<const double> poles = interp == ImageInterpolation::BSpline5
                                             ? std::span<const double>(kQuinticPoles)
                                             : std::span<const double>(kCubicPoles);
-  cv::Mat c64, t64;
-  img.convertTo(c64, CV_64F);
-  // Rows, then the columns as rows of the transpose (cache-friendly).
-  auto rows = [&](cv::Mat& m) {
+  // Rows (converted to double on the way), then columns, then back to float: every step split
+  // among the threads.
+  cv::Mat c64(img.size(), CV_64F), src;
+  if (img.depth() == CV_32F)
+    src = img;
+  else
+    img.convertTo(src, CV_32F);
 #pragma omp parallel for num_threads(threads) schedule(static)
-    for (int y = 0; y < m.rows; ++y) prefilter_line(m.ptr<double>(y), m.cols, poles);
-  };
-  rows(c64);
-  cv::transpose(c64, t64);
-  rows(t64);
-  cv::transpose(t64, c64);
-  cv::Mat out;
-  c64.convertTo(out, CV_32F);
+  for (int y = 0; y < c64.rows; ++y) {
+    const float* in = src.ptr<float>(y);
+    double* r = c64.ptr<double>(y);
+    for (int x = 0; x < c64.cols; ++x) r[x] = in[x];
+    prefilter_line(r, c64.cols, poles);
+  }
+  prefilter_columns(c64, poles, threads);
+  cv::Mat out(img.size(), CV_32F);
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (int y = 0; y < c64.rows; ++y) {
+    const double* r = c64.ptr<double>(y);
+    float* o = out.ptr<float>(y);
+    for (int x = 0; x < c64.cols; ++x) o[x] = static_cast<float>(r[x]);
+  }
   return out;
 }
 
@@ -98,6 +158,7 @@ cv::Mat deform_half(const cv::Mat& src, const cv::Mat& dx, const cv::Mat& dy, do
   cv::Mat out(src.size(), CV_32F);
   if (interp == ImageInterpolation::Bilinear) {
     cv::Mat mx(src.size(), CV_32F), my(src.size(), CV_32F);
+#pragma omp parallel for num_threads(threads) schedule(static)
     for (int y = 0; y < h; ++y) {
       const float *px = dx.ptr<float>(y), *py = dy.ptr<float>(y);
       float *ox = mx.ptr<float>(y), *oy = my.ptr<float>(y);
@@ -121,14 +182,24 @@ cv::Mat deform_half(const cv::Mat& src, const cv::Mat& dx, const cv::Mat& dy, do
         bspline5_weights(sx - fx, wx);
         bspline5_weights(sy - fy, wy);
         const int ix = static_cast<int>(fx) - 2, iy = static_cast<int>(fy) - 2;
-        int cols[6];
-        for (int a = 0; a < 6; ++a) cols[a] = mirror(ix + a, w);
         double acc = 0.0;
-        for (int b = 0; b < 6; ++b) {
-          const float* row = src.ptr<float>(mirror(iy + b, h));
-          double r = 0.0;
-          for (int a = 0; a < 6; ++a) r += wx[a] * row[cols[a]];
-          acc += wy[b] * r;
+        if (ix >= 0 && ix + 5 < w && iy >= 0 && iy + 5 < h) {
+          // Inside the image (nearly every pixel): no mirroring, the same sums.
+          for (int b = 0; b < 6; ++b) {
+            const float* row = src.ptr<float>(iy + b) + ix;
+            double r = 0.0;
+            for (int a = 0; a < 6; ++a) r += wx[a] * row[a];
+            acc += wy[b] * r;
+          }
+        } else {
+          int cols[6];
+          for (int a = 0; a < 6; ++a) cols[a] = mirror(ix + a, w);
+          for (int b = 0; b < 6; ++b) {
+            const float* row = src.ptr<float>(mirror(iy + b, h));
+            double r = 0.0;
+            for (int a = 0; a < 6; ++a) r += wx[a] * row[cols[a]];
+            acc += wy[b] * r;
+          }
         }
         o[x] = static_cast<float>(acc);
       }
