@@ -17,6 +17,7 @@
 
 #include "core/atomic_path.hpp"
 #include "core/checked_file.hpp"
+#include "core/content_hash.hpp"
 #include "core/error.hpp"
 #include "core/h5_file.hpp"
 #include "core/version.hpp"
@@ -66,15 +67,6 @@ constexpr double kGasParticleBytes = 1 + 8 * 12 + 8 + 24 + 24;
 constexpr double kSnapshotParticleBytes = 36 + 4 + 4;
 constexpr double kSnapshotGasParticleBytes = 12;      // drag
 constexpr double kSnapshotGasCellBytes = 4 + 12 + 4;  // ε, superficial velocity, p
-
-std::uint64_t fnv1a64(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (const unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
-}
 
 std::string cpu_model() {
   std::ifstream in("/proc/cpuinfo");

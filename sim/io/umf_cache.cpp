@@ -10,6 +10,7 @@
 
 #include "core/atomic_path.hpp"
 #include "core/checked_file.hpp"
+#include "core/content_hash.hpp"
 #include "core/error.hpp"
 #include "core/h5_file.hpp"
 #include "core/version.hpp"
@@ -23,21 +24,6 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kFormat = "granudrop umf cache 1";
-
-std::uint64_t fnv1a64(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (const unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-
-std::string hex16(std::uint64_t v) {
-  char b[24];
-  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(v));
-  return b;
-}
 
 std::string exact(double v) {
   char b[40];
@@ -167,14 +153,14 @@ std::string umf_cache_key(const Scenario& sc) {
 }
 
 fs::path umf_cache_file(const Scenario& sc, const fs::path& dir) {
-  return dir / ("umf-" + hex16(fnv1a64(umf_cache_key(sc))) + ".json");
+  return dir / ("umf-" + fnv1a64_hex(umf_cache_key(sc)) + ".json");
 }
 
 UmfRecord peek_umf(const Scenario& sc, const fs::path& cache_dir) {
   if (!sc.umf.measure || sc.gas.model == "none") return given_record(sc);
   UmfRecord r;
   r.U_over_Umf = sc.gas.U_over_Umf;
-  r.key_hash = hex16(fnv1a64(umf_cache_key(sc)));
+  r.key_hash = fnv1a64_hex(umf_cache_key(sc));
   r.source = "will be measured";
   if (cache_dir.empty()) {
     r.note = "no cache (--no-cache or packing.cache = false): measured and not stored";
@@ -305,8 +291,8 @@ std::map<std::string, std::string> umf_attributes_of_parts(const fs::path& parts
     // The key is the unresolved scenario's: without the two overrides with_umf appended.
     if (sc.umf.source != "given" && overrides.size() >= 2) {
       overrides.resize(overrides.size() - 2);
-      r.key_hash = hex16(fnv1a64(umf_cache_key(
-          parse_scenario(h.string_attribute("/", "scenario"), newest.string(), overrides))));
+      r.key_hash = fnv1a64_hex(umf_cache_key(
+          parse_scenario(h.string_attribute("/", "scenario"), newest.string(), overrides)));
     }
     return umf_attributes(sc, r);
   } catch (const Error&) {

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "core/content_hash.hpp"
 #include "core/error.hpp"
 #include "core/h5_file.hpp"
 #include "core/progress.hpp"
@@ -323,15 +324,6 @@ class Preparation {
   ContactHistory history_;
 };
 
-std::uint64_t fnv1a(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-
 Packing lattice_packing(const Scenario& sc) {
   const ParticleType& t = sc.types[static_cast<std::size_t>(sc.packing.bulk_type)];
   const double d = t.diameter, r = 0.5 * d;
@@ -399,7 +391,7 @@ std::string packing_key(const Scenario& sc) {
 std::filesystem::path packing_cache_file(const Scenario& sc, const std::filesystem::path& dir) {
   char name[40];
   std::snprintf(name, sizeof name, "packing-%016llx.h5",
-                static_cast<unsigned long long>(fnv1a(packing_key(sc))));
+                static_cast<unsigned long long>(fnv1a64(packing_key(sc))));
   return dir / name;
 }
 

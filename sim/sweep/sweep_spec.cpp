@@ -13,6 +13,7 @@
 
 #include <toml++/toml.h>
 
+#include "core/content_hash.hpp"
 #include "core/error.hpp"
 #include "core/suggest.hpp"
 #include "sim/scene/scenario.hpp"
@@ -233,14 +234,7 @@ std::vector<Assignment> read_assignments(const toml::table& t, const std::string
 }  // namespace
 
 std::string content_hash(std::string_view bytes) {
-  std::uint64_t h = 14695981039346656037ull;
-  for (const unsigned char c : bytes) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
+  return fnv1a64_hex(bytes);
 }
 
 Spec parse_spec(const std::string& text, const fs::path& file_in, const fs::path& presets_dir) {
