@@ -9,6 +9,12 @@ target_link_libraries(test_sim_gas PRIVATE gd_sim)
 
 # `mpirun -np N sim run` (sim/dem/decomposition.hpp): launches mpirun on the sim binary.
 gd_add_test_suite(test_sim_mpi decomposition_test.cpp)
+# GCC 12's false -Wmaybe-uninitialized inside std::regex under the sanitizer build, as for
+# piv/field_xdmf.cpp.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(decomposition_test.cpp PROPERTIES COMPILE_OPTIONS
+                              -Wno-maybe-uninitialized)
+endif()
 add_dependencies(test_sim_mpi sim)
 target_link_libraries(test_sim_mpi PRIVATE gd_sim)
 

@@ -117,8 +117,11 @@ TEST(RunEstimate, CiPresetCountsFileSizeAndWallTime) {
   const double bytes = static_cast<double>(fs::file_size(tmp / "ci.h5"));
   EXPECT_LE(bytes, e["run_file_bytes_max"].get<double>());
   EXPECT_GT(bytes, 0.5 * e["run_file_bytes_max"].get<double>());
+#if !defined(__SANITIZE_ADDRESS__)
+  // Under ASan the peak is its shadow memory and quarantine, not the run's (4× here).
   const double mem = e["memory_bytes"]["total"].get<double>();
   EXPECT_NEAR(mem, m.peak_rss, 0.3 * m.peak_rss) << "estimate " << mem << ", peak " << m.peak_rss;
+#endif
 }
 
 // A bed large enough that its arrays are nearly half of the process: the formula, not the
@@ -126,6 +129,10 @@ TEST(RunEstimate, CiPresetCountsFileSizeAndWallTime) {
 // follows their compressed size, which a lattice at rest makes far smaller than the estimate's
 // uncompressed bound (the `demo` figures in bench/RESULTS.md check that term on a moving bed).
 TEST(RunEstimate, MemoryOfALargeGasBedMatchesThePeakRss) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer's shadow memory and quarantine are most of the peak RSS "
+                  "(318 MB against 140 MB estimated), so the estimate cannot be compared here";
+#endif
   TempDir tmp;
   std::ofstream(tmp / "big.toml")
       << "[run]\nduration = 0.001\n[box]\nwidth = 0.3\nheight = 0.15\nthickness = 0.01\n"
