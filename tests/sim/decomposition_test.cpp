@@ -253,21 +253,13 @@ pid_t spawn_group(const std::vector<std::string>& args, const fs::path& log) {
   return rc == 0 ? pid : -1;
 }
 
-bool wait_for(const fs::path& p) {
-  for (int i = 0; i < 6000; ++i) {
-    if (fs::exists(p)) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return false;
-}
-
 // Kills a run (all its processes) once its third segment is committed, then resumes it with
 // `resume` ranks (0: the plain binary).
 void kill_and_resume(const TempDir& tmp, const std::vector<std::string>& start, int resume,
                      const fs::path& part) {
   const pid_t pid = spawn_group(start, tmp / "log");
   ASSERT_GT(pid, 0);
-  ASSERT_TRUE(wait_for(fs::path(part.string() + ".parts") / "segment-000003.h5"));
+  ASSERT_TRUE(gd::test::wait_for_file(fs::path(part.string() + ".parts") / "segment-000003.h5"));
   // A crash of the whole job: the ranks and mpirun at once.
   const std::vector<pid_t> ranks = children(pid);
   for (pid_t c : ranks) kill(c, SIGKILL);
@@ -327,7 +319,7 @@ TEST(Decomposition, Sigusr1ToMpirunCheckpointsAndResumes) {
     start.push_back(a);
   const pid_t pid = spawn_group(start, tmp / "log");
   ASSERT_GT(pid, 0);
-  ASSERT_TRUE(wait_for(fs::path(part.string() + ".parts") / "segment-000002.h5"));
+  ASSERT_TRUE(gd::test::wait_for_file(fs::path(part.string() + ".parts") / "segment-000002.h5"));
   kill(pid, SIGUSR1);
   int status = 0;
   waitpid(pid, &status, 0);
@@ -353,7 +345,7 @@ TEST(Decomposition, RefusesAnOldFormatCheckpoint) {
   const pid_t pid = spawn_group(
       {sim_tool(), "run", (tmp / "s.toml").string(), "-q", "-o", part.string()}, tmp / "log");
   ASSERT_GT(pid, 0);
-  ASSERT_TRUE(wait_for(fs::path(part.string() + ".parts") / "segment-000002.h5"));
+  ASSERT_TRUE(gd::test::wait_for_file(fs::path(part.string() + ".parts") / "segment-000002.h5"));
   kill(pid, SIGKILL);
   int status = 0;
   waitpid(pid, &status, 0);

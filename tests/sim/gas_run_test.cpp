@@ -111,14 +111,6 @@ pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
   return rc == 0 ? pid : -1;
 }
 
-bool wait_for(const fs::path& p) {
-  for (int i = 0; i < 6000; ++i) {
-    if (fs::exists(p)) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return false;
-}
-
 TEST(GasRun, SnapshotsCarryTheGasAndResumeIsBitIdentical) {
   TempDir tmp;
   write_scenario(tmp / "s.toml");
@@ -145,7 +137,7 @@ TEST(GasRun, SnapshotsCarryTheGasAndResumeIsBitIdentical) {
   const pid_t pid =
       spawn({sim_tool(), "run", (tmp / "s.toml").string(), "-q", "-o", part.string()}, tmp / "log");
   ASSERT_GT(pid, 0);
-  ASSERT_TRUE(wait_for(tmp / "part.h5.parts" / "segment-000003.h5"));
+  ASSERT_TRUE(gd::test::wait_for_file(tmp / "part.h5.parts" / "segment-000003.h5"));
   kill(pid, SIGKILL);
   int status = 0;
   waitpid(pid, &status, 0);

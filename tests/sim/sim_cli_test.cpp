@@ -74,15 +74,6 @@ pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
   return rc == 0 ? pid : -1;
 }
 
-// Waits (up to a minute) for a file to appear.
-bool wait_for(const fs::path& p) {
-  for (int i = 0; i < 6000; ++i) {
-    if (fs::exists(p)) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return false;
-}
-
 TEST(SimCli, HelpVersionAndUsage) {
   const auto help = gd::test::run_command(run_cmd("--help"));
   EXPECT_EQ(help.exit_code, 0);
@@ -219,7 +210,7 @@ TEST(SimCli, ResumeAfterSigkillIsBitIdentical) {
       spawn({sim_tool(), "run", (tmp / "s.toml").string(), "-q", "-o", part.string()}, tmp / "log");
   ASSERT_GT(pid, 0);
   // After the second periodic checkpoint (t = 0.02 s) and well before the end (0.12 s).
-  ASSERT_TRUE(wait_for(tmp / "part.h5.parts" / "segment-000003.h5"));
+  ASSERT_TRUE(gd::test::wait_for_file(tmp / "part.h5.parts" / "segment-000003.h5"));
   kill(pid, SIGKILL);
   int status = 0;
   waitpid(pid, &status, 0);
@@ -254,7 +245,7 @@ TEST(SimCli, SigintWritesACheckpointAndResumes) {
                            "run.duration=0.06", "-q", "-o", part.string()},
                           tmp / "log");
   ASSERT_GT(pid, 0);
-  ASSERT_TRUE(wait_for(tmp / "part.h5.parts" / "segment-000002.h5"));
+  ASSERT_TRUE(gd::test::wait_for_file(tmp / "part.h5.parts" / "segment-000002.h5"));
   kill(pid, SIGINT);
   int status = 0;
   waitpid(pid, &status, 0);
@@ -317,7 +308,7 @@ TEST(SimCli, ASecondProcessOnALiveRunFailsAtOnceAndTouchesNothing) {
   const pid_t pid =
       spawn({sim_tool(), "run", (tmp / "s.toml").string(), "-q", "-o", part.string()}, tmp / "log");
   ASSERT_GT(pid, 0);
-  ASSERT_TRUE(wait_for(tmp / "part.h5.parts" / "checkpoint-000001.h5"));
+  ASSERT_TRUE(gd::test::wait_for_file(tmp / "part.h5.parts" / "checkpoint-000001.h5"));
   const std::string dir = (tmp / "part.h5.parts").string();
   for (const std::string& args : {"run " + (tmp / "s.toml").string() + " -q -o " + part.string(),
                                   "run -q --resume " + part.string()}) {
@@ -354,7 +345,7 @@ TEST(SimCli, ResumeRedoesADamagedSegmentFromTheCheckpointBefore) {
       spawn({sim_tool(), "run", (tmp / "s.toml").string(), "-q", "-o", part.string()}, tmp / "log");
   ASSERT_GT(pid, 0);
   const fs::path dir = tmp / "part.h5.parts";
-  ASSERT_TRUE(wait_for(dir / "checkpoint-000004.h5"));
+  ASSERT_TRUE(gd::test::wait_for_file(dir / "checkpoint-000004.h5"));
   kill(pid, SIGKILL);
   int status = 0;
   waitpid(pid, &status, 0);
@@ -381,7 +372,7 @@ TEST(SimCli, AFailedRunKeepsItsCheckpointsAndResumes) {
                            "run.duration=0.05", "-q", "-o", part.string()},
                           tmp / "log");
   ASSERT_GT(pid, 0);
-  ASSERT_TRUE(wait_for(tmp / "part.h5.parts" / "checkpoint-000001.h5"));
+  ASSERT_TRUE(gd::test::wait_for_file(tmp / "part.h5.parts" / "checkpoint-000001.h5"));
   // A folder where the run file should go: the assembly at the end cannot write it.
   fs::create_directory(part);
   std::ofstream(part / "keep.txt") << "mine";

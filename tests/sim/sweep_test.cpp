@@ -243,14 +243,6 @@ pid_t spawn_shell(const std::string& cmd, const fs::path& log) {
   return posix_spawn(&pid, "/bin/sh", nullptr, nullptr, argv.data(), environ) == 0 ? pid : -1;
 }
 
-bool wait_for(const fs::path& p, int seconds) {
-  for (int i = 0; i < seconds * 50; ++i) {
-    if (fs::exists(p)) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return false;
-}
-
 int wait_exit(pid_t pid) {
   int status = 0;
   waitpid(pid, &status, 0);
@@ -270,7 +262,8 @@ TEST(SweepCli, SurvivesAKilledJobAndDoesNotRerunFinishedOnes) {
   ASSERT_GT(sweep, 0);
   // The second checkpoint of r1 (t = 0.01 s): r1 is mid-run. SIGKILL its `sim run`.
   const fs::path parts = dir / "jobs" / "r1" / "run.h5.parts";
-  ASSERT_TRUE(wait_for(parts / "checkpoint-000002.h5", 60)) << read(tmp / "first.log");
+  ASSERT_TRUE(gd::test::wait_for_file(parts / "checkpoint-000002.h5", 60))
+      << read(tmp / "first.log");
   pid_t child = 0;
   std::ifstream(parts / "lock") >> child;
   ASSERT_GT(child, 0);
@@ -307,7 +300,8 @@ TEST(SweepCli, SurvivesAKilledJobAndDoesNotRerunFinishedOnes) {
       sim_cmd() + " sweep " + (tmp / "sweep.toml").string() + " -o " + dir2.string() + " --jobs 2";
   const pid_t sweep2 = spawn_shell(cmd2, tmp / "second.log");
   ASSERT_GT(sweep2, 0);
-  ASSERT_TRUE(wait_for(dir2 / "jobs" / "r1" / "run.h5.parts" / "checkpoint-000002.h5", 60))
+  ASSERT_TRUE(
+      gd::test::wait_for_file(dir2 / "jobs" / "r1" / "run.h5.parts" / "checkpoint-000002.h5", 60))
       << read(tmp / "second.log");
   ASSERT_EQ(kill(sweep2, SIGKILL), 0);
   EXPECT_EQ(wait_exit(sweep2), 128 + SIGKILL);

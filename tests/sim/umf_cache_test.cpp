@@ -66,14 +66,6 @@ pid_t spawn_shell(const std::string& cmd, const fs::path& log) {
              : -1;
 }
 
-bool wait_for(const fs::path& p) {
-  for (int i = 0; i < 6000; ++i) {
-    if (fs::exists(p)) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return false;
-}
-
 std::string run_args(const TempDir& tmp, const std::string& out, const std::string& extra = "") {
   return "run " + ci_preset().string() + " -o " + (tmp / out).string() + " --cache-dir " +
          (tmp / "cache").string() + kMeasure + extra;
@@ -201,7 +193,7 @@ TEST(UmfCache, AResumedRunKeepsItsMeasuredUmf) {
       run_args(tmp, "part.h5", " --set run.duration=0.1 --set output.checkpoint_interval=0.005");
   const pid_t pid = spawn_shell(cmd, tmp / "log");
   ASSERT_GT(pid, 0);
-  ASSERT_TRUE(wait_for(tmp / "part.h5.parts" / "segment-000003.h5"));
+  ASSERT_TRUE(gd::test::wait_for_file(tmp / "part.h5.parts" / "segment-000003.h5"));
   kill(pid, SIGKILL);
   int status = 0;
   waitpid(pid, &status, 0);

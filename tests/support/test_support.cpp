@@ -3,11 +3,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <thread>
 
 namespace gd::test {
 
@@ -82,6 +84,15 @@ bool has_partials(const fs::path& dir) {
   for (const auto& f : list_files(dir))
     if (f.find(".partial") != std::string::npos || f.ends_with(".lock")) return true;
   return false;
+}
+
+bool wait_for_file(const fs::path& p, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    if (fs::exists(p)) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return fs::exists(p);
 }
 
 }  // namespace gd::test

@@ -40,6 +40,8 @@ ProcessResult run_command(const std::string& command_line);
 
 // Lists every file under `dir` (for "nothing partial left behind" checks).
 std::vector<std::string> list_files(const std::filesystem::path& dir);
+// Waits up to `seconds` for a file to appear (a checkpoint of a run in another process).
+bool wait_for_file(const std::filesystem::path& p, double seconds = 60);
 // Whether a partial output or an output lock is left anywhere under `dir`.
 bool has_partials(const std::filesystem::path& dir);
 
