@@ -27,14 +27,14 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-Simulation bed(double W, double bed_h, bool gas, double U) {
+Simulation bed(double W, double bed_h, double spacing, bool gas, double U) {
   const Box box{W, 0.600, 0.010};
   const double d = 1.7e-3;
   Random rng(7);
   LatticeSpec spec;
   spec.lo = {0.55 * d, 0.55 * d, 0.55 * d};
   spec.hi = {W - 0.55 * d, bed_h, box.thickness - 0.55 * d};
-  spec.spacing = 1.04 * d;
+  spec.spacing = spacing * d;
   spec.jitter = 0.015 * d;
   System s;
   for (const Vec3& p : jittered_lattice(spec, rng)) s.add(p, d / 2, 2500, 0);
@@ -59,10 +59,14 @@ Simulation bed(double W, double bed_h, bool gas, double U) {
 int main(int argc, char** argv) {
   CLI::App app{"gas share of the CFD-DEM step time"};
   std::vector<double> widths{0.040, 0.080};
-  double bed_h = 0.480, U = 1.0;
+  double bed_h = 0.480, U = 1.0, spacing = 1.0;
   int steps = 300, settle = 200, repeat = 3, threads = 2;
   app.add_option("--widths", widths, "bed widths [m] (multiples of 5 mm)")->delimiter(',');
   app.add_option("--bed-height", bed_h, "[m]");
+  app.add_option("--spacing", spacing,
+                 "lattice spacing in diameters: 1.0 touches, so the bed carries its weight through "
+                 "contacts as a packed bed does; 1.04 leaves no contacts (the DEM then costs a "
+                 "fraction of a packed bed's)");
   app.add_option("--U", U, "superficial gas velocity [m/s]");
   app.add_option("--steps", steps, "timed DEM steps per run");
   app.add_option("--settle", settle, "untimed steps first");
@@ -76,7 +80,7 @@ int main(int argc, char** argv) {
     std::size_t n = 0;
     for (int rep = 0; rep < repeat; ++rep)
       for (const bool gas : {false, true}) {
-        Simulation sim = bed(W, bed_h, gas, U);
+        Simulation sim = bed(W, bed_h, spacing, gas, U);
         sim.settings().min_particles_per_thread = 2000;
         sim.run(settle);
         sim.reset_phase_times();

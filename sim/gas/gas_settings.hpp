@@ -21,7 +21,8 @@ struct GasSettings {
   double eps_clamp = 0.4;     // ε used by the drag law is max(ε, eps_clamp); 0 = none
   double tolerance = 1e-8;    // pressure CG, relative residual
   int max_iterations = 2000;  // pressure CG
-  bool two_way = true;        // false: the gas does not feel the particles (Ksl = 0)
+  std::string preconditioner = "multigrid";  // pressure CG: "multigrid" | "ic"
+  bool two_way = true;                       // false: the gas does not feel the particles (Ksl = 0)
 };
 
 }  // namespace gd::sim

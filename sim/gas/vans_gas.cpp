@@ -27,6 +27,7 @@ FlowSettings flow_settings(const GasSettings& gs) {
   f.inlet_velocity = gs.U;
   f.tolerance = gs.tolerance;
   f.max_iterations = gs.max_iterations;
+  f.preconditioner = gs.preconditioner;
   return f;
 }
 

@@ -2,8 +2,10 @@
 
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/Sparse>
+
 #include <algorithm>
 #include <cmath>
+#include "sim/gas/multigrid_preconditioner.hpp"
 
 namespace gd::sim {
 
@@ -39,7 +41,19 @@ struct VansSolver::Pressure {
   Eigen::ConjugateGradient<
       Matrix, Eigen::Lower,
       Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>>
-      cg;
+      ic;
+  Eigen::ConjugateGradient<Matrix, Eigen::Lower, MultigridPreconditioner> mg;
+  bool multigrid = true;
+  // Factorize the preconditioner for the new coefficients and solve from the guess x.
+  template <typename Solver>
+  FlowStepInfo solve(Solver& cg) {
+    cg.factorize(a);
+    x = cg.solveWithGuess(b, x);
+    FlowStepInfo info;
+    info.iterations = static_cast<int>(cg.iterations());
+    info.solver_error = cg.error();
+    return info;
+  }
   Eigen::VectorXd b, x;
 };
 
@@ -94,9 +108,14 @@ VansSolver::VansSolver(GasGrid grid, FlowSettings settings)
           ps.slot[r][static_cast<std::size_t>(2 + 2 * d)] = q;
       }
     }
-  ps.cg.analyzePattern(ps.a);
-  ps.cg.setTolerance(settings_.tolerance);
-  ps.cg.setMaxIterations(settings_.max_iterations);
+  ps.multigrid = settings_.preconditioner == "multigrid";
+  ps.mg.preconditioner().set_grid(n3);
+  ps.mg.analyzePattern(ps.a);
+  ps.ic.analyzePattern(ps.a);
+  ps.mg.setTolerance(settings_.tolerance);
+  ps.mg.setMaxIterations(settings_.max_iterations);
+  ps.ic.setTolerance(settings_.tolerance);
+  ps.ic.setMaxIterations(settings_.max_iterations);
   ps.b.setZero(static_cast<int>(n));
   ps.x.setZero(static_cast<int>(n));
 }
@@ -153,12 +172,22 @@ void VansSolver::explicit_terms(std::vector<double>& e, std::vector<double>& vis
   const auto du = static_cast<std::size_t>(d);
   const double h = grid_.h, S = grid_.face_area(), V = grid_.cell_volume();
   const double nu = settings_.viscosity / settings_.density;
+  // The velocity with two layers of get()'s boundary ghosts on every side, so that the
+  // stencil below (TVD reaches two faces out) reads it without a branch.
+  constexpr int pad = 2;
+  const C3 m{n[0] + 2 * pad, n[1] + 2 * pad, n[2] + 2 * pad};
+  const std::array<long, 3> sp{1, m[0], static_cast<long>(m[0]) * m[1]};
+  std::vector<double> ug(static_cast<std::size_t>(sp[2]) * m[2]);
+  for (int k = 0; k < m[2]; ++k)
+    for (int j = 0; j < m[1]; ++j)
+      for (int i = 0; i < m[0]; ++i)
+        ug[static_cast<std::size_t>(i + sp[1] * j + sp[2] * k)] = get(d, i - pad, j - pad, k - pad);
   const auto flux_old = [&](int dd, const C3& f) {
     return flux_old_[static_cast<std::size_t>(dd)][grid_.face_index(dd, f[0], f[1], f[2])];
   };
   const auto eps_at = [&](const C3& f) { return epsf_[du][grid_.face_index(d, f[0], f[1], f[2])]; };
   const long total = static_cast<long>(grid_.faces(d));
-#pragma omp parallel for schedule(static) if (total > 20000)
+#pragma omp parallel for schedule(static) if (total > 4000)
   for (long q = 0; q < total; ++q) {
     const C3 P{static_cast<int>(q % n[0]), static_cast<int>((q / n[0]) % n[1]),
                static_cast<int>(q / (static_cast<long>(n[0]) * n[1]))};
@@ -167,11 +196,14 @@ void VansSolver::explicit_terms(std::vector<double>& e, std::vector<double>& vis
       visc[static_cast<std::size_t>(q)] = 0;
       continue;
     }
+    const long gP = (P[0] + pad) + sp[1] * (P[1] + pad) + sp[2] * (P[2] + pad);
+    const auto ug_at = [&](long offset) { return ug[static_cast<std::size_t>(gP + offset)]; };
     const double uP = u[du][static_cast<std::size_t>(q)];
     const double epsP = eps_at(P);
     double adv = 0, vis = 0;
     for (int ed = 0; ed < 3; ++ed) {
       const auto eu = static_cast<std::size_t>(ed);
+      const long st = sp[eu];
       for (int s = -1; s <= 1; s += 2) {
         double F;  // flux through the CV face in +e
         if (ed == d) {
@@ -191,28 +223,16 @@ void VansSolver::explicit_terms(std::vector<double>& e, std::vector<double>& vis
           }
           F = 0.5 * (flux_old(ed, fa) + flux_old(ed, fb));
         }
-        C3 L = P;
-        if (s < 0) --L[eu];
-        C3 R = L;
-        ++R[eu];
-        double uf;
-        if (F >= 0) {
-          C3 LL = L;
-          --LL[eu];
-          uf = tvd_value(get(d, LL[0], LL[1], LL[2]), get(d, L[0], L[1], L[2]),
-                         get(d, R[0], R[1], R[2]));
-        } else {
-          C3 RR = R;
-          ++RR[eu];
-          uf = tvd_value(get(d, RR[0], RR[1], RR[2]), get(d, R[0], R[1], R[2]),
-                         get(d, L[0], L[1], L[2]));
-        }
+        // The CV face lies between L and R = L + e.
+        const long L = s < 0 ? -st : 0, R = L + st;
+        const double uf = F >= 0 ? tvd_value(ug_at(L - st), ug_at(L), ug_at(R))
+                                 : tvd_value(ug_at(R + st), ug_at(R), ug_at(L));
         adv += s * F * (uf - uP);
         C3 N = P;
         N[eu] += s;
         const bool inside = N[eu] >= 0 && N[eu] < n[eu];
         const double epsN = inside ? eps_at(N) : epsP;
-        vis += nu * 0.5 * (epsP + epsN) * S * (get(d, N[0], N[1], N[2]) - uP) / h;
+        vis += nu * 0.5 * (epsP + epsN) * S * (ug_at(s * st) - uP) / h;
       }
     }
     e[static_cast<std::size_t>(q)] = (vis - adv) / V;
@@ -325,11 +345,7 @@ FlowStepInfo VansSolver::step(double dt) {
     ps.b[r] = rhs;
   }
   for (std::size_t r = 0; r < grid_.cells(); ++r) ps.x[static_cast<long>(r)] = p[r];
-  ps.cg.factorize(ps.a);
-  ps.x = ps.cg.solveWithGuess(ps.b, ps.x);
-  FlowStepInfo info;
-  info.iterations = static_cast<int>(ps.cg.iterations());
-  info.solver_error = ps.cg.error();
+  FlowStepInfo info = ps.multigrid ? ps.solve(ps.mg) : ps.solve(ps.ic);
   for (std::size_t r = 0; r < grid_.cells(); ++r) p[r] = ps.x[static_cast<long>(r)];
   // Correct: u = û − (ε_f/A_f) ∇p on every face that is not fixed.
   for (int d = 0; d < 3; ++d) {

@@ -10,6 +10,7 @@
 // p = 0 and zero-gradient u; the four side walls full slip.
 #include <array>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "sim/dem/vec3.hpp"
@@ -22,6 +23,9 @@ struct FlowSettings {
   double viscosity = 1.8e-5;  // μ_f [Pa s]
   double inlet_velocity = 0;  // U, superficial = interstitial at the inlet (ε = 1) [m/s]
   double tolerance = 1e-8;    // CG: relative residual of the pressure equation
+  // CG's preconditioner: "multigrid" (one V-cycle, sim/gas/multigrid_preconditioner.hpp) or
+  // "ic" (Eigen's incomplete Cholesky).
+  std::string preconditioner = "multigrid";
   int max_iterations = 2000;  // CG
 };
 

@@ -15,8 +15,9 @@
 
 namespace gd::sim {
 
-// Bump when the calibration bed or what it measures changes.
-inline constexpr int kCalibrationVersion = 1;
+// Bump when the calibration bed or what it measures changes, or the code it times gets faster
+// (2: the multigrid pressure preconditioner).
+inline constexpr int kCalibrationVersion = 2;
 
 struct MachineCalibration {
   std::string cpu;  // /proc/cpuinfo model name

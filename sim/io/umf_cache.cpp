@@ -146,7 +146,7 @@ std::string umf_cache_key(const Scenario& sc) {
     << " cell=" << g.cell_size << " dt=" << g.dt << " coupling=" << g.coupling_interval
     << " drag=" << g.drag << " void_fraction=" << g.void_fraction << " alpha_min=" << g.alpha_min
     << " eps_clamp=" << g.eps_clamp << " tol=" << g.tolerance << " maxit=" << g.max_iterations
-    << " two_way=" << g.two_way << "\n";
+    << " preconditioner=" << g.preconditioner << " two_way=" << g.two_way << "\n";
   k << "sweep u_max=" << sc.umf.u_max << " u_min=" << sc.umf.u_min << " points=" << sc.umf.points
     << " relax=" << sc.umf.relax << "\n";
   return k.str();

@@ -175,6 +175,7 @@ void read_gas(TomlReader& r, Scenario& sc) {
   g.eps_clamp = r.number("gas.eps_clamp", g.eps_clamp);
   g.tolerance = r.number("gas.tolerance", g.tolerance);
   g.max_iterations = static_cast<int>(r.integer("gas.max_iterations", g.max_iterations));
+  g.preconditioner = r.string("gas.preconditioner", g.preconditioner);
   g.two_way = r.boolean("gas.two_way", g.two_way);
   const auto U = r.optional_number("gas.U");
   const auto ratio = r.optional_number("gas.U_over_Umf");
@@ -242,6 +243,9 @@ void read_gas(TomlReader& r, Scenario& sc) {
   if (!(g.eps_clamp >= 0 && g.eps_clamp < 1)) r.fail("gas.eps_clamp", "must be in [0, 1)");
   if (!(g.tolerance > 0 && g.tolerance < 1)) r.fail("gas.tolerance", "must be in (0, 1)");
   if (g.max_iterations < 1) r.fail("gas.max_iterations", "must be >= 1");
+  if (g.preconditioner != "multigrid" && g.preconditioner != "ic")
+    r.fail("gas.preconditioner",
+           "unknown preconditioner \"" + g.preconditioner + "\" (multigrid, ic)");
 }
 
 Scenario read(TomlReader& r, const std::string& name, std::string text) {

@@ -3,7 +3,8 @@ gd_add_test_suite(test_sim
   scenario_test.cpp sim_cli_test.cpp liggghts_fidelity_test.cpp)
 target_link_libraries(test_sim PRIVATE gd_sim)
 add_dependencies(test_sim sim)
-gd_add_test_suite(test_sim_gas gas_solver_test.cpp gas_particle_test.cpp gas_run_test.cpp)
+gd_add_test_suite(test_sim_gas gas_solver_test.cpp gas_particle_test.cpp gas_run_test.cpp
+  multigrid_test.cpp)
 add_dependencies(test_sim_gas sim)
 target_link_libraries(test_sim_gas PRIVATE gd_sim)
 

@@ -65,6 +65,7 @@ TEST(GasScenario, KeysAndTheirErrors) {
       {kGas + "density = 0\n", "s.toml: gas.density:"},
       {kGas + "viscosity = -1\n", "s.toml: gas.viscosity:"},
       {kGas + "tolerance = 2\n", "s.toml: gas.tolerance:"},
+      {kGas + "preconditioner = \"amg\"\n", "s.toml: gas.preconditioner: unknown"},
       {kGas + "bogus = 1\n", "s.toml: gas.bogus: unknown key"},
   };
   for (const auto& [text, want] : bad)

@@ -144,6 +144,45 @@ TEST(GasSolver, MassIsConservedCellByCellInARandomBed) {
   }
 }
 
+// The preconditioner changes the path to the solution, not the solution: a random moving bed
+// solved with the multigrid V-cycle and with incomplete Cholesky gives the same flow to the
+// CG tolerance's order, and both conserve mass.
+TEST(GasSolver, MultigridAndIncompleteCholeskyGiveTheSameFlow) {
+  for (const unsigned seed : {5u, 17u}) {
+    const Box box{0.040, 0.080, 0.010};
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> ux(0.001, 0.039), uy(0.001, 0.050), uz(0.001, 0.009),
+        uv(-0.1, 0.1);
+    System s;
+    for (int n = 0; n < 1500; ++n) {
+      s.add({ux(rng), uy(rng), uz(rng)}, 0.85e-3, 2500, 0);
+      s.v.back() = {uv(rng), uv(rng), uv(rng)};
+    }
+    GasSettings mg = vans(1.0), ic = vans(1.0);
+    ic.preconditioner = "ic";
+    VansGas a(mg, box, 1e-5), b(ic, box, 1e-5);
+    const double T = 1e-4;
+    a.couple(s, context(box, 0, 0));
+    b.couple(s, context(box, 0, 0));
+    for (int k = 1; k <= 10; ++k) {
+      a.couple(s, context(box, k * T, T));
+      b.couple(s, context(box, k * T, T));
+      EXPECT_LT(a.status().continuity, 1e-9);
+      EXPECT_LT(b.status().continuity, 1e-9);
+      EXPECT_LT(a.status().iterations, b.status().iterations) << "step " << k;
+    }
+    double pmax = 0, dp = 0;
+    for (std::size_t c = 0; c < a.solver().p.size(); ++c) {
+      pmax = std::max(pmax, std::abs(b.solver().p[c]));
+      dp = std::max(dp, std::abs(a.solver().p[c] - b.solver().p[c]));
+    }
+    EXPECT_GT(pmax, 0);
+    EXPECT_LT(dp, 1e-6 * pmax);
+    for (std::size_t f = 0; f < a.solver().u[1].size(); ++f)
+      EXPECT_NEAR(a.solver().u[1][f], b.solver().u[1][f], 1e-6);
+  }
+}
+
 TEST(GasSolver, BlendIsTheNewFieldAtOneCfdStepPerCoupling) {
   const std::vector<double> prev{0.3, 0.9, 1.0}, next{0.41, 0.77, 0.123456789};
   std::vector<double> out;

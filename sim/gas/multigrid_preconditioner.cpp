@@ -1,0 +1,139 @@
+#include "sim/gas/multigrid_preconditioner.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace gd::sim {
+
+namespace {
+
+constexpr Eigen::Index kCoarsest = 64;
+
+// Forward (i = 0, 1, …) or backward Gauss–Seidel sweep on a row-major matrix.
+void gauss_seidel(const MultigridPreconditioner::Matrix& a, const Eigen::VectorXd& inv_diag,
+                  const Eigen::VectorXd& b, Eigen::VectorXd& x, bool forward) {
+  const int* outer = a.outerIndexPtr();
+  const int* inner = a.innerIndexPtr();
+  const double* val = a.valuePtr();
+  const auto n = static_cast<int>(a.rows());
+  const auto relax = [&](int r) {
+    double s = b[r];
+    for (int q = outer[r]; q < outer[r + 1]; ++q)
+      if (inner[q] != r) s -= val[q] * x[inner[q]];
+    x[r] = s * inv_diag[r];
+  };
+  if (forward) {
+    for (int r = 0; r < n; ++r) relax(r);
+  } else {
+    for (int r = n - 1; r >= 0; --r) relax(r);
+  }
+}
+
+}  // namespace
+
+void MultigridPreconditioner::build(Matrix a) {
+  const Eigen::Index n = a.rows();
+  if (static_cast<Eigen::Index>(dims_[0]) * dims_[1] * dims_[2] != n)
+    throw std::logic_error("multigrid preconditioner: the grid does not match the matrix");
+  // The hierarchy's patterns depend on the fine pattern only; rebuild them when it changes.
+  const bool same_pattern = !levels_.empty() && levels_.front().a.rows() == n &&
+                            levels_.front().a.nonZeros() == a.nonZeros();
+  if (!same_pattern) {
+    levels_.clear();
+    std::array<int, 3> d = dims_;
+    Level fine;
+    fine.a = std::move(a);
+    fine.dims = d;
+    levels_.push_back(std::move(fine));
+    while (true) {
+      Level& f = levels_.back();
+      const std::array<int, 3> c{(d[0] + 1) / 2, (d[1] + 1) / 2, (d[2] + 1) / 2};
+      const long nc = static_cast<long>(c[0]) * c[1] * c[2];
+      if (f.a.rows() <= kCoarsest || nc == f.a.rows()) break;
+      f.coarse_of.resize(static_cast<std::size_t>(f.a.rows()));
+      for (int k = 0; k < d[2]; ++k)
+        for (int j = 0; j < d[1]; ++j)
+          for (int i = 0; i < d[0]; ++i)
+            f.coarse_of[static_cast<std::size_t>(i + d[0] * (j + d[1] * k))] =
+                i / 2 + c[0] * (j / 2 + c[1] * (k / 2));
+      // The coarse pattern: every pair of aggregates a fine entry connects.
+      std::vector<Eigen::Triplet<double, int>> t;
+      t.reserve(static_cast<std::size_t>(f.a.nonZeros()));
+      for (int r = 0; r < f.a.rows(); ++r)
+        for (Matrix::InnerIterator it(f.a, r); it; ++it)
+          t.emplace_back(f.coarse_of[static_cast<std::size_t>(r)],
+                         f.coarse_of[static_cast<std::size_t>(it.col())], 0.0);
+      Level next;
+      next.a.resize(nc, nc);
+      next.a.setFromTriplets(t.begin(), t.end());
+      next.a.makeCompressed();
+      next.dims = c;
+      f.coarse_slot.resize(static_cast<std::size_t>(f.a.nonZeros()));
+      for (int r = 0; r < f.a.rows(); ++r)
+        for (int q = f.a.outerIndexPtr()[r]; q < f.a.outerIndexPtr()[r + 1]; ++q) {
+          const int cr = f.coarse_of[static_cast<std::size_t>(r)];
+          const int cc = f.coarse_of[static_cast<std::size_t>(f.a.innerIndexPtr()[q])];
+          const int* first = next.a.innerIndexPtr() + next.a.outerIndexPtr()[cr];
+          const int* last = next.a.innerIndexPtr() + next.a.outerIndexPtr()[cr + 1];
+          f.coarse_slot[static_cast<std::size_t>(q)] =
+              static_cast<int>(std::lower_bound(first, last, cc) - next.a.innerIndexPtr());
+        }
+      d = c;
+      levels_.push_back(std::move(next));
+    }
+    for (Level& l : levels_) {
+      l.x.setZero(l.a.rows());
+      l.b.setZero(l.a.rows());
+      l.res.setZero(l.a.rows());
+    }
+    coarse_.analyzePattern(Eigen::SparseMatrix<double>(levels_.back().a));
+  } else {
+    levels_.front().a = std::move(a);
+  }
+  // The values: ½ Pᵀ A P level by level (the header says why ½).
+  for (std::size_t l = 0; l + 1 < levels_.size(); ++l) {
+    const Level& f = levels_[l];
+    Matrix& ac = levels_[l + 1].a;
+    double* cv = ac.valuePtr();
+    std::fill(cv, cv + ac.nonZeros(), 0.0);
+    const double* fv = f.a.valuePtr();
+    for (std::size_t q = 0; q < f.coarse_slot.size(); ++q) cv[f.coarse_slot[q]] += 0.5 * fv[q];
+  }
+  for (Level& l : levels_) {
+    l.inv_diag = l.a.diagonal().cwiseInverse();
+    if (!l.inv_diag.allFinite()) {
+      info_ = Eigen::NumericalIssue;
+      return;
+    }
+  }
+  coarse_.factorize(Eigen::SparseMatrix<double>(levels_.back().a));
+  info_ = coarse_.info();
+}
+
+void MultigridPreconditioner::cycle(std::size_t l) const {
+  const Level& L = levels_[l];
+  if (l + 1 == levels_.size()) {
+    L.x = coarse_.solve(L.b);
+    return;
+  }
+  L.x.setZero();
+  gauss_seidel(L.a, L.inv_diag, L.b, L.x, true);
+  L.res.noalias() = L.b - L.a * L.x;
+  const Level& C = levels_[l + 1];
+  C.b.setZero();
+  for (Eigen::Index r = 0; r < L.res.size(); ++r)
+    C.b[L.coarse_of[static_cast<std::size_t>(r)]] += L.res[r];
+  cycle(l + 1);
+  for (Eigen::Index r = 0; r < L.x.size(); ++r)
+    L.x[r] += C.x[L.coarse_of[static_cast<std::size_t>(r)]];
+  gauss_seidel(L.a, L.inv_diag, L.b, L.x, false);
+}
+
+MultigridPreconditioner::Vector MultigridPreconditioner::solve(const Vector& r) const {
+  if (levels_.empty()) return r;
+  levels_.front().b = r;
+  cycle(0);
+  return levels_.front().x;
+}
+
+}  // namespace gd::sim

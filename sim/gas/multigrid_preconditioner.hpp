@@ -1,0 +1,74 @@
+#pragma once
+// One multigrid V-cycle as the preconditioner of Eigen's ConjugateGradient for the pressure
+// equation (docs/gas-solver.md, "Pressure solve"). Incomplete Cholesky needs ≈ 130 iterations
+// on the paper's 80 × 120 × 2 grid, and the count grows with the grid's side; a V-cycle keeps
+// it near ten for any size.
+//
+// The hierarchy follows the gas grid: each level merges 2 × 2 × 2 cells (fewer along a side
+// already one cell thick), the coarse operator is ½ Pᵀ A P with P the piecewise-constant
+// prolongation. Summing the fine face coefficients across a coarse face and halving them is
+// the 7-point operator rediscretized on the doubled cells with face-averaged Γ (for every
+// side that is coarsened, the coarse face area grows 4× or 2× as its spacing grows 2× or
+// the other sides stay), so the ½ is not a tuning factor. Smoothing is one symmetric
+// Gauss–Seidel sweep (forward before the coarse correction, backward after), which keeps the
+// preconditioner symmetric, as CG needs; the coarsest level (≤ 64 cells) is solved directly.
+#include <array>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+
+namespace gd::sim {
+
+class MultigridPreconditioner {
+ public:
+  using Matrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
+  using Vector = Eigen::VectorXd;
+  using StorageIndex = int;
+  enum { ColsAtCompileTime = Eigen::Dynamic, MaxColsAtCompileTime = Eigen::Dynamic };
+
+  MultigridPreconditioner() = default;
+  // The cell layout of the matrix rows: index i + nx (j + ny k).
+  void set_grid(std::array<int, 3> dims) { dims_ = dims; }
+  int levels() const { return static_cast<int>(levels_.size()); }
+
+  // Eigen's preconditioner interface (ConjugateGradient calls these).
+  template <typename M>
+  MultigridPreconditioner& analyzePattern(const M&) {
+    return *this;
+  }
+  template <typename M>
+  MultigridPreconditioner& factorize(const M& m) {
+    build(Matrix(m));
+    return *this;
+  }
+  template <typename M>
+  MultigridPreconditioner& compute(const M& m) {
+    return factorize(m);
+  }
+  Eigen::Index rows() const { return levels_.empty() ? 0 : levels_.front().a.rows(); }
+  Eigen::Index cols() const { return rows(); }
+  Eigen::ComputationInfo info() const { return info_; }
+  // z = B r for one V-cycle B ≈ A⁻¹.
+  Vector solve(const Vector& r) const;
+
+ private:
+  struct Level {
+    Matrix a;
+    Vector inv_diag;
+    std::array<int, 3> dims{};
+    std::vector<int> coarse_of;    // this level's cell → the next level's cell
+    std::vector<int> coarse_slot;  // this level's nonzero → the next level's nonzero
+    mutable Vector x, b, res;      // scratch of solve()
+  };
+  void build(Matrix a);
+  void cycle(std::size_t l) const;
+
+  std::array<int, 3> dims_{0, 0, 0};
+  std::vector<Level> levels_;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> coarse_;
+  Eigen::ComputationInfo info_ = Eigen::Success;
+};
+
+}  // namespace gd::sim
