@@ -178,14 +178,30 @@ void VansSolver::explicit_terms(std::vector<double>& e, std::vector<double>& vis
   const C3 m{n[0] + 2 * pad, n[1] + 2 * pad, n[2] + 2 * pad};
   const std::array<long, 3> sp{1, m[0], static_cast<long>(m[0]) * m[1]};
   std::vector<double> ug(static_cast<std::size_t>(sp[2]) * m[2]);
+  const std::vector<double>& ud = u[du];
   for (int k = 0; k < m[2]; ++k)
-    for (int j = 0; j < m[1]; ++j)
-      for (int i = 0; i < m[0]; ++i)
-        ug[static_cast<std::size_t>(i + sp[1] * j + sp[2] * k)] = get(d, i - pad, j - pad, k - pad);
-  const auto flux_old = [&](int dd, const C3& f) {
-    return flux_old_[static_cast<std::size_t>(dd)][grid_.face_index(dd, f[0], f[1], f[2])];
+    for (int j = 0; j < m[1]; ++j) {
+      const int kk = k - pad, jj = j - pad;
+      const bool row_inside = kk >= 0 && kk < n[2] && jj >= 0 && jj < n[1];
+      double* out = ug.data() + sp[1] * j + sp[2] * k;
+      const std::size_t row = grid_.face_index(d, 0, row_inside ? jj : 0, row_inside ? kk : 0);
+      for (int i = 0; i < m[0]; ++i) {
+        const int ii = i - pad;
+        out[i] = row_inside && ii >= 0 && ii < n[0] ? ud[row + static_cast<std::size_t>(ii)]
+                                                    : get(d, ii, jj, kk);
+      }
+    }
+  // Flat strides of the three face arrays (face_index without its per-call dims).
+  std::array<std::array<long, 3>, 3> fs{};
+  for (int dd = 0; dd < 3; ++dd) {
+    const C3 m3 = grid_.face_dims(dd);
+    fs[static_cast<std::size_t>(dd)] = {1, m3[0], static_cast<long>(m3[0]) * m3[1]};
+  }
+  const auto flat = [&](int dd, const C3& f) {
+    const auto& st = fs[static_cast<std::size_t>(dd)];
+    return f[0] + st[1] * f[1] + st[2] * f[2];
   };
-  const auto eps_at = [&](const C3& f) { return epsf_[du][grid_.face_index(d, f[0], f[1], f[2])]; };
+  const std::vector<double>& epsd = epsf_[du];
   const long total = static_cast<long>(grid_.faces(d));
 #pragma omp parallel for schedule(static) if (total > 4000)
   for (long q = 0; q < total; ++q) {
@@ -199,39 +215,32 @@ void VansSolver::explicit_terms(std::vector<double>& e, std::vector<double>& vis
     const long gP = (P[0] + pad) + sp[1] * (P[1] + pad) + sp[2] * (P[2] + pad);
     const auto ug_at = [&](long offset) { return ug[static_cast<std::size_t>(gP + offset)]; };
     const double uP = u[du][static_cast<std::size_t>(q)];
-    const double epsP = eps_at(P);
+    const double epsP = epsd[static_cast<std::size_t>(q)];
     double adv = 0, vis = 0;
     for (int ed = 0; ed < 3; ++ed) {
       const auto eu = static_cast<std::size_t>(ed);
       const long st = sp[eu];
+      const std::vector<double>& fo = flux_old_[eu];
       for (int s = -1; s <= 1; s += 2) {
-        double F;  // flux through the CV face in +e
+        double F;  // flux through the CV face in +e: the mean of the two faces it spans
         if (ed == d) {
-          C3 lo = P, hi = P;
-          if (s > 0) {
-            ++hi[eu];
-          } else {
-            --lo[eu];
-          }
-          F = 0.5 * (flux_old(d, lo) + flux_old(d, hi));
+          const long sd = fs[du][du];
+          const long lo = s > 0 ? q : q - sd;
+          F = 0.5 * (fo[static_cast<std::size_t>(lo)] + fo[static_cast<std::size_t>(lo + sd)]);
         } else {
-          C3 fa = P, fb = P;  // e-faces of the two cells beside face P
-          --fb[du];
-          if (s > 0) {
-            ++fa[eu];
-            ++fb[eu];
-          }
-          F = 0.5 * (flux_old(ed, fa) + flux_old(ed, fb));
+          // e-faces of the two cells beside face P: fa of the cell above, fb of the one below.
+          const long fa = flat(ed, P) + (s > 0 ? fs[eu][eu] : 0);
+          const long fb = fa - fs[eu][du];
+          F = 0.5 * (fo[static_cast<std::size_t>(fa)] + fo[static_cast<std::size_t>(fb)]);
         }
         // The CV face lies between L and R = L + e.
         const long L = s < 0 ? -st : 0, R = L + st;
         const double uf = F >= 0 ? tvd_value(ug_at(L - st), ug_at(L), ug_at(R))
                                  : tvd_value(ug_at(R + st), ug_at(R), ug_at(L));
         adv += s * F * (uf - uP);
-        C3 N = P;
-        N[eu] += s;
-        const bool inside = N[eu] >= 0 && N[eu] < n[eu];
-        const double epsN = inside ? eps_at(N) : epsP;
+        const int N = P[eu] + s;
+        const bool inside = N >= 0 && N < n[eu];
+        const double epsN = inside ? epsd[static_cast<std::size_t>(q + s * fs[du][eu])] : epsP;
         vis += nu * 0.5 * (epsP + epsN) * S * (ug_at(s * st) - uP) / h;
       }
     }
