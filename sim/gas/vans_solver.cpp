@@ -273,6 +273,7 @@ FlowStepInfo VansSolver::step(double dt) {
     const C3 n = grid_.face_dims(d);
     flux_old_[du].resize(grid_.faces(d));
     epsf[du].resize(grid_.faces(d));
+#pragma omp parallel for collapse(2) schedule(static) if (grid_.faces(d) > 4000)
     for (int k = 0; k < n[2]; ++k)
       for (int j = 0; j < n[1]; ++j)
         for (int i = 0; i < n[0]; ++i) {
@@ -288,6 +289,7 @@ FlowStepInfo VansSolver::step(double dt) {
     explicit_terms(e, visc_[du], d);
     uhat[du].assign(grid_.faces(d), 0.0);
     gam[du].assign(grid_.faces(d), 0.0);
+#pragma omp parallel for collapse(2) schedule(static) if (grid_.faces(d) > 4000)
     for (int k = 0; k < n[2]; ++k)
       for (int j = 0; j < n[1]; ++j)
         for (int i = 0; i < n[0]; ++i) {
@@ -360,6 +362,7 @@ FlowStepInfo VansSolver::step(double dt) {
   for (int d = 0; d < 3; ++d) {
     const auto du = static_cast<std::size_t>(d);
     const C3 n = grid_.face_dims(d);
+#pragma omp parallel for collapse(2) schedule(static) if (grid_.faces(d) > 4000)
     for (int k = 0; k < n[2]; ++k)
       for (int j = 0; j < n[1]; ++j)
         for (int i = 0; i < n[0]; ++i) {
@@ -400,6 +403,8 @@ double VansSolver::face_flux(int d, std::size_t f) const {
 
 double VansSolver::continuity_residual(double dt) const {
   double worst = 0;
+#pragma omp parallel for collapse(2) schedule(static) reduction(max \
+                                                                : worst) if (grid_.cells() > 4000)
   for (int k = 0; k < grid_.nz; ++k)
     for (int j = 0; j < grid_.ny; ++j)
       for (int i = 0; i < grid_.nx; ++i) {
