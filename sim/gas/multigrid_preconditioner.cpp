@@ -9,87 +9,101 @@ namespace {
 
 constexpr Eigen::Index kCoarsest = 64;
 
-// Forward (i = 0, 1, …) or backward Gauss–Seidel sweep on a row-major matrix.
-void gauss_seidel(const MultigridPreconditioner::Matrix& a, const Eigen::VectorXd& inv_diag,
-                  const Eigen::VectorXd& b, Eigen::VectorXd& x, bool forward) {
+// One red–black Gauss–Seidel sweep (red then black, or black then red for the adjoint) on a
+// row-major 7-point matrix: a cell of one colour couples only to the other colour, so each
+// half-sweep runs in parallel and gives the same bits for any thread count.
+void red_black_sweep(const MultigridPreconditioner::Matrix& a, const Eigen::VectorXd& inv_diag,
+                     const std::array<std::vector<int>, 2>& colour, const Eigen::VectorXd& b,
+                     Eigen::VectorXd& x, bool red_first) {
   const int* outer = a.outerIndexPtr();
   const int* inner = a.innerIndexPtr();
   const double* val = a.valuePtr();
-  const auto n = static_cast<int>(a.rows());
-  const auto relax = [&](int r) {
-    double s = b[r];
-    for (int q = outer[r]; q < outer[r + 1]; ++q)
-      if (inner[q] != r) s -= val[q] * x[inner[q]];
-    x[r] = s * inv_diag[r];
-  };
-  if (forward) {
-    for (int r = 0; r < n; ++r) relax(r);
-  } else {
-    for (int r = n - 1; r >= 0; --r) relax(r);
+  for (const int c : {red_first ? 0 : 1, red_first ? 1 : 0}) {
+    const std::vector<int>& rows = colour[static_cast<std::size_t>(c)];
+    const long n = static_cast<long>(rows.size());
+#pragma omp parallel for schedule(static) if (n > 4000)
+    for (long q = 0; q < n; ++q) {
+      const int r = rows[static_cast<std::size_t>(q)];
+      double s = b[r];
+      for (int k = outer[r]; k < outer[r + 1]; ++k)
+        if (inner[k] != r) s -= val[k] * x[inner[k]];
+      x[r] = s * inv_diag[r];
+    }
   }
+}
+
+// (i + j + k) mod 2 of cell r on a grid of the given dims.
+int parity(const std::array<int, 3>& d, int r) {
+  return (r % d[0] + (r / d[0]) % d[1] + r / (d[0] * d[1])) % 2;
 }
 
 }  // namespace
 
-void MultigridPreconditioner::build(Matrix a) {
-  const Eigen::Index n = a.rows();
-  if (static_cast<Eigen::Index>(dims_[0]) * dims_[1] * dims_[2] != n)
+void MultigridPreconditioner::build_hierarchy(Matrix a) {
+  if (static_cast<Eigen::Index>(dims_[0]) * dims_[1] * dims_[2] != a.rows())
     throw std::logic_error("multigrid preconditioner: the grid does not match the matrix");
-  // The hierarchy's patterns depend on the fine pattern only; rebuild them when it changes.
-  const bool same_pattern = !levels_.empty() && levels_.front().a.rows() == n &&
-                            levels_.front().a.nonZeros() == a.nonZeros();
-  if (!same_pattern) {
-    levels_.clear();
-    std::array<int, 3> d = dims_;
-    Level fine;
-    fine.a = std::move(a);
-    fine.dims = d;
-    levels_.push_back(std::move(fine));
-    while (true) {
-      Level& f = levels_.back();
-      const std::array<int, 3> c{(d[0] + 1) / 2, (d[1] + 1) / 2, (d[2] + 1) / 2};
-      const long nc = static_cast<long>(c[0]) * c[1] * c[2];
-      if (f.a.rows() <= kCoarsest || nc == f.a.rows()) break;
-      f.coarse_of.resize(static_cast<std::size_t>(f.a.rows()));
-      for (int k = 0; k < d[2]; ++k)
-        for (int j = 0; j < d[1]; ++j)
-          for (int i = 0; i < d[0]; ++i)
-            f.coarse_of[static_cast<std::size_t>(i + d[0] * (j + d[1] * k))] =
-                i / 2 + c[0] * (j / 2 + c[1] * (k / 2));
-      // The coarse pattern: every pair of aggregates a fine entry connects.
-      std::vector<Eigen::Triplet<double, int>> t;
-      t.reserve(static_cast<std::size_t>(f.a.nonZeros()));
-      for (int r = 0; r < f.a.rows(); ++r)
-        for (Matrix::InnerIterator it(f.a, r); it; ++it)
-          t.emplace_back(f.coarse_of[static_cast<std::size_t>(r)],
-                         f.coarse_of[static_cast<std::size_t>(it.col())], 0.0);
-      Level next;
-      next.a.resize(nc, nc);
-      next.a.setFromTriplets(t.begin(), t.end());
-      next.a.makeCompressed();
-      next.dims = c;
-      f.coarse_slot.resize(static_cast<std::size_t>(f.a.nonZeros()));
-      for (int r = 0; r < f.a.rows(); ++r)
-        for (int q = f.a.outerIndexPtr()[r]; q < f.a.outerIndexPtr()[r + 1]; ++q) {
-          const int cr = f.coarse_of[static_cast<std::size_t>(r)];
-          const int cc = f.coarse_of[static_cast<std::size_t>(f.a.innerIndexPtr()[q])];
-          const int* first = next.a.innerIndexPtr() + next.a.outerIndexPtr()[cr];
-          const int* last = next.a.innerIndexPtr() + next.a.outerIndexPtr()[cr + 1];
-          f.coarse_slot[static_cast<std::size_t>(q)] =
-              static_cast<int>(std::lower_bound(first, last, cc) - next.a.innerIndexPtr());
-        }
-      d = c;
-      levels_.push_back(std::move(next));
-    }
-    for (Level& l : levels_) {
-      l.x.setZero(l.a.rows());
-      l.b.setZero(l.a.rows());
-      l.res.setZero(l.a.rows());
-    }
-    coarse_.analyzePattern(Eigen::SparseMatrix<double>(levels_.back().a));
-  } else {
-    levels_.front().a = std::move(a);
+  levels_.clear();
+  std::array<int, 3> d = dims_;
+  Level fine;
+  fine.a = std::move(a);
+  fine.dims = d;
+  levels_.push_back(std::move(fine));
+  while (true) {
+    Level& f = levels_.back();
+    const std::array<int, 3> c{(d[0] + 1) / 2, (d[1] + 1) / 2, (d[2] + 1) / 2};
+    const long nc = static_cast<long>(c[0]) * c[1] * c[2];
+    if (f.a.rows() <= kCoarsest || nc == f.a.rows()) break;
+    f.coarse_of.resize(static_cast<std::size_t>(f.a.rows()));
+    for (int k = 0; k < d[2]; ++k)
+      for (int j = 0; j < d[1]; ++j)
+        for (int i = 0; i < d[0]; ++i)
+          f.coarse_of[static_cast<std::size_t>(i + d[0] * (j + d[1] * k))] =
+              i / 2 + c[0] * (j / 2 + c[1] * (k / 2));
+    // The coarse pattern: every pair of aggregates a fine entry connects.
+    std::vector<Eigen::Triplet<double, int>> t;
+    t.reserve(static_cast<std::size_t>(f.a.nonZeros()));
+    for (int r = 0; r < f.a.rows(); ++r)
+      for (Matrix::InnerIterator it(f.a, r); it; ++it)
+        t.emplace_back(f.coarse_of[static_cast<std::size_t>(r)],
+                       f.coarse_of[static_cast<std::size_t>(it.col())], 0.0);
+    Level next;
+    next.a.resize(nc, nc);
+    next.a.setFromTriplets(t.begin(), t.end());
+    next.a.makeCompressed();
+    next.dims = c;
+    f.coarse_slot.resize(static_cast<std::size_t>(f.a.nonZeros()));
+    for (int r = 0; r < f.a.rows(); ++r)
+      for (int q = f.a.outerIndexPtr()[r]; q < f.a.outerIndexPtr()[r + 1]; ++q) {
+        const int cr = f.coarse_of[static_cast<std::size_t>(r)];
+        const int cc = f.coarse_of[static_cast<std::size_t>(f.a.innerIndexPtr()[q])];
+        const int* first = next.a.innerIndexPtr() + next.a.outerIndexPtr()[cr];
+        const int* last = next.a.innerIndexPtr() + next.a.outerIndexPtr()[cr + 1];
+        f.coarse_slot[static_cast<std::size_t>(q)] =
+            static_cast<int>(std::lower_bound(first, last, cc) - next.a.innerIndexPtr());
+      }
+    d = c;
+    levels_.push_back(std::move(next));
   }
+  for (Level& l : levels_) {
+    for (int k = 0; k < l.dims[2]; ++k)
+      for (int j = 0; j < l.dims[1]; ++j)
+        for (int i = 0; i < l.dims[0]; ++i)
+          l.colour[static_cast<std::size_t>((i + j + k) % 2)].push_back(
+              i + l.dims[0] * (j + l.dims[1] * k));
+    // Red–black smoothing needs every coupling to join the two colours (a 7-point operator,
+    // which ½ Pᵀ A P of one stays); anything else would race in the parallel half-sweeps.
+    for (int r = 0; r < l.a.rows(); ++r)
+      for (Matrix::InnerIterator it(l.a, r); it; ++it)
+        if (it.col() != r && parity(l.dims, r) == parity(l.dims, static_cast<int>(it.col())))
+          throw std::logic_error("multigrid preconditioner: not a 7-point operator on the grid");
+    l.x.setZero(l.a.rows());
+    l.b.setZero(l.a.rows());
+    l.res.setZero(l.a.rows());
+  }
+  coarse_.analyzePattern(Eigen::SparseMatrix<double>(levels_.back().a));
+}
+
+void MultigridPreconditioner::compute_values() {
   // The values: ½ Pᵀ A P level by level (the header says why ½).
   for (std::size_t l = 0; l + 1 < levels_.size(); ++l) {
     const Level& f = levels_[l];
@@ -117,7 +131,7 @@ void MultigridPreconditioner::cycle(std::size_t l) const {
     return;
   }
   L.x.setZero();
-  gauss_seidel(L.a, L.inv_diag, L.b, L.x, true);
+  red_black_sweep(L.a, L.inv_diag, L.colour, L.b, L.x, true);
   L.res.noalias() = L.b - L.a * L.x;
   const Level& C = levels_[l + 1];
   C.b.setZero();
@@ -126,7 +140,7 @@ void MultigridPreconditioner::cycle(std::size_t l) const {
   cycle(l + 1);
   for (Eigen::Index r = 0; r < L.x.size(); ++r)
     L.x[r] += C.x[L.coarse_of[static_cast<std::size_t>(r)]];
-  gauss_seidel(L.a, L.inv_diag, L.b, L.x, false);
+  red_black_sweep(L.a, L.inv_diag, L.colour, L.b, L.x, false);
 }
 
 MultigridPreconditioner::Vector MultigridPreconditioner::solve(const Vector& r) const {

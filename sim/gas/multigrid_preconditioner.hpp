@@ -9,9 +9,11 @@
 // prolongation. Summing the fine face coefficients across a coarse face and halving them is
 // the 7-point operator rediscretized on the doubled cells with face-averaged Γ (for every
 // side that is coarsened, the coarse face area grows 4× or 2× as its spacing grows 2× or
-// the other sides stay), so the ½ is not a tuning factor. Smoothing is one symmetric
-// Gauss–Seidel sweep (forward before the coarse correction, backward after), which keeps the
-// preconditioner symmetric, as CG needs; the coarsest level (≤ 64 cells) is solved directly.
+// the other sides stay), so the ½ is not a tuning factor. Smoothing is one red–black
+// Gauss–Seidel sweep before the coarse correction and its adjoint (black–red) after, which keeps
+// the preconditioner symmetric, as CG needs, and threads without changing a bit; the coarsest
+// level (≤ 64 cells) is solved directly.
+#include <algorithm>
 #include <array>
 #include <vector>
 
@@ -40,7 +42,13 @@ class MultigridPreconditioner {
   }
   template <typename M>
   MultigridPreconditioner& factorize(const M& m) {
-    build(Matrix(m));
+    // The gas's pattern never changes: then only the values are copied.
+    if (!levels_.empty() && levels_.front().a.rows() == m.rows() &&
+        levels_.front().a.nonZeros() == m.nonZeros() && m.isCompressed())
+      std::copy(m.valuePtr(), m.valuePtr() + m.nonZeros(), levels_.front().a.valuePtr());
+    else
+      build_hierarchy(Matrix(m));
+    compute_values();
     return *this;
   }
   template <typename M>
@@ -58,11 +66,13 @@ class MultigridPreconditioner {
     Matrix a;
     Vector inv_diag;
     std::array<int, 3> dims{};
-    std::vector<int> coarse_of;    // this level's cell → the next level's cell
-    std::vector<int> coarse_slot;  // this level's nonzero → the next level's nonzero
-    mutable Vector x, b, res;      // scratch of solve()
+    std::vector<int> coarse_of;              // this level's cell → the next level's cell
+    std::vector<int> coarse_slot;            // this level's nonzero → the next level's nonzero
+    std::array<std::vector<int>, 2> colour;  // rows with (i + j + k) even, odd
+    mutable Vector x, b, res;                // scratch of solve()
   };
-  void build(Matrix a);
+  void build_hierarchy(Matrix a);  // the levels' patterns, for a new fine pattern
+  void compute_values();           // the coarse operators and the coarse factorization
   void cycle(std::size_t l) const;
 
   std::array<int, 3> dims_{0, 0, 0};
