@@ -5,50 +5,30 @@
 #include <cmath>
 #include <limits>
 
+#include "sim/dem/uniform_grid.hpp"
+
 namespace gd::sim {
 
 namespace {
 
-struct Grid {
-  Vec3 lo;
-  double inv_size = 1;
-  int nx = 1, ny = 1, nz = 1;
-  // Thin axis (z) fastest, then x, vertical (y) slowest.
-  int index(int ix, int iy, int iz) const { return iz + nz * (ix + nx * iy); }
-  int clamp_axis(double u, int n) const {
-    // Clamped as a double: a particle gone astray (or NaN) must not overflow the cast.
-    const double c = std::floor(u * inv_size);
-    return c >= 0 ? (c < n ? static_cast<int>(c) : n - 1) : 0;
-  }
-  void coords(Vec3 p, int& ix, int& iy, int& iz) const {
-    ix = clamp_axis(p.x - lo.x, nx);
-    iy = clamp_axis(p.y - lo.y, ny);
-    iz = clamp_axis(p.z - lo.z, nz);
-  }
-};
+// The bins: thin axis (z) fastest, then x, vertical (y) slowest.
+using Grid = UniformGrid;
 
 // Cells of edge ≥ `cell` over [lo, hi]; coarsened where there would be more than a few cells
 // per particle (a few particles in a large box, where the per-build cell sweep would dominate).
 // `particles` is the count over all ranks, so every rank picks the same grid.
 Grid make_grid(Vec3 lo, Vec3 hi, double cell, double particles) {
   const double max_cells = 4.0 * particles + 1000.0;
-  Grid g;
-  g.lo = lo;
   for (;;) {
     const auto cells = [&](double a, double b) {
       return std::max(1.0, std::floor((b - a) / cell) + 1.0);
     };
     const double cx = cells(lo.x, hi.x), cy = cells(lo.y, hi.y), cz = cells(lo.z, hi.z);
-    if (cx * cy * cz <= max_cells) {
-      g.nx = static_cast<int>(cx);
-      g.ny = static_cast<int>(cy);
-      g.nz = static_cast<int>(cz);
-      break;
-    }
+    if (cx * cy * cz <= max_cells)
+      return Grid({static_cast<int>(cx), static_cast<int>(cy), static_cast<int>(cz)}, cell, lo,
+                  Grid::Layout::ThinZFastest);
     cell *= 1.26;
   }
-  g.inv_size = 1.0 / cell;
-  return g;
 }
 
 // The container box, or without one the particles' extent over all ranks.
@@ -117,15 +97,13 @@ void CellVerletSearch::build(System& s, const WallSet& walls, const ContactHisto
     nl.build_transposed(0);
     return;
   }
-  const int n_cells = g.nx * g.ny * g.nz;
+  const auto n_cells = static_cast<int>(g.cells());
 
   // Bin and sort by (cell, id): a counting sort by cell, then each cell by id.
   cell_.resize(n);
   cell_start_.assign(static_cast<std::size_t>(n_cells) + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
-    int ix, iy, iz;
-    g.coords(s.x[i], ix, iy, iz);
-    cell_[i] = g.index(ix, iy, iz);
+    cell_[i] = static_cast<std::int32_t>(g.cell_index(s.x[i]));
     ++cell_start_[static_cast<std::size_t>(cell_[i]) + 1];
   }
   for (int c = 0; c < n_cells; ++c)
@@ -153,7 +131,7 @@ void CellVerletSearch::build(System& s, const WallSet& walls, const ContactHisto
   // Visits the candidates of owner i in a fixed order: own cell (j > i), then the stencil.
   const auto for_candidates = [&](std::size_t i, auto&& emit) {
     const int c = cell_[i];
-    const int iz = c % g.nz, ix = (c / g.nz) % g.nx, iy = c / (g.nz * g.nx);
+    const auto [ix, iy, iz] = g.coords(static_cast<std::size_t>(c));
     const Vec3 xi = s.x[i];
     const double ri = s.radius[i] + skin_;
     const bool gi = s.ghost(i);

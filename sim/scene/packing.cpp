@@ -12,6 +12,7 @@
 #include "core/progress.hpp"
 #include "core/version.hpp"
 #include "sim/dem/simulation.hpp"
+#include "sim/dem/uniform_grid.hpp"
 #include "sim/io/state_io.hpp"
 #include "sim/scene/lattice.hpp"
 
@@ -31,36 +32,37 @@ double sphere_volume(double d) {
 // The existing particles binned on a grid, to keep new lattice sites from overlapping them.
 class Occupancy {
  public:
-  Occupancy(const System& s, double cell) : s_(s), cell_(cell) {
+  Occupancy(const System& s, double cell) : s_(s) {
     if (s.size() == 0) return;
-    lo_ = hi_ = s.x[0];
+    Vec3 lo = s.x[0], hi = s.x[0];
     for (const auto& p : s.x) {
-      lo_ = {std::min(lo_.x, p.x), std::min(lo_.y, p.y), std::min(lo_.z, p.z)};
-      hi_ = {std::max(hi_.x, p.x), std::max(hi_.y, p.y), std::max(hi_.z, p.z)};
+      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
     }
-    n_[0] = static_cast<int>((hi_.x - lo_.x) / cell) + 1;
-    n_[1] = static_cast<int>((hi_.y - lo_.y) / cell) + 1;
-    n_[2] = static_cast<int>((hi_.z - lo_.z) / cell) + 1;
-    start_.assign(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2] + 1, 0);
+    const auto cells = [cell](double a, double b) { return static_cast<int>((b - a) / cell) + 1; };
+    grid_ = UniformGrid({cells(lo.x, hi.x), cells(lo.y, hi.y), cells(lo.z, hi.z)}, cell, lo,
+                        UniformGrid::Layout::ThinZFastest);
+    start_.assign(grid_.cells() + 1, 0);
     std::vector<std::size_t> c(s.size());
-    for (std::size_t i = 0; i < s.size(); ++i) ++start_[(c[i] = index(s.x[i])) + 1];
+    for (std::size_t i = 0; i < s.size(); ++i) ++start_[(c[i] = grid_.cell_index(s.x[i])) + 1];
     for (std::size_t k = 1; k < start_.size(); ++k) start_[k] += start_[k - 1];
     items_.resize(s.size());
     auto fill = start_;
     for (std::size_t i = 0; i < s.size(); ++i) items_[fill[c[i]]++] = i;
   }
-  // True when a sphere (p, r) would overlap an existing particle.
+  // True when a sphere (p, r) would overlap an existing particle (r no larger than the cell
+  // edge less the largest radius, so the 27 cells around p's hold every candidate).
   bool overlaps(Vec3 p, double r) const {
     if (items_.empty()) return false;
-    int c[3];
-    const double q[3] = {p.x - lo_.x, p.y - lo_.y, p.z - lo_.z};
-    for (int a = 0; a < 3; ++a) c[a] = static_cast<int>(std::floor(q[a] / cell_));
+    // A site beyond the grid is clamped to its edge cell: the cells around that one still
+    // hold every particle within reach of it.
+    const auto c = grid_.cell_of(p);
     for (int dx = -1; dx <= 1; ++dx)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dz = -1; dz <= 1; ++dz) {
           const int x = c[0] + dx, y = c[1] + dy, z = c[2] + dz;
-          if (x < 0 || y < 0 || z < 0 || x >= n_[0] || y >= n_[1] || z >= n_[2]) continue;
-          const std::size_t k = (static_cast<std::size_t>(y) * n_[0] + x) * n_[2] + z;
+          if (x < 0 || y < 0 || z < 0 || x >= grid_.nx || y >= grid_.ny || z >= grid_.nz) continue;
+          const std::size_t k = grid_.index(x, y, z);
           for (std::size_t e = start_[k]; e < start_[k + 1]; ++e) {
             const std::size_t i = items_[e];
             const double rr = r + s_.radius[i];
@@ -71,16 +73,8 @@ class Occupancy {
   }
 
  private:
-  std::size_t index(Vec3 p) const {
-    const auto x = static_cast<std::size_t>((p.x - lo_.x) / cell_);
-    const auto y = static_cast<std::size_t>((p.y - lo_.y) / cell_);
-    const auto z = static_cast<std::size_t>((p.z - lo_.z) / cell_);
-    return (y * static_cast<std::size_t>(n_[0]) + x) * static_cast<std::size_t>(n_[2]) + z;
-  }
   const System& s_;
-  double cell_;
-  Vec3 lo_, hi_;
-  int n_[3] = {1, 1, 1};
+  UniformGrid grid_;
   std::vector<std::size_t> start_, items_;
 };
 
