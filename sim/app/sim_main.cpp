@@ -153,9 +153,9 @@ void warn_if_still(const gd::sim::Scenario& sc) {
 }
 
 struct SweepCli {
-  std::string file, dir, status, time;
+  std::string file, dir, status, time, launcher;
   std::vector<std::string> run_job;  // DIR K
-  int jobs = 0;
+  int jobs = 0, ntasks = 0;
   bool slurm = false, check = false;
 };
 
@@ -166,6 +166,11 @@ int sweep_command(const SweepCli& c, int threads, bool quiet, const gd::Provenan
   opt.jobs = c.jobs > 0 ? c.jobs : 1;
   opt.threads = threads;
   opt.quiet = quiet;
+  try {
+    opt.launcher = sw::launcher_words(c.launcher);
+  } catch (const gd::Error& e) {
+    throw gd::UsageError(e.what());
+  }
   opt.packing_cache = [](const std::string& text) -> fs::path {
     const auto sc = gd::sim::parse_scenario(text, "scenario.toml");
     if (sc.packing.method != gd::sim::PackingMethod::Pour) return {};
@@ -192,6 +197,7 @@ int sweep_command(const SweepCli& c, int threads, bool quiet, const gd::Provenan
   if (c.file.empty())
     throw gd::UsageError("sweep: give a sweep file (or --status DIR, or --run-job DIR K)");
   if (!c.time.empty() && !c.slurm) throw gd::UsageError("--time goes with --slurm");
+  if (c.ntasks > 0 && !c.slurm) throw gd::UsageError("--ntasks goes with --slurm");
   if (!c.time.empty()) sw::check_slurm_time(c.time);
   sw::Spec spec;
   try {
@@ -219,6 +225,8 @@ int sweep_command(const SweepCli& c, int threads, bool quiet, const gd::Provenan
     so.max_parallel = c.jobs;
     so.cpus_per_task = threads > 0 ? threads : 1;
     so.time = c.time;
+    so.ntasks = c.ntasks > 0 ? c.ntasks : 1;
+    so.launcher = c.launcher;
     const fs::path script = sw::write_slurm_script(c.dir, m, so);
     if (!quiet)
       std::cerr << "sim: " << script.string() << ": " << m.jobs.size()
@@ -336,6 +344,13 @@ int main(int argc, char** argv) {
   swp->add_flag("--slurm", sweep_cli.slurm,
                 "write DIR/sweep.slurm (an sbatch array, one task per job) and run nothing");
   swp->add_option("--time", sweep_cli.time, "with --slurm: each task's limit (e.g. 12:00:00)");
+  swp->add_option("--launcher", sweep_cli.launcher,
+                  "run each job under this command, e.g. \"mpirun -np 4\" (one run over 4 MPI "
+                  "ranks, docs/parallel.md), or \"srun\" with --slurm");
+  swp->add_option("--ntasks", sweep_cli.ntasks,
+                  "with --slurm: MPI ranks per array task (#SBATCH --ntasks; use with "
+                  "--launcher srun)")
+      ->check(CLI::Range(1, 100000));
   swp->add_option("--status", sweep_cli.status, "show the state of every job of a sweep folder");
   swp->add_option("--run-job", sweep_cli.run_job,
                   "DIR K: run job K of a sweep folder alone (what a Slurm array task does)")

@@ -59,7 +59,7 @@ std::string slurm_script(const fs::path& dir_in, const Manifest& m, const SlurmO
     << "#SBATCH --job-name=" << name << "\n"
     << "#SBATCH --array=0-" << (m.jobs.empty() ? 0 : m.jobs.size() - 1);
   if (opt.max_parallel > 0) s << "%" << opt.max_parallel;
-  s << "\n#SBATCH --ntasks=1\n"
+  s << "\n#SBATCH --ntasks=" << opt.ntasks << "\n"
     << "#SBATCH --cpus-per-task=" << opt.cpus_per_task << "\n";
   if (!opt.time.empty()) s << "#SBATCH --time=" << opt.time << "\n";
   // SIGTERM to the batch shell (which exec's sim) 2 minutes before the limit: the running job
@@ -69,7 +69,9 @@ std::string slurm_script(const fs::path& dir_in, const Manifest& m, const SlurmO
     << "set -euo pipefail\n"
     << "exec " << shell_quote(opt.sim.string()) << " --threads \"${SLURM_CPUS_PER_TASK:-"
     << opt.cpus_per_task << "}\" sweep --run-job " << shell_quote(dir.string())
-    << " \"${SLURM_ARRAY_TASK_ID:?not run as a Slurm array task}\"\n";
+    << " \"${SLURM_ARRAY_TASK_ID:?not run as a Slurm array task}\"";
+  if (!opt.launcher.empty()) s << " --launcher " << shell_quote(opt.launcher);
+  s << "\n";
   return s.str();
 }
 

@@ -14,7 +14,9 @@ struct SlurmOptions {
   std::filesystem::path sim;  // absolute path of the sim binary the tasks run
   int max_parallel = 0;       // `%max` of the array (0: no limit)
   int cpus_per_task = 1;
-  std::string time;  // --time (empty: the partition's default)
+  std::string time;      // --time (empty: the partition's default)
+  int ntasks = 1;        // --ntasks: MPI ranks per task
+  std::string launcher;  // passed to --run-job (e.g. srun): each job runs under it
 };
 
 // Slurm's --time formats: M, M:S, H:M:S, D-H, D-H:M, D-H:M:S. Throws a UsageError otherwise.

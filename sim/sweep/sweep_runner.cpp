@@ -13,6 +13,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <fstream>
 #include <iomanip>
@@ -197,13 +198,18 @@ struct Child {
   Clock::time_point started;
 };
 
-Child launch(const fs::path& dir, const ManifestJob& job, bool resume, int threads) {
+Child launch(const fs::path& dir, const ManifestJob& job, bool resume, int threads,
+             const std::vector<std::string>& launcher) {
   const fs::path jd = fs::absolute(dir / job.output.parent_path());
   const fs::path log = dir / job.log;
   std::error_code ec;
   if (fs::exists(jd / kFailedMarker)) fs::remove(jd / kFailedMarker, ec);
   const std::string out = job.output.filename().string();
-  std::vector<std::string> args = {"sim", "--threads", std::to_string(threads), "run"};
+  // Under a launcher the sim binary is named by its path, after the launcher's words.
+  std::vector<std::string> args = launcher;
+  args.push_back(launcher.empty() ? std::string("sim")
+                                  : fs::read_symlink("/proc/self/exe").string());
+  args.insert(args.end(), {"--threads", std::to_string(threads), "run"});
   if (resume) {
     args.insert(args.end(), {"--resume", out});
   } else {
@@ -245,7 +251,10 @@ Child launch(const fs::path& dir, const ManifestJob& job, bool resume, int threa
     if (null >= 0) ::dup2(null, 0);
     ::dup2(fd, 1);
     ::dup2(fd, 2);
-    ::execv("/proc/self/exe", argv.data());
+    if (launcher.empty())
+      ::execv("/proc/self/exe", argv.data());
+    else
+      ::execvp(argv[0], argv.data());
     ::_exit(127);
   }
   ::close(fd);
@@ -511,7 +520,8 @@ class Scheduler {
   void stop(int sig) {
     stopping_ = true;
     stop_signal_ = sig;
-    for (const Child& c : children_) ::kill(c.pid, sig);
+    child_signal_ = opt_.launcher.empty() ? sig : SIGUSR1;
+    for (const Child& c : children_) ::kill(c.pid, child_signal_);
     if (!opt_.quiet && !children_.empty())
       std::cerr << "\nsim sweep: signal " << sig << ": waiting for " << children_.size()
                 << " job(s) to write their checkpoints\n";
@@ -560,7 +570,7 @@ class Scheduler {
           continue;
         }
       }
-      Child c = launch(dir_, job, resume, threads_);
+      Child c = launch(dir_, job, resume, threads_, opt_.launcher);
       c.packing = packing;
       c.t_start = c.t_now = resume ? s.time : 0;
       done_ += c.t_start;
@@ -607,7 +617,7 @@ class Scheduler {
         std::cerr << "sim sweep: " << job.name << " done (" << format_duration(wall) << ")\n";
       return;
     }
-    if (stopping_ && status != -1 && stopped_by(status, stop_signal_)) return;
+    if (stopping_ && status != -1 && stopped_by(status, child_signal_)) return;
     const std::string why = status == -1 ? "lost track of the process" : exit_reason(status);
     const fs::path log = dir_ / job.log;
     const std::string line = last_error_line(log, c.log_from);
@@ -666,6 +676,7 @@ class Scheduler {
   double total_ = 0, done_ = 0, base_ = 0;  // simulated seconds: all, reached, at start
   bool stopping_ = false, waiting_msg_ = false, drawn_ = false, force_report_ = false;
   int stop_signal_ = 0;
+  int child_signal_ = 0;  // what the children got: the signal, or SIGUSR1 under a launcher
   Clock::time_point start_, last_report_{};
 };
 
@@ -707,6 +718,29 @@ class PackingTurn {
 };
 
 }  // namespace
+
+std::vector<std::string> launcher_words(const std::string& text) {
+  std::vector<std::string> words;
+  std::istringstream in(text);
+  for (std::string w; in >> w;) words.push_back(w);
+  if (words.empty()) {
+    if (!text.empty()) throw Error("--launcher", "empty");
+    return words;
+  }
+  const std::string& prog = words.front();
+  const auto runnable = [](const fs::path& p) { return ::access(p.c_str(), X_OK) == 0; };
+  bool found = false;
+  if (prog.find('/') != std::string::npos) {
+    found = runnable(prog);
+  } else {
+    const char* path = std::getenv("PATH");
+    std::istringstream dirs(path ? path : "");
+    for (std::string d; !found && std::getline(dirs, d, ':');)
+      found = runnable(fs::path(d.empty() ? "." : d) / prog);
+  }
+  if (!found) throw Error("--launcher", prog + ": no such program (not in PATH)");
+  return words;
+}
 
 int run_local(const fs::path& dir_in, const Manifest& m, const RunOptions& opt) {
   const fs::path dir = without_trailing_separator(dir_in);

@@ -60,10 +60,19 @@ struct RunOptions {
   int jobs = 1;     // concurrent `sim run` processes
   int threads = 0;  // per job; 0 = max(1, cores / jobs)
   bool quiet = false;
+  // Words put before each job's `sim run` (e.g. mpirun -np 4, or srun inside a Slurm
+  // allocation): the job runs decomposed over the launcher's ranks (docs/parallel.md). Empty:
+  // the plain binary. A stop then reaches the launcher as SIGUSR1, which mpirun and srun pass
+  // on to every rank as it is (SIGINT/SIGTERM they follow with SIGKILL within seconds).
+  std::vector<std::string> launcher;
   // The packing cache file a job's run would write ("" = none): two jobs that would prepare the
   // same packing do not start together (the second reuses the first's packing instead).
   std::function<std::filesystem::path(const std::string& scenario_text)> packing_cache;
 };
+
+// The words of a --launcher command line ("mpirun -np 4"); the first must be a program that
+// execvp finds (a path, or a name in PATH), else gd::Error at --launcher. "" gives none.
+std::vector<std::string> launcher_words(const std::string& text);
 
 // Runs every job not done, `jobs` at a time; returns the exit code (0: all done; 1: some failed,
 // listed on stderr; 128 + signal: stopped by SIGINT/SIGTERM, the children checkpointed).

@@ -35,29 +35,7 @@ std::string sim_tool() {
   return gd::test::tool("sim").string();
 }
 
-// The flags a test machine needs: root in a container, more ranks than cores, and no
-// cross-memory attach (often not permitted in containers).
-std::vector<std::string> mpirun_args(int np) {
-  std::vector<std::string> a{"mpirun",
-                             "--allow-run-as-root",
-                             "--oversubscribe",
-                             "--mca",
-                             "btl_vader_single_copy_mechanism",
-                             "none",
-                             "-np",
-                             std::to_string(np)};
-#if defined(__SANITIZE_ADDRESS__)
-  // Under ASan (make test-sanitize): Open MPI loads and unloads its MCA plugins, and what they
-  // keep until exit is reported by LeakSanitizer with no module name a suppression could match,
-  // so the ranks run without leak checking. ASan's other checks stay on in them, and every test
-  // that runs sim without mpirun still checks for leaks.
-  const char* asan = std::getenv("ASAN_OPTIONS");
-  a.push_back("-x");
-  a.push_back(std::string("ASAN_OPTIONS=") + (asan && *asan ? std::string(asan) + ":" : "") +
-              "detect_leaks=0");
-#endif
-  return a;
-}
+using gd::test::mpirun_args;
 
 std::string mpirun(int np, const std::string& args) {
   std::string c;

@@ -377,6 +377,86 @@ TEST(SweepCli, SlurmArrayScriptRunsOneTaskUnderBash) {
   EXPECT_NE(gd::test::run_command("bash " + (dir / "sweep.slurm").string()).exit_code, 0);
 }
 
+std::string launcher(int np) {
+  std::string w;
+  for (const auto& a : gd::test::mpirun_args(np)) w += (w.empty() ? "" : " ") + a;
+  return w;
+}
+
+// Each job under `--launcher "mpirun -np 2"`: the same bits as the plain binary's job (the
+// decomposition changes no result, docs/parallel.md); a stop reaches mpirun as SIGUSR1, the
+// ranks checkpoint, and the same command resumes the job over the ranks.
+TEST(SweepCli, JobsRunUnderAnMpiLauncherAndResume) {
+  TempDir tmp;
+  write(tmp / "short.toml", std::string("base = \"ci\"\n") + kShort);
+  const auto plain = gd::test::run_command(sim_cmd() + " sweep " + (tmp / "short.toml").string() +
+                                           " -o " + (tmp / "plain").string());
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  const auto mpi =
+      gd::test::run_command(sim_cmd() + " sweep " + (tmp / "short.toml").string() + " -o " +
+                            (tmp / "mpi").string() + " --launcher '" + launcher(2) + "'");
+  ASSERT_EQ(mpi.exit_code, 0) << mpi.err;
+  const std::string log = read(tmp / "mpi" / "jobs" / "r1" / "log.txt");
+  EXPECT_NE(log.find("== sim sweep "), std::string::npos) << log;
+  EXPECT_NE(log.find(": mpirun "), std::string::npos) << log;
+  const H5Reader a(tmp / "plain" / "jobs" / "r1" / "run.h5"),
+      b(tmp / "mpi" / "jobs" / "r1" / "run.h5");
+  for (const char* d : {"/snapshots/000005/x", "/snapshots/000005/v"})
+    EXPECT_EQ(a.read<float>(d), b.read<float>(d)) << d;
+
+  // Stopped mid-run and continued.
+  write(tmp / "long.toml",
+        "base = \"ci\"\n[set]\nrun.duration = 0.1\n"
+        "output.snapshot_interval = 0.01\noutput.checkpoint_interval = 0.01\n");
+  const fs::path dir = tmp / "long";
+  const std::string cmd = sim_cmd() + " sweep " + (tmp / "long.toml").string() + " -o " +
+                          dir.string() + " --launcher '" + launcher(2) + "'";
+  const pid_t sweep = spawn_shell(cmd, tmp / "first.log");
+  ASSERT_GT(sweep, 0);
+  ASSERT_TRUE(
+      gd::test::wait_for_file(dir / "jobs" / "r1" / "run.h5.parts" / "checkpoint-000002.h5", 120))
+      << read(tmp / "first.log");
+  ASSERT_EQ(kill(sweep, SIGTERM), 0);
+  EXPECT_EQ(wait_exit(sweep), 128 + SIGTERM) << read(tmp / "first.log");
+  const auto st = gd::test::run_command(sim_cmd() + " sweep --status " + dir.string());
+  EXPECT_NE(st.out.find("interrupted at t = "), std::string::npos) << st.out;
+  const auto again = gd::test::run_command(cmd);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.err.find("resuming r1 from t = 0.0"), std::string::npos) << again.err;
+  const H5Reader r(dir / "jobs" / "r1" / "run.h5");
+  EXPECT_DOUBLE_EQ(r.number_attribute("/", "time"), 0.1);
+  const std::string jlog = read(dir / "jobs" / "r1" / "log.txt");
+  EXPECT_NE(jlog.find("stopped by signal 10"), std::string::npos) << jlog;
+
+  // A launcher that is not there is refused before anything is written.
+  const auto bad =
+      gd::test::run_command(sim_cmd() + " sweep " + (tmp / "short.toml").string() + " -o " +
+                            (tmp / "bad").string() + " --launcher 'no-such-mpirun -np 2'");
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.err.find("--launcher: no-such-mpirun: no such program"), std::string::npos)
+      << bad.err;
+  EXPECT_FALSE(fs::exists(tmp / "bad"));
+
+  // The Slurm script passes the launcher and asks for the ranks.
+  const auto sl =
+      gd::test::run_command(sim_cmd() + " sweep " + (tmp / "short.toml").string() + " -o " +
+                            (tmp / "slurm").string() + " --slurm --ntasks 4 --launcher srun");
+  if (sl.exit_code != 0 && sl.err.find("srun: no such program") != std::string::npos) {
+    // No Slurm here: the script is checked with mpirun standing in for srun.
+    const auto sl2 =
+        gd::test::run_command(sim_cmd() + " sweep " + (tmp / "short.toml").string() + " -o " +
+                              (tmp / "slurm").string() + " --slurm --ntasks 4 --launcher mpirun");
+    ASSERT_EQ(sl2.exit_code, 0) << sl2.err;
+  } else {
+    ASSERT_EQ(sl.exit_code, 0) << sl.err;
+  }
+  const std::string script = read(tmp / "slurm" / "sweep.slurm");
+  EXPECT_NE(script.find("#SBATCH --ntasks=4\n"), std::string::npos) << script;
+  EXPECT_TRUE(script.find("--launcher 'srun'") != std::string::npos ||
+              script.find("--launcher 'mpirun'") != std::string::npos)
+      << script;
+}
+
 TEST(SweepCli, BadKeysBadValuesAndForeignFoldersAreRefused) {
   TempDir tmp;
   const std::string sweep = (tmp / "sweep.toml").string();

@@ -95,4 +95,22 @@ bool wait_for_file(const fs::path& p, double seconds) {
   return fs::exists(p);
 }
 
+std::vector<std::string> mpirun_args(int np) {
+  std::vector<std::string> a{"mpirun",
+                             "--allow-run-as-root",
+                             "--oversubscribe",
+                             "--mca",
+                             "btl_vader_single_copy_mechanism",
+                             "none",
+                             "-np",
+                             std::to_string(np)};
+#if defined(__SANITIZE_ADDRESS__)
+  const char* asan = std::getenv("ASAN_OPTIONS");
+  a.push_back("-x");
+  a.push_back(std::string("ASAN_OPTIONS=") + (asan && *asan ? std::string(asan) + ":" : "") +
+              "detect_leaks=0");
+#endif
+  return a;
+}
+
 }  // namespace gd::test

@@ -44,6 +44,11 @@ std::vector<std::string> list_files(const std::filesystem::path& dir);
 bool wait_for_file(const std::filesystem::path& p, double seconds = 60);
 // Whether a partial output or an output lock is left anywhere under `dir`.
 bool has_partials(const std::filesystem::path& dir);
+// `mpirun ... -np N` with the flags a test machine needs: root in a container, more ranks
+// than cores, no cross-memory attach (often not permitted in containers), and under ASan the
+// ranks without leak checking (Open MPI's unloaded plugins leave leaks LeakSanitizer cannot
+// attribute to a module; every test that runs sim without mpirun still checks for leaks).
+std::vector<std::string> mpirun_args(int np);
 
 }  // namespace gd::test
 
