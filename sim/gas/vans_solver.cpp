@@ -325,7 +325,7 @@ FlowStepInfo VansSolver::step(double dt) {
   Pressure& ps = *pressure_;
   double* val = ps.a.valuePtr();
   const long ncell = static_cast<long>(grid_.cells());
-#pragma omp parallel for schedule(static) if (ncell > 20000)
+#pragma omp parallel for schedule(static) if (ncell > 4000)
   for (long r = 0; r < ncell; ++r) {
     const C3 c{static_cast<int>(r % n3[0]), static_cast<int>((r / n3[0]) % n3[1]),
                static_cast<int>(r / (static_cast<long>(n3[0]) * n3[1]))};
