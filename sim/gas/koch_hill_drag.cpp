@@ -15,7 +15,9 @@ double KochHillDrag::f0(double eps) {
 
 double KochHillDrag::f3(double eps) {
   const double phi = 1 - eps;
-  return 0.0673 + 0.212 * phi + 0.0232 / std::pow(eps, 5);
+  // ε⁵ by multiplication: std::pow is a libm call per particle and coupling.
+  const double e2 = eps * eps;
+  return 0.0673 + 0.212 * phi + 0.0232 / (e2 * e2 * eps);
 }
 
 double KochHillDrag::beta(const DragInput& in) const {

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include "core/error.hpp"
 #include "sim/parallel/fixed_sum.hpp"
@@ -41,10 +40,6 @@ void sum_disjoint(const Communicator& comm, std::vector<Vec3>& v) {
   }
   comm.sum_in_place(f);
   for (std::size_t i = 0; i < v.size(); ++i) v[i] = {f[3 * i], f[3 * i + 1], f[3 * i + 2]};
-}
-
-double volume(double r) {
-  return 4.0 / 3.0 * std::numbers::pi * r * r * r;
 }
 
 }  // namespace
@@ -102,26 +97,38 @@ void VansGas::couple(System& s, const CouplingContext& ctx) {
   ksl_prev_.swap(ksl_next_);
   const Communicator& comm = ctx.comm;
   vf_->weights(s, g, pc_, nt);
-  const VoidFractionResult vr = void_fraction(s, g, pc_, gs_.alpha_min, eps_next_, comm);
   // The particle→cell sums over the owned particles and the ranks, in fixed point (the same
-  // bits for any order and rank count): volumes to 2^-60 V_c, volume × velocity to
-  // 2^-62 · 4 V_c · 1000 m/s.
+  // bits for any order, thread and rank count): solid volumes, which give ε, to 2^-60 V_c,
+  // volume × velocity to 2^-62 · 4 V_c · 1000 m/s.
   const double vc = g.cell_volume();
-  FixedSum wsum_fx(ncell, 4 * vc, "gas: particle volume"), us_fx(3 * ncell, 4e3 * vc, "gas: Us");
+  FixedSum wsum_fx(ncell, 4 * vc, "void fraction"), us_fx(3 * ncell, 4e3 * vc, "gas: Us");
   const auto stride = static_cast<std::size_t>(pc_.stride);
-  for (std::size_t i = 0; i < np; ++i) {
-    if (s.ghost(i)) continue;
-    const double vp = volume(s.radius[i]);
-    for (std::size_t q = 0; q < pc_.count[i]; ++q) {
-      const std::size_t c = pc_.cell[i * stride + q];
-      const double w = pc_.weight[i * stride + q] * vp;
-      wsum_fx.add(c, w);
-      us_fx.add(3 * c, w * s.v[i].x);
-      us_fx.add(3 * c + 1, w * s.v[i].y);
-      us_fx.add(3 * c + 2, w * s.v[i].z);
+  const long n = static_cast<long>(np);
+#pragma omp parallel num_threads(nt) if (nt > 1)
+  {
+    FixedSum::Partial wpart = wsum_fx.partial(), upart = us_fx.partial();
+#pragma omp for schedule(static) nowait
+    for (long li = 0; li < n; ++li) {
+      const auto i = static_cast<std::size_t>(li);
+      if (s.ghost(i)) continue;
+      const double vp = particle_volume(s.radius[i]);
+      for (std::size_t q = 0; q < pc_.count[i]; ++q) {
+        const std::size_t c = pc_.cell[i * stride + q];
+        const double w = pc_.weight[i * stride + q] * vp;
+        wpart.add(c, w);
+        upart.add(3 * c, w * s.v[i].x);
+        upart.add(3 * c + 1, w * s.v[i].y);
+        upart.add(3 * c + 2, w * s.v[i].z);
+      }
+    }
+#pragma omp critical(vans_gas_fixed_sum)
+    {
+      wsum_fx.merge(wpart);
+      us_fx.merge(upart);
     }
   }
   const std::vector<double> wsum = wsum_fx.total(comm), usum = us_fx.total(comm);
+  const VoidFractionResult vr = void_fraction_from_solid(wsum, g, gs_.alpha_min, eps_next_);
   us_next_.assign(ncell, Vec3{});
   for (std::size_t c = 0; c < ncell; ++c)
     if (wsum[c] > 0)
@@ -149,37 +156,48 @@ void VansGas::couple(System& s, const CouplingContext& ctx) {
   kdrag_.assign(nid, 0.0);
   uf_.assign(nid, Vec3{});
   fexp_.assign(nid, Vec3{});
+  frozen_.resize(np);
   const double rho = gs_.density;
-  const long n = static_cast<long>(np);
-#pragma omp parallel for schedule(static) num_threads(nt) if (nt > 1)
-  for (long li = 0; li < n; ++li) {
-    const auto i = static_cast<std::size_t>(li);
-    if (s.ghost(i)) continue;
-    const auto id = static_cast<std::size_t>(s.id[i]);
-    const std::size_t c = g.cell_index(s.x[i]);
-    const double vp = volume(s.radius[i]);
-    const double e = std::clamp(eps_next_[c], std::min(gs_.eps_clamp, 1.0), 1.0);
-    const Vec3 uf = ucell[c];
-    const double beta = drag_->beta({e, 2 * s.radius[i], norm(uf - s.v[i]), rho, gs_.viscosity});
-    kdrag_[id] = vp * beta;
-    uf_[id] = uf;
-    // Model A: −V_p ∇p and V_p ∇·τ on the particles only (p kinematic, hence ρ).
-    fexp_[id] = (vp * rho) * (visc[c] - gradp[c]);
-  }
-  // 3. Ksl as CFDEM's implicitCouple: |Σ_p w_pc F_p| / |U_c − Us_c| / V_c (the force sums in
-  // fixed point to 2^-62 · 16 N).
+  const double eps_lo = std::min(gs_.eps_clamp, 1.0);
+  // 3. (in the same pass) Ksl as CFDEM's implicitCouple: |Σ_p w_pc F_p| / |U_c − Us_c| / V_c
+  // (the force sums in fixed point to 2^-62 · 16 N).
   FixedSum f_fx(3 * ncell, 16.0, "gas: drag sum");
-  for (std::size_t i = 0; i < np; ++i) {
-    if (s.ghost(i)) continue;
-    const auto id = static_cast<std::size_t>(s.id[i]);
-    const Vec3 f = kdrag_[id] * (uf_[id] - s.v[i]);
-    for (std::size_t q = 0; q < pc_.count[i]; ++q) {
-      const std::size_t c = pc_.cell[i * stride + q];
-      const Vec3 wf = pc_.weight[i * stride + q] * f;
-      f_fx.add(3 * c, wf.x);
-      f_fx.add(3 * c + 1, wf.y);
-      f_fx.add(3 * c + 2, wf.z);
+#pragma omp parallel num_threads(nt) if (nt > 1)
+  {
+    FixedSum::Partial fpart = f_fx.partial();
+#pragma omp for schedule(static) nowait
+    for (long li = 0; li < n; ++li) {
+      const auto i = static_cast<std::size_t>(li);
+      Frozen& fr = frozen_[i];
+      if (s.ghost(i)) {
+        fr.id = -1;  // its owner computes it; apply() picks it up after the rank sum
+        continue;
+      }
+      const auto id = static_cast<std::size_t>(s.id[i]);
+      const std::size_t c = g.cell_index(s.x[i]);
+      const double vp = particle_volume(s.radius[i]);
+      const double e = std::clamp(eps_next_[c], eps_lo, 1.0);
+      const Vec3 uf = ucell[c];
+      const double beta = drag_->beta({e, 2 * s.radius[i], norm(uf - s.v[i]), rho, gs_.viscosity});
+      fr.k = vp * beta;
+      fr.uf = uf;
+      // Model A: −V_p ∇p and V_p ∇·τ on the particles only (p kinematic, hence ρ).
+      fr.fexp = (vp * rho) * (visc[c] - gradp[c]);
+      fr.id = s.id[i];
+      kdrag_[id] = fr.k;
+      uf_[id] = fr.uf;
+      fexp_[id] = fr.fexp;
+      const Vec3 f = fr.k * (fr.uf - s.v[i]);
+      for (std::size_t q = 0; q < pc_.count[i]; ++q) {
+        const std::size_t cq = pc_.cell[i * stride + q];
+        const Vec3 wf = pc_.weight[i * stride + q] * f;
+        fpart.add(3 * cq, wf.x);
+        fpart.add(3 * cq + 1, wf.y);
+        fpart.add(3 * cq + 2, wf.z);
+      }
     }
+#pragma omp critical(vans_gas_fixed_sum)
+    f_fx.merge(fpart);
   }
   const std::vector<double> fs = f_fx.total(comm);
   std::vector<Vec3> fsum(ncell);
@@ -188,6 +206,8 @@ void VansGas::couple(System& s, const CouplingContext& ctx) {
     comm.sum_in_place(kdrag_);
     sum_disjoint(comm, uf_);
     sum_disjoint(comm, fexp_);
+    // apply() then reads what the rank sums made of them, as it did before there was a copy.
+    for (Frozen& fr : frozen_) fr.id = -1;
   }
   ksl_next_.assign(ncell, 0.0);
   if (gs_.two_way)
@@ -225,12 +245,21 @@ void VansGas::couple(System& s, const CouplingContext& ctx) {
 
 void VansGas::apply(System& s, int threads) const {
   if (couplings_ == 0 || kdrag_.size() < s.size()) return;  // not coupled yet
+  // The id-indexed terms read in id order cost a cache miss per particle per step (the System
+  // is cell-sorted): they are read from the copy in the System's order, which each particle
+  // whose id at its index changed since (a rebuild's reorder, a migration) refreshes from the
+  // id-indexed arrays.
+  if (frozen_.size() != s.size()) frozen_.assign(s.size(), Frozen{});
   const long n = static_cast<long>(s.size());
 #pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (long li = 0; li < n; ++li) {
     const auto i = static_cast<std::size_t>(li);
-    const auto id = static_cast<std::size_t>(s.id[i]);
-    s.f_fluid[i] = fexp_[id] + kdrag_[id] * (uf_[id] - s.v[i]);
+    Frozen& fr = frozen_[i];
+    if (fr.id != s.id[i]) {
+      const auto id = static_cast<std::size_t>(s.id[i]);
+      fr = {fexp_[id], uf_[id], kdrag_[id], s.id[i]};
+    }
+    s.f_fluid[i] = fr.fexp + fr.k * (fr.uf - s.v[i]);
   }
 }
 
@@ -309,6 +338,7 @@ void VansGas::load(const H5Reader& r, const std::string& group) {
   us_prev_ = unflat(need("us_prev", 3 * n));
   us_next_ = unflat(need("us_next", 3 * n));
   kdrag_ = r.read<double>(g + "drag_coefficient");
+  frozen_.clear();
   uf_ = unflat(need("fluid_velocity", 3 * kdrag_.size()));
   fexp_ = unflat(need("explicit_force", 3 * kdrag_.size()));
   const auto st = need("state", 6);

@@ -6,6 +6,7 @@
 // every DEM step with the current v_p), plus the explicit −V_p ∇p and V_p ∇·τ. Only the drag
 // goes back to the gas, through Ksl: the explicit forces live in their own array the gas never
 // reads, so model A's double count cannot happen.
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -69,6 +70,16 @@ class VansGas : public GasCoupling {
   std::vector<Vec3> us_prev_, us_next_;
   std::vector<double> kdrag_;
   std::vector<Vec3> uf_, fexp_;
+  // kdrag_, uf_, fexp_ of the particle at each index of the System, for apply() to read in
+  // the System's order; `id` says whose they are (-1: none yet). A cache of the id-indexed
+  // arrays, which stay the state (checkpoints, snapshots): apply() refreshes any index whose
+  // id changed, hence mutable. It makes concurrent apply() calls on one VansGas unsafe.
+  struct Frozen {
+    Vec3 fexp, uf;
+    double k = 0;
+    std::int32_t id = -1;
+  };
+  mutable std::vector<Frozen> frozen_;
   long couplings_ = 0;
   GasStatus status_;
 };

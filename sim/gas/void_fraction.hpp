@@ -5,6 +5,7 @@
 // diagonal points each), "centre" puts all of V_p in the cell of the centre.
 #include <cstdint>
 #include <memory>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,11 @@ class CentreVoidFraction : public VoidFractionModel {
 // "divided" or "centre"; anything else throws gd::Error at gas.void_fraction.
 std::unique_ptr<VoidFractionModel> make_void_fraction(const std::string& name);
 
+// V_p = 4/3 π r³, the one expression for the void fraction and the coupling's sums.
+inline double particle_volume(double r) {
+  return 4.0 / 3.0 * std::numbers::pi * (r * r * r);
+}
+
 struct VoidFractionResult {
   double lost_volume = 0;  // solid volume the alpha_min floor dropped [m³]
   long floored_cells = 0;
@@ -58,5 +64,9 @@ struct VoidFractionResult {
 VoidFractionResult void_fraction(const System& s, const GasGrid& g, const ParticleCells& pc,
                                  double alpha_min, std::vector<double>& eps,
                                  const Communicator& comm = {});
+// The second half of void_fraction(): ε from `solid`, each cell's Σ_p w_pc V_p over all ranks,
+// for a caller (VansGas) that sums the solid volume in its own pass over the particles.
+VoidFractionResult void_fraction_from_solid(const std::vector<double>& solid, const GasGrid& g,
+                                            double alpha_min, std::vector<double>& eps);
 
 }  // namespace gd::sim

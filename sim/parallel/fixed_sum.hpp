@@ -15,17 +15,51 @@ namespace gd::sim {
 
 class FixedSum {
  public:
+  // One thread's share of the sum (partial(), then merge()). It records an out-of-range term
+  // instead of throwing, since an exception must not leave an OpenMP region: total() throws.
+  class Partial {
+   public:
+    void add(std::size_t k, double v) {
+      const double q = v * inv_quantum_;
+      if (!(std::abs(q) < 0x1p62)) {
+        out_of_range_ = true;
+        return;
+      }
+      acc_[k] += std::llrint(q);
+    }
+
+   private:
+    friend class FixedSum;
+    Partial(std::size_t n, double inv_quantum) : acc_(n, 0), inv_quantum_(inv_quantum) {}
+    std::vector<std::int64_t> acc_;
+    double inv_quantum_;
+    bool out_of_range_ = false;
+  };
+
   // `bound`: the largest |total| expected; the quantum is bound / 2^62.
+  // A term is rounded to the nearest multiple (llrint, the default rounding mode) of v times
+  // 1/quantum, a multiplication where a division would cost several times as much.
   FixedSum(std::size_t n, double bound, std::string what)
-      : acc_(n, 0), quantum_(bound / 0x1p62), what_(std::move(what)) {}
+      : acc_(n, 0),
+        quantum_(bound / 0x1p62),
+        inv_quantum_(0x1p62 / bound),
+        what_(std::move(what)) {}
   double quantum() const { return quantum_; }
   void add(std::size_t k, double v) {
-    const double q = std::nearbyint(v / quantum_);
+    const double q = v * inv_quantum_;
     if (!(std::abs(q) < 0x1p62)) throw std::range_error(what_ + ": a term out of range");
-    acc_[k] += static_cast<std::int64_t>(q);
+    acc_[k] += std::llrint(q);
+  }
+  Partial partial() const { return Partial(acc_.size(), inv_quantum_); }
+  // Not thread-safe: merge the threads' partials one at a time (in any order, the integer sum
+  // does not depend on it).
+  void merge(const Partial& p) {
+    out_of_range_ = out_of_range_ || p.out_of_range_;
+    for (std::size_t k = 0; k < acc_.size(); ++k) acc_[k] += p.acc_[k];
   }
   // The totals over all ranks.
   std::vector<double> total(const Communicator& comm) {
+    if (out_of_range_) throw std::range_error(what_ + ": a term out of range");
     comm.sum_in_place(acc_);
     std::vector<double> out(acc_.size());
     for (std::size_t k = 0; k < acc_.size(); ++k) {
@@ -39,8 +73,9 @@ class FixedSum {
 
  private:
   std::vector<std::int64_t> acc_;
-  double quantum_;
+  double quantum_, inv_quantum_;
   std::string what_;
+  bool out_of_range_ = false;
 };
 
 }  // namespace gd::sim

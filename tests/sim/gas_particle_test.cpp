@@ -4,12 +4,16 @@
 // and forces go the right way round in the DEM loop.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
+#include <random>
 
 #include "dem_fixtures.hpp"
 #include "gas_fixtures.hpp"
 #include "sim/gas/koch_hill_drag.hpp"
 #include "sim/gas/vans_gas.hpp"
+#include "sim/gas/void_fraction.hpp"
 
 namespace gd::sim {
 namespace {
@@ -148,6 +152,201 @@ TEST(GasParticle, DragIsImplicitInTheParticleVelocityEveryDemStep) {
   st.sim.run(1);
   EXPECT_EQ(gas.couplings(), 1);
   EXPECT_NE(st.sim.system().f_fluid[0].y, f5);
+}
+
+// The divided model one marker at a time, as it was written first: the reference for the
+// per-axis version.
+ParticleCells reference_divided_weights(const System& s, const GasGrid& g) {
+  const auto& mk = DividedVoidFraction::markers();
+  const double w1 = 1.0 / static_cast<double>(mk.size());
+  ParticleCells out;
+  out.stride = 8;
+  out.count.assign(s.size(), 0);
+  out.cell.resize(s.size() * 8);
+  out.weight.resize(s.size() * 8);
+  const int n3[3] = {g.nx, g.ny, g.nz};
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const Vec3 x = s.x[i];
+    const double r = s.radius[i];
+    const auto home = g.cell_of(x);
+    const std::size_t base = i * 8;
+    const double xc[3] = {x.x, x.y, x.z};
+    bool inside = true;
+    for (std::size_t d = 0; d < 3; ++d) {
+      const double lo = home[d] * g.h;
+      if (xc[d] - r < lo || xc[d] + r > lo + g.h) inside = false;
+    }
+    if (inside) {
+      out.count[i] = 1;
+      out.cell[base] = static_cast<std::uint32_t>(g.index(home[0], home[1], home[2]));
+      out.weight[base] = 1.0;
+      continue;
+    }
+    std::size_t used = 0;
+    for (const Vec3& m : mk) {
+      const double p[3] = {xc[0] + r * m.x, xc[1] + r * m.y, xc[2] + r * m.z};
+      int c3[3];
+      for (std::size_t d = 0; d < 3; ++d) {
+        const double lo = home[d] * g.h;
+        const int c = home[d] + (p[d] >= lo + g.h) - (p[d] < lo);
+        c3[d] = std::clamp(c, 0, n3[d] - 1);
+      }
+      const auto c = static_cast<std::uint32_t>(g.index(c3[0], c3[1], c3[2]));
+      std::size_t q = 0;
+      while (q < used && out.cell[base + q] != c) ++q;
+      if (q == used) {
+        out.cell[base + q] = c;
+        out.weight[base + q] = 0;
+        ++used;
+      }
+      out.weight[base + q] += w1;
+    }
+    out.count[i] = static_cast<std::uint8_t>(used);
+  }
+  return out;
+}
+
+// Spheres anywhere in the box, many of them on faces, edges and corners of cells and
+// against (or a little through) the walls, where the clamp folds the outer cells back.
+System random_spheres(const Box& box, double h, int n, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  System s;
+  const double lim[3] = {box.width, box.height, box.thickness};
+  for (int k = 0; k < n; ++k) {
+    const double r = (0.05 + 0.44 * u(rng)) * h;
+    double x[3];
+    for (std::size_t d = 0; d < 3; ++d) {
+      const double pick = u(rng);
+      if (pick < 0.5) {
+        x[d] = u(rng) * lim[d];
+      } else if (pick < 0.8) {
+        // on a cell face or a wall, give or take a rounding
+        const double face = std::floor(u(rng) * (lim[d] / h + 1)) * h;
+        x[d] = face + (u(rng) - 0.5) * 1e-12;
+      } else {
+        // touching a face or a wall from either side, or a little through the wall
+        const double face = std::floor(u(rng) * (lim[d] / h + 1)) * h;
+        x[d] = face + (u(rng) < 0.5 ? -r : r) * (0.9 + 0.2 * u(rng));
+      }
+    }
+    s.add({x[0], x[1], x[2]}, r, 2500, 0);
+    s.v.back() = {u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5};
+  }
+  return s;
+}
+
+TEST(GasParticle, DividedWeightsAreTheOneMarkerAtATimeWeights) {
+  const double h = 0.005;
+  const Box box{4 * h, 3 * h, 2 * h};
+  const GasGrid g = grid_covering(box.width, box.height, box.thickness, h);
+  const System s = random_spheres(box, h, 20000, 11);
+  const ParticleCells want = reference_divided_weights(s, g);
+  long straddling = 0;
+  for (const int threads : {1, 3}) {
+    ParticleCells got;
+    DividedVoidFraction().weights(s, g, got, threads);
+    ASSERT_EQ(got.stride, want.stride);
+    ASSERT_EQ(got.count, want.count) << threads << " threads";
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      double sum = 0;
+      for (std::size_t q = 0; q < want.count[i]; ++q) {
+        const std::size_t k = i * 8 + q;
+        ASSERT_EQ(got.cell[k], want.cell[k]) << "particle " << i << " slot " << q;
+        ASSERT_EQ(got.weight[k], want.weight[k]) << "particle " << i << " slot " << q;
+        sum += got.weight[k];
+      }
+      EXPECT_NEAR(sum, 1.0, 1e-14) << "particle " << i;
+      straddling += threads == 1 && want.count[i] > 1;
+    }
+  }
+  // The draw does reach the folded and the many-cell cases.
+  EXPECT_GT(straddling, 10000);
+  EXPECT_GT(std::count(want.count.begin(), want.count.end(), std::uint8_t{8}), 100);
+}
+
+// Every cell field and particle term of a coupling is the same bits on 1, 2 and 3 threads,
+// and the void fraction is what void_fraction() gives.
+TEST(GasParticle, CouplingIsBitIdenticalOnAnyThreadCount) {
+  const double h = 0.005;
+  const Box box{8 * h, 6 * h, 4 * h};
+  const System s0 = random_spheres(box, h, 1500, 5);
+  std::vector<std::unique_ptr<VansGas>> runs;
+  for (const int threads : {1, 2, 3}) {
+    System s = s0;
+    auto gas = std::make_unique<VansGas>(test::vans(0.5, h), box, 1e-5);
+    CouplingContext c = test::context(box, 0, 0);
+    c.threads = threads;
+    gas->couple(s, c);
+    if (threads == 1) {
+      ParticleCells pc;
+      DividedVoidFraction().weights(s, gas->grid(), pc, 1);
+      std::vector<double> eps;
+      const VoidFractionResult vr =
+          void_fraction(s, gas->grid(), pc, gas->settings().alpha_min, eps);
+      EXPECT_EQ(eps, gas->eps_next());
+      EXPECT_EQ(vr.lost_volume, gas->status().lost_volume);
+      EXPECT_GT(vr.floored_cells, 0) << "the draw reaches the alpha_min floor";
+    }
+    c.time = 1e-4;
+    c.interval = 1e-4;
+    gas->couple(s, c);
+    runs.push_back(std::move(gas));
+  }
+  for (std::size_t k = 1; k < runs.size(); ++k) {
+    const VansGas& a = *runs[0];
+    const VansGas& b = *runs[k];
+    EXPECT_EQ(a.eps_next(), b.eps_next());
+    EXPECT_EQ(a.ksl_next(), b.ksl_next());
+    EXPECT_EQ(a.drag_coefficient(), b.drag_coefficient());
+    EXPECT_EQ(a.solver().p, b.solver().p);
+    for (std::size_t c = 0; c < a.us_next().size(); ++c)
+      EXPECT_TRUE(a.us_next()[c] == b.us_next()[c]) << "cell " << c;
+    for (std::size_t i = 0; i < s0.size(); ++i) {
+      EXPECT_TRUE(a.fluid_velocity()[i] == b.fluid_velocity()[i]) << "particle " << i;
+      EXPECT_TRUE(a.explicit_force()[i] == b.explicit_force()[i]) << "particle " << i;
+    }
+  }
+}
+
+// apply() reads the frozen terms in the System's order: after any reorder (a neighbour-list
+// rebuild) it still gives each particle its own.
+TEST(GasParticle, ApplyFollowsTheParticlesThroughAReorder) {
+  const double h = 0.005;
+  const Box box{8 * h, 6 * h, 4 * h};
+  System s = random_spheres(box, h, 1500, 9);
+  VansGas gas(test::vans(0.5, h), box, 1e-5);
+  gas.couple(s, test::context(box, 0, 0));
+  std::mt19937_64 rng(3);
+  const auto expect_own = [&](const char* when) {
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const auto id = static_cast<std::size_t>(s.id[i]);
+      const Vec3 f = gas.explicit_force()[id] +
+                     gas.drag_coefficient()[id] * (gas.fluid_velocity()[id] - s.v[i]);
+      // (to rounding: this file may contract to fused multiply-adds, the library does not)
+      ASSERT_LE(norm(s.f_fluid[i] - f), 1e-14 * norm(f)) << when << ": particle " << i;
+    }
+  };
+  for (const int threads : {1, 2}) {
+    gas.apply(s, threads);
+    expect_own("as coupled");
+    std::vector<std::int32_t> order(s.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::shuffle(order.begin(), order.end(), rng);
+    s.permute(order);
+    for (Vec3& v : s.v) v = 0.5 * v;
+    gas.apply(s, threads);
+    expect_own("reordered");
+    // only a few swapped, as a rebuild of a settled bed does
+    std::iota(order.begin(), order.end(), 0);
+    std::swap(order[10], order[1000]);
+    s.permute(order);
+    gas.apply(s, threads);
+    expect_own("two swapped");
+    gas.couple(s, test::context(box, 1e-4, 1e-4));
+    gas.apply(s, threads);
+    expect_own("coupled again");
+  }
 }
 
 }  // namespace
