@@ -61,8 +61,9 @@ constexpr double kWrittenSnapshotResidentFraction = 0.5;
 // vectors (6 doubles).
 constexpr double kGasCellBytes = (3 + 1 + 3 + 12 + 1 + 10) * 8 + 2 * 7 * 12 + 6 * 8;
 // Gas per particle: divided void fraction (8 cells × (4 + 8) B + count), drag coefficient,
-// fluid velocity and explicit force.
-constexpr double kGasParticleBytes = 1 + 8 * 12 + 8 + 24 + 24;
+// fluid velocity and explicit force, by id and again in the System's order for apply() (a
+// 64 B record).
+constexpr double kGasParticleBytes = 1 + 8 * 12 + 8 + 24 + 24 + 64;
 // Per snapshot, per particle: x, v, omega (3 × 12 B as float32), coordination, normal force.
 constexpr double kSnapshotParticleBytes = 36 + 4 + 4;
 constexpr double kSnapshotGasParticleBytes = 12;      // drag
