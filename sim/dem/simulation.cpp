@@ -24,11 +24,11 @@ void timed(double& acc, F&& f) {
   acc += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// F_i += m_i g_eff + F_fp,i: the body and fluid terms of eq. (1).
+// F_i += m_i g_eff: the body term of eq. (1) (the gas adds F_fp,i after it).
 void add_body_forces(System& s, Vec3 g, int threads) {
   const auto n = static_cast<long>(s.size());
 #pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
-  for (long i = 0; i < n; ++i) s.f[i] = (s.f[i] + s.mass[i] * g) + s.f_fluid[i];
+  for (long i = 0; i < n; ++i) s.f[i] = s.f[i] + s.mass[i] * g;
 }
 
 }  // namespace
@@ -117,8 +117,8 @@ void Simulation::forces(double history_dt, ContactStats* stats) {
   const int nthreads = threads();
   timed(times_.contacts,
         [&] { contacts_->compute(sys_, nl_, walls_, materials_, history_dt, stats, nthreads); });
-  timed(times_.gas, [&] { gas_->apply(sys_, nthreads); });
   timed(times_.body, [&] { add_body_forces(sys_, effective_gravity(time()), nthreads); });
+  timed(times_.gas, [&] { gas_->apply(sys_, nthreads); });
 }
 
 void Simulation::setup(ContactStats* stats) {

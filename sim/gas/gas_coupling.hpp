@@ -2,7 +2,8 @@
 // The gas side of eq. (1): the fluid–particle force F_fp,i. `VansGas` (sim/gas/vans_gas.hpp)
 // is the CFD-DEM solver, `NoGas` the DEM-only stand-in. The DEM loop calls couple() every
 // interval() steps with what a gas solver needs to know about the DEM (CouplingContext), and
-// apply() every DEM step to refresh System::f_fluid from what the last coupling froze: the
+// apply() every DEM step to refresh System::f_fluid from what the last coupling froze and add
+// it to System::f (after the contact and body forces, so F = (F_c + m g) + F_fp): the
 // implicit drag K_p (u_f − v_p(t)) with the particle's current velocity, as CFDEM's
 // couple/cfd/force/implicit fix does, plus the explicit forces.
 #include <string>
@@ -46,7 +47,8 @@ class GasCoupling {
   // until the next coupling. `s` is in the current (cell-sorted) order: use s.id to keep
   // per-particle state.
   virtual void couple(System& s, const CouplingContext& ctx) = 0;
-  // Writes F_fp into s.f_fluid for the current velocities (every DEM step).
+  // Writes F_fp into s.f_fluid for the current velocities and adds it to s.f (every DEM step,
+  // after the contact and body forces).
   virtual void apply(System& /*s*/, int /*threads*/) const {}
   virtual GasStatus status() const { return {}; }
   // Checkpoint and snapshot hooks: write and read the solver's own datasets under `group`.

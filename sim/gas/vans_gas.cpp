@@ -153,9 +153,17 @@ void VansGas::couple(System& s, const CouplingContext& ctx) {
   std::int64_t owned = 0;
   for (std::size_t i = 0; i < np; ++i) owned += !s.ghost(i);
   const auto nid = static_cast<std::size_t>(comm.sum(owned));
-  kdrag_.assign(nid, 0.0);
-  uf_.assign(nid, Vec3{});
-  fexp_.assign(nid, Vec3{});
+  if (comm.parallel()) {
+    // The rank sum below needs the others' particles at zero.
+    kdrag_.assign(nid, 0.0);
+    uf_.assign(nid, Vec3{});
+    fexp_.assign(nid, Vec3{});
+  } else {
+    // One rank owns every id, and the loop below writes each (no 18 MB memset at 470k).
+    kdrag_.resize(nid);
+    uf_.resize(nid);
+    fexp_.resize(nid);
+  }
   frozen_.resize(np);
   const double rho = gs_.density;
   const double eps_lo = std::min(gs_.eps_clamp, 1.0);
@@ -259,7 +267,9 @@ void VansGas::apply(System& s, int threads) const {
       const auto id = static_cast<std::size_t>(s.id[i]);
       fr = {fexp_[id], uf_[id], kdrag_[id], s.id[i]};
     }
-    s.f_fluid[i] = fr.fexp + fr.k * (fr.uf - s.v[i]);
+    const Vec3 f = fr.fexp + fr.k * (fr.uf - s.v[i]);
+    s.f_fluid[i] = f;
+    s.f[i] = s.f[i] + f;
   }
 }
 
