@@ -94,13 +94,15 @@ double load_average() {
   return getloadavg(l, 1) == 1 ? l[0] : 0.0;
 }
 
-// The calibration bed: a touching simple-cubic lattice of TABLE I bulk particles (about 1,600)
-// in a 40 × 10 mm box, no droplet; with gas, 5 mm cells and a box `height` tall (two heights
-// separate the per-particle from the per-cell cost of a coupling).
-Scenario calibration_scenario(bool gas, double height) {
+// The calibration beds: a touching simple-cubic lattice of TABLE I bulk particles 24 mm deep
+// in a box `width` wide (40 mm: about 1,600; 320 mm: about 12,800) and 10 mm thick, no droplet;
+// with gas, 5 mm cells and a box `height` tall. Two widths separate what a step costs whatever
+// the bed from what each particle costs; two heights the per-cell from the per-particle cost of
+// a coupling.
+Scenario calibration_scenario(bool gas, double width, double height) {
   std::ostringstream t;
   t << "[run]\nduration = 0.01\ndt = 1e-5\n"
-    << "[box]\nwidth = 0.040\nheight = " << height << "\nthickness = 0.010\n"
+    << "[box]\nwidth = " << width << "\nheight = " << height << "\nthickness = 0.010\n"
     << "[packing]\nmethod = \"lattice\"\nheight = 0.024\nlattice_spacing = 1.0\n"
     << "lattice_jitter = 0.0\n[droplet]\nenabled = false\n";
   if (gas) t << "[gas]\nmodel = \"vans\"\nU = 0.8\ncell_size = 0.005\n";
@@ -149,24 +151,40 @@ MachineCalibration measure_calibration() {
   c.cpu = cpu_model();
   c.threads = omp_get_max_threads();
   const auto t0 = std::chrono::steady_clock::now();
-  const Timing dem = time_steps(calibration_scenario(false, 0.03), 200);
-  const Timing g1 = time_steps(calibration_scenario(true, 0.03), 200);
-  const Timing g2 = time_steps(calibration_scenario(true, 0.09), 200);
-  const double n = static_cast<double>(dem.particles);
-  c.dem_s_per_particle_step = dem.per_step / n;
-  // Gas cost per coupling: e = N b + C c at two cell counts C.
-  const double e1 = std::max(0.0, (g1.per_step - dem.per_step) * g1.interval);
-  const double e2 = std::max(0.0, (g2.per_step - dem.per_step) * g2.interval);
-  double cell = (e2 - e1) / static_cast<double>(g2.cells - g1.cells);
-  double part = (e1 - static_cast<double>(g1.cells) * cell) / n;
-  // Timing noise can make one of them negative: then the other one carries the whole cost.
-  if (cell < 0) {
-    cell = 0;
-    part = 0.5 * (e1 + e2) / n;
-  } else if (part < 0) {
-    part = 0;
-    cell = e2 / static_cast<double>(g2.cells);
+  const Timing d1 = time_steps(calibration_scenario(false, 0.04, 0.03), 200);
+  const Timing d2 = time_steps(calibration_scenario(false, 0.32, 0.03), 100);
+  const Timing g1 = time_steps(calibration_scenario(true, 0.04, 0.03), 200);
+  const Timing g2 = time_steps(calibration_scenario(true, 0.04, 0.09), 200);
+  const Timing g3 = time_steps(calibration_scenario(true, 0.32, 0.03), 100);
+  const double n1 = static_cast<double>(d1.particles), n2 = static_cast<double>(d2.particles);
+  // DEM: t = a + n b from the two widths. Timing noise can make one part negative: then the
+  // other carries the whole cost.
+  double b = (d2.per_step - d1.per_step) / (n2 - n1), a = d1.per_step - n1 * b;
+  if (b <= 0) {
+    a = 0;
+    b = d2.per_step / n2;
+  } else if (a < 0) {
+    a = 0;
+    b = d2.per_step / n2;
   }
+  c.dem_s_per_step = a;
+  c.dem_s_per_particle_step = b;
+  // Gas cost per coupling, e = A + N B + C Cc: the two heights (same N) give Cc, the two widths
+  // then B and A.
+  const auto extra = [](const Timing& g, const Timing& d) {
+    return std::max(0.0, (g.per_step - d.per_step) * g.interval);
+  };
+  const double e1 = extra(g1, d1), e2 = extra(g2, d1), e3 = extra(g3, d2);
+  double cell = std::max(0.0, (e2 - e1) / static_cast<double>(g2.cells - g1.cells));
+  const double r1 = e1 - static_cast<double>(g1.cells) * cell;
+  const double r3 = e3 - static_cast<double>(g3.cells) * cell;
+  double part = (r3 - r1) / (static_cast<double>(g3.particles) - static_cast<double>(g1.particles));
+  double fixed = r1 - static_cast<double>(g1.particles) * part;
+  if (part <= 0 || fixed < 0) {
+    fixed = 0;
+    part = std::max(0.0, r3) / static_cast<double>(g3.particles);
+  }
+  c.gas_s_per_coupling = fixed;
   c.gas_s_per_particle_coupling = part;
   c.gas_s_per_cell_coupling = cell;
   c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -189,7 +207,9 @@ bool read_calibration(const fs::path& file, const std::string& key, MachineCalib
   try {
     const auto j = nlohmann::json::parse(in);
     if (j.at("key").get<std::string>() != key) return false;
+    c.dem_s_per_step = j.at("dem_s_per_step").get<double>();
     c.dem_s_per_particle_step = j.at("dem_s_per_particle_step").get<double>();
+    c.gas_s_per_coupling = j.at("gas_s_per_coupling").get<double>();
     c.gas_s_per_particle_coupling = j.at("gas_s_per_particle_coupling").get<double>();
     c.gas_s_per_cell_coupling = j.at("gas_s_per_cell_coupling").get<double>();
     c.baseline_rss_bytes = j.at("baseline_rss_bytes").get<double>();
@@ -198,7 +218,8 @@ bool read_calibration(const fs::path& file, const std::string& key, MachineCalib
   } catch (const nlohmann::json::exception&) {
     return false;
   }
-  for (const double v : {c.gas_s_per_particle_coupling, c.gas_s_per_cell_coupling})
+  for (const double v : {c.dem_s_per_step, c.gas_s_per_coupling, c.gas_s_per_particle_coupling,
+                         c.gas_s_per_cell_coupling})
     if (!(v >= 0 && std::isfinite(v))) return false;
   return c.dem_s_per_particle_step > 0 && std::isfinite(c.dem_s_per_particle_step) &&
          c.baseline_rss_bytes > 0 && std::isfinite(c.baseline_rss_bytes);
@@ -309,7 +330,9 @@ MachineCalibration calibrate_machine(const fs::path& cache_dir, bool quiet) {
     j["key"] = key;
     j["cpu"] = c.cpu;
     j["threads"] = c.threads;
+    j["dem_s_per_step"] = c.dem_s_per_step;
     j["dem_s_per_particle_step"] = c.dem_s_per_particle_step;
+    j["gas_s_per_coupling"] = c.gas_s_per_coupling;
     j["gas_s_per_particle_coupling"] = c.gas_s_per_particle_coupling;
     j["gas_s_per_cell_coupling"] = c.gas_s_per_cell_coupling;
     j["baseline_rss_bytes"] = c.baseline_rss_bytes;
@@ -395,16 +418,17 @@ RunEstimate estimate_run(const Scenario& sc, const fs::path& packing_cache_dir,
   m.written_snapshots = kWrittenSnapshotResidentFraction * per_snap *
                         static_cast<double>(std::min(e.snapshots, per_segment) + e.snapshots);
 
-  const double t_dem = static_cast<double>(e.steps) * n * cal.dem_s_per_particle_step;
-  const double t_gas = static_cast<double>(e.couplings) * (n * cal.gas_s_per_particle_coupling +
-                                                           gas_cells * cal.gas_s_per_cell_coupling);
+  const double dem_step = cal.dem_s_per_step + n * cal.dem_s_per_particle_step;
+  const double gas_coupling = cal.gas_s_per_coupling + n * cal.gas_s_per_particle_coupling +
+                              gas_cells * cal.gas_s_per_cell_coupling;
+  const double t_dem = static_cast<double>(e.steps) * dem_step;
+  const double t_gas = static_cast<double>(e.couplings) * gas_coupling;
   e.run_seconds = t_dem + t_gas;
   double sweep_gas = 0;
   if (umf.source == "will be measured") {
     const double steps = sc.umf.points * std::max(2.0, std::round(sc.umf.relax / sc.dt));
-    const double sweep_dem = steps * n * cal.dem_s_per_particle_step;
-    sweep_gas = steps / interval *
-                (n * cal.gas_s_per_particle_coupling + gas_cells * cal.gas_s_per_cell_coupling);
+    const double sweep_dem = steps * dem_step;
+    sweep_gas = steps / interval * gas_coupling;
     e.sweep_seconds = sweep_dem + sweep_gas;
   }
   // ±40 % on the DEM part (contacts per particle and cache effects differ from the calibration
@@ -447,7 +471,9 @@ nlohmann::json estimate_json(const RunEstimate& e) {
   const MachineCalibration& c = e.calibration;
   j["calibration"] = {{"cpu", c.cpu},
                       {"threads", c.threads},
+                      {"dem_s_per_step", c.dem_s_per_step},
                       {"dem_s_per_particle_step", c.dem_s_per_particle_step},
+                      {"gas_s_per_coupling", c.gas_s_per_coupling},
                       {"gas_s_per_particle_coupling", c.gas_s_per_particle_coupling},
                       {"gas_s_per_cell_coupling", c.gas_s_per_cell_coupling},
                       {"baseline_rss_bytes", c.baseline_rss_bytes},

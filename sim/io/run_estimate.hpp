@@ -16,13 +16,18 @@
 namespace gd::sim {
 
 // Bump when the calibration bed or what it measures changes, or the code it times gets faster
-// (2: the multigrid pressure preconditioner).
-inline constexpr int kCalibrationVersion = 2;
+// (2: the multigrid pressure preconditioner; 3: fixed per-step costs, a bed 8× wider).
+inline constexpr int kCalibrationVersion = 3;
 
 struct MachineCalibration {
   std::string cpu;  // /proc/cpuinfo model name
   int threads = 1;
+  // Time = fixed part + particles × per-particle part (+ cells × per-cell part): the fixed
+  // part is what a step costs whatever the bed (threads meeting, the loop's bookkeeping), which
+  // dominates small beds and would otherwise be spread over their few particles.
+  double dem_s_per_step = 0;               // DEM step, fixed
   double dem_s_per_particle_step = 0;      // DEM step, contacts and walls
+  double gas_s_per_coupling = 0;           // a coupling, fixed
   double gas_s_per_particle_coupling = 0;  // void fraction, drag, force hand-back
   double gas_s_per_cell_coupling = 0;      // the VANS solve per cell
   double baseline_rss_bytes = 0;           // the process, libraries and threads, no run arrays
