@@ -111,17 +111,24 @@ TEST(GasSolver, CfdemKslEqualsTheDirectSumInAUniformBed) {
     }
 }
 
+// n bulk spheres (0.85 mm) at random 1 mm or more inside the box and below y_top, moving at up
+// to 0.1 m/s per component.
+System random_moving_bed(const Box& box, double y_top, int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> ux(0.001, box.width - 0.001), uy(0.001, y_top),
+      uz(0.001, box.thickness - 0.001), uv(-0.1, 0.1);
+  System s;
+  for (int k = 0; k < n; ++k) {
+    s.add({ux(rng), uy(rng), uz(rng)}, 0.85e-3, 2500, 0);
+    s.v.back() = {uv(rng), uv(rng), uv(rng)};
+  }
+  return s;
+}
+
 TEST(GasSolver, MassIsConservedCellByCellInARandomBed) {
   for (const unsigned seed : {3u, 11u}) {
     const Box box{0.030, 0.060, 0.010};
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<double> ux(0.001, 0.029), uy(0.001, 0.040), uz(0.001, 0.009),
-        uv(-0.1, 0.1);
-    System s;
-    for (int n = 0; n < 600; ++n) {
-      s.add({ux(rng), uy(rng), uz(rng)}, 0.85e-3, 2500, 0);
-      s.v.back() = {uv(rng), uv(rng), uv(rng)};
-    }
+    System s = random_moving_bed(box, 0.040, 600, seed);
     VansGas gas(vans(1.0), box, 1e-5);
     const double T = 1e-4;
     gas.couple(s, context(box, 0, 0));
@@ -150,14 +157,7 @@ TEST(GasSolver, MassIsConservedCellByCellInARandomBed) {
 TEST(GasSolver, MultigridAndIncompleteCholeskyGiveTheSameFlow) {
   for (const unsigned seed : {5u, 17u}) {
     const Box box{0.040, 0.080, 0.010};
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<double> ux(0.001, 0.039), uy(0.001, 0.050), uz(0.001, 0.009),
-        uv(-0.1, 0.1);
-    System s;
-    for (int n = 0; n < 1500; ++n) {
-      s.add({ux(rng), uy(rng), uz(rng)}, 0.85e-3, 2500, 0);
-      s.v.back() = {uv(rng), uv(rng), uv(rng)};
-    }
+    System s = random_moving_bed(box, 0.050, 1500, seed);
     GasSettings mg = vans(1.0), ic = vans(1.0);
     ic.preconditioner = "ic";
     VansGas a(mg, box, 1e-5), b(ic, box, 1e-5);

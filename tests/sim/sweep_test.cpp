@@ -249,6 +249,19 @@ int wait_exit(pid_t pid) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
+// Starts the sweep `cmd` in the background (output to `log`) and waits until its job r1 has
+// written its second checkpoint, so that it is mid-run; returns the sweep's pid, or -1 when it
+// did not start or r1 got no further within `seconds`.
+pid_t sweep_until_r1_mid_run(const std::string& cmd, const fs::path& dir, const fs::path& log,
+                             double seconds) {
+  const pid_t pid = spawn_shell(cmd, log);
+  if (pid <= 0) return -1;
+  return gd::test::wait_for_file(dir / "jobs" / "r1" / "run.h5.parts" / "checkpoint-000002.h5",
+                                 seconds)
+             ? pid
+             : -1;
+}
+
 TEST(SweepCli, SurvivesAKilledJobAndDoesNotRerunFinishedOnes) {
   TempDir tmp;
   // Long enough (0.1 s, 10,000 steps: seconds) to be killed after a few checkpoints.
@@ -298,11 +311,8 @@ TEST(SweepCli, SurvivesAKilledJobAndDoesNotRerunFinishedOnes) {
   const fs::path dir2 = tmp / "out2";
   const std::string cmd2 =
       sim_cmd() + " sweep " + (tmp / "sweep.toml").string() + " -o " + dir2.string() + " --jobs 2";
-  const pid_t sweep2 = spawn_shell(cmd2, tmp / "second.log");
-  ASSERT_GT(sweep2, 0);
-  ASSERT_TRUE(
-      gd::test::wait_for_file(dir2 / "jobs" / "r1" / "run.h5.parts" / "checkpoint-000002.h5", 60))
-      << read(tmp / "second.log");
+  const pid_t sweep2 = sweep_until_r1_mid_run(cmd2, dir2, tmp / "second.log", 60);
+  ASSERT_GT(sweep2, 0) << read(tmp / "second.log");
   ASSERT_EQ(kill(sweep2, SIGKILL), 0);
   EXPECT_EQ(wait_exit(sweep2), 128 + SIGKILL);
   const auto third = gd::test::run_command(cmd2);
@@ -411,11 +421,8 @@ TEST(SweepCli, JobsRunUnderAnMpiLauncherAndResume) {
   const fs::path dir = tmp / "long";
   const std::string cmd = sim_cmd() + " sweep " + (tmp / "long.toml").string() + " -o " +
                           dir.string() + " --launcher '" + launcher(2) + "'";
-  const pid_t sweep = spawn_shell(cmd, tmp / "first.log");
-  ASSERT_GT(sweep, 0);
-  ASSERT_TRUE(
-      gd::test::wait_for_file(dir / "jobs" / "r1" / "run.h5.parts" / "checkpoint-000002.h5", 120))
-      << read(tmp / "first.log");
+  const pid_t sweep = sweep_until_r1_mid_run(cmd, dir, tmp / "first.log", 120);
+  ASSERT_GT(sweep, 0) << read(tmp / "first.log");
   ASSERT_EQ(kill(sweep, SIGTERM), 0);
   EXPECT_EQ(wait_exit(sweep), 128 + SIGTERM) << read(tmp / "first.log");
   const auto st = gd::test::run_command(sim_cmd() + " sweep --status " + dir.string());
