@@ -249,6 +249,11 @@ int wait_exit(pid_t pid) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
+// How long a test waits for a sweep's job to get mid-run: only a bound on a hang. A build
+// folder's first run pours the ci packing first (18 s in Release, over 60 s under ASan with
+// another test beside it, which made a 60 s wait fail in `make test-sanitize`).
+constexpr double kMidRunWait = 300;
+
 // Starts the sweep `cmd` in the background (output to `log`) and waits until its job r1 has
 // written its second checkpoint, so that it is mid-run; returns the sweep's pid, or -1 when it
 // did not start or r1 got no further within `seconds`.
@@ -271,12 +276,10 @@ TEST(SweepCli, SurvivesAKilledJobAndDoesNotRerunFinishedOnes) {
   const fs::path dir = tmp / "out";
   const std::string cmd =
       sim_cmd() + " sweep " + (tmp / "sweep.toml").string() + " -o " + dir.string() + " --jobs 2";
-  const pid_t sweep = spawn_shell(cmd, tmp / "first.log");
-  ASSERT_GT(sweep, 0);
-  // The second checkpoint of r1 (t = 0.01 s): r1 is mid-run. SIGKILL its `sim run`.
+  // At the second checkpoint of r1 (t = 0.01 s) r1 is mid-run: SIGKILL its `sim run`.
+  const pid_t sweep = sweep_until_r1_mid_run(cmd, dir, tmp / "first.log", kMidRunWait);
+  ASSERT_GT(sweep, 0) << read(tmp / "first.log");
   const fs::path parts = dir / "jobs" / "r1" / "run.h5.parts";
-  ASSERT_TRUE(gd::test::wait_for_file(parts / "checkpoint-000002.h5", 60))
-      << read(tmp / "first.log");
   pid_t child = 0;
   std::ifstream(parts / "lock") >> child;
   ASSERT_GT(child, 0);
@@ -311,7 +314,7 @@ TEST(SweepCli, SurvivesAKilledJobAndDoesNotRerunFinishedOnes) {
   const fs::path dir2 = tmp / "out2";
   const std::string cmd2 =
       sim_cmd() + " sweep " + (tmp / "sweep.toml").string() + " -o " + dir2.string() + " --jobs 2";
-  const pid_t sweep2 = sweep_until_r1_mid_run(cmd2, dir2, tmp / "second.log", 60);
+  const pid_t sweep2 = sweep_until_r1_mid_run(cmd2, dir2, tmp / "second.log", kMidRunWait);
   ASSERT_GT(sweep2, 0) << read(tmp / "second.log");
   ASSERT_EQ(kill(sweep2, SIGKILL), 0);
   EXPECT_EQ(wait_exit(sweep2), 128 + SIGKILL);
@@ -421,7 +424,7 @@ TEST(SweepCli, JobsRunUnderAnMpiLauncherAndResume) {
   const fs::path dir = tmp / "long";
   const std::string cmd = sim_cmd() + " sweep " + (tmp / "long.toml").string() + " -o " +
                           dir.string() + " --launcher '" + launcher(2) + "'";
-  const pid_t sweep = sweep_until_r1_mid_run(cmd, dir, tmp / "first.log", 120);
+  const pid_t sweep = sweep_until_r1_mid_run(cmd, dir, tmp / "first.log", kMidRunWait);
   ASSERT_GT(sweep, 0) << read(tmp / "first.log");
   ASSERT_EQ(kill(sweep, SIGTERM), 0);
   EXPECT_EQ(wait_exit(sweep), 128 + SIGTERM) << read(tmp / "first.log");
