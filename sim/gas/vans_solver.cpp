@@ -109,13 +109,18 @@ VansSolver::VansSolver(GasGrid grid, FlowSettings settings)
       }
     }
   ps.multigrid = settings_.preconditioner == "multigrid";
-  ps.mg.preconditioner().set_grid(n3);
-  ps.mg.analyzePattern(ps.a);
-  ps.ic.analyzePattern(ps.a);
-  ps.mg.setTolerance(settings_.tolerance);
-  ps.mg.setMaxIterations(settings_.max_iterations);
-  ps.ic.setTolerance(settings_.tolerance);
-  ps.ic.setMaxIterations(settings_.max_iterations);
+  const auto prepare = [&](auto& cg) {
+    cg.analyzePattern(ps.a);
+    cg.setTolerance(settings_.tolerance);
+    cg.setMaxIterations(settings_.max_iterations);
+  };
+  // Only the chosen solver's preconditioner is analysed (incomplete Cholesky's is not free).
+  if (ps.multigrid) {
+    ps.mg.preconditioner().set_grid(n3);
+    prepare(ps.mg);
+  } else {
+    prepare(ps.ic);
+  }
   ps.b.setZero(static_cast<int>(n));
   ps.x.setZero(static_cast<int>(n));
 }

@@ -14,18 +14,21 @@
 namespace gd::sim {
 
 class FixedSum {
+  // Adds v in quanta to acc; false (and nothing added) when v is out of range.
+  static bool quanta(double v, double inv_quantum, std::int64_t& acc) {
+    const double q = v * inv_quantum;
+    if (!(std::abs(q) < 0x1p62)) return false;
+    acc += std::llrint(q);
+    return true;
+  }
+
  public:
   // One thread's share of the sum (partial(), then merge()). It records an out-of-range term
   // instead of throwing, since an exception must not leave an OpenMP region: total() throws.
   class Partial {
    public:
     void add(std::size_t k, double v) {
-      const double q = v * inv_quantum_;
-      if (!(std::abs(q) < 0x1p62)) {
-        out_of_range_ = true;
-        return;
-      }
-      acc_[k] += std::llrint(q);
+      if (!quanta(v, inv_quantum_, acc_[k])) out_of_range_ = true;
     }
 
    private:
@@ -46,9 +49,7 @@ class FixedSum {
         what_(std::move(what)) {}
   double quantum() const { return quantum_; }
   void add(std::size_t k, double v) {
-    const double q = v * inv_quantum_;
-    if (!(std::abs(q) < 0x1p62)) throw std::range_error(what_ + ": a term out of range");
-    acc_[k] += std::llrint(q);
+    if (!quanta(v, inv_quantum_, acc_[k])) throw std::range_error(what_ + ": a term out of range");
   }
   Partial partial() const { return Partial(acc_.size(), inv_quantum_); }
   // Not thread-safe: merge the threads' partials one at a time (in any order, the integer sum
