@@ -334,7 +334,8 @@ std::size_t Simulation::bytes() const {
   const auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   std::size_t b = cap(sys_.x) + cap(sys_.v) + cap(sys_.omega) + cap(sys_.f) + cap(sys_.torque) +
                   cap(sys_.f_fluid) + cap(sys_.radius) + cap(sys_.mass) + cap(sys_.inv_mass) +
-                  cap(sys_.inv_inertia) + cap(sys_.type) + cap(sys_.id);
+                  cap(sys_.inv_inertia) + cap(sys_.type) + cap(sys_.id) +
+                  cap(sys_.drag_coefficient) + cap(sys_.fluid_velocity) + cap(sys_.explicit_force);
   b += nl_.bytes();
   if (const auto* hm = dynamic_cast<const HertzMindlinHistory*>(contacts_.get())) b += hm->bytes();
   return b;

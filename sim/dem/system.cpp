@@ -30,8 +30,9 @@ void compact(std::vector<T>& a, const std::vector<char>& keep) {
 }  // namespace
 
 void System::reserve(std::size_t n) {
-  for (auto* a : {&x, &v, &omega, &f, &torque, &f_fluid}) a->reserve(n);
-  for (auto* a : {&radius, &mass, &inv_mass, &inv_inertia}) a->reserve(n);
+  for (auto* a : {&x, &v, &omega, &f, &torque, &f_fluid, &fluid_velocity, &explicit_force})
+    a->reserve(n);
+  for (auto* a : {&radius, &mass, &inv_mass, &inv_inertia, &drag_coefficient}) a->reserve(n);
   type.reserve(n);
   id.reserve(n);
 }
@@ -49,6 +50,9 @@ void System::add(Vec3 pos, double r, double density, std::int32_t type_index) {
   inv_inertia.push_back(0);
   type.push_back(type_index);
   id.push_back(static_cast<std::int32_t>(id.size()));
+  drag_coefficient.push_back(0);
+  fluid_velocity.push_back({});
+  explicit_force.push_back({});
   if (!ghost_rank.empty()) ghost_rank.push_back(-1);
   set_mass_from_density(size() - 1, density);
 }
@@ -62,17 +66,32 @@ void System::set_mass_from_density(std::size_t i, double density) {
 
 void System::permute(const std::vector<std::int32_t>& order) {
   std::vector<Vec3> t3;
-  for (auto* a : {&x, &v, &omega, &f, &torque, &f_fluid}) apply_order(*a, order, t3);
+  for (auto* a : {&x, &v, &omega, &f, &torque, &f_fluid, &fluid_velocity, &explicit_force})
+    apply_order(*a, order, t3);
   std::vector<double> t1;
-  for (auto* a : {&radius, &mass, &inv_mass, &inv_inertia}) apply_order(*a, order, t1);
+  for (auto* a : {&radius, &mass, &inv_mass, &inv_inertia, &drag_coefficient})
+    apply_order(*a, order, t1);
   apply_order(type, order);
   apply_order(id, order);
   if (ghost_rank.size() == order.size()) apply_order(ghost_rank, order);
 }
 
 System::Particle System::particle(std::size_t i) const {
-  return {x[i],      v[i],    omega[i],    f[i],           torque[i], f_fluid[i],
-          radius[i], mass[i], inv_mass[i], inv_inertia[i], type[i],   id[i]};
+  return {x[i],
+          v[i],
+          omega[i],
+          f[i],
+          torque[i],
+          f_fluid[i],
+          radius[i],
+          mass[i],
+          inv_mass[i],
+          inv_inertia[i],
+          type[i],
+          id[i],
+          drag_coefficient[i],
+          fluid_velocity[i],
+          explicit_force[i]};
 }
 
 void System::push(const Particle& p, std::int32_t ghost_from) {
@@ -89,20 +108,25 @@ void System::push(const Particle& p, std::int32_t ghost_from) {
   inv_inertia.push_back(p.inv_inertia);
   type.push_back(p.type);
   id.push_back(p.id);
+  drag_coefficient.push_back(p.drag_coefficient);
+  fluid_velocity.push_back(p.fluid_velocity);
+  explicit_force.push_back(p.explicit_force);
   ghost_rank.push_back(ghost_from);
 }
 
 void System::keep_only(const std::vector<char>& keep) {
-  for (auto* a : {&x, &v, &omega, &f, &torque, &f_fluid}) compact(*a, keep);
-  for (auto* a : {&radius, &mass, &inv_mass, &inv_inertia}) compact(*a, keep);
+  for (auto* a : {&x, &v, &omega, &f, &torque, &f_fluid, &fluid_velocity, &explicit_force})
+    compact(*a, keep);
+  for (auto* a : {&radius, &mass, &inv_mass, &inv_inertia, &drag_coefficient}) compact(*a, keep);
   compact(type, keep);
   compact(id, keep);
   if (ghost_rank.size() == keep.size()) compact(ghost_rank, keep);
 }
 
 void System::remove_if_not(const std::vector<char>& keep) {
-  for (auto* a : {&x, &v, &omega, &f, &torque, &f_fluid}) compact(*a, keep);
-  for (auto* a : {&radius, &mass, &inv_mass, &inv_inertia}) compact(*a, keep);
+  for (auto* a : {&x, &v, &omega, &f, &torque, &f_fluid, &fluid_velocity, &explicit_force})
+    compact(*a, keep);
+  for (auto* a : {&radius, &mass, &inv_mass, &inv_inertia, &drag_coefficient}) compact(*a, keep);
   compact(type, keep);
   if (ghost_rank.size() == keep.size()) compact(ghost_rank, keep);
   id.resize(x.size());

@@ -22,6 +22,13 @@ struct System {
   std::vector<double> inv_inertia;  // 1/I, I = 2/5 m r² (solid sphere); 0 when frozen
   std::vector<std::int32_t> type;
   std::vector<std::int32_t> id;
+  // What the gas coupling froze for the particle at the last coupling (sim/gas/vans_gas.hpp):
+  // its drag coefficient K_p = V_p β [kg/s], the gas velocity u_f at its cell [m/s] and the
+  // explicit force −V_p ∇p + V_p ∇·τ [N]. Here, not in the gas, so that they travel with the
+  // particle through every sort and migration and each rank holds only its own.
+  std::vector<double> drag_coefficient;
+  std::vector<Vec3> fluid_velocity;
+  std::vector<Vec3> explicit_force;
   // Domain decomposition (sim/dem/decomposition.hpp): for a ghost, a copy of a particle another
   // rank owns, that rank; -1 for a particle owned here. Empty: all owned (one rank).
   std::vector<std::int32_t> ghost_rank;
@@ -31,6 +38,8 @@ struct System {
     Vec3 x, v, omega, f, torque, f_fluid;
     double radius, mass, inv_mass, inv_inertia;
     std::int32_t type, id;
+    double drag_coefficient;
+    Vec3 fluid_velocity, explicit_force;
   };
 
   std::size_t size() const { return x.size(); }

@@ -25,7 +25,8 @@ struct CouplingContext {
   Vibration vibration;  // of the container
   int threads = 1;
   // The ranks of a decomposed run: `couple` sums over the particles owned here (not the
-  // ghosts, System::ghost) and over the ranks; the grid is replicated.
+  // ghosts, System::ghost) and over the ranks, and freezes the terms of the owned particles
+  // only; the grid is replicated.
   Communicator comm;
 };
 
@@ -51,9 +52,12 @@ class GasCoupling {
   // after the contact and body forces).
   virtual void apply(System& /*s*/, int /*threads*/) const {}
   virtual GasStatus status() const { return {}; }
-  // Checkpoint and snapshot hooks: write and read the solver's own datasets under `group`.
-  virtual void save(H5Writer& /*w*/, const std::string& /*group*/) const {}
-  virtual void load(const H5Reader& /*r*/, const std::string& /*group*/) {}
+  // Checkpoint and snapshot hooks: write and read the solver's own datasets under `group`;
+  // `by_id` is the run's particles gathered in id order (their frozen gas terms are the
+  // System's, sim/dem/system.hpp). load() fills them in `by_id` where it holds the particles
+  // (rank 0); on the other ranks it is empty and only the grid's fields are read.
+  virtual void save(H5Writer& /*w*/, const std::string& /*group*/, const System& /*by_id*/) const {}
+  virtual void load(const H5Reader& /*r*/, const std::string& /*group*/, System& /*by_id*/) {}
   virtual void write_snapshot(H5Writer& /*w*/, const std::string& /*group*/, const System& /*s*/,
                               bool /*double_precision*/) const {}
 };

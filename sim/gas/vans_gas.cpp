@@ -30,18 +30,6 @@ FlowSettings flow_settings(const GasSettings& gs) {
   return f;
 }
 
-// Per-particle vectors each rank filled for its own particles only: the sum is exact.
-void sum_disjoint(const Communicator& comm, std::vector<Vec3>& v) {
-  std::vector<double> f(3 * v.size());
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    f[3 * i] = v[i].x;
-    f[3 * i + 1] = v[i].y;
-    f[3 * i + 2] = v[i].z;
-  }
-  comm.sum_in_place(f);
-  for (std::size_t i = 0; i < v.size(); ++i) v[i] = {f[3 * i], f[3 * i + 1], f[3 * i + 2]};
-}
-
 }  // namespace
 
 VansGas::VansGas(const GasSettings& gs, const Box& box, double dem_dt)
@@ -148,23 +136,6 @@ void VansGas::couple(System& s, const CouplingContext& ctx) {
     gradp[c] = solver_.pressure_gradient(c);
     visc[c] = solver_.viscous_term(c);
   }
-  // Per particle id over all ranks: each rank fills its owned ones, and a sum with the others'
-  // zeros is exact, so every rank ends with every particle's (the snapshot's drag needs them).
-  std::int64_t owned = 0;
-  for (std::size_t i = 0; i < np; ++i) owned += !s.ghost(i);
-  const auto nid = static_cast<std::size_t>(comm.sum(owned));
-  if (comm.parallel()) {
-    // The rank sum below needs the others' particles at zero.
-    kdrag_.assign(nid, 0.0);
-    uf_.assign(nid, Vec3{});
-    fexp_.assign(nid, Vec3{});
-  } else {
-    // One rank owns every id, and the loop below writes each (no 18 MB memset at 470k).
-    kdrag_.resize(nid);
-    uf_.resize(nid);
-    fexp_.resize(nid);
-  }
-  frozen_.resize(np);
   const double rho = gs_.density;
   const double eps_lo = std::min(gs_.eps_clamp, 1.0);
   // 3. (in the same pass) Ksl as CFDEM's implicitCouple: |Σ_p w_pc F_p| / |U_c − Us_c| / V_c
@@ -176,26 +147,18 @@ void VansGas::couple(System& s, const CouplingContext& ctx) {
 #pragma omp for schedule(static) nowait
     for (long li = 0; li < n; ++li) {
       const auto i = static_cast<std::size_t>(li);
-      Frozen& fr = frozen_[i];
-      if (s.ghost(i)) {
-        fr.id = -1;  // its owner computes it; apply() picks it up after the rank sum
-        continue;
-      }
-      const auto id = static_cast<std::size_t>(s.id[i]);
+      if (s.ghost(i)) continue;  // its owner freezes its terms
       const std::size_t c = g.cell_index(s.x[i]);
       const double vp = particle_volume(s.radius[i]);
       const double e = std::clamp(eps_next_[c], eps_lo, 1.0);
       const Vec3 uf = ucell[c];
       const double beta = drag_->beta({e, 2 * s.radius[i], norm(uf - s.v[i]), rho, gs_.viscosity});
-      fr.k = vp * beta;
-      fr.uf = uf;
+      const double k = vp * beta;
+      s.drag_coefficient[i] = k;
+      s.fluid_velocity[i] = uf;
       // Model A: −V_p ∇p and V_p ∇·τ on the particles only (p kinematic, hence ρ).
-      fr.fexp = (vp * rho) * (visc[c] - gradp[c]);
-      fr.id = s.id[i];
-      kdrag_[id] = fr.k;
-      uf_[id] = fr.uf;
-      fexp_[id] = fr.fexp;
-      const Vec3 f = fr.k * (fr.uf - s.v[i]);
+      s.explicit_force[i] = (vp * rho) * (visc[c] - gradp[c]);
+      const Vec3 f = k * (uf - s.v[i]);
       for (std::size_t q = 0; q < pc_.count[i]; ++q) {
         const std::size_t cq = pc_.cell[i * stride + q];
         const Vec3 wf = pc_.weight[i * stride + q] * f;
@@ -210,13 +173,6 @@ void VansGas::couple(System& s, const CouplingContext& ctx) {
   const std::vector<double> fs = f_fx.total(comm);
   std::vector<Vec3> fsum(ncell);
   for (std::size_t c = 0; c < ncell; ++c) fsum[c] = {fs[3 * c], fs[3 * c + 1], fs[3 * c + 2]};
-  if (comm.parallel()) {
-    comm.sum_in_place(kdrag_);
-    sum_disjoint(comm, uf_);
-    sum_disjoint(comm, fexp_);
-    // apply() then reads what the rank sums made of them, as it did before there was a copy.
-    for (Frozen& fr : frozen_) fr.id = -1;
-  }
   ksl_next_.assign(ncell, 0.0);
   if (gs_.two_way)
     for (std::size_t c = 0; c < ncell; ++c) {
@@ -252,22 +208,14 @@ void VansGas::couple(System& s, const CouplingContext& ctx) {
 }
 
 void VansGas::apply(System& s, int threads) const {
-  if (couplings_ == 0 || kdrag_.size() < s.size()) return;  // not coupled yet
-  // The id-indexed terms read in id order cost a cache miss per particle per step (the System
-  // is cell-sorted): they are read from the copy in the System's order, which each particle
-  // whose id at its index changed since (a rebuild's reorder, a migration) refreshes from the
-  // id-indexed arrays.
-  if (frozen_.size() != s.size()) frozen_.assign(s.size(), Frozen{});
+  if (couplings_ == 0) return;  // not coupled yet
+  // Ghosts too (what their owner froze at the last rebuild): their forces are discarded, and a
+  // loop without a branch is the cheaper one.
   const long n = static_cast<long>(s.size());
 #pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (long li = 0; li < n; ++li) {
     const auto i = static_cast<std::size_t>(li);
-    Frozen& fr = frozen_[i];
-    if (fr.id != s.id[i]) {
-      const auto id = static_cast<std::size_t>(s.id[i]);
-      fr = {fexp_[id], uf_[id], kdrag_[id], s.id[i]};
-    }
-    const Vec3 f = fr.fexp + fr.k * (fr.uf - s.v[i]);
+    const Vec3 f = s.explicit_force[i] + s.drag_coefficient[i] * (s.fluid_velocity[i] - s.v[i]);
     s.f_fluid[i] = f;
     s.f[i] = s.f[i] + f;
   }
@@ -290,7 +238,7 @@ void write3(H5Writer& w, const std::string& name, const std::vector<Vec3>& v,
 }  // namespace
 
 // Everything the next step reads, in full precision, so a resumed run is bit-identical.
-void VansGas::save(H5Writer& w, const std::string& group) const {
+void VansGas::save(H5Writer& w, const std::string& group, const System& by_id) const {
   const std::string g = group + "/";
   for (int d = 0; d < 3; ++d) {
     const std::string c = std::to_string(d);
@@ -308,9 +256,9 @@ void VansGas::save(H5Writer& w, const std::string& group) const {
   w.write(g + "ksl_next", ksl_next_, "kg/m^3/s");
   write3(w, g + "us_prev", us_prev_, "m/s");
   write3(w, g + "us_next", us_next_, "m/s");
-  w.write(g + "drag_coefficient", kdrag_, "kg/s");
-  write3(w, g + "fluid_velocity", uf_, "m/s");
-  write3(w, g + "explicit_force", fexp_, "N");
+  w.write(g + "drag_coefficient", by_id.drag_coefficient, "kg/s");
+  write3(w, g + "fluid_velocity", by_id.fluid_velocity, "m/s");
+  write3(w, g + "explicit_force", by_id.explicit_force, "N");
   const std::vector<double> state{static_cast<double>(couplings_),
                                   gs_.U,
                                   static_cast<double>(status_.iterations),
@@ -320,7 +268,7 @@ void VansGas::save(H5Writer& w, const std::string& group) const {
   w.write(g + "state", state, "1");
 }
 
-void VansGas::load(const H5Reader& r, const std::string& group) {
+void VansGas::load(const H5Reader& r, const std::string& group, System& by_id) {
   const std::string g = group + "/";
   const auto need = [&](const std::string& name, std::size_t size) {
     auto v = r.read<double>(g + name);
@@ -347,10 +295,12 @@ void VansGas::load(const H5Reader& r, const std::string& group) {
   ksl_next_ = need("ksl_next", n);
   us_prev_ = unflat(need("us_prev", 3 * n));
   us_next_ = unflat(need("us_next", 3 * n));
-  kdrag_ = r.read<double>(g + "drag_coefficient");
-  frozen_.clear();
-  uf_ = unflat(need("fluid_velocity", 3 * kdrag_.size()));
-  fexp_ = unflat(need("explicit_force", 3 * kdrag_.size()));
+  if (by_id.size() > 0) {
+    const std::size_t np = by_id.size();
+    by_id.drag_coefficient = need("drag_coefficient", np);
+    by_id.fluid_velocity = unflat(need("fluid_velocity", 3 * np));
+    by_id.explicit_force = unflat(need("explicit_force", 3 * np));
+  }
   const auto st = need("state", 6);
   couplings_ = static_cast<long>(st[0]);
   set_inlet_velocity(st[1]);
@@ -361,7 +311,7 @@ void VansGas::load(const H5Reader& r, const std::string& group) {
 }
 
 // Per snapshot: the cell fields as (nz, ny, nx[, 3]) arrays in the grid's index order (x
-// fastest), and each particle's drag in id order.
+// fastest), and each particle's drag, `s` being the particles in id order.
 void VansGas::write_snapshot(H5Writer& w, const std::string& group, const System& s,
                              bool double_precision) const {
   const GasGrid& g = solver_.grid();
@@ -379,13 +329,12 @@ void VansGas::write_snapshot(H5Writer& w, const std::string& group, const System
     pa[c] = gs_.density * solver_.p[c];
   }
   std::vector<double> drag(3 * s.size(), 0.0);
-  if (kdrag_.size() == s.size() && couplings_ > 0)
+  if (couplings_ > 0)
     for (std::size_t i = 0; i < s.size(); ++i) {
-      const auto id = static_cast<std::size_t>(s.id[i]);
-      const Vec3 f = kdrag_[id] * (uf_[id] - s.v[i]);
-      drag[3 * id] = f.x;
-      drag[3 * id + 1] = f.y;
-      drag[3 * id + 2] = f.z;
+      const Vec3 f = s.drag_coefficient[i] * (s.fluid_velocity[i] - s.v[i]);
+      drag[3 * i] = f.x;
+      drag[3 * i + 1] = f.y;
+      drag[3 * i + 2] = f.z;
     }
   const auto put = [&](const std::string& name, const std::vector<double>& v, const H5Dims& dims,
                        const std::string& units) {

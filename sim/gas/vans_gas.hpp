@@ -1,12 +1,12 @@
 #pragma once
 // The unresolved CFD-DEM coupling, model A (docs/gas-solver.md): at each coupling the particles
 // give the void fraction ε, the mean particle velocity Us and the exchange coefficient Ksl of
-// every cell; the particles get, frozen until the next coupling, their drag coefficient
-// K_p = V_p β and the gas velocity u_f at their cell (the drag K_p (u_f − v_p) is re-evaluated
-// every DEM step with the current v_p), plus the explicit −V_p ∇p and V_p ∇·τ. Only the drag
+// every cell; the particles get, frozen until the next coupling in their own System arrays
+// (drag_coefficient, fluid_velocity, explicit_force), their drag coefficient K_p = V_p β and
+// the gas velocity u_f at their cell (the drag K_p (u_f − v_p) is re-evaluated every DEM step
+// with the current v_p), plus the explicit −V_p ∇p and V_p ∇·τ. Only the drag
 // goes back to the gas, through Ksl: the explicit forces live in their own array the gas never
 // reads, so model A's double count cannot happen.
-#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -29,8 +29,8 @@ class VansGas : public GasCoupling {
   void couple(System& s, const CouplingContext& ctx) override;
   void apply(System& s, int threads) const override;
   GasStatus status() const override { return status_; }
-  void save(H5Writer& w, const std::string& group) const override;
-  void load(const H5Reader& r, const std::string& group) override;
+  void save(H5Writer& w, const std::string& group, const System& by_id) const override;
+  void load(const H5Reader& r, const std::string& group, System& by_id) override;
   void write_snapshot(H5Writer& w, const std::string& group, const System& s,
                       bool double_precision) const override;
 
@@ -44,10 +44,6 @@ class VansGas : public GasCoupling {
   const std::vector<double>& eps_next() const { return eps_next_; }
   const std::vector<double>& ksl_next() const { return ksl_next_; }
   const std::vector<Vec3>& us_next() const { return us_next_; }
-  // Per particle id: K_p = V_p β [kg/s] and u_f [m/s] frozen at the last coupling.
-  const std::vector<double>& drag_coefficient() const { return kdrag_; }
-  const std::vector<Vec3>& fluid_velocity() const { return uf_; }
-  const std::vector<Vec3>& explicit_force() const { return fexp_; }
   long couplings() const { return couplings_; }
   int substeps() const { return substeps_; }
 
@@ -68,18 +64,6 @@ class VansGas : public GasCoupling {
   ParticleCells pc_;
   std::vector<double> eps_prev_, eps_next_, ksl_prev_, ksl_next_;
   std::vector<Vec3> us_prev_, us_next_;
-  std::vector<double> kdrag_;
-  std::vector<Vec3> uf_, fexp_;
-  // kdrag_, uf_, fexp_ of the particle at each index of the System, for apply() to read in
-  // the System's order; `id` says whose they are (-1: none yet). A cache of the id-indexed
-  // arrays, which stay the state (checkpoints, snapshots): apply() refreshes any index whose
-  // id changed, hence mutable. It makes concurrent apply() calls on one VansGas unsafe.
-  struct Frozen {
-    Vec3 fexp, uf;
-    double k = 0;
-    std::int32_t id = -1;
-  };
-  mutable std::vector<Frozen> frozen_;
   long couplings_ = 0;
   GasStatus status_;
 };

@@ -291,7 +291,7 @@ RunStore::State RunStore::read_state(Simulation& sim) const {
   st.x_ref = read_positions(r, "state/x_ref", st.system.size(), current_ck_.string());
   st.history = read_history(r, "history");
   st.builds = static_cast<long>(r.number_attribute("/", "builds"));
-  sim.gas().load(r, "gas");
+  sim.gas().load(r, "gas", st.system);
   return st;
 }
 
@@ -326,7 +326,7 @@ void RunStore::checkpoint(const Simulation& sim, const GatheredState& g, long sn
   write_positions(w, "state/x_ref", g.x_ref);
   write_history(w, "history", g.history);
   w.attribute("/", "builds", static_cast<double>(sim.neighbors().builds));
-  sim.gas().save(w, "gas");
+  sim.gas().save(w, "gas", g.system);
   w.attribute("/", "step", static_cast<double>(info_.step));
   w.attribute("/", "snapshots", static_cast<double>(info_.snapshots));
   w.attribute("/", "segments", static_cast<double>(info_.segments));

@@ -237,10 +237,12 @@ RunReport resume_run(const RunOptions& opt) {
     counts = {store->info().step, st.builds, store->info().snapshots};
   }
   comm.broadcast(counts);
-  // The gas is replicated: every rank reads its state (rank 0 did in read_state).
+  // The gas grid is replicated: every rank reads its fields (rank 0 did in read_state, with the
+  // particles' frozen terms, which the rebuild then hands out with the particles).
   if (!comm.root()) {
     const H5Reader r(where);
-    sim.gas().load(r, "gas");
+    System none;
+    sim.gas().load(r, "gas", none);
   }
   sim.restore(std::move(st.system), st.x_ref, std::move(st.history), counts[0], counts[1]);
   return advance(sc, sim, store ? &*store : nullptr, counts[2], opt);

@@ -56,6 +56,10 @@ System read_system(const H5Reader& r, const std::string& g, const Materials& m,
   s.f = r.has(g + "/f") ? read_vec3(r, g + "/f", n, where) : std::vector<Vec3>(n);
   s.torque = r.has(g + "/torque") ? read_vec3(r, g + "/torque", n, where) : std::vector<Vec3>(n);
   s.f_fluid = r.has(g + "/f_fluid") ? read_vec3(r, g + "/f_fluid", n, where) : std::vector<Vec3>(n);
+  // The gas's frozen terms are the gas's datasets (VansGas::load fills them).
+  s.drag_coefficient.assign(n, 0.0);
+  s.fluid_velocity.assign(n, Vec3{});
+  s.explicit_force.assign(n, Vec3{});
   s.mass.resize(n);
   s.inv_mass.resize(n);
   s.inv_inertia.resize(n);

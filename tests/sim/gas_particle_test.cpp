@@ -143,8 +143,7 @@ TEST(GasParticle, DragIsImplicitInTheParticleVelocityEveryDemStep) {
   const System& s = st.sim.system();
   // f_fluid was evaluated at the half-step velocity of velocity Verlet.
   const Vec3 v_half = s.v[0] - (0.5 * 1e-5 * s.inv_mass[0]) * s.f[0];
-  const Vec3 f =
-      gas.explicit_force()[0] + gas.drag_coefficient()[0] * (gas.fluid_velocity()[0] - v_half);
+  const Vec3 f = s.explicit_force[0] + s.drag_coefficient[0] * (s.fluid_velocity[0] - v_half);
   EXPECT_NEAR(s.f_fluid[0].y, f.y, 1e-12 * std::abs(f.y));
   EXPECT_GT(s.f_fluid[0].y, 0);
   // and changes between couplings as v_p changes (K_p and u_f frozen)
@@ -272,8 +271,9 @@ TEST(GasParticle, CouplingIsBitIdenticalOnAnyThreadCount) {
   const Box box{8 * h, 6 * h, 4 * h};
   const System s0 = random_spheres(box, h, 1500, 5);
   std::vector<std::unique_ptr<VansGas>> runs;
+  std::vector<System> systems;
   for (const int threads : {1, 2, 3}) {
-    System s = s0;
+    System& s = systems.emplace_back(s0);
     auto gas = std::make_unique<VansGas>(test::vans(0.5, h), box, 1e-5);
     CouplingContext c = test::context(box, 0, 0);
     c.threads = threads;
@@ -298,35 +298,51 @@ TEST(GasParticle, CouplingIsBitIdenticalOnAnyThreadCount) {
     const VansGas& b = *runs[k];
     EXPECT_EQ(a.eps_next(), b.eps_next());
     EXPECT_EQ(a.ksl_next(), b.ksl_next());
-    EXPECT_EQ(a.drag_coefficient(), b.drag_coefficient());
+    const System& sa = systems[0];
+    const System& sb = systems[k];
+    EXPECT_EQ(sa.drag_coefficient, sb.drag_coefficient);
     EXPECT_EQ(a.solver().p, b.solver().p);
     for (std::size_t c = 0; c < a.us_next().size(); ++c)
       EXPECT_TRUE(a.us_next()[c] == b.us_next()[c]) << "cell " << c;
     for (std::size_t i = 0; i < s0.size(); ++i) {
-      EXPECT_TRUE(a.fluid_velocity()[i] == b.fluid_velocity()[i]) << "particle " << i;
-      EXPECT_TRUE(a.explicit_force()[i] == b.explicit_force()[i]) << "particle " << i;
+      EXPECT_TRUE(sa.fluid_velocity[i] == sb.fluid_velocity[i]) << "particle " << i;
+      EXPECT_TRUE(sa.explicit_force[i] == sb.explicit_force[i]) << "particle " << i;
     }
   }
 }
 
-// apply() reads the frozen terms in the System's order: after any reorder (a neighbour-list
-// rebuild) it still gives each particle its own.
-TEST(GasParticle, ApplyFollowsTheParticlesThroughAReorder) {
+// The frozen terms are the particles' own arrays: through any reorder (a neighbour-list
+// rebuild) each particle keeps its own, and apply() gives it its own force.
+TEST(GasParticle, FrozenTermsFollowTheParticlesThroughAReorder) {
   const double h = 0.005;
   const Box box{8 * h, 6 * h, 4 * h};
   System s = random_spheres(box, h, 1500, 9);
   VansGas gas(test::vans(0.5, h), box, 1e-5);
   gas.couple(s, test::context(box, 0, 0));
   std::mt19937_64 rng(3);
+  std::vector<double> k_by_id(s.size());
+  std::vector<Vec3> uf_by_id(s.size()), fe_by_id(s.size());
+  const auto record = [&] {
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const auto id = static_cast<std::size_t>(s.id[i]);
+      k_by_id[id] = s.drag_coefficient[i];
+      uf_by_id[id] = s.fluid_velocity[i];
+      fe_by_id[id] = s.explicit_force[i];
+    }
+  };
   const auto expect_own = [&](const char* when) {
     for (std::size_t i = 0; i < s.size(); ++i) {
       const auto id = static_cast<std::size_t>(s.id[i]);
-      const Vec3 f = gas.explicit_force()[id] +
-                     gas.drag_coefficient()[id] * (gas.fluid_velocity()[id] - s.v[i]);
+      ASSERT_EQ(s.drag_coefficient[i], k_by_id[id]) << when << ": particle " << i;
+      ASSERT_TRUE(s.fluid_velocity[i] == uf_by_id[id]) << when << ": particle " << i;
+      ASSERT_TRUE(s.explicit_force[i] == fe_by_id[id]) << when << ": particle " << i;
+      const Vec3 f = fe_by_id[id] + k_by_id[id] * (uf_by_id[id] - s.v[i]);
       // (to rounding: this file may contract to fused multiply-adds, the library does not)
       ASSERT_LE(norm(s.f_fluid[i] - f), 1e-14 * norm(f)) << when << ": particle " << i;
     }
   };
+  record();
+  EXPECT_GT(*std::max_element(k_by_id.begin(), k_by_id.end()), 0) << "the gas froze a drag";
   for (const int threads : {1, 2}) {
     gas.apply(s, threads);
     expect_own("as coupled");
@@ -337,13 +353,19 @@ TEST(GasParticle, ApplyFollowsTheParticlesThroughAReorder) {
     for (Vec3& v : s.v) v = 0.5 * v;
     gas.apply(s, threads);
     expect_own("reordered");
-    // only a few swapped, as a rebuild of a settled bed does
-    std::iota(order.begin(), order.end(), 0);
-    std::swap(order[10], order[1000]);
-    s.permute(order);
+    std::vector<char> keep(s.size(), 1);
+    for (std::size_t i = 0; i < s.size(); i += 7) keep[i] = 0;
+    s.keep_only(keep);  // as particles leave for another rank
     gas.apply(s, threads);
-    expect_own("two swapped");
-    gas.couple(s, test::context(box, 1e-4, 1e-4));
+    expect_own("some gone");
+    // The payload of a migrating particle or a ghost carries them too.
+    System other;
+    other.push(s.particle(3));
+    EXPECT_EQ(other.drag_coefficient[0], s.drag_coefficient[3]);
+    EXPECT_TRUE(other.fluid_velocity[0] == s.fluid_velocity[3]);
+    EXPECT_TRUE(other.explicit_force[0] == s.explicit_force[3]);
+    gas.couple(s, test::context(box, 1e-4 * threads, 1e-4));
+    record();
     gas.apply(s, threads);
     expect_own("coupled again");
   }

@@ -92,9 +92,8 @@ TEST(GasSolver, CfdemKslEqualsTheDirectSumInAUniformBed) {
           double direct = 0, uf = 0;
           for (std::size_t q = 0; q < s.size(); ++q) {
             if (g.cell_index(s.x[q]) != c) continue;
-            const auto id = static_cast<std::size_t>(s.id[q]);
-            direct += gas.drag_coefficient()[id];
-            uf = gas.fluid_velocity()[id].y;  // the flow the forces saw (one step behind)
+            direct += s.drag_coefficient[q];
+            uf = s.fluid_velocity[q].y;  // the flow the forces saw (one step behind)
           }
           direct /= g.cell_volume();
           EXPECT_GT(direct, 0);
