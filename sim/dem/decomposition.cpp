@@ -193,7 +193,11 @@ void Decomposition::refresh(System& s) const {
       out[r].push_back({s.x[u], s.v[u], s.omega[u]});
     }
   }
-  const auto in = comm_.exchange(out);
+  // Each rank knows what its neighbours send it (the lists of the last rebuild): messages to
+  // and from those ranks only.
+  std::vector<std::size_t> count(nru);
+  for (std::size_t r = 0; r < nru; ++r) count[r] = recv_[r].size();
+  const auto in = comm_.exchange_known(out, count);
   for (std::size_t r = 0; r < nru; ++r) {
     if (in[r].size() != recv_[r].size())
       throw std::logic_error("ghost refresh: the ranks disagree on the ghost lists");

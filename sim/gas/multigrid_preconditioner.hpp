@@ -13,6 +13,12 @@
 // Gauss–Seidel sweep before the coarse correction and its adjoint (black–red) after, which keeps
 // the preconditioner symmetric, as CG needs, and threads without changing a bit; the coarsest
 // level (≤ 64 cells) is solved directly.
+//
+// On several ranks (sim/gas/gas_columns.hpp) the fine level is divided: each rank smooths its
+// own columns, exchanging the edge columns with its neighbours after every half-sweep, and
+// restricts its residual to its coarse cells (whole, the columns being even); the coarse
+// levels, 1/8 of the fine one, are then shared and cycled by every rank alike. The bits are
+// those of one rank: a half-sweep reads only the other colour, and every sum keeps its order.
 #include <algorithm>
 #include <array>
 #include <vector>
@@ -20,6 +26,8 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
+
+#include "sim/gas/gas_columns.hpp"
 
 namespace gd::sim {
 
@@ -32,7 +40,14 @@ class MultigridPreconditioner {
 
   MultigridPreconditioner() = default;
   // The cell layout of the matrix rows: index i + nx (j + ny k).
-  void set_grid(std::array<int, 3> dims) { dims_ = dims; }
+  void set_grid(std::array<int, 3> dims) { set_columns(GasColumns(dims)); }
+  // The same, divided over ranks: this rank's rows of every vector are its columns', and only
+  // they are valid in solve()'s argument and result.
+  void set_columns(GasColumns cols) {
+    dims_ = cols.dims();
+    cols_ = std::move(cols);
+    levels_.clear();
+  }
   int levels() const { return static_cast<int>(levels_.size()); }
 
   // Eigen's preconditioner interface (ConjugateGradient calls these).
@@ -74,8 +89,16 @@ class MultigridPreconditioner {
   void build_hierarchy(Matrix a);  // the levels' patterns, for a new fine pattern
   void compute_values();           // the coarse operators and the coarse factorization
   void cycle(std::size_t l) const;
+  void fine_cycle() const;  // level 0, divided over the ranks
+  // A red–black sweep of this rank's fine rows, the edge columns exchanged after the first
+  // half (and after the second with halo_after).
+  void sweep_fine(bool red_first, bool halo_after) const;
+  // Every rank's rows of level l ≤ 1 (their matrix values, or a vector over the level) into
+  // every rank's copy.
+  void share_rows(std::size_t l, double* v, bool matrix_values) const;
 
   std::array<int, 3> dims_{0, 0, 0};
+  GasColumns cols_;
   std::vector<Level> levels_;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> coarse_;
   Eigen::ComputationInfo info_ = Eigen::Success;

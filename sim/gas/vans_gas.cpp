@@ -84,6 +84,11 @@ void VansGas::couple(System& s, const CouplingContext& ctx) {
   us_prev_.swap(us_next_);
   ksl_prev_.swap(ksl_next_);
   const Communicator& comm = ctx.comm;
+  if (comm.parallel() && gs_.preconditioner != "multigrid")
+    throw Error("gas.preconditioner", "\"" + gs_.preconditioner +
+                                          "\" runs on one rank only: a run on several ranks "
+                                          "needs \"multigrid\"");
+  solver_.distribute(comm);
   vf_->weights(s, g, pc_, nt);
   // The particle→cell sums over the owned particles and the ranks, in fixed point (the same
   // bits for any order, thread and rank count): solid volumes, which give ε, to 2^-60 V_c,

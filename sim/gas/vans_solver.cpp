@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <stdexcept>
+
 #include "sim/gas/multigrid_preconditioner.hpp"
 
 namespace gd::sim {
@@ -42,19 +45,88 @@ struct VansSolver::Pressure {
       Matrix, Eigen::Lower,
       Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>>
       ic;
-  Eigen::ConjugateGradient<Matrix, Eigen::Lower, MultigridPreconditioner> mg;
+  MultigridPreconditioner mg;
   bool multigrid = true;
-  // Factorize the preconditioner for the new coefficients and solve from the guess x.
-  template <typename Solver>
-  FlowStepInfo solve(Solver& cg) {
-    cg.factorize(a);
-    x = cg.solveWithGuess(b, x);
+  Eigen::VectorXd b, x, r, z, d, ad;
+
+  FlowStepInfo solve_ic() {
+    ic.factorize(a);
+    x = ic.solveWithGuess(b, x);
     FlowStepInfo info;
-    info.iterations = static_cast<int>(cg.iterations());
-    info.solver_error = cg.error();
+    info.iterations = static_cast<int>(ic.iterations());
+    info.solver_error = ic.error();
     return info;
   }
-  Eigen::VectorXd b, x;
+  // Preconditioned CG over this rank's rows (all of them on one rank), Eigen's
+  // ConjugateGradient step for step (its stopping rule ‖r‖² < tol² ‖b‖², its iteration count),
+  // written out because its dot products must be the columns' (GasColumns::dot: the same bits
+  // on any number of ranks) and its products must fetch the neighbours' edge columns: neither
+  // Eigen's CG nor PETSc's or hypre's (whose reductions are MPI_Allreduce, in an order that
+  // changes with the rank count) does that.
+  FlowStepInfo solve_mg(const GasColumns& cols, double tol, int max_iterations) {
+    mg.factorize(a);
+    const int* outer = a.outerIndexPtr();
+    const int* inner = a.innerIndexPtr();
+    const double* val = a.valuePtr();
+    const auto own = [&](auto&& f) {
+      cols.for_own([&](long first, long last) {
+        for (long i = first; i < last; ++i) f(i);
+      });
+    };
+    // out = b − A v (sign −1) or A v (sign 0) on this rank's rows.
+    const auto product = [&](Eigen::VectorXd& v, Eigen::VectorXd& out, const Eigen::VectorXd* rhs) {
+      cols.halo(v.data());
+      const long n = static_cast<long>(cols.dims()[1]) * cols.dims()[2];
+      const int i0 = cols.begin(), i1 = cols.end(), nx = cols.dims()[0];
+#pragma omp parallel for schedule(static) if (n * (i1 - i0) > 4000)
+      for (long row = 0; row < n; ++row)
+        for (long i = row * nx + i0; i < row * nx + i1; ++i) {
+          double s = 0;
+          for (int q = outer[i]; q < outer[i + 1]; ++q) s += val[q] * v[inner[q]];
+          out[i] = rhs ? (*rhs)[i] - s : s;
+        }
+    };
+    const auto n = a.rows();
+    r.resize(n);
+    d.resize(n);
+    ad.resize(n);
+    FlowStepInfo info;
+    product(x, r, &b);
+    const double rhs2 = cols.dot(b.data(), b.data());
+    if (rhs2 == 0) {
+      own([&](long i) { x[i] = 0; });
+      return info;
+    }
+    const double threshold = std::max(tol * tol * rhs2, std::numeric_limits<double>::min());
+    double res2 = cols.dot(r.data(), r.data());
+    if (res2 < threshold) {
+      info.solver_error = std::sqrt(res2 / rhs2);
+      return info;
+    }
+    z = mg.solve(r);
+    own([&](long i) { d[i] = z[i]; });
+    double abs_new = cols.dot(r.data(), d.data());
+    int it = 0;
+    while (it < max_iterations) {
+      product(d, ad, nullptr);
+      const double alpha = abs_new / cols.dot(d.data(), ad.data());
+      own([&](long i) {
+        x[i] += alpha * d[i];
+        r[i] -= alpha * ad[i];
+      });
+      res2 = cols.dot(r.data(), r.data());
+      if (res2 < threshold) break;
+      z = mg.solve(r);
+      const double abs_old = abs_new;
+      abs_new = cols.dot(r.data(), z.data());
+      const double beta = abs_new / abs_old;
+      own([&](long i) { d[i] = z[i] + beta * d[i]; });
+      ++it;
+    }
+    info.iterations = it;
+    info.solver_error = std::sqrt(res2 / rhs2);
+    return info;
+  }
 };
 
 VansSolver::VansSolver(GasGrid grid, FlowSettings settings)
@@ -109,20 +181,25 @@ VansSolver::VansSolver(GasGrid grid, FlowSettings settings)
       }
     }
   ps.multigrid = settings_.preconditioner == "multigrid";
-  const auto prepare = [&](auto& cg) {
-    cg.analyzePattern(ps.a);
-    cg.setTolerance(settings_.tolerance);
-    cg.setMaxIterations(settings_.max_iterations);
-  };
+  cols_ = GasColumns(n3);
   // Only the chosen solver's preconditioner is analysed (incomplete Cholesky's is not free).
   if (ps.multigrid) {
-    ps.mg.preconditioner().set_grid(n3);
-    prepare(ps.mg);
+    ps.mg.set_columns(cols_);
   } else {
-    prepare(ps.ic);
+    ps.ic.analyzePattern(ps.a);
+    ps.ic.setTolerance(settings_.tolerance);
+    ps.ic.setMaxIterations(settings_.max_iterations);
   }
   ps.b.setZero(static_cast<int>(n));
   ps.x.setZero(static_cast<int>(n));
+}
+
+void VansSolver::distribute(const Communicator& comm) {
+  if (cols_.comm().size() == comm.size() && cols_.comm().rank() == comm.rank()) return;
+  if (!pressure_->multigrid && comm.parallel())
+    throw std::invalid_argument("the incomplete-Cholesky pressure solve runs on one rank only");
+  cols_ = GasColumns(cell_dims(grid_), comm);
+  pressure_->mg.set_columns(cols_);
 }
 
 VansSolver::~VansSolver() = default;
@@ -172,7 +249,8 @@ double VansSolver::get(int d, int i, int j, int k) const {
 // faces of the face-centred control volume: advection as Σ F (u_f − u_P) (CFDEM's
 // div(φ,U) − U div(φ), with the previous step's divergence-free flux), viscosity as central
 // differences with the mean ε of the two velocity points.
-void VansSolver::explicit_terms(std::vector<double>& e, std::vector<double>& visc, int d) const {
+void VansSolver::explicit_terms(std::vector<double>& e, std::vector<double>& visc, int d, int i0,
+                                int i1) const {
   const C3 n = grid_.face_dims(d);
   const auto du = static_cast<std::size_t>(d);
   const double h = grid_.h, S = grid_.face_area(), V = grid_.cell_volume();
@@ -207,51 +285,52 @@ void VansSolver::explicit_terms(std::vector<double>& e, std::vector<double>& vis
     return f[0] + st[1] * f[1] + st[2] * f[2];
   };
   const std::vector<double>& epsd = epsf_[du];
-  const long total = static_cast<long>(grid_.faces(d));
-#pragma omp parallel for schedule(static) if (total > 4000)
-  for (long q = 0; q < total; ++q) {
-    const C3 P{static_cast<int>(q % n[0]), static_cast<int>((q / n[0]) % n[1]),
-               static_cast<int>(q / (static_cast<long>(n[0]) * n[1]))};
-    if (P[du] == 0 || P[du] == n[du] - 1) {
-      e[static_cast<std::size_t>(q)] = 0;
-      visc[static_cast<std::size_t>(q)] = 0;
-      continue;
-    }
-    const long gP = (P[0] + pad) + sp[1] * (P[1] + pad) + sp[2] * (P[2] + pad);
-    const auto ug_at = [&](long offset) { return ug[static_cast<std::size_t>(gP + offset)]; };
-    const double uP = u[du][static_cast<std::size_t>(q)];
-    const double epsP = epsd[static_cast<std::size_t>(q)];
-    double adv = 0, vis = 0;
-    for (int ed = 0; ed < 3; ++ed) {
-      const auto eu = static_cast<std::size_t>(ed);
-      const long st = sp[eu];
-      const std::vector<double>& fo = flux_old_[eu];
-      for (int s = -1; s <= 1; s += 2) {
-        double F;  // flux through the CV face in +e: the mean of the two faces it spans
-        if (ed == d) {
-          const long sd = fs[du][du];
-          const long lo = s > 0 ? q : q - sd;
-          F = 0.5 * (fo[static_cast<std::size_t>(lo)] + fo[static_cast<std::size_t>(lo + sd)]);
-        } else {
-          // e-faces of the two cells beside face P: fa of the cell above, fb of the one below.
-          const long fa = flat(ed, P) + (s > 0 ? fs[eu][eu] : 0);
-          const long fb = fa - fs[eu][du];
-          F = 0.5 * (fo[static_cast<std::size_t>(fa)] + fo[static_cast<std::size_t>(fb)]);
-        }
-        // The CV face lies between L and R = L + e.
-        const long L = s < 0 ? -st : 0, R = L + st;
-        const double uf = F >= 0 ? tvd_value(ug_at(L - st), ug_at(L), ug_at(R))
-                                 : tvd_value(ug_at(R + st), ug_at(R), ug_at(L));
-        adv += s * F * (uf - uP);
-        const int N = P[eu] + s;
-        const bool inside = N >= 0 && N < n[eu];
-        const double epsN = inside ? epsd[static_cast<std::size_t>(q + s * fs[du][eu])] : epsP;
-        vis += nu * 0.5 * (epsP + epsN) * S * (ug_at(s * st) - uP) / h;
+  const long rows = static_cast<long>(n[1]) * n[2];
+#pragma omp parallel for schedule(static) if (rows * (i1 - i0) > 4000)
+  for (long row = 0; row < rows; ++row)
+    for (int i = i0; i < i1; ++i) {
+      const long q = row * n[0] + i;
+      const C3 P{i, static_cast<int>(row % n[1]), static_cast<int>(row / n[1])};
+      if (P[du] == 0 || P[du] == n[du] - 1) {
+        e[static_cast<std::size_t>(q)] = 0;
+        visc[static_cast<std::size_t>(q)] = 0;
+        continue;
       }
+      const long gP = (P[0] + pad) + sp[1] * (P[1] + pad) + sp[2] * (P[2] + pad);
+      const auto ug_at = [&](long offset) { return ug[static_cast<std::size_t>(gP + offset)]; };
+      const double uP = u[du][static_cast<std::size_t>(q)];
+      const double epsP = epsd[static_cast<std::size_t>(q)];
+      double adv = 0, vis = 0;
+      for (int ed = 0; ed < 3; ++ed) {
+        const auto eu = static_cast<std::size_t>(ed);
+        const long st = sp[eu];
+        const std::vector<double>& fo = flux_old_[eu];
+        for (int s = -1; s <= 1; s += 2) {
+          double F;  // flux through the CV face in +e: the mean of the two faces it spans
+          if (ed == d) {
+            const long sd = fs[du][du];
+            const long lo = s > 0 ? q : q - sd;
+            F = 0.5 * (fo[static_cast<std::size_t>(lo)] + fo[static_cast<std::size_t>(lo + sd)]);
+          } else {
+            // e-faces of the two cells beside face P: fa of the cell above, fb of the one below.
+            const long fa = flat(ed, P) + (s > 0 ? fs[eu][eu] : 0);
+            const long fb = fa - fs[eu][du];
+            F = 0.5 * (fo[static_cast<std::size_t>(fa)] + fo[static_cast<std::size_t>(fb)]);
+          }
+          // The CV face lies between L and R = L + e.
+          const long L = s < 0 ? -st : 0, R = L + st;
+          const double uf = F >= 0 ? tvd_value(ug_at(L - st), ug_at(L), ug_at(R))
+                                   : tvd_value(ug_at(R + st), ug_at(R), ug_at(L));
+          adv += s * F * (uf - uP);
+          const int N = P[eu] + s;
+          const bool inside = N >= 0 && N < n[eu];
+          const double epsN = inside ? epsd[static_cast<std::size_t>(q + s * fs[du][eu])] : epsP;
+          vis += nu * 0.5 * (epsP + epsN) * S * (ug_at(s * st) - uP) / h;
+        }
+      }
+      e[static_cast<std::size_t>(q)] = (vis - adv) / V;
+      visc[static_cast<std::size_t>(q)] = vis / V;
     }
-    e[static_cast<std::size_t>(q)] = (vis - adv) / V;
-    visc[static_cast<std::size_t>(q)] = vis / V;
-  }
 }
 
 void VansSolver::initialize_plug_flow() {
@@ -272,16 +351,26 @@ FlowStepInfo VansSolver::step(double dt) {
   // coefficient) and ε_f.
   std::array<std::vector<double>, 3> uhat, gam;
   auto& epsf = epsf_;
-  // The previous step's fluxes ε^n_f u^n_f S (advecting) and the new face ε.
+  // This rank's work (GasColumns): the cells of columns [c0, c1), the faces of those columns,
+  // and along x the faces [c0, c1] (face c1 is the next rank's, but the assembly of column
+  // c1 − 1 reads its û and γ, cheaper to compute twice than to send).
+  const int c0 = cols_.begin(), c1 = cols_.end();
+  const bool any = c0 < c1;
+  const auto work = [&](int d) {
+    return std::array<int, 2>{c0, any ? (d == 0 ? std::min(c1 + 1, n3[0] + 1) : c1) : c0};
+  };
+  // The previous step's fluxes ε^n_f u^n_f S (advecting) and the new face ε, two faces beyond
+  // the work on either side (the explicit terms' stencil).
   for (int d = 0; d < 3; ++d) {
     const auto du = static_cast<std::size_t>(d);
     const C3 n = grid_.face_dims(d);
     flux_old_[du].resize(grid_.faces(d));
     epsf[du].resize(grid_.faces(d));
+    const int lo = std::max(0, work(d)[0] - 2), hi = std::min(n[0], work(d)[1] + 2);
 #pragma omp parallel for collapse(2) schedule(static) if (grid_.faces(d) > 4000)
     for (int k = 0; k < n[2]; ++k)
       for (int j = 0; j < n[1]; ++j)
-        for (int i = 0; i < n[0]; ++i) {
+        for (int i = lo; i < hi; ++i) {
           const std::size_t f = grid_.face_index(d, i, j, k);
           flux_old_[du][f] = face_eps_of(eps_old, d, i, j, k) * u[du][f] * grid_.face_area();
           epsf[du][f] = face_eps(d, i, j, k);
@@ -291,13 +380,14 @@ FlowStepInfo VansSolver::step(double dt) {
     const auto du = static_cast<std::size_t>(d);
     const C3 n = grid_.face_dims(d);
     std::vector<double> e(grid_.faces(d), 0.0);
-    explicit_terms(e, visc_[du], d);
+    const auto w = work(d);
+    explicit_terms(e, visc_[du], d, w[0], w[1]);
     uhat[du].assign(grid_.faces(d), 0.0);
     gam[du].assign(grid_.faces(d), 0.0);
 #pragma omp parallel for collapse(2) schedule(static) if (grid_.faces(d) > 4000)
     for (int k = 0; k < n[2]; ++k)
       for (int j = 0; j < n[1]; ++j)
-        for (int i = 0; i < n[0]; ++i) {
+        for (int i = w[0]; i < w[1]; ++i) {
           const std::size_t f = grid_.face_index(d, i, j, k);
           C3 c{i, j, k};
           if (c[du] == 0 || c[du] == n3[du]) continue;  // boundary faces: below
@@ -317,7 +407,7 @@ FlowStepInfo VansSolver::step(double dt) {
   {
     const int j = n3[1];
     for (int k = 0; k < n3[2]; ++k)
-      for (int i = 0; i < n3[0]; ++i) {
+      for (int i = c0; i < c1; ++i) {
         const std::size_t f = grid_.face_index(1, i, j, k);
         const std::size_t below = grid_.face_index(1, i, j - 1, k);
         const std::size_t c = grid_.index(i, j - 1, k);
@@ -329,48 +419,55 @@ FlowStepInfo VansSolver::step(double dt) {
   // Assemble Σ a (p_P − p_N) = −Σ S ε_f û_out (+ S U at the inlet).
   Pressure& ps = *pressure_;
   double* val = ps.a.valuePtr();
-  const long ncell = static_cast<long>(grid_.cells());
-#pragma omp parallel for schedule(static) if (ncell > 4000)
-  for (long r = 0; r < ncell; ++r) {
-    const C3 c{static_cast<int>(r % n3[0]), static_cast<int>((r / n3[0]) % n3[1]),
-               static_cast<int>(r / (static_cast<long>(n3[0]) * n3[1]))};
-    const auto& sl = ps.slot[static_cast<std::size_t>(r)];
-    double diag = 0, rhs = 0;
-    for (int d = 0; d < 3; ++d) {
-      const auto du = static_cast<std::size_t>(d);
-      for (int s = -1; s <= 1; s += 2) {
-        C3 f = c;
-        if (s > 0) ++f[du];
-        const std::size_t fi = grid_.face_index(d, f[0], f[1], f[2]);
-        const bool boundary = f[du] == 0 || f[du] == n3[du];
-        const int q = sl[static_cast<std::size_t>(s < 0 ? 1 + 2 * d : 2 + 2 * d)];
-        if (!boundary) {
-          const double a = S * epsf[du][fi] * gam[du][fi] / h;
-          diag += a;
-          val[q] = -a;
-          rhs -= s * S * epsf[du][fi] * uhat[du][fi];
-        } else if (d == 1 && s > 0) {  // outlet, p = 0 at h/2
-          diag += 2 * S * epsf[du][fi] * gam[du][fi] / h;
-          rhs -= S * epsf[du][fi] * uhat[du][fi];
-        } else if (d == 1 && s < 0) {  // inlet, ε = 1
-          rhs += S * settings_.inlet_velocity;
+  const long cell_rows = static_cast<long>(n3[1]) * n3[2];
+#pragma omp parallel for schedule(static) if (cell_rows * (c1 - c0) > 4000)
+  for (long row = 0; row < cell_rows; ++row)
+    for (int ci = c0; ci < c1; ++ci) {
+      const long r = row * n3[0] + ci;
+      const C3 c{ci, static_cast<int>(row % n3[1]), static_cast<int>(row / n3[1])};
+      const auto& sl = ps.slot[static_cast<std::size_t>(r)];
+      double diag = 0, rhs = 0;
+      for (int d = 0; d < 3; ++d) {
+        const auto du = static_cast<std::size_t>(d);
+        for (int s = -1; s <= 1; s += 2) {
+          C3 f = c;
+          if (s > 0) ++f[du];
+          const std::size_t fi = grid_.face_index(d, f[0], f[1], f[2]);
+          const bool boundary = f[du] == 0 || f[du] == n3[du];
+          const int q = sl[static_cast<std::size_t>(s < 0 ? 1 + 2 * d : 2 + 2 * d)];
+          if (!boundary) {
+            const double a = S * epsf[du][fi] * gam[du][fi] / h;
+            diag += a;
+            val[q] = -a;
+            rhs -= s * S * epsf[du][fi] * uhat[du][fi];
+          } else if (d == 1 && s > 0) {  // outlet, p = 0 at h/2
+            diag += 2 * S * epsf[du][fi] * gam[du][fi] / h;
+            rhs -= S * epsf[du][fi] * uhat[du][fi];
+          } else if (d == 1 && s < 0) {  // inlet, ε = 1
+            rhs += S * settings_.inlet_velocity;
+          }
         }
       }
+      val[sl[0]] = diag;
+      ps.b[r] = rhs;
     }
-    val[sl[0]] = diag;
-    ps.b[r] = rhs;
-  }
   for (std::size_t r = 0; r < grid_.cells(); ++r) ps.x[static_cast<long>(r)] = p[r];
-  FlowStepInfo info = ps.multigrid ? ps.solve(ps.mg) : ps.solve(ps.ic);
-  for (std::size_t r = 0; r < grid_.cells(); ++r) p[r] = ps.x[static_cast<long>(r)];
-  // Correct: u = û − (ε_f/A_f) ∇p on every face that is not fixed.
+  FlowStepInfo info = ps.multigrid
+                          ? ps.solve_mg(cols_, settings_.tolerance, settings_.max_iterations)
+                          : ps.solve_ic();
+  cols_.for_own([&](long first, long last) {
+    for (long r = first; r < last; ++r) p[static_cast<std::size_t>(r)] = ps.x[r];
+  });
+  cols_.halo(p.data());  // the correction of face c0 reads column c0 − 1
+  // Correct: u = û − (ε_f/A_f) ∇p on every face that is not fixed (this rank's faces).
   for (int d = 0; d < 3; ++d) {
     const auto du = static_cast<std::size_t>(d);
     const C3 n = grid_.face_dims(d);
+    const int hi = any ? (d == 0 ? cols_.face_end() : c1) : c0;
 #pragma omp parallel for collapse(2) schedule(static) if (grid_.faces(d) > 4000)
     for (int k = 0; k < n[2]; ++k)
       for (int j = 0; j < n[1]; ++j)
-        for (int i = 0; i < n[0]; ++i) {
+        for (int i = c0; i < hi; ++i) {
           C3 c{i, j, k};
           const std::size_t f = grid_.face_index(d, i, j, k);
           if (c[du] == 0) {
@@ -392,7 +489,15 @@ FlowStepInfo VansSolver::step(double dt) {
           u[du][f] = uhat[du][f] - gam[du][f] * (ph - pl) / h;
         }
   }
-  info.continuity = continuity_residual(dt);
+  // Every rank's faces and cells to every rank: the particles anywhere read them.
+  for (int d = 0; d < 3; ++d) {
+    const auto du = static_cast<std::size_t>(d);
+    const int row = grid_.face_dims(d)[0];
+    cols_.share(u[du], row, d == 0);
+    cols_.share(visc_[du], row, d == 0);
+  }
+  cols_.share(p, n3[0], false);
+  info.continuity = cols_.comm().max(continuity_residual(dt, c0, c1));
   return info;
 }
 
@@ -406,13 +511,14 @@ double VansSolver::face_flux(int d, std::size_t f) const {
   return face_eps(d, i, j, k) * u[static_cast<std::size_t>(d)][f] * grid_.face_area();
 }
 
-double VansSolver::continuity_residual(double dt) const {
+double VansSolver::continuity_residual(double dt, int i0, int i1) const {
+  if (i1 < 0) i1 = grid_.nx;
   double worst = 0;
 #pragma omp parallel for collapse(2) schedule(static) reduction(max \
                                                                 : worst) if (grid_.cells() > 4000)
   for (int k = 0; k < grid_.nz; ++k)
     for (int j = 0; j < grid_.ny; ++j)
-      for (int i = 0; i < grid_.nx; ++i) {
+      for (int i = i0; i < i1; ++i) {
         const double net = face_flux(0, grid_.face_index(0, i + 1, j, k)) -
                            face_flux(0, grid_.face_index(0, i, j, k)) +
                            face_flux(1, grid_.face_index(1, i, j + 1, k)) -

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "sim/dem/vec3.hpp"
+#include "sim/gas/gas_columns.hpp"
 #include "sim/gas/gas_grid.hpp"
 
 namespace gd::sim {
@@ -45,6 +46,10 @@ class VansSolver {
   const GasGrid& grid() const { return grid_; }
   const FlowSettings& settings() const { return settings_; }
   void set_inlet_velocity(double u) { settings_.inlet_velocity = u; }
+  // Divides the work of step() over comm's ranks by x-columns (sim/gas/gas_columns.hpp); the
+  // results are those of one rank, bit for bit. Needs the multigrid preconditioner.
+  void distribute(const Communicator& comm);
+  const GasColumns& columns() const { return cols_; }
 
   // Cell fields the coupling sets before each step: ε^{n+1}, ε^n, Ksl and Us.
   std::vector<double> eps, eps_old, ksl;
@@ -64,8 +69,9 @@ class VansSolver {
   // Superficial flux through a face, ε_f u_f S [m³/s].
   double face_flux(int d, std::size_t f) const;
   double face_eps(int d, int i, int j, int k) const;
-  // Max over cells of |Σ outward fluxes| Δt / V for the current fields.
-  double continuity_residual(double dt) const;
+  // Max over cells of |Σ outward fluxes| Δt / V for the current fields (over the x-columns
+  // [i0, i1); all by default).
+  double continuity_residual(double dt, int i0 = 0, int i1 = -1) const;
   // ∇·(εν∇u) on the faces from the last step (checkpointed: the next coupling reads it).
   std::array<std::vector<double>, 3>& viscous_faces() { return visc_; }
   const std::array<std::vector<double>, 3>& viscous_faces() const { return visc_; }
@@ -74,10 +80,13 @@ class VansSolver {
   struct Pressure;
   double get(int d, int i, int j, int k) const;
   double face_eps_of(const std::vector<double>& e, int d, int i, int j, int k) const;
-  void explicit_terms(std::vector<double>& e, std::vector<double>& visc, int d) const;
+  // On the faces normal to d whose x-index is in [i0, i1).
+  void explicit_terms(std::vector<double>& e, std::vector<double>& visc, int d, int i0,
+                      int i1) const;
 
   GasGrid grid_;
   FlowSettings settings_;
+  GasColumns cols_;
   std::array<std::vector<double>, 3> visc_;             // ∇·(εν∇u) on faces, last step
   std::array<std::vector<double>, 3> flux_old_, epsf_;  // scratch of step()
   std::unique_ptr<Pressure> pressure_;

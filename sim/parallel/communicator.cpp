@@ -104,6 +104,34 @@ std::vector<std::vector<char>> Communicator::exchange_bytes(
   return out;
 }
 
+std::vector<std::vector<char>> Communicator::exchange_bytes_known(
+    const std::vector<std::vector<char>>& send, const std::vector<std::size_t>& recv) const {
+  const auto n = static_cast<std::size_t>(size_);
+  if (send.size() != n || recv.size() != n)
+    throw std::logic_error("Communicator::exchange_known: one buffer and one count per rank");
+  if (!parallel()) return send;
+  std::vector<std::vector<char>> out(n);
+  std::vector<MPI_Request> req;
+  req.reserve(2 * n);
+  for (std::size_t r = 0; r < n; ++r) {
+    if (recv[r] == 0) continue;
+    out[r].resize(recv[r]);
+    req.emplace_back();
+    check(MPI_Irecv(out[r].data(), to_int(recv[r]), MPI_BYTE, static_cast<int>(r), 73,
+                    MPI_COMM_WORLD, &req.back()),
+          "MPI_Irecv");
+  }
+  for (std::size_t r = 0; r < n; ++r) {
+    if (send[r].empty()) continue;
+    req.emplace_back();
+    check(MPI_Isend(send[r].data(), to_int(send[r].size()), MPI_BYTE, static_cast<int>(r), 73,
+                    MPI_COMM_WORLD, &req.back()),
+          "MPI_Isend");
+  }
+  check(MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE), "MPI_Waitall");
+  return out;
+}
+
 std::vector<char> Communicator::gather_bytes(const std::vector<char>& v) const {
   if (!parallel()) return v;
   const auto n = static_cast<std::size_t>(size_);
@@ -120,6 +148,44 @@ std::vector<char> Communicator::gather_bytes(const std::vector<char>& v) const {
                     MPI_COMM_WORLD),
         "MPI_Gatherv");
   return out;
+}
+
+std::vector<double> Communicator::all_gather(const std::vector<double>& v) const {
+  if (!parallel()) return v;
+  const auto n = static_cast<std::size_t>(size_);
+  int mine = to_int(v.size());
+  std::vector<int> count(n), displ(n);
+  check(MPI_Allgather(&mine, 1, MPI_INT, count.data(), 1, MPI_INT, MPI_COMM_WORLD),
+        "MPI_Allgather");
+  std::size_t tot = 0;
+  for (std::size_t r = 0; r < n; ++r) {
+    displ[r] = to_int(tot);
+    tot += static_cast<std::size_t>(count[r]);
+  }
+  std::vector<double> out(tot);
+  check(MPI_Allgatherv(v.data(), mine, MPI_DOUBLE, out.data(), count.data(), displ.data(),
+                       MPI_DOUBLE, MPI_COMM_WORLD),
+        "MPI_Allgatherv");
+  return out;
+}
+
+void Communicator::shift(const std::vector<double>& to_left, const std::vector<double>& to_right,
+                         std::vector<double>& from_left, std::vector<double>& from_right,
+                         int last) const {
+  if (!parallel() || rank_ > last) return;
+  const int left = rank_ > 0 ? rank_ - 1 : MPI_PROC_NULL;
+  const int right = rank_ < last ? rank_ + 1 : MPI_PROC_NULL;
+  // Rightwards first (what goes right arrives from the left), then leftwards.
+  check(MPI_Sendrecv(to_right.data(), right == MPI_PROC_NULL ? 0 : to_int(to_right.size()),
+                     MPI_DOUBLE, right, 71, from_left.data(),
+                     left == MPI_PROC_NULL ? 0 : to_int(from_left.size()), MPI_DOUBLE, left, 71,
+                     MPI_COMM_WORLD, MPI_STATUS_IGNORE),
+        "MPI_Sendrecv");
+  check(MPI_Sendrecv(to_left.data(), left == MPI_PROC_NULL ? 0 : to_int(to_left.size()), MPI_DOUBLE,
+                     left, 72, from_right.data(),
+                     right == MPI_PROC_NULL ? 0 : to_int(from_right.size()), MPI_DOUBLE, right, 72,
+                     MPI_COMM_WORLD, MPI_STATUS_IGNORE),
+        "MPI_Sendrecv");
 }
 
 void Communicator::broadcast_bytes(std::vector<char>& v) const {

@@ -51,6 +51,35 @@ class Communicator {
     }
     return out;
   }
+  // Every rank's doubles, concatenated in rank order, on every rank.
+  std::vector<double> all_gather(const std::vector<double>& v) const;
+  // The exchange with the ranks on either side (rank − 1 and rank + 1, none past the ends or
+  // past `last`): sends to_left and to_right, receives into from_left and from_right, which
+  // the caller has sized to what the neighbours send.
+  void shift(const std::vector<double>& to_left, const std::vector<double>& to_right,
+             std::vector<double>& from_left, std::vector<double>& from_right, int last) const;
+  // The same when each rank knows how many items every other rank sends it (recv_count[r]):
+  // point-to-point messages with the ranks that send or receive anything, no collective, so
+  // its cost follows the number of neighbours, not of ranks (the ghost refresh of every step).
+  template <class T>
+  std::vector<std::vector<T>> exchange_known(const std::vector<std::vector<T>>& send,
+                                             const std::vector<std::size_t>& recv_count) const {
+    static_assert(std::is_trivially_copyable_v<T>);
+    std::vector<std::vector<char>> bytes(send.size()), got;
+    std::vector<std::size_t> recv_bytes(recv_count.size());
+    for (std::size_t r = 0; r < send.size(); ++r) {
+      bytes[r].resize(send[r].size() * sizeof(T));
+      if (!send[r].empty()) std::memcpy(bytes[r].data(), send[r].data(), bytes[r].size());
+    }
+    for (std::size_t r = 0; r < recv_count.size(); ++r) recv_bytes[r] = recv_count[r] * sizeof(T);
+    got = exchange_bytes_known(bytes, recv_bytes);
+    std::vector<std::vector<T>> out(got.size());
+    for (std::size_t r = 0; r < got.size(); ++r) {
+      out[r].resize(got[r].size() / sizeof(T));
+      if (!out[r].empty()) std::memcpy(out[r].data(), got[r].data(), got[r].size());
+    }
+    return out;
+  }
   // Rank 0's v, on every rank.
   template <class T>
   void broadcast(std::vector<T>& v) const {
@@ -77,6 +106,8 @@ class Communicator {
  private:
   Communicator(int rank, int size) : rank_(rank), size_(size) {}
   std::vector<std::vector<char>> exchange_bytes(const std::vector<std::vector<char>>& send) const;
+  std::vector<std::vector<char>> exchange_bytes_known(const std::vector<std::vector<char>>& send,
+                                                      const std::vector<std::size_t>& recv) const;
   std::vector<char> gather_bytes(const std::vector<char>& v) const;
   void broadcast_bytes(std::vector<char>& v) const;
   int rank_ = 0, size_ = 1;

@@ -16,7 +16,10 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(decomposition_test.cpp PROPERTIES COMPILE_OPTIONS
                               -Wno-maybe-uninitialized)
 endif()
-add_dependencies(test_sim_mpi sim)
+# The gas solver alone over the ranks (Decomposition.GasSolverIsBitIdenticalOnAnyRankCount).
+add_executable(test_gas_mpi_worker gas_mpi_worker.cpp)
+target_link_libraries(test_gas_mpi_worker PRIVATE gd_sim)
+add_dependencies(test_sim_mpi sim test_gas_mpi_worker)
 target_link_libraries(test_sim_mpi PRIVATE gd_sim)
 
 # The camera (sim/render/): geometry and determinism, and the analysis tools on rendered clips.

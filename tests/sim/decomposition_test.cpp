@@ -135,6 +135,34 @@ TEST(Decomposition, FluidizedBedIsBitIdenticalOn2And4Ranks) {
 // starts near x = 11 mm, ahead of the block (x < 9.5 mm), and ends near 17 mm, behind it
 // (x > 19 mm). The wall and pair histories must move with the particles, or the friction, and
 // so the trajectory, would differ from the one-rank run.
+// The gas grid's columns divided over the ranks (sim/gas/gas_columns.hpp): the solver alone,
+// on grids whose pressure solve has one level (≤ 64 cells) or several, odd and even column
+// counts, and more ranks than column pairs (a rank without columns), stepped 6 times through a
+// random moving bed: every face velocity, viscous term, pressure, CG iteration count and
+// continuity residual the same bits on 2, 3 and 4 ranks as in one process.
+TEST(Decomposition, GasSolverIsBitIdenticalOnAnyRankCount) {
+  TempDir dir;
+  const std::string worker = gd::test::tool("test_gas_mpi_worker").string();
+  const auto read = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  for (const char* dims : {"80 120 2", "13 20 3", "6 40 2", "4 9 1", "33 17 1"}) {
+    const fs::path one = dir.path() / "one.bin";
+    ASSERT_EQ(std::system((worker + " " + dims + " 6 " + one.string()).c_str()), 0) << dims;
+    const std::string want = read(one);
+    ASSERT_GT(want.size(), 1000u);
+    for (const int np : {2, 3, 4}) {
+      const fs::path many = dir.path() / ("np" + std::to_string(np) + ".bin");
+      std::string c;
+      for (const auto& a : mpirun_args(np)) c += a + " ";
+      ASSERT_EQ(std::system((c + worker + " " + dims + " 6 " + many.string()).c_str()), 0)
+          << dims << " on " << np << " ranks";
+      EXPECT_TRUE(read(many) == want) << dims << " on " << np << " ranks";
+    }
+  }
+}
+
 TEST(Decomposition, SlidingBlockAcrossTheCutKeepsItsFriction) {
   TempDir tmp;
   {
