@@ -394,6 +394,15 @@ TEST(Decomposition, RefusesWhatIsNotDecomposed) {
   EXPECT_NE(r.err.find("sim render RUN.h5"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(tmp / "r.h5"));
   EXPECT_FALSE(fs::exists(tmp / "c.avi"));
+  // Incomplete Cholesky is a serial factorization: the divided pressure solve needs multigrid.
+  write_bed(tmp / "g.toml", 0.02, true);
+  const auto g = gd::test::run_command(
+      mpirun(2, "run " + (tmp / "g.toml").string() + " --no-cache -q -o " +
+                    (tmp / "g.h5").string() + " --set gas.preconditioner=\\\"ic\\\""));
+  EXPECT_NE(g.exit_code, 0);
+  EXPECT_NE(g.err.find("gas.preconditioner"), std::string::npos) << g.err;
+  EXPECT_NE(g.err.find("one rank only"), std::string::npos) << g.err;
+  EXPECT_FALSE(fs::exists(tmp / "g.h5"));
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 // process is one rank), and its fields written by rank 0 as raw doubles, for the test to compare
 // byte for byte between rank counts.
 //   test_gas_mpi_worker NX NY NZ STEPS OUT
+#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <random>
@@ -40,14 +41,19 @@ int main(int argc, char** argv) {
   v.initialize_plug_flow();
   v.distribute(comm);
   std::vector<double> its;
+  double seconds = 0;  // in step() (for bench/RESULTS.md: the CFD step alone over the ranks)
   for (int k = 0; k < steps; ++k) {
     v.eps_old = v.eps;
     draw();
+    const auto t0 = std::chrono::steady_clock::now();
     const FlowStepInfo info = v.step(1e-4);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     its.push_back(info.iterations);
     its.push_back(info.continuity);
   }
   if (comm.root()) {
+    std::fprintf(stderr, "test_gas_mpi_worker: %d steps, %.4g s in step() on rank 0\n", steps,
+                 seconds);
     std::ofstream out(argv[5], std::ios::binary);
     const auto put = [&](const std::vector<double>& a) {
       out.write(reinterpret_cast<const char*>(a.data()),
