@@ -6,7 +6,7 @@
 # (the checkpoints under fig1.h5.parts/ resume on any number of ranks).
 #SBATCH --job-name=granudrop-sim
 #SBATCH --nodes=1
-#SBATCH --ntasks=16            # MPI ranks: slabs of the bed's width
+#SBATCH --ntasks=16            # MPI ranks: blocks of the bed (4 x 4 for 16)
 #SBATCH --cpus-per-task=1      # OpenMP threads per rank
 #SBATCH --time=08:00:00
 #SBATCH --signal=B:USR1@300    # SIGUSR1 5 minutes before the limit: sim checkpoints and exits

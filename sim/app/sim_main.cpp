@@ -523,9 +523,12 @@ int main(int argc, char** argv) {
                 << (rep.packing_from_cache ? ", packing from the cache" : "")
                 << (rep.gas_seconds > 0 ? ", gas " + std::to_string(rep.gas_seconds) + " s"
                                         : std::string())
-                << (rep.ranks > 1 ? ", " + std::to_string(rep.ranks) + " ranks (" +
-                                        std::to_string(rep.migrations) + " migrations)"
-                                  : std::string())
+                << (rep.ranks > 1
+                        ? ", " + std::to_string(rep.ranks) + " ranks (" +
+                              std::to_string(rep.columns) + " x " + std::to_string(rep.rows) +
+                              " blocks, " + std::to_string(rep.ghosts) + " ghosts, " +
+                              std::to_string(rep.migrations) + " migrations)"
+                        : std::string())
                 << "\n";
   });
   // An error on one rank: the others may wait for it in a collective.

@@ -65,13 +65,17 @@ std::array<std::array<int, 3>, 13> half_stencil() {
 }  // namespace
 
 bool CellVerletSearch::needs_rebuild(const System& s, const NeighborList& nl, int threads) const {
-  if (comm_.any(!nl.built_for(s))) return true;
   const double limit = 0.25 * skin_ * skin_;
-  const auto n = static_cast<long>(s.size());
+  // One all-reduce per step: a rank whose list is not built for its particles votes +∞.
   double worst = 0;
+  if (nl.built_for(s)) {
+    const auto n = static_cast<long>(s.size());
 #pragma omp parallel for schedule(static) reduction(max \
                                                     : worst) num_threads(threads) if (threads > 1)
-  for (long i = 0; i < n; ++i) worst = std::max(worst, norm2(s.x[i] - nl.x_ref[i]));
+    for (long i = 0; i < n; ++i) worst = std::max(worst, norm2(s.x[i] - nl.x_ref[i]));
+  } else {
+    worst = std::numeric_limits<double>::infinity();
+  }
   // The maximum is exact, so every rank takes the same decision as one rank would.
   return comm_.max(worst) > limit;
 }

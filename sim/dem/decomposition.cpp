@@ -24,37 +24,71 @@ struct Kinematics {
   Vec3 x, v, omega;
 };
 
-// Bins per rank of the load-balance histogram: cuts fall on bin edges, so this is the
-// granularity of the balance (1/256 of a rank's share of the width on average).
-constexpr int kBinsPerRank = 256;
+// Bins per column (row) of the load-balance histograms: cuts fall on bin edges, so this is the
+// granularity of the balance (1/256 of a block's share of the width or height on average).
+constexpr int kBinsPerBlock = 256;
 
 }  // namespace
 
-int Decomposition::bin(double x) const {
-  const double u = std::floor((x - lo_) / (hi_ - lo_) * bins_);
-  return u >= 0 ? (u < bins_ ? static_cast<int>(u) : bins_ - 1) : 0;
+namespace {
+
+int clamp_bin(double u, int bins) {
+  return u >= 0 ? (u < bins ? static_cast<int>(u) : bins - 1) : 0;
 }
 
-int Decomposition::owner(double x) const {
-  const int b = bin(x);
-  // The last r with bin_cut_[r] <= b.
-  const auto it = std::upper_bound(bin_cut_.begin(), bin_cut_.end() - 1, b);
-  return static_cast<int>(it - bin_cut_.begin()) - 1;
+// The last k with cut[k] <= b (cut[0] = 0, cut.back() = bins).
+int block_of(const std::vector<int>& cut, int b) {
+  const auto it = std::upper_bound(cut.begin(), cut.end() - 1, b);
+  return static_cast<int>(it - cut.begin()) - 1;
 }
 
-void Decomposition::ranks_near(double x, int& first, int& last) const {
-  // Slabs are ordered along x, so the ranks within ±margin of x are contiguous.
-  first = owner(x - margin_);
-  last = owner(x + margin_);
+// Cuts of `parts` quantiles of an integer histogram (every rank computes the same).
+std::vector<int> quantile_cuts(const std::int64_t* hist, int bins, int parts) {
+  std::int64_t total = 0;
+  for (int b = 0; b < bins; ++b) total += hist[b];
+  std::vector<int> cut(static_cast<std::size_t>(parts) + 1, bins);
+  cut[0] = 0;
+  std::int64_t below = 0;
+  int r = 1;
+  for (int b = 0; b < bins && r < parts; ++b) {
+    while (r < parts && below >= total * r / parts) cut[static_cast<std::size_t>(r++)] = b;
+    below += hist[b];
+  }
+  return cut;
 }
 
-std::vector<double> Decomposition::cuts() const {
-  std::vector<double> c;
-  for (std::size_t r = 0; r < bin_cut_.size(); ++r)
-    c.push_back(r == 0                     ? -std::numeric_limits<double>::infinity()
-                : r + 1 == bin_cut_.size() ? std::numeric_limits<double>::infinity()
-                                           : lo_ + (hi_ - lo_) * bin_cut_[r] / bins_);
-  return c;
+}  // namespace
+
+int Decomposition::xbin(double x) const {
+  return clamp_bin(std::floor((x - lo_) / (hi_ - lo_) * xbins_), xbins_);
+}
+
+int Decomposition::ybin(double y) const {
+  return clamp_bin(std::floor((y - ylo_) / (yhi_ - ylo_) * ybins_), ybins_);
+}
+
+int Decomposition::column(double x) const {
+  return block_of(xcut_, xbin(x));
+}
+
+int Decomposition::row(int c, double y) const {
+  return py_ == 1 ? 0 : block_of(ycut_[static_cast<std::size_t>(c)], ybin(y));
+}
+
+int Decomposition::owner(const Vec3& x) const {
+  const int c = column(x.x);
+  return c * py_ + row(c, x.y);
+}
+
+void Decomposition::ranks_near(const Vec3& x, std::vector<int>& out) const {
+  // Columns are ordered along x and each column's rows along y, so the blocks within ±margin
+  // are a contiguous run of rows in each of a contiguous run of columns.
+  out.clear();
+  const int c0 = column(x.x - margin_), c1 = column(x.x + margin_);
+  for (int c = c0; c <= c1; ++c) {
+    const int r0 = row(c, x.y - margin_), r1 = row(c, x.y + margin_);
+    for (int r = r0; r <= r1; ++r) out.push_back(c * py_ + r);
+  }
 }
 
 void Decomposition::redistribute(System& s, ContactHistory& history, double r_max, double skin) {
@@ -65,8 +99,16 @@ void Decomposition::redistribute(System& s, ContactHistory& history, double r_ma
     for (std::size_t i = 0; i < s.size(); ++i) keep[i] = !s.ghost(i);
     s.keep_only(keep);
   }
-  // 2. The cuts: x-quantiles of the particles, from an exact (integer) histogram, so every
-  // rank computes the same.
+  // 2. The cuts: quantiles of the particles from exact (integer) histograms, so every rank
+  // computes the same: the columns' x-cuts, then each column's y-cuts.
+  double yl = std::numeric_limits<double>::infinity(), yh = -yl;
+  for (const auto& p : s.x) {
+    yl = std::min(yl, p.y);
+    yh = std::max(yh, p.y);
+  }
+  ylo_ = -comm_.max(-yl);
+  yhi_ = comm_.max(yh);
+  if (!(yhi_ > ylo_)) yhi_ = ylo_ + 1;
   if (box_.width > 0) {
     lo_ = 0;
     hi_ = box_.width;
@@ -80,21 +122,39 @@ void Decomposition::redistribute(System& s, ContactHistory& history, double r_ma
     hi_ = comm_.max(h);
     if (!(hi_ > lo_)) hi_ = lo_ + 1;
   }
-  bins_ = kBinsPerRank * nr;
-  std::vector<std::int64_t> hist(static_cast<std::size_t>(bins_), 0);
-  for (const auto& p : s.x) ++hist[static_cast<std::size_t>(bin(p.x))];
-  comm_.sum_in_place(hist);
-  std::int64_t total = 0;
-  for (auto c : hist) total += c;
-  bin_cut_.assign(static_cast<std::size_t>(nr) + 1, bins_);
-  bin_cut_[0] = 0;
+  // The grid: of the factorizations nr = px × py with py ≤ px, the one whose cuts are the
+  // shortest, (px − 1) bed heights plus (py − 1) widths (the ghosts sit along them); the
+  // first found on a tie, the one with the most columns.
+  px_ = nr;
+  py_ = 1;
   {
-    std::int64_t below = 0;
-    int r = 1;
-    for (int b = 0; b < bins_ && r < nr; ++b) {
-      while (r < nr && below >= total * r / nr) bin_cut_[static_cast<std::size_t>(r++)] = b;
-      below += hist[static_cast<std::size_t>(b)];
-    }
+    const double H = yhi_ - ylo_, W = hi_ - lo_;
+    double best = (nr - 1) * H;
+    for (int py = 2; py * py <= nr; ++py)
+      if (nr % py == 0 && (nr / py - 1) * H + (py - 1) * W < best) {
+        best = (nr / py - 1) * H + (py - 1) * W;
+        px_ = nr / py;
+        py_ = py;
+      }
+  }
+  xbins_ = kBinsPerBlock * px_;
+  ybins_ = kBinsPerBlock * py_;
+  {
+    std::vector<std::int64_t> hist(static_cast<std::size_t>(xbins_), 0);
+    for (const auto& p : s.x) ++hist[static_cast<std::size_t>(xbin(p.x))];
+    comm_.sum_in_place(hist);
+    xcut_ = quantile_cuts(hist.data(), xbins_, px_);
+  }
+  ycut_.assign(static_cast<std::size_t>(px_), {});
+  if (py_ > 1) {
+    const auto yb = static_cast<std::size_t>(ybins_);
+    std::vector<std::int64_t> hist(static_cast<std::size_t>(px_) * yb, 0);
+    for (const auto& p : s.x)
+      ++hist[static_cast<std::size_t>(column(p.x)) * yb + static_cast<std::size_t>(ybin(p.y))];
+    comm_.sum_in_place(hist);
+    for (int c = 0; c < px_; ++c)
+      ycut_[static_cast<std::size_t>(c)] =
+          quantile_cuts(hist.data() + static_cast<std::size_t>(c) * yb, ybins_, py_);
   }
   // A pair with an owned particle is at most 2 R_max + skin apart (in x too); the slack covers
   // the rounding of bin().
@@ -107,7 +167,7 @@ void Decomposition::redistribute(System& s, ContactHistory& history, double r_ma
   std::unordered_map<std::int32_t, int> dest;
   dest.reserve(s.size());
   for (std::size_t i = 0; i < s.size(); ++i) {
-    const int d = owner(s.x[i].x);
+    const int d = owner(s.x[i]);
     dest[s.id[i]] = d;
     migrated_ += distributed_ && d != me;
     out[static_cast<std::size_t>(d)].push_back(s.particle(i));
@@ -149,10 +209,10 @@ void Decomposition::redistribute(System& s, ContactHistory& history, double r_ma
 
   // 4. Ghosts.
   std::vector<std::vector<System::Particle>> gout(nru);
+  std::vector<int> near;
   for (std::size_t i = 0; i < s.size(); ++i) {
-    int first = 0, last = 0;
-    ranks_near(s.x[i].x, first, last);
-    for (int r = first; r <= last; ++r)
+    ranks_near(s.x[i], near);
+    for (const int r : near)
       if (r != me) gout[static_cast<std::size_t>(r)].push_back(s.particle(i));
   }
   const auto gin = comm_.exchange(gout);
@@ -171,14 +231,14 @@ void Decomposition::index_ghosts(const System& s) {
   // ghosts from it come in the same order.
   send_.assign(nru, {});
   recv_.assign(nru, {});
+  std::vector<int> near;
   for (std::size_t i = 0; i < s.size(); ++i) {
     if (s.ghost(i)) {
       recv_[static_cast<std::size_t>(s.ghost_rank[i])].push_back(static_cast<std::int32_t>(i));
       continue;
     }
-    int first = 0, last = 0;
-    ranks_near(s.x[i].x, first, last);
-    for (int r = first; r <= last; ++r)
+    ranks_near(s.x[i], near);
+    for (const int r : near)
       if (r != me) send_[static_cast<std::size_t>(r)].push_back(static_cast<std::int32_t>(i));
   }
 }

@@ -98,6 +98,11 @@ std::size_t Simulation::owned_size() const {
   return sys_.size() - ghost_size();
 }
 
+std::array<int, 2> Simulation::decomposition_grid() const {
+  return decomp_ ? std::array<int, 2>{decomp_->columns(), decomp_->rows()}
+                 : std::array<int, 2>{1, 1};
+}
+
 std::size_t Simulation::ghost_size() const {
   std::size_t g = 0;
   for (auto r : sys_.ghost_rank) g += r >= 0;

@@ -4,6 +4,7 @@
 // integrated by velocity Verlet (dt 1e-5 s), in the vibrating container's frame (g → g_eff(t),
 // sim/dem/vibration.hpp). Each part is a small interface: neighbor search, contact law, walls,
 // gas coupling.
+#include <array>
 #include <memory>
 #include <string>
 
@@ -124,6 +125,8 @@ class Simulation {
   std::size_t ghost_size() const;
   // Collective: particles that changed rank at neighbour-list rebuilds so far, over all ranks.
   long migrations() const;
+  // Columns × rows of the decomposition's blocks ({1, 1} on one rank).
+  std::array<int, 2> decomposition_grid() const;
   // Replaces the particles (packing preparation); forgets the neighbor list.
   void reset_particles(System s, ContactHistory history = {});
   ContactHistory history() const { return nl_.export_history(sys_); }

@@ -73,7 +73,7 @@ struct VansSolver::Pressure {
         for (long i = first; i < last; ++i) f(i);
       });
     };
-    // out = b − A v (sign −1) or A v (sign 0) on this rank's rows.
+    // out = rhs − A v, or A v without rhs, on this rank's rows (v's halo fetched first).
     const auto product = [&](Eigen::VectorXd& v, Eigen::VectorXd& out, const Eigen::VectorXd* rhs) {
       cols.halo(v.data());
       const long n = static_cast<long>(cols.dims()[1]) * cols.dims()[2];

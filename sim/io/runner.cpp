@@ -152,6 +152,9 @@ RunReport advance(const Scenario& sc, Simulation& sim, RunStore* store, long sna
     rep.gas_seconds = comm.max(sim.phase_times().gas - gas0);
     if (sim.gas().name() == "none") rep.gas_seconds = 0;
     rep.migrations = sim.migrations();
+    rep.ghosts = static_cast<long>(comm.sum(static_cast<std::int64_t>(sim.ghost_size())));
+    rep.columns = sim.decomposition_grid()[0];
+    rep.rows = sim.decomposition_grid()[1];
     rep.snapshots = snapshots;
     if (rep.signal) return rep;
     progress.finish();

@@ -34,8 +34,10 @@ struct RunReport {
   double particle_steps_per_s = 0;
   bool packing_from_cache = false;
   int ranks = 1;
-  double gas_seconds = 0;  // of the stepping, in the gas coupling (the most of any rank)
-  long migrations = 0;     // particles that changed rank at rebuilds (several ranks)
+  double gas_seconds = 0;     // of the stepping, in the gas coupling (the most of any rank)
+  long migrations = 0;        // particles that changed rank at rebuilds (several ranks)
+  long ghosts = 0;            // ghost copies held over all ranks at the end (the halo volume)
+  int columns = 1, rows = 1;  // the decomposition's grid of blocks
 };
 
 RunReport run_scenario(const Scenario& sc, const RunOptions& opt);

@@ -80,11 +80,21 @@ void expect_same_snapshots(const fs::path& a, const fs::path& b) {
   }
 }
 
-// "..., 4 ranks (123 migrations)" of the run's last line.
-long migrations(const std::string& err) {
+// "..., 4 ranks (2 x 2 blocks, 310 ghosts, 123 migrations)" of the run's last line.
+std::smatch run_line(const std::string& err) {
   std::smatch m;
-  if (!std::regex_search(err, m, std::regex(R"((\d+) ranks \((\d+) migrations\))"))) return -1;
-  return std::stol(m[2]);
+  std::regex_search(
+      err, m,
+      std::regex(R"((\d+) ranks \((\d+) x (\d+) blocks, (\d+) ghosts, (\d+) migrations\))"));
+  return m;
+}
+long migrations(const std::string& err) {
+  const std::smatch m = run_line(err);
+  return m.empty() ? -1 : std::stol(m[5]);
+}
+std::string blocks(const std::string& err) {
+  const std::smatch m = run_line(err);
+  return m.empty() ? "" : m[2].str() + " x " + m[3].str();
 }
 
 TEST(Decomposition, BedWithDropletIsBitIdenticalOn1_2And4Ranks) {
@@ -102,9 +112,11 @@ TEST(Decomposition, BedWithDropletIsBitIdenticalOn1_2And4Ranks) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
     SCOPED_TRACE(std::to_string(np) + " ranks");
     expect_same_snapshots(tmp / "plain.h5", out);
-    // Particles did cross between slabs (with their histories).
+    // Particles did cross between blocks (with their histories); 4 ranks cut this bed (30 mm
+    // wide, 20 mm deep) into 2 x 2 blocks, whose corners send ghosts to the diagonal block.
     if (np > 1) {
       EXPECT_GT(migrations(r.err), 0) << r.err;
+      EXPECT_EQ(blocks(r.err), np == 4 ? "2 x 2" : "2 x 1") << r.err;
     }
   }
 }

@@ -40,8 +40,10 @@ ProcessResult run_command(const std::string& command_line);
 
 // Lists every file under `dir` (for "nothing partial left behind" checks).
 std::vector<std::string> list_files(const std::filesystem::path& dir);
-// Waits up to `seconds` for a file to appear (a checkpoint of a run in another process).
-bool wait_for_file(const std::filesystem::path& p, double seconds = 60);
+// Waits up to `seconds` for a file to appear (a checkpoint of a run in another process). The
+// bound only stops a hang: under the sanitizers, beside another test, a run can take minutes
+// to write its third segment (60 s was once too short).
+bool wait_for_file(const std::filesystem::path& p, double seconds = 300);
 // Whether a partial output or an output lock is left anywhere under `dir`.
 bool has_partials(const std::filesystem::path& dir);
 // `mpirun ... -np N` with the flags a test machine needs: root in a container, more ranks
