@@ -4,7 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <tuple>
 #include <unordered_map>
+#include <utility>
 
 namespace gd::sim {
 
@@ -57,6 +59,19 @@ std::vector<int> quantile_cuts(const std::int64_t* hist, int bins, int parts) {
   return cut;
 }
 
+// The particles' extent along one axis over all ranks (every rank gets the same), never empty.
+std::pair<double, double> extent(const System& s, double Vec3::*axis, const Communicator& comm) {
+  double l = std::numeric_limits<double>::infinity(), h = -l;
+  for (const auto& p : s.x) {
+    l = std::min(l, p.*axis);
+    h = std::max(h, p.*axis);
+  }
+  l = -comm.max(-l);
+  h = comm.max(h);
+  if (!(h > l)) h = l + 1;
+  return {l, h};
+}
+
 }  // namespace
 
 int Decomposition::xbin(double x) const {
@@ -101,26 +116,12 @@ void Decomposition::redistribute(System& s, ContactHistory& history, double r_ma
   }
   // 2. The cuts: quantiles of the particles from exact (integer) histograms, so every rank
   // computes the same: the columns' x-cuts, then each column's y-cuts.
-  double yl = std::numeric_limits<double>::infinity(), yh = -yl;
-  for (const auto& p : s.x) {
-    yl = std::min(yl, p.y);
-    yh = std::max(yh, p.y);
-  }
-  ylo_ = -comm_.max(-yl);
-  yhi_ = comm_.max(yh);
-  if (!(yhi_ > ylo_)) yhi_ = ylo_ + 1;
+  std::tie(ylo_, yhi_) = extent(s, &Vec3::y, comm_);
   if (box_.width > 0) {
     lo_ = 0;
     hi_ = box_.width;
   } else {
-    double l = std::numeric_limits<double>::infinity(), h = -l;
-    for (const auto& p : s.x) {
-      l = std::min(l, p.x);
-      h = std::max(h, p.x);
-    }
-    lo_ = -comm_.max(-l);
-    hi_ = comm_.max(h);
-    if (!(hi_ > lo_)) hi_ = lo_ + 1;
+    std::tie(lo_, hi_) = extent(s, &Vec3::x, comm_);
   }
   // The grid: of the factorizations nr = px × py with py ≤ px, the one whose cuts are the
   // shortest, (px − 1) bed heights plus (py − 1) widths (the ghosts sit along them); the
