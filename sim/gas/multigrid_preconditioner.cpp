@@ -187,11 +187,11 @@ void MultigridPreconditioner::share_rows(std::size_t l, double* v, bool matrix_v
 
 void MultigridPreconditioner::sweep_fine(bool red_first, bool halo_after) const {
   const Level& L = levels_.front();
-  for (const int c : {red_first ? 0 : 1, red_first ? 1 : 0}) {
-    half_sweep(L.a, L.inv_diag, L.colour[static_cast<std::size_t>(c)], L.b, L.x);
-    // The other colour's rows next door read this one's edge columns.
-    if (c == (red_first ? 0 : 1) || halo_after) cols_.halo(L.x.data());
-  }
+  const std::size_t first = red_first ? 0 : 1;
+  half_sweep(L.a, L.inv_diag, L.colour[first], L.b, L.x);
+  cols_.halo(L.x.data());  // the other colour's rows next door read this one's edge columns
+  half_sweep(L.a, L.inv_diag, L.colour[1 - first], L.b, L.x);
+  if (halo_after) cols_.halo(L.x.data());
 }
 
 void MultigridPreconditioner::fine_cycle() const {

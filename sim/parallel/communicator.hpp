@@ -37,19 +37,17 @@ class Communicator {
   // here, indexed by source.
   template <class T>
   std::vector<std::vector<T>> exchange(const std::vector<std::vector<T>>& send) const {
-    static_assert(std::is_trivially_copyable_v<T>);
-    std::vector<std::vector<char>> bytes(send.size()), got;
-    for (std::size_t r = 0; r < send.size(); ++r) {
-      bytes[r].resize(send[r].size() * sizeof(T));
-      if (!send[r].empty()) std::memcpy(bytes[r].data(), send[r].data(), bytes[r].size());
-    }
-    got = exchange_bytes(bytes);
-    std::vector<std::vector<T>> out(got.size());
-    for (std::size_t r = 0; r < got.size(); ++r) {
-      out[r].resize(got[r].size() / sizeof(T));
-      if (!out[r].empty()) std::memcpy(out[r].data(), got[r].data(), got[r].size());
-    }
-    return out;
+    return from_bytes<T>(exchange_bytes(to_bytes(send)));
+  }
+  // The same when each rank knows how many items every other rank sends it (recv_count[r]):
+  // point-to-point messages with the ranks that send or receive anything, no collective, so
+  // its cost follows the number of neighbours, not of ranks (the ghost refresh of every step).
+  template <class T>
+  std::vector<std::vector<T>> exchange_known(const std::vector<std::vector<T>>& send,
+                                             const std::vector<std::size_t>& recv_count) const {
+    std::vector<std::size_t> recv_bytes(recv_count.size());
+    for (std::size_t r = 0; r < recv_count.size(); ++r) recv_bytes[r] = recv_count[r] * sizeof(T);
+    return from_bytes<T>(exchange_bytes_known(to_bytes(send), recv_bytes));
   }
   // Every rank's doubles, concatenated in rank order, on every rank.
   std::vector<double> all_gather(const std::vector<double>& v) const;
@@ -58,28 +56,6 @@ class Communicator {
   // the caller has sized to what the neighbours send.
   void shift(const std::vector<double>& to_left, const std::vector<double>& to_right,
              std::vector<double>& from_left, std::vector<double>& from_right, int last) const;
-  // The same when each rank knows how many items every other rank sends it (recv_count[r]):
-  // point-to-point messages with the ranks that send or receive anything, no collective, so
-  // its cost follows the number of neighbours, not of ranks (the ghost refresh of every step).
-  template <class T>
-  std::vector<std::vector<T>> exchange_known(const std::vector<std::vector<T>>& send,
-                                             const std::vector<std::size_t>& recv_count) const {
-    static_assert(std::is_trivially_copyable_v<T>);
-    std::vector<std::vector<char>> bytes(send.size()), got;
-    std::vector<std::size_t> recv_bytes(recv_count.size());
-    for (std::size_t r = 0; r < send.size(); ++r) {
-      bytes[r].resize(send[r].size() * sizeof(T));
-      if (!send[r].empty()) std::memcpy(bytes[r].data(), send[r].data(), bytes[r].size());
-    }
-    for (std::size_t r = 0; r < recv_count.size(); ++r) recv_bytes[r] = recv_count[r] * sizeof(T);
-    got = exchange_bytes_known(bytes, recv_bytes);
-    std::vector<std::vector<T>> out(got.size());
-    for (std::size_t r = 0; r < got.size(); ++r) {
-      out[r].resize(got[r].size() / sizeof(T));
-      if (!out[r].empty()) std::memcpy(out[r].data(), got[r].data(), got[r].size());
-    }
-    return out;
-  }
   // Rank 0's v, on every rank.
   template <class T>
   void broadcast(std::vector<T>& v) const {
@@ -105,6 +81,25 @@ class Communicator {
 
  private:
   Communicator(int rank, int size) : rank_(rank), size_(size) {}
+  template <class T>
+  static std::vector<std::vector<char>> to_bytes(const std::vector<std::vector<T>>& items) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    std::vector<std::vector<char>> bytes(items.size());
+    for (std::size_t r = 0; r < items.size(); ++r) {
+      bytes[r].resize(items[r].size() * sizeof(T));
+      if (!items[r].empty()) std::memcpy(bytes[r].data(), items[r].data(), bytes[r].size());
+    }
+    return bytes;
+  }
+  template <class T>
+  static std::vector<std::vector<T>> from_bytes(const std::vector<std::vector<char>>& bytes) {
+    std::vector<std::vector<T>> out(bytes.size());
+    for (std::size_t r = 0; r < bytes.size(); ++r) {
+      out[r].resize(bytes[r].size() / sizeof(T));
+      if (!out[r].empty()) std::memcpy(out[r].data(), bytes[r].data(), bytes[r].size());
+    }
+    return out;
+  }
   std::vector<std::vector<char>> exchange_bytes(const std::vector<std::vector<char>>& send) const;
   std::vector<std::vector<char>> exchange_bytes_known(const std::vector<std::vector<char>>& send,
                                                       const std::vector<std::size_t>& recv) const;
