@@ -33,7 +33,11 @@ gd_add_test_suite(test_sim_sweep sweep_test.cpp)
 target_link_libraries(test_sim_sweep PRIVATE gd_sim_sweep)
 add_dependencies(test_sim_sweep sim)
 
-# gas.Umf = "measure" and its cache; `sim check`'s run estimate against measured runs.
-gd_add_test_suite(test_sim_check umf_cache_test.cpp run_estimate_test.cpp)
+# gas.Umf = "measure" and its cache.
+gd_add_test_suite(test_sim_check umf_cache_test.cpp)
 target_link_libraries(test_sim_check PRIVATE gd_sim)
 add_dependencies(test_sim_check sim)
+# `sim check`'s run estimate against measured runs: timings, so alone (SERIAL).
+gd_add_test_suite(test_sim_estimate SERIAL run_estimate_test.cpp)
+target_link_libraries(test_sim_estimate PRIVATE gd_sim)
+add_dependencies(test_sim_estimate sim)
