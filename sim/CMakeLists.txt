@@ -25,7 +25,7 @@ target_compile_options(gd_sim PRIVATE -ffp-contract=off -fno-math-errno)
 # The camera (render/): synthetic footage of a run and its ground truth (docs/rendering.md). A
 # library of its own because the ground truth uses the tracker's leading-edge definition.
 add_library(gd_sim_render
-  render/camera.cpp render/camera_options.cpp render/clip_recorder.cpp render/frame_renderer.cpp render/ground_truth.cpp
+  render/camera.cpp render/camera_options.cpp render/clip_recorder.cpp render/droplet_components.cpp render/frame_renderer.cpp render/ground_truth.cpp
   render/live_render.cpp render/run_timeline.cpp)
 target_link_libraries(gd_sim_render PUBLIC gd_sim gd_tracking)
 

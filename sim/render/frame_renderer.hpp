@@ -27,6 +27,7 @@ class FrameRenderer {
                 std::vector<BeadKind> kinds);
   const CameraView& view() const { return view_; }
   const std::vector<BeadKind>& kinds() const { return kinds_; }
+  const std::vector<double>& radius() const { return radius_; }
   std::size_t particles() const { return kinds_.size(); }
   // The camera sees the beads whose centre lies within this depth of the front wall [m].
   double layer_depth() const { return layer_depth_m_; }

@@ -35,7 +35,10 @@ TruthBuilder::TruthBuilder(const FrameRenderer& r, const TruthSettings& s)
     : r_(r),
       s_(s),
       grid_(make_grid(cv::Rect(0, 0, r.view().size().width, r.view().size().height), s.window,
-                      s.overlap)) {}
+                      s.overlap)) {
+  for (std::size_t i = 0; i < r.kinds().size(); ++i)
+    if (r.kinds()[i] == BeadKind::Droplet) droplet_all_.push_back(static_cast<std::int32_t>(i));
+}
 
 const FrameTruth& TruthBuilder::build(long frame, double t, double delta, const cv::Mat& ids,
                                       std::span<const double> now, std::span<const double> next,
@@ -84,6 +87,11 @@ const FrameTruth& TruthBuilder::build(long frame, double t, double delta, const 
       f.droplet_px.push_back(v.y_px(now[3 * i + 1] + delta));
       f.droplet_ids.push_back(static_cast<std::int32_t>(i));
     }
+  // Split truth from all droplet beads in 3-D, not only those the camera sees.
+  const DropletComponents dc = droplet_components(now, r_.radius(), droplet_all_, s_.components);
+  f.daughters = dc.daughters;
+  f.shares[0] = dc.largest;
+  f.shares[1] = dc.second;
   // Window means through integral images.
   cv::Mat &sb = sb_, &su = su_, &sv = sv_;
   cv::integral(bulk_, sb, CV_64F);
@@ -153,7 +161,7 @@ const FrameTruth& TruthBuilder::build(long frame, double t, double delta, const 
 TruthWriter::TruthWriter(const std::filesystem::path& path, const Provenance& prov,
                          const WindowGrid& grid, const TruthSettings& s,
                          const std::vector<BeadKind>& kinds)
-    : w_(path, prov) {
+    : w_(path, prov), s_(s) {
   w_.write(tn::kGridX, grid.xs(), "px");
   w_.write(tn::kGridY, grid.ys(), "px");
   w_.attribute(tn::kGridX, "window", static_cast<double>(grid.size));
@@ -183,13 +191,24 @@ void TruthWriter::write(const FrameTruth& f) {
                          mat_dims(f.bulk_pixels), "px");
   w_.attribute(g, "time", f.time);
   w_.attribute(g, "container_displacement", f.delta);
+  w_.attribute(g, tn::kDaughters, static_cast<double>(f.daughters));
   edges_.insert(edges_.end(), std::begin(f.edges), std::end(f.edges));
   time_.push_back(f.time);
+  daughters_.push_back(f.daughters);
+  shares_.insert(shares_.end(), std::begin(f.shares), std::end(f.shares));
 }
 
 void TruthWriter::commit() {
   w_.write<double>(tn::kEdges, edges_, {time_.size(), 4}, "px");
   w_.write(tn::kTime, time_, "s");
+  const std::vector<std::int32_t> d(daughters_.begin(), daughters_.end());
+  w_.write(tn::kDaughters, d, "1");
+  w_.write<double>(tn::kShares, shares_, {time_.size(), 2}, "1");
+  const ComponentSettings& c = s_.components;
+  w_.attribute("/", tn::kDetachment, detachment_time(time_, daughters_, c.persist_s));
+  w_.attribute("/", "gap_fraction", c.gap_fraction);
+  w_.attribute("/", "min_fraction", c.min_fraction);
+  w_.attribute("/", "persist_s", c.persist_s);
   w_.commit();
 }
 
@@ -247,6 +266,17 @@ std::vector<double> TruthReader::grid_x() const {
 }
 std::vector<double> TruthReader::grid_y() const {
   return r_.read<double>(tn::kGridY);
+}
+
+std::vector<int> TruthReader::daughters() const {
+  if (!r_.has(tn::kDaughters)) return {};
+  const auto d = r_.read<std::int32_t>(tn::kDaughters);
+  return {d.begin(), d.end()};
+}
+
+double TruthReader::detachment_time() const {
+  return r_.has_attribute("/", tn::kDetachment) ? r_.number_attribute("/", tn::kDetachment)
+                                                : std::numeric_limits<double>::quiet_NaN();
 }
 
 std::vector<BeadKind> TruthReader::kinds() const {

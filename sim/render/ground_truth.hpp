@@ -11,6 +11,12 @@
 //   /edges (F, 4) [px]  left x, y, right x, y: the droplet's leading edges (NaN: none)
 //   /time (F) [s]; /grid/x (nx), /grid/y (ny) [px] window centres, attributes window, overlap
 //   /particles/kind (N) uint8  0 bulk, 1 tracer, 2 droplet (by particle id)
+//   /droplet_daughters (F) int32   components of the droplet beads' contact graph holding
+//                                  ≥ min_fraction of them (all beads, not only those seen)
+//   /droplet_shares (F, 2)        shares of the two largest components
+//   attribute detachment_time [s] the first time from which daughters ≥ 2 for persist_s (NaN:
+//                                  none), with gap_fraction, min_fraction, persist_s
+//                                  (droplet_components.hpp)
 // Leading edges follow the tracker's definition (SM S1, tracking/leading_edges.hpp): its slice
 // width, inset and slice grid, applied to the droplet region the beads seen form (the mask
 // closed over one droplet-bead diameter, components below the tracker's minimum area dropped).
@@ -25,6 +31,7 @@
 
 #include "core/h5_file.hpp"
 #include "core/piv_grid.hpp"
+#include "sim/render/droplet_components.hpp"
 #include "sim/render/frame_renderer.hpp"
 
 namespace gd::sim::render {
@@ -42,6 +49,9 @@ inline constexpr const char* kTime = "time";
 inline constexpr const char* kGridX = "grid/x";
 inline constexpr const char* kGridY = "grid/y";
 inline constexpr const char* kKind = "particles/kind";
+inline constexpr const char* kDaughters = "droplet_daughters";
+inline constexpr const char* kShares = "droplet_shares";
+inline constexpr const char* kDetachment = "detachment_time";
 }  // namespace truth_names
 std::string truth_frame_group(long frame);
 
@@ -53,6 +63,7 @@ struct TruthSettings {
   bool anchored_slices = true;
   double droplet_mm = 1.1;
   double min_area_mm2 = 25.0;
+  ComponentSettings components;
   static TruthSettings from_tools();  // the defaults of piv and track themselves
 };
 
@@ -65,6 +76,8 @@ struct FrameTruth {
   cv::Mat u, v;         // CV_64F (ny, nx)
   cv::Mat bulk_pixels;  // CV_32S
   double edges[4];      // left x, y, right x, y
+  int daughters = 0;    // of the droplet beads' contact graph
+  double shares[2] = {0, 0};
 };
 
 class TruthBuilder {
@@ -85,6 +98,7 @@ class TruthBuilder {
   // Scratch kept between frames (fresh memory costs page faults).
   cv::Mat bulk_, du_, dv_, sb_, su_, sv_, region_, lab_, stats_, cent_;
   std::vector<char> seen_;
+  std::vector<std::int32_t> droplet_all_;  // every droplet bead's id
   FrameTruth f_;
 };
 
@@ -97,7 +111,9 @@ class TruthWriter {
 
  private:
   H5Writer w_;
-  std::vector<double> edges_, time_;
+  TruthSettings s_;
+  std::vector<double> edges_, time_, shares_;
+  std::vector<int> daughters_;
 };
 
 class TruthReader {
@@ -115,6 +131,9 @@ class TruthReader {
   std::vector<double> grid_x() const;
   std::vector<double> grid_y() const;
   std::vector<BeadKind> kinds() const;
+  // Per frame: daughters of the contact graph (empty for a file written before they were).
+  std::vector<int> daughters() const;
+  double detachment_time() const;  // [s]; NaN: none, or a file without it
   const H5Reader& h5() const { return r_; }
 
  private:

@@ -24,7 +24,7 @@ target_link_libraries(test_sim_mpi PRIVATE gd_sim)
 
 # The camera (sim/render/): geometry and determinism, and the analysis tools on rendered clips.
 gd_add_test_suite(test_sim_render render_analysis_test.cpp render_camera_test.cpp
-  render_presets_test.cpp)
+  render_presets_test.cpp droplet_components_test.cpp)
 target_link_libraries(test_sim_render PRIVATE gd_sim_render gd_piv gd_tracking)
 add_dependencies(test_sim_render sim frames)
 
