@@ -1,6 +1,7 @@
 #include "sim/io/run_estimate.hpp"
 
 #include <omp.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -115,10 +116,19 @@ struct Timing {
   std::size_t particles = 0;
   long cells = 0;
   int interval = 1;
+  double wall = 0, cpu = 0;  // all passes: wall seconds and the process's CPU seconds
 };
 
-// Seconds per step after a warm-up (the first steps build the lists and touch the memory); the
-// best of two passes, since the machine may be shared.
+double process_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// Seconds per step after a warm-up (the first steps build the lists and touch the memory), on an
+// idle machine: each pass counts the smaller of its wall time and its CPU time per thread, so a
+// pass that other work kept from its cores is charged for the time it did get (threads waiting
+// at a barrier spin, so an idle pass's CPU time per thread is its wall time). Best of two.
 Timing time_steps(const Scenario& sc, long steps) {
   Packing p = prepare_packing(sc, {{}, true});
   Simulation sim(system_from_packing(std::move(p.particles), sc), sc.materials(), sc.walls(),
@@ -136,12 +146,18 @@ Timing time_steps(const Scenario& sc, long steps) {
     t.cells = static_cast<long>(g.nx) * g.ny * g.nz;
   }
   sim.run(steps / 4);
+  const double threads = omp_get_max_threads();
   double best = 1e300;
   for (int pass = 0; pass < 2; ++pass) {
     const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = process_cpu_seconds();
     sim.run(steps);
-    best = std::min(best,
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    const double cpu = process_cpu_seconds() - c0;
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    t.wall += wall;
+    t.cpu += cpu;
+    best = std::min(best, std::min(wall, cpu / threads));
   }
   t.per_step = best / static_cast<double>(steps);
   return t;
@@ -189,6 +205,9 @@ MachineCalibration measure_calibration() {
   c.gas_s_per_particle_coupling = part;
   c.gas_s_per_cell_coupling = cell;
   c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  double wall = 0, cpu = 0;
+  for (const Timing* t : {&d1, &d2, &g1, &g2, &g3}) wall += t->wall, cpu += t->cpu;
+  c.cpu_share = wall > 0 ? cpu / (wall * c.threads) : 1.0;
   // The calibration's own arrays are gone; what stays resident is the process itself.
   c.baseline_rss_bytes = current_rss_bytes();
   c.load_average = load_average();
@@ -216,6 +235,7 @@ bool read_calibration(const fs::path& file, const std::string& key, MachineCalib
     c.baseline_rss_bytes = j.at("baseline_rss_bytes").get<double>();
     c.seconds = j.at("seconds").get<double>();
     c.load_average = j.at("load_average").get<double>();
+    c.cpu_share = j.at("cpu_share").get<double>();
   } catch (const nlohmann::json::exception&) {
     return false;
   }
@@ -326,7 +346,13 @@ MachineCalibration calibrate_machine(const fs::path& cache_dir, bool quiet) {
   }
   if (!quiet) std::cerr << "sim: calibrating this machine (" << threads << " threads)...\n";
   c = measure_calibration();
-  if (!file.empty()) {
+  if (c.busy()) {
+    if (!quiet)
+      std::fprintf(stderr,
+                   "sim: the calibration got %.0f %% of its %d thread%s' time (other work is "
+                   "running): rates taken from its CPU time, and not cached\n",
+                   100 * c.cpu_share, threads, threads > 1 ? "s" : "");
+  } else if (!file.empty()) {
     nlohmann::json j;
     j["key"] = key;
     j["cpu"] = c.cpu;
@@ -339,6 +365,7 @@ MachineCalibration calibrate_machine(const fs::path& cache_dir, bool quiet) {
     j["baseline_rss_bytes"] = c.baseline_rss_bytes;
     j["seconds"] = c.seconds;
     j["load_average"] = c.load_average;
+    j["cpu_share"] = c.cpu_share;
     try {
       fs::create_directories(cache_dir);
       AtomicPath out(file);
@@ -467,8 +494,12 @@ nlohmann::json estimate_json(const RunEstimate& e) {
                        {"total", e.run_seconds + e.sweep_seconds},
                        {"uncertainty", e.uncertainty},
                        {"packing_preparation_included", false},
+                       {"idle_machine", true},
                        {"load_average_now", e.load_average},
                        {"cores", e.cores}};
+  // What the run costs the machine whatever else runs on it: wall × threads of an idle run.
+  j["cpu_seconds"] = {{"run", e.run_seconds * e.calibration.threads},
+                      {"umf_sweep", e.sweep_seconds * e.calibration.threads}};
   const MachineCalibration& c = e.calibration;
   j["calibration"] = {{"cpu", c.cpu},
                       {"threads", c.threads},
@@ -479,6 +510,8 @@ nlohmann::json estimate_json(const RunEstimate& e) {
                       {"gas_s_per_cell_coupling", c.gas_s_per_cell_coupling},
                       {"baseline_rss_bytes", c.baseline_rss_bytes},
                       {"load_average", c.load_average},
+                      {"cpu_share", c.cpu_share},
+                      {"busy", c.busy()},
                       {"from_cache", c.from_cache},
                       {"file", c.file.string()}};
   return j;
@@ -505,7 +538,15 @@ std::string describe_estimate(const RunEstimate& e) {
     << " of " << e.calibration.cpu;
   if (e.sweep_seconds > 0) s << " (" << human_seconds(e.sweep_seconds) << " of it the Umf sweep)";
   if (e.packing_to_prepare) s << ", plus preparing the packing (not cached yet)";
-  s << "\n";
+  s << " when the machine is idle\n";
+  if (e.calibration.busy()) {
+    char b[200];
+    std::snprintf(b, sizeof b,
+                  "sim: calibrated while other work ran (%.0f %% of its threads' time): the "
+                  "rates come from its CPU time, less sure than an idle calibration\n",
+                  100 * e.calibration.cpu_share);
+    s << b;
+  }
   // The rates are this machine's when calibrated; other work on it since slows the run down.
   const double busy = e.load_average / e.cores, then = e.calibration.load_average / e.cores;
   if (busy > 1 && busy > then + 0.25) {

@@ -16,8 +16,9 @@
 namespace gd::sim {
 
 // Bump when the calibration bed or what it measures changes, or the code it times gets faster
-// (2: the multigrid pressure preconditioner; 3: fixed per-step costs, a bed 8× wider).
-inline constexpr int kCalibrationVersion = 3;
+// (2: the multigrid pressure preconditioner; 3: fixed per-step costs, a bed 8× wider; 4: the
+// CPU share it got, rates from CPU time when other work ran).
+inline constexpr int kCalibrationVersion = 4;
 
 struct MachineCalibration {
   std::string cpu;  // /proc/cpuinfo model name
@@ -33,6 +34,10 @@ struct MachineCalibration {
   double baseline_rss_bytes = 0;           // the process, libraries and threads, no run arrays
   double seconds = 0;                      // how long the calibration took
   double load_average = 0;                 // 1-minute load when calibrated (shared machines)
+  // CPU seconds it got per wall second and thread: about 1 alone on its cores, less while other
+  // work ran. A busy calibration takes its rates from CPU time and is not cached as the machine's.
+  double cpu_share = 1;
+  bool busy() const { return cpu_share < 0.8; }
   bool from_cache = false;
   std::filesystem::path file;  // the cache entry ("" = not cached)
 };

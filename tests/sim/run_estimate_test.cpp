@@ -1,15 +1,20 @@
 // `sim check`'s estimate (sim/io/run_estimate.hpp) against what runs measure: the particle count
-// and run file of the `ci` preset, its stepping wall time (within 2×: the machine is shared), and
-// the peak resident memory of a 39,000-particle gas run (within ±30 %).
+// and run file of the `ci` preset, its CPU time (within 2×; CPU time, not wall time, so that other
+// work on the machine neither fails nor passes it: a wall-time comparison failed a fresh clone's
+// `make test` on a busy machine), and the peak resident memory of a 39,000-particle gas run
+// (within ±30 %).
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 
+#include <atomic>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <regex>
+#include <thread>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -27,7 +32,8 @@ using gd::test::TempDir;
 
 struct Measured {
   int exit_code = -1;
-  double peak_rss = 0;  // bytes
+  double peak_rss = 0;     // bytes
+  double cpu_seconds = 0;  // user + system
   std::string err;
 };
 
@@ -51,30 +57,33 @@ Measured run_measured(const std::vector<std::string>& args, const fs::path& log)
   wait4(pid, &status, 0, &ru);
   m.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   m.peak_rss = static_cast<double>(ru.ru_maxrss) * 1024.0;
+  m.cpu_seconds = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+                  1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
   std::ifstream in(log);
   m.err.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   return m;
 }
 
 nlohmann::json check_json(const std::string& args) {
-  const auto r = gd::test::run_command(gd::test::tool("sim").string() + " check " + args);
+  const auto r =
+      gd::test::run_command(gd::test::tool("sim").string() + " --threads 1 check " + args);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   return nlohmann::json::parse(r.out);
 }
 
 // "sim: ci.h5: 968 particles, 30000 steps (t = 0.3 s), 16 snapshots, 1.2e+07 particle-steps/s"
-double stepping_seconds(const std::string& err, double& particles) {
-  const std::regex re(R"((\d+) particles, (\d+) steps .*, ([0-9.e+]+) particle-steps/s)");
+double particles_run(const std::string& err) {
+  const std::regex re(R"((\d+) particles, (\d+) steps)");
   std::smatch m;
-  if (!std::regex_search(err, m, re)) return -1;
-  particles = std::stod(m[1]);
-  return particles * std::stod(m[2]) / std::stod(m[3]);
+  return std::regex_search(err, m, re) ? std::stod(m[1]) : -1;
 }
 
-TEST(RunEstimate, CiPresetCountsFileSizeAndWallTime) {
+TEST(RunEstimate, CiPresetCountsFileSizeAndCpuTime) {
   TempDir tmp;
   const fs::path ci = gd::test::source_dir() / "sim/scene/presets/ci.toml";
+  // One thread: its CPU time is its work, where waiting threads would add their spinning.
   const std::string cache = " --cache-dir " + (tmp / "cache").string();
+  const std::string sim1 = gd::test::tool("sim").string() + " --threads 1";
   // Before the packing exists: an estimate from the packing spec, and the first calibration.
   const auto before = check_json(ci.string() + cache);
   const auto& eb = before["estimate"];
@@ -84,14 +93,14 @@ TEST(RunEstimate, CiPresetCountsFileSizeAndWallTime) {
   for (const char* k : {"file", "box_m", "dt_s", "steps", "types", "gas", "droplet"})
     EXPECT_TRUE(before.contains(k)) << k;
 
-  const auto prep =
-      gd::test::run_command(gd::test::tool("sim").string() + " prepare " + ci.string() + " -q -o " +
-                            (tmp / "pk.h5").string() + cache);
+  const auto prep = gd::test::run_command(sim1 + " prepare " + ci.string() + " -q -o " +
+                                          (tmp / "pk.h5").string() + cache);
   ASSERT_EQ(prep.exit_code, 0) << prep.err;
   const std::string run_set = " --set run.duration=0.2";
   const auto j = check_json(ci.string() + cache + run_set);
   const auto& e = j["estimate"];
-  EXPECT_TRUE(e["calibration"]["from_cache"].get<bool>());  // cached per machine and threads
+  // Cached per machine and threads, unless other work ran during the first (then it is not).
+  EXPECT_EQ(e["calibration"]["from_cache"].get<bool>(), !eb["calibration"]["busy"].get<bool>());
   EXPECT_EQ(e["particles_from"], "cached packing");
   const double n = e["particles"].get<double>();
   // The spec's estimate was within its stated ±10 % of the count poured.
@@ -102,17 +111,18 @@ TEST(RunEstimate, CiPresetCountsFileSizeAndWallTime) {
   EXPECT_EQ(e["gas_couplings"].get<long>(), 2000);
 
   const Measured m =
-      run_measured({"run", ci.string(), "-o", (tmp / "ci.h5").string(), "--cache-dir",
-                    (tmp / "cache").string(), "--set", "run.duration=0.2"},
+      run_measured({"--threads", "1", "run", ci.string(), "-o", (tmp / "ci.h5").string(),
+                    "--cache-dir", (tmp / "cache").string(), "--set", "run.duration=0.2"},
                    tmp / "run.log");
   ASSERT_EQ(m.exit_code, 0) << m.err;
-  double particles = 0;
-  const double wall = stepping_seconds(m.err, particles);
-  ASSERT_GT(wall, 0) << m.err;
-  EXPECT_EQ(particles, n);
-  const double est = e["wall_seconds"]["run"].get<double>();
-  EXPECT_GT(est, wall / 2) << "estimate " << est << " s, measured " << wall << " s";
-  EXPECT_LT(est, wall * 2) << "estimate " << est << " s, measured " << wall << " s";
+  EXPECT_EQ(particles_run(m.err), n) << m.err;
+  EXPECT_EQ(e["calibration"]["threads"].get<int>(), 1);
+  // The whole process's CPU time (start-up, reading the packing and writing add a little to
+  // the stepping the estimate covers).
+  const double est = e["cpu_seconds"]["run"].get<double>();
+  EXPECT_GT(est, m.cpu_seconds / 2) << "estimate " << est << " s, measured " << m.cpu_seconds;
+  EXPECT_LT(est, m.cpu_seconds * 2) << "estimate " << est << " s, measured " << m.cpu_seconds;
+  std::printf("ci run: CPU time estimated %.2f s, measured %.2f s\n", est, m.cpu_seconds);
   // The run file: the uncompressed estimate is an upper bound, and not a vacuous one.
   const double bytes = static_cast<double>(fs::file_size(tmp / "ci.h5"));
   EXPECT_LE(bytes, e["run_file_bytes_max"].get<double>());
@@ -122,6 +132,45 @@ TEST(RunEstimate, CiPresetCountsFileSizeAndWallTime) {
   const double mem = e["memory_bytes"]["total"].get<double>();
   EXPECT_NEAR(mem, m.peak_rss, 0.3 * m.peak_rss) << "estimate " << mem << ", peak " << m.peak_rss;
 #endif
+}
+
+// A calibration taken while other work holds the cores says so, takes its rates from CPU time
+// (so they stay near the idle ones) and is not cached as the machine's; the next idle one is.
+TEST(RunEstimate, ABusyCalibrationSaysSoAndIsNotCached) {
+  TempDir tmp;
+  const fs::path ci = gd::test::source_dir() / "sim/scene/presets/ci.toml";
+  const std::string cache = " --cache-dir " + (tmp / "cache").string();
+  nlohmann::json busy;
+  {
+    // Twice as many spinning threads as cores: the calibration's one thread gets about a third
+    // to a half of a core, whatever the core count.
+    std::atomic<bool> stop{false};
+    std::vector<std::thread> spin;
+    for (unsigned k = 0; k < 2 * std::max(1u, std::thread::hardware_concurrency()); ++k)
+      spin.emplace_back([&stop] {
+        volatile double x = 1;
+        while (!stop.load(std::memory_order_relaxed)) x = x * 1.0000001 + 1e-9;
+      });
+    busy = check_json(ci.string() + cache);
+    stop = true;
+    for (auto& t : spin) t.join();
+  }
+  const auto& cb = busy["estimate"]["calibration"];
+  EXPECT_TRUE(cb["busy"].get<bool>()) << cb.dump();
+  EXPECT_LT(cb["cpu_share"].get<double>(), 0.8);
+  EXPECT_EQ(cb["file"].get<std::string>(), "");
+  // Not cached: the next check calibrates afresh (idle now), and that one is cached.
+  const auto idle = check_json(ci.string() + cache);
+  const auto& ci1 = idle["estimate"]["calibration"];
+  EXPECT_FALSE(ci1["from_cache"].get<bool>());
+  if (!ci1["busy"].get<bool>()) {
+    EXPECT_NE(ci1["file"].get<std::string>(), "");
+    // From CPU time, the busy rate is the idle one within the calibration's own spread.
+    const double rb = cb["dem_s_per_particle_step"].get<double>();
+    const double ri = ci1["dem_s_per_particle_step"].get<double>();
+    EXPECT_GT(rb, ri / 2);
+    EXPECT_LT(rb, ri * 2);
+  }
 }
 
 // A bed large enough that its arrays are nearly half of the process: the formula, not the
