@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -72,6 +73,14 @@ void GnuplotFigure::render_svg(const std::filesystem::path& svg, OutputSet* outp
 void GnuplotFigure::render(const std::filesystem::path& png, bool svg, OutputSet* outputs) const {
   AtomicPath out(png, AtomicPath::Kind::File, true, outputs);
   const std::filesystem::path script_file = out.partial().string() + ".gp";
+  // The script is ours alone: gone on every path out, a failed write of it included.
+  struct RemoveScript {
+    const std::filesystem::path& p;
+    ~RemoveScript() {
+      std::error_code ec;
+      std::filesystem::remove(p, ec);
+    }
+  } remove_script{script_file};
   write_file_checked(script_file, script(out.partial(), svg), png.string());
   const std::string cmd = "gnuplot " + gnuplot_quote(script_file.string()) + " 2>&1";
   std::string messages;
@@ -81,14 +90,24 @@ void GnuplotFigure::render(const std::filesystem::path& png, bool svg, OutputSet
     while (std::fgets(buf, sizeof buf, p)) messages += buf;
     status = ::pclose(p);
   }
-  std::error_code ec;
-  std::filesystem::remove(script_file, ec);
   if (status != 0 || !std::filesystem::exists(out.partial())) {
     if (status == 127 * 256 || messages.find("not found") != std::string::npos)
       throw Error(png.string(), "gnuplot not found (install gnuplot-nox)");
     const auto nl = messages.find_last_not_of('\n');
-    throw Error(png.string(),
-                "gnuplot failed: " + messages.substr(0, nl == std::string::npos ? 0 : nl + 1));
+    std::string why = messages.substr(0, nl == std::string::npos ? 0 : nl + 1);
+    if (why.empty()) {
+      // No words from gnuplot: say how it ended (a Ctrl-C reaches it as SIGINT).
+      if (status == -1)
+        why = "could not be started";
+      else if (WIFSIGNALED(status))
+        why = std::string("killed by signal ") + std::to_string(WTERMSIG(status)) +
+              (WTERMSIG(status) == SIGINT ? " (interrupted)" : "");
+      else if (WIFEXITED(status) && WEXITSTATUS(status) != 0)
+        why = "exit status " + std::to_string(WEXITSTATUS(status)) + ", no message";
+      else
+        why = "it wrote no picture";
+    }
+    throw Error(png.string(), "gnuplot failed: " + why);
   }
   // gnuplot exits 0 on a full disk with a short file.
   std::error_code sec;

@@ -102,6 +102,18 @@ class H5Reader {
   std::unique_ptr<H5::H5File> file_;
 };
 
+// For HDF5 files written with the C++ API outside H5Writer (the MAT v7.3 writer): the steps that
+// keep a full disk from crashing libhdf5 1.10, whose metadata cache can neither flush nor close a
+// file again once a flush failed ("slist already enabled?"), and crashes on the retry.
+// After a failed write: the file's remaining writes go to an anonymous in-memory file.
+void h5_redirect_to_memory(std::int64_t file_id) noexcept;
+// A file being discarded: its writes to memory, its open objects closed, then the file. True
+// when the id is gone (otherwise leave its C++ wrapper unreleased: its destructor would crash).
+bool h5_discard(std::int64_t file_id) noexcept;
+// Before the final flush: closes the file's open objects (their chunk caches are written) and
+// reserves disk blocks for the metadata flush. 0, or the errno that says why it cannot be done.
+int h5_prepare_commit(std::int64_t file_id) noexcept;
+
 // Root attribute names every writer sets (tests and `validate` look them up).
 inline constexpr const char* kAttrTool = "tool";
 inline constexpr const char* kAttrVersion = "version";

@@ -13,6 +13,7 @@
 #include "core/atomic_path.hpp"
 #include "core/checked_file.hpp"
 #include "core/error.hpp"
+#include "core/h5_file.hpp"
 #include "core/io_error.hpp"
 #include "core/output_set.hpp"
 
@@ -52,6 +53,10 @@ struct FieldMatOutput::Impl {
 
   Impl(const std::filesystem::path& p, OutputSet* set)
       : path(p, AtomicPath::Kind::File, false, set) {}
+  // Also when the constructor failed half-way: closed before the AtomicPath removes the partial.
+  ~Impl() { discard(); }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
 
   std::string where() const { return path.final_path().string(); }
   // HDF5's exceptions carry no errno: the file system says why a write failed.
@@ -62,8 +67,23 @@ struct FieldMatOutput::Impl {
       f();
     } catch (const H5::Exception& e) {
       const int err = errno;
+      // The file is lost: its last writes go to memory, so closing it cannot fail (h5_file.hpp).
+      if (file) h5_redirect_to_memory(file->getId());
       throw Error(where(), write_failure_reason(path.partial(), err, "HDF5: " + e.getDetailMsg()));
     }
+  }
+  // Closes a file being discarded without letting libhdf5 retry a failed close.
+  void discard() noexcept {
+    if (!file) return;
+    // By id first, quietly; the wrappers then hold ids that are gone and close nothing.
+    const bool gone = h5_discard(file->getId());
+    series.clear();
+    time.reset();
+    if (!gone) {
+      static_cast<void>(file.release());
+      return;
+    }
+    file.reset();
   }
 };
 
@@ -116,18 +136,7 @@ FieldMatOutput::FieldMatOutput(const std::filesystem::path& path, const Provenan
   });
 }
 
-FieldMatOutput::~FieldMatOutput() {
-  if (!impl_->file) return;
-  // Discarded (a failure elsewhere): close quietly before the AtomicPath removes the partial.
-  try {
-    impl_->series.clear();
-    impl_->time.reset();
-    impl_->file->close();
-  } catch (const H5::Exception&) {
-    // Nothing to report on the way out of another failure.
-  }
-  impl_->file.reset();
-}
+FieldMatOutput::~FieldMatOutput() = default;
 
 void FieldMatOutput::append(const VectorField& f) {
   auto& m = *impl_;
@@ -183,9 +192,15 @@ void FieldMatOutput::write_moments(const FieldMoments& mo) {
 void FieldMatOutput::commit() {
   auto& m = *impl_;
   if (m.rows == 0) throw Error(m.where(), "no vector field to write");
+  // The datasets are closed by id (quietly; h5_prepare_commit), then their wrappers let go.
+  const int prep = h5_prepare_commit(m.file->getId());
+  m.series.clear();
+  m.time.reset();
+  if (prep != 0) {
+    m.discard();
+    throw Error(m.where(), write_failure_reason(m.path.partial(), prep, "HDF5: writing failed"));
+  }
   m.guarded([&] {
-    m.series.clear();
-    m.time.reset();
     m.file->flush(H5F_SCOPE_GLOBAL);
     m.file->close();
   });

@@ -7,6 +7,7 @@
 #include <opencv2/core.hpp>
 
 #include "core/error.hpp"
+#include "core/output_set.hpp"
 #include "core/progress.hpp"
 #include "sim/render/run_timeline.hpp"
 
@@ -44,6 +45,11 @@ ClipRecorder::ClipRecorder(const ClipOptions& o, const Scenario& sc, std::vector
   so.codec = o.codec;
   Provenance prov = o.provenance;
   prov.calibration.mm_per_px = cam_.mm_per_px;
+  if (!prov.outputs) {
+    own_outputs_ = std::make_shared<OutputSet>(prov.tool.empty() ? "sim" : prov.tool);
+    prov.outputs = own_outputs_;
+  }
+  so.outputs = prov.outputs.get();
   sink_ = create_frame_sink(o.output, so);
   if (!o.truth.empty()) {
     builder_ = std::make_unique<TruthBuilder>(renderer_, o.truth_settings);
@@ -135,6 +141,7 @@ void ClipRecorder::finish() {
     truth_->commit();
   }
   sink_->commit();
+  if (own_outputs_) own_outputs_->commit();
 }
 
 RenderReport render_run(const std::filesystem::path& run_file, const ClipOptions& o) {
@@ -143,7 +150,15 @@ RenderReport render_run(const std::filesystem::path& run_file, const ClipOptions
   const Scenario sc =
       parse_scenario(run.scenario(), run_file.string() + " (scenario)", run.scenario_overrides());
   RunTimeline tl(run);
-  ClipRecorder rec(o, sc, run.radius(), run.type(), tl.t_first(), tl.t_last());
+  // The clip and truth together or neither, and neither may be the run file it films.
+  ClipOptions oo = o;
+  std::shared_ptr<OutputSet> outputs = o.provenance.outputs;
+  if (!outputs) {
+    outputs = std::make_shared<OutputSet>(o.provenance.tool.empty() ? "sim" : o.provenance.tool);
+    oo.provenance.outputs = outputs;
+  }
+  outputs->add_input(run_file);
+  ClipRecorder rec(oo, sc, run.radius(), run.type(), tl.t_first(), tl.t_last());
   Progress progress("sim render", rec.total_frames(), o.quiet);
   std::vector<double> xyz;
   long shown = 0;
@@ -161,6 +176,7 @@ RenderReport render_run(const std::filesystem::path& run_file, const ClipOptions
     }
   }
   rec.finish();
+  if (!o.provenance.outputs) outputs->commit();
   progress.finish();
   RenderReport rep;
   rep.frames = rec.frames();

@@ -27,6 +27,8 @@ struct ClipOptions {
   TruthSettings truth_settings = TruthSettings::from_tools();
   std::string codec;  // FrameSinkOptions::codec
   bool quiet = false;
+  // provenance.outputs: the set the clip and truth join (committed by its owner); when null the
+  // recorder makes its own and commits both together in finish(), or neither.
   Provenance provenance;
 };
 
@@ -47,7 +49,8 @@ class ClipRecorder {
   // at next_time().
   void supply(std::span<const double> xyz);
   long total_frames() const { return max_frames_; }
-  // Writes the last truth frame and commits the clip (and truth). Throws when no frame was made.
+  // Writes the last truth frame and commits the clip and truth, both or neither (into the
+  // caller's output set when it gave one). Throws when no frame was made.
   void finish();
   long frames() const { return frame_; }
   const FrameRenderer& renderer() const { return renderer_; }
@@ -61,6 +64,7 @@ class ClipRecorder {
   };
   void end_frame();
   ClipOptions o_;
+  std::shared_ptr<OutputSet> own_outputs_;  // when the caller gave none
   CameraSettings cam_;
   Vibration vib_;
   FrameRenderer renderer_;
