@@ -10,6 +10,7 @@
 
 #include "core/csv_reader.hpp"
 #include "core/error.hpp"
+#include "core/footage_fingerprint.hpp"
 #include "core/h5_file.hpp"
 #include "piv/field_names.hpp"
 #include "piv/mat_output.hpp"
@@ -97,6 +98,7 @@ FieldSeries read_field_h5(const fs::path& path) {
   s.version = h5.has_attribute("/", kAttrVersion) ? h5.string_attribute("/", kAttrVersion) : "";
   s.command_line =
       h5.has_attribute("/", kAttrCommand) ? h5.string_attribute("/", kAttrCommand) : "";
+  if (h5.has_attribute("/", kAttrFootage)) s.footage = h5.string_attribute("/", kAttrFootage);
   if (h5.has_attribute("/", kAttrCalibration))
     s.calibration = Calibration::from_json(
         nlohmann::json::parse(h5.string_attribute("/", kAttrCalibration), nullptr, false),

@@ -24,6 +24,7 @@ struct FieldSeries {
   Calibration calibration;
   nlohmann::json settings;  // piv_settings (HDF5 only; null from CSV)
   std::string tool, version, command_line;
+  std::string footage;  // its footage's fingerprint (core/footage_fingerprint.hpp); "" before them
 };
 
 // HDF5 (.h5/.hdf5). gd::Error naming the file and the dataset when one is missing or its size

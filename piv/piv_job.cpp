@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
+#include "core/footage_fingerprint.hpp"
 #include "core/frame_source.hpp"
 #include "core/output_set.hpp"
 #include "core/progress.hpp"
@@ -96,6 +97,8 @@ PivJobSummary run_piv_job(const PivJob& job, Provenance prov) {
   auto src = open_frames(job.inputs, {cal.fps});
   if (!cal.has_fps() && src->fps() > 0) cal.fps = src->fps();
   prov.calibration = cal;
+  // Which footage the fields are of, so that validate and zone can refuse a foreign pairing.
+  prov.extra[kAttrFootage] = fingerprint_footage(job.inputs, {cal.fps}).to_json();
   const cv::Size size = src->frame_size();
 
   cv::Mat mask;

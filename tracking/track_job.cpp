@@ -12,6 +12,7 @@
 
 #include "core/atomic_path.hpp"
 #include "core/error.hpp"
+#include "core/footage_fingerprint.hpp"
 #include "core/frame_sink.hpp"
 #include "core/frame_source.hpp"
 #include "core/image_file.hpp"
@@ -98,6 +99,7 @@ TrackJobResult run_track_job(const TrackJob& job, Provenance prov) {
     sinks.mask = [&](long frame, const cv::Mat& m) { masks.add(frame, m); };
     sinks.overlay = sink.get();
     repetitions.push_back(tracker.track(*sources[i], sinks, job.track));
+    repetitions.back().footage = fingerprint_footage({job.inputs[i]}, {cal.fps}).to_json();
     if (sink) sink->commit();
     if (!repetitions.back().stop_reason.empty())  // a warning, not progress: quiet keeps it
       std::cerr << job.log_name << ": warning: " << job.inputs[i] << ": "

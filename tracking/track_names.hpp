@@ -78,6 +78,7 @@ inline constexpr const char* kWidthPx = "width_px";
 inline constexpr const char* kHeightPx = "height_px";
 inline constexpr const char* kStopReason = "stop_reason";
 inline constexpr const char* kInput = "input";
+inline constexpr const char* kFootage = "footage";  // core/footage_fingerprint.hpp
 inline constexpr const char* kFit = "fit";
 inline constexpr const char* kTimeS = "time_s";
 inline constexpr const char* kFrame = "frame";

@@ -203,6 +203,7 @@ json summary_json(const TrackReport& rep, const TrackerSettings& s, const Calibr
     for (const auto& rec : r.records) max_frag = std::max(max_frag, rec.n_fragments);
     repetitions.push_back(
         {{names::summary::kInput, r.input},
+         {names::summary::kFootage, r.footage},
          {"frames", r.frames_read},
          {"first_frame", r.records.empty() ? json() : json(r.records.front().frame)},
          {"last_frame", r.records.empty() ? json() : json(r.records.back().frame)},

@@ -123,6 +123,7 @@ TrackOutput read_track_output(const fs::path& folder) {
   for (const auto& r : j[key::kRepetitions]) {
     TrackRepetitionData run;
     run.input = r.value(key::kInput, std::string());
+    run.footage = r.value(key::kFootage, std::string());
     run.origin_px = point(r, key::kOriginPx);
     run.centroid0_px = point(r, key::kInitialCentroidPx);
     run.frame_size = {r.value(key::kWidthPx, 0), r.value(key::kHeightPx, 0)};

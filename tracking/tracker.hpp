@@ -27,6 +27,7 @@ struct TrackSinks {
 
 struct RepetitionResult {
   std::string input;
+  std::string footage;  // its fingerprint (core/footage_fingerprint.hpp), set by the track job
   long frames_read = 0;
   cv::Size frame_size;
   std::vector<FrameRecord> records;

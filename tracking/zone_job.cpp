@@ -7,6 +7,7 @@
 #include "core/atomic_path.hpp"
 #include "core/csv_writer.hpp"
 #include "core/error.hpp"
+#include "core/footage_fingerprint.hpp"
 #include "core/h5_file.hpp"
 #include "core/json_writer.hpp"
 #include "core/output_set.hpp"
@@ -136,6 +137,11 @@ ZoneJobResult run_zone_job(const ZoneJob& job, Provenance prov) {
   if (!fs::exists(job.piv)) throw Error(job.piv, "no such PIV file");
   const piv::FieldSeries series = piv::read_field(job.piv);
   if (series.fields.empty()) throw Error(job.piv, "holds no vector field");
+  // The PIV must be of the footage this repetition tracked, not merely of its mm per px.
+  check_same_footage(job.piv, series.footage,
+                     job.track + " (repetition " + std::to_string(job.repetition) + ")",
+                     track.repetitions[static_cast<std::size_t>(job.repetition)].footage,
+                     job.quiet);
   const Calibration cal =
       resolve_calibration(track.calibration, series.calibration,
                           (fs::path(job.track) / "summary.json").string(), job.piv);

@@ -1,6 +1,7 @@
 #include "validate/side.hpp"
 
 #include "core/error.hpp"
+#include "core/footage_fingerprint.hpp"
 #include "core/version.hpp"
 #include "piv/piv_job.hpp"
 #include "tracking/track_job.hpp"
@@ -26,8 +27,10 @@ bool is_track_folder(const fs::path& p) {
   return fs::is_directory(p) && fs::exists(p / tracking::names::kSummaryJson);
 }
 
+// Only inside the case folder: a field.h5 in a parent folder may be of any footage (one of an
+// unrelated vortex pair once served both sides and every PIV metric "agreed").
 fs::path piv_beside(const fs::path& dir) {
-  for (const char* n : {"field.h5", "piv/field.h5", "../field.h5", "../piv/field.h5"})
+  for (const char* n : {"field.h5", "piv/field.h5"})
     if (fs::exists(dir / n)) return fs::weakly_canonical(dir / n);
   return {};
 }
@@ -59,8 +62,9 @@ Side load_side(const SideSpec& spec, const AnalysisSettings& settings, const fs:
       track_dir = in;
       piv_file = piv_beside(in);
     } else if (is_track_folder(in / "track")) {
+      // A case folder: its track/ and its field.h5 (or piv/field.h5).
       track_dir = in / "track";
-      piv_file = piv_beside(track_dir);
+      piv_file = piv_beside(in);
     } else if (fs::is_directory(in) &&
                (fs::exists(in / tracking::names::kEdgesCsv) ||
                 fs::exists(in / tracking::names::kMasksH5) || fs::exists(in / "track"))) {
@@ -102,8 +106,12 @@ Side load_side(const SideSpec& spec, const AnalysisSettings& settings, const fs:
     auto track =
         std::make_shared<const tracking::TrackOutput>(tracking::read_track_output(track_dir));
     std::shared_ptr<const piv::FieldSeries> field;
-    if (!piv_file.empty())
+    if (!piv_file.empty()) {
       field = std::make_shared<const piv::FieldSeries>(piv::read_field(piv_file));
+      if (!track->repetitions.empty())
+        check_same_footage(piv_file.string(), field->footage, track_dir.string(),
+                           track->repetitions.front().footage, quiet);
+    }
     for (std::size_t r = 0; r < track->repetitions.size(); ++r) {
       Repetition rep;
       rep.track = track;
