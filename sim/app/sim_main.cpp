@@ -279,6 +279,13 @@ int main(int argc, char** argv) {
   prep->add_option("--cache-dir", cli_cache, "folder of prepared packings");
   prep->add_flag("--no-cache", no_cache, "do not read or store the packing cache");
 
+  std::string peek_run;
+  CLI::App* peek = app.add_subcommand(
+      "peek", "the snapshots a running or interrupted run has committed so far, as a run file");
+  peek->add_option("run", peek_run, "the run's output (RUN.h5; its RUN.h5.parts is read)")
+      ->required();
+  peek->add_option("-o,--output", output, "run file to write (.h5)")->required();
+
   CLI::App* check =
       app.add_subcommand("check", "validate a scenario and print what it resolves to (JSON)");
   check->add_option("scenario", scenario_path, "scenario TOML file")->required();
@@ -400,6 +407,14 @@ int main(int argc, char** argv) {
       if (!umf_plot.empty()) gd::sim::plot_umf(umf_plot, r);
       std::cout << "Umf " << r.umf << " m/s (bed weight " << r.weight << " Pa, plateau "
                 << r.plateau << " Pa, " << r.particles << " particles)\n";
+      return;
+    }
+    if (*peek) {
+      check_h5_name(output);
+      const auto so = gd::sim::RunStore::assemble_so_far(peek_run, output, prov, common.quiet);
+      if (!common.quiet)
+        std::cerr << "sim: " << output << ": " << so.snapshots << " snapshots to t = " << so.time
+                  << " s of " << peek_run << "\n";
       return;
     }
     if (*prep) {

@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <map>
 
 #include "core/error.hpp"
@@ -346,6 +347,43 @@ void RunStore::checkpoint(const Simulation& sim, const GatheredState& g, long sn
   current_ck_ = path;
 }
 
+namespace {
+
+struct Assembled {
+  std::vector<double> times;
+  std::vector<std::int64_t> steps;
+  std::vector<XdmfSnapshot> index;
+};
+
+// The snapshots of segments 1..n of `store`'s folder into `out`, as stored (no decompression
+// and recompression of every array), with the particle and type tables of the first.
+Assembled assemble_segments(H5Writer& out, long n, const std::function<fs::path(long)>& segment,
+                            Progress& progress) {
+  Assembled a;
+  for (long k = 1; k <= n; ++k) {
+    const H5Reader in(segment(k));
+    if (k == 1) {
+      out.copy(in, "particles");
+      out.copy(in, "types");
+    }
+    const auto first = static_cast<long>(in.number_attribute("/", "first_snapshot"));
+    const auto count = static_cast<long>(in.number_attribute("/", "snapshots"));
+    for (long s = first; s < first + count; ++s) {
+      const std::string g = snapshot_group(s);
+      out.copy(in, g);
+      a.times.push_back(in.number_attribute(g, "time"));
+      a.steps.push_back(static_cast<std::int64_t>(in.number_attribute(g, "step")));
+      a.index.push_back({s, a.times.back()});
+      progress.advance();
+    }
+  }
+  out.write("snapshots/time", a.times, "s");
+  out.write("snapshots/step", a.steps, "1");
+  return a;
+}
+
+}  // namespace
+
 void RunStore::finish(const Simulation& sim, std::size_t particles, long snapshots,
                       const SnapshotOptions& opt, bool quiet) {
   if (segment_) commit_segment(snapshots);
@@ -357,29 +395,8 @@ void RunStore::finish(const Simulation& sim, std::size_t particles, long snapsho
   p.extra["scenario_overrides"] = info_.overrides;
   if (!info_.resumes.empty()) p.extra["resumed_by"] = info_.resumes;
   H5Writer out(output_, p);
-  std::vector<double> times;
-  std::vector<std::int64_t> steps;
-  std::vector<XdmfSnapshot> index;
-  for (long k = 1; k <= info_.segments; ++k) {
-    const H5Reader in(segment_path(k));
-    if (k == 1) {
-      out.copy(in, "particles");
-      out.copy(in, "types");
-    }
-    const auto first = static_cast<long>(in.number_attribute("/", "first_snapshot"));
-    const auto count = static_cast<long>(in.number_attribute("/", "snapshots"));
-    for (long s = first; s < first + count; ++s) {
-      const std::string g = snapshot_group(s);
-      // As stored: no decompression and recompression of every array at the end of a run.
-      out.copy(in, g);
-      times.push_back(in.number_attribute(g, "time"));
-      steps.push_back(static_cast<std::int64_t>(in.number_attribute(g, "step")));
-      index.push_back({s, times.back()});
-      progress.advance();
-    }
-  }
-  out.write("snapshots/time", times, "s");
-  out.write("snapshots/step", steps, "1");
+  const Assembled a = assemble_segments(
+      out, info_.segments, [this](long k) { return segment_path(k); }, progress);
   out.attribute("/", "particles", static_cast<double>(particles));
   out.attribute("/", "steps", static_cast<double>(sim.step_count()));
   out.attribute("/", "time", sim.time());
@@ -387,10 +404,57 @@ void RunStore::finish(const Simulation& sim, std::size_t particles, long snapsho
   progress.finish();
   const fs::path xdmf = fs::path(output_).replace_extension(".xdmf");
   const auto* vans = dynamic_cast<const VansGas*>(&sim.gas());
-  write_xdmf(xdmf, output_.filename().string(), particles, index, opt.double_precision,
+  write_xdmf(xdmf, output_.filename().string(), particles, a.index, opt.double_precision,
              vans ? &vans->grid() : nullptr);
   fs::remove_all(dir_);
   checkpoints_ = 0;
+}
+
+SoFar RunStore::assemble_so_far(const fs::path& output, const fs::path& to, const Provenance& prov,
+                                bool quiet) {
+  RunStore s(output, prov);
+  // Read only: the run may be live (its lock is not taken). Segments are committed atomically
+  // with their checkpoint, so the newest readable checkpoint names segments that are complete.
+  const std::vector<long> cks = numbered(s.dir_, "checkpoint");
+  if (cks.empty())
+    throw Error(output.string(),
+                fs::exists(output)
+                    ? "the run is complete: " + output.string() + " is its run file"
+                    : "no run in progress here (no checkpoint in " + s.dir_.string() + ")");
+  CheckpointInfo info;
+  std::string why;
+  bool found = false;
+  for (const long k : cks) {
+    try {
+      info = read_checkpoint_header(s.checkpoint_path(k));
+      long first = 0;
+      for (long j = 1; j <= info.segments; ++j) first += check_segment(s.segment_path(j), first);
+      found = first == info.snapshots;
+      if (found) break;
+      why = "its segments do not hold its snapshots";
+    } catch (const Error& e) {
+      why = e.reason();
+    }
+  }
+  if (!found || info.snapshots == 0)
+    throw Error(s.dir_.string(),
+                found ? "no snapshot committed yet" : "no readable checkpoint (" + why + ")");
+  Progress progress("sim: assembling " + to.filename().string(), info.snapshots, quiet,
+                    "snapshots");
+  Provenance p = prov;
+  p.command_line = info.command_line;
+  p.extra["scenario"] = info.scenario;
+  p.extra["scenario_overrides"] = info.overrides;
+  p.extra["so_far_of"] = output.string();
+  if (!info.resumes.empty()) p.extra["resumed_by"] = info.resumes;
+  H5Writer out(to, p);
+  const Assembled a = assemble_segments(
+      out, info.segments, [&s](long k) { return s.segment_path(k); }, progress);
+  out.attribute("/", "steps", static_cast<double>(info.step));
+  out.attribute("/", "time", a.times.empty() ? 0.0 : a.times.back());
+  out.commit();
+  progress.finish();
+  return {static_cast<long>(a.times.size()), a.times.empty() ? 0.0 : a.times.back()};
 }
 
 void RunStore::discard() {

@@ -41,6 +41,12 @@ struct CheckpointInfo {
   std::string resumes;       // command lines of the resumptions, one per line
 };
 
+// What assemble_so_far wrote.
+struct SoFar {
+  long snapshots = 0;
+  double time = 0;  // of the last one [s]
+};
+
 class RunStore {
  public:
   // A fresh run: takes the run's lock and refuses to overwrite the parts of an interrupted one.
@@ -54,6 +60,10 @@ class RunStore {
   ~RunStore();
 
   static std::filesystem::path parts_dir(const std::filesystem::path& output);
+  // `sim peek`: the snapshots a live or interrupted run has committed so far (up to its newest
+  // checkpoint), as a run file at `to` that every reader takes; the run is only read.
+  static SoFar assemble_so_far(const std::filesystem::path& output, const std::filesystem::path& to,
+                               const Provenance& prov, bool quiet);
   // Throws when `output` cannot be written (a folder, no such folder, not writable) or when a
   // live or interrupted run writes to it (its parts would be lost).
   static void check_fresh(const std::filesystem::path& output);

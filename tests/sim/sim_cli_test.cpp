@@ -267,6 +267,49 @@ TEST(SimCli, SigintWritesACheckpointAndResumes) {
   expect_same_snapshots(full, part);
 }
 
+// `sim peek` on a run stopped mid-way (as on a live one: the run is only read): a run file of the
+// snapshots committed so far, each bit-identical to the same snapshot of the finished run; the
+// run then resumes untouched. On a complete run or no run it says why.
+TEST(SimCli, PeekGivesTheSnapshotsSoFarOfARunInProgress) {
+  TempDir tmp;
+  write_scenario(tmp / "s.toml");
+  const fs::path part = tmp / "part.h5", so_far = tmp / "so_far.h5";
+  const pid_t pid =
+      spawn({sim_tool(), "run", (tmp / "s.toml").string(), "-q", "-o", part.string()}, tmp / "log");
+  ASSERT_GT(pid, 0);
+  ASSERT_TRUE(gd::test::wait_for_file(tmp / "part.h5.parts" / "segment-000004.h5"));
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be stopped";
+  const auto listing = gd::test::list_files(tmp / "part.h5.parts");
+  const auto peek =
+      gd::test::run_command(run_cmd("peek " + part.string() + " -o " + so_far.string()));
+  ASSERT_EQ(peek.exit_code, 0) << peek.err;
+  EXPECT_EQ(gd::test::list_files(tmp / "part.h5.parts"), listing) << "the run was changed";
+  ASSERT_EQ(gd::test::run_command(run_cmd("run -q --resume " + part.string())).exit_code, 0);
+  const RunReader a(so_far), b(part);
+  ASSERT_GE(a.snapshots(), 3u);
+  ASSERT_LT(a.snapshots(), b.snapshots());
+  EXPECT_EQ(a.scenario(), b.scenario());
+  EXPECT_EQ(a.radius(), b.radius());
+  for (std::size_t k = 0; k < a.snapshots(); ++k) {
+    EXPECT_EQ(a.time(k), b.time(k));
+    for (const char* name : {"x", "v", "omega", "fn"})
+      EXPECT_EQ(a.array(k, name), b.array(k, name)) << name << " of snapshot " << k;
+  }
+  // Complete now: nothing in progress to peek at.
+  const auto done = gd::test::run_command(
+      run_cmd("peek " + part.string() + " -o " + (tmp / "again.h5").string()));
+  EXPECT_EQ(done.exit_code, 1);
+  EXPECT_NE(done.err.find("the run is complete"), std::string::npos) << done.err;
+  EXPECT_FALSE(fs::exists(tmp / "again.h5"));
+  const auto none = gd::test::run_command(
+      run_cmd("peek " + (tmp / "nothing.h5").string() + " -o " + (tmp / "n.h5").string()));
+  EXPECT_EQ(none.exit_code, 1);
+  EXPECT_NE(none.err.find("no run in progress"), std::string::npos) << none.err;
+}
+
 TEST(SimCli, PrepareCachesThePackingForLaterRuns) {
   TempDir tmp;
   std::ofstream(tmp / "p.toml")
