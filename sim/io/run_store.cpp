@@ -54,6 +54,33 @@ bool has_checkpoint(const fs::path& dir) {
   return !numbered(dir, "checkpoint").empty();
 }
 
+// What a run puts in its parts folder: the lock, segments, checkpoints, their partials, locks
+// and damaged copies. Anything else in a folder of that name is somebody else's.
+bool run_made(const std::string& name) {
+  if (name == "lock") return true;
+  std::string base = name;
+  if (!base.empty() && base.front() == '.') base.erase(0, 1);  // .segment-000002.h5.lock
+  return base.rfind("segment-", 0) == 0 || base.rfind("checkpoint-", 0) == 0;
+}
+
+// The names in `dir` that no run made (empty: all are a run's).
+std::vector<std::string> foreign_files(const fs::path& dir) {
+  std::vector<std::string> v;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (!run_made(e.path().filename().string())) v.push_back(e.path().filename().string());
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+// Removes what a run made in `dir`, and `dir` itself once empty; never anything else.
+void remove_run_files(const fs::path& dir) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (run_made(e.path().filename().string())) fs::remove_all(e.path(), ec);
+  fs::remove(dir, ec);  // only when empty
+}
+
 // Sets a damaged file aside (it is not ours to delete: it may be all that is left of a result).
 fs::path set_aside(const fs::path& p) {
   fs::path q = p;
@@ -161,10 +188,19 @@ void RunStore::check_fresh(const fs::path& output) {
   const fs::path dir = parts_dir(output);
   if (fs::exists(dir) && !fs::is_directory(dir))
     throw Error(dir.string(), "exists and is not a folder");
+  if (fs::is_directory(dir))
+    if (const auto f = foreign_files(dir); !f.empty())
+      throw Error(dir.string(), "holds files that are not a run's (" + f.front() +
+                                    (f.size() > 1 ? ", ..." : "") +
+                                    "): this folder is where the run keeps its parts; move them "
+                                    "away or write the run elsewhere");
+  // The XDMF sidecar is written at the end: a folder in its place is named now, not after the run.
+  if (const fs::path xdmf = fs::path(output).replace_extension(".xdmf"); fs::is_directory(xdmf))
+    throw Error(xdmf.string(), "is a folder: the run's XDMF sidecar cannot be written there");
   // Throws at once when a live run holds the folder.
   const RunLock probe = RunLock::acquire(dir, false);
   // A run killed before its step-0 checkpoint left nothing to resume: start afresh.
-  if (fs::is_directory(dir) && !has_checkpoint(dir)) fs::remove_all(dir);
+  if (fs::is_directory(dir) && !has_checkpoint(dir)) remove_run_files(dir);
   if (fs::exists(dir))
     throw Error(dir.string(), "an interrupted run is here: continue it with `sim run --resume " +
                                   output.string() + "`, or delete the folder to start afresh");
@@ -406,7 +442,7 @@ void RunStore::finish(const Simulation& sim, std::size_t particles, long snapsho
   const auto* vans = dynamic_cast<const VansGas*>(&sim.gas());
   write_xdmf(xdmf, output_.filename().string(), particles, a.index, opt.double_precision,
              vans ? &vans->grid() : nullptr);
-  fs::remove_all(dir_);
+  remove_run_files(dir_);  // what the run made; a file somebody put there stays
   checkpoints_ = 0;
 }
 
@@ -462,7 +498,7 @@ void RunStore::discard() {
   std::error_code ec;
   if (checkpoints_ == 0) {
     // Nothing to resume: the folder holds only what this process put there.
-    if (lock_.created_folder() || !has_checkpoint(dir_)) fs::remove_all(dir_, ec);
+    if (lock_.created_folder() || !has_checkpoint(dir_)) remove_run_files(dir_);
     return;
   }
   // Segments committed after the newest checkpoint (by finish()) are redone by a resumption.

@@ -521,6 +521,8 @@ Scenario parse_scenario(const std::string& text, const std::string& name,
 
 Scenario load_scenario(const std::filesystem::path& path,
                        const std::vector<std::string>& overrides) {
+  if (std::filesystem::is_directory(path))
+    throw Error(path.string(), "is a folder, not a scenario file (.toml)");
   std::ifstream f(path);
   if (!f) throw Error(path.string(), "cannot read the scenario file");
   std::stringstream s;

@@ -275,6 +275,10 @@ void apply_override(toml::table& root, const std::string& assignment) {
     parsed = toml::table{{"v", value}};  // a bare word: take it as a string
   }
   const auto parts = split(key);
+  for (const auto& p : parts)
+    if (p.empty() || p.find_first_of(" \t") != std::string::npos)
+      throw Error("--set " + key,
+                  "an empty or spaced part in the key (keys read like run.duration)");
   toml::table* t = &root;
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     toml::node* n = t->get(parts[i]);

@@ -310,6 +310,52 @@ TEST(SimCli, PeekGivesTheSnapshotsSoFarOfARunInProgress) {
   EXPECT_NE(none.err.find("no run in progress"), std::string::npos) << none.err;
 }
 
+// The fault suite's cases (issue: analysis that never fools its user): a user's file in a folder
+// named like the run's parts folder is neither deleted nor run over; a folder where the XDMF
+// sidecar goes is named before the run, not after it; a folder is not a scenario; a --set key
+// with an empty part is an error, not a silent no-op.
+TEST(SimCli, AUsersFilesAndMistypedInputsAreRefusedBeforeAnyWork) {
+  TempDir tmp;
+  write_scenario(tmp / "s.toml");
+  const std::string s = (tmp / "s.toml").string();
+  fs::create_directories(tmp / "r.h5.parts");
+  std::ofstream(tmp / "r.h5.parts" / "notes.txt") << "mine\n";
+  auto r = gd::test::run_command(run_cmd("run " + s + " -q -o " + (tmp / "r.h5").string()));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("notes.txt"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(tmp / "r.h5.parts" / "notes.txt"));
+  EXPECT_FALSE(fs::exists(tmp / "r.h5"));
+
+  fs::create_directories(tmp / "x.xdmf");
+  r = gd::test::run_command(run_cmd("run " + s + " -q -o " + (tmp / "x.h5").string()));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("x.xdmf: is a folder"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(tmp / "x.h5"));
+  EXPECT_FALSE(fs::exists(tmp / "x.h5.parts")) << "the run started anyway";
+
+  fs::create_directories(tmp / "dir");
+  for (const std::string& cmd :
+       {"check " + (tmp / "dir").string() + " --no-estimate",
+        "run " + (tmp / "dir").string() + " -q -o " + (tmp / "d.h5").string()}) {
+    r = gd::test::run_command(run_cmd(cmd));
+    EXPECT_EQ(r.exit_code, 1) << cmd;
+    EXPECT_NE(r.err.find("is a folder, not a scenario file"), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(fs::exists(tmp / "d.h5.parts"));
+
+  for (const char* key : {".run.duration=1", "run..duration=1", "run.duration =1"}) {
+    r = gd::test::run_command(run_cmd("check " + s + " --no-estimate --set '" + key + "'"));
+    EXPECT_NE(r.exit_code, 0) << key;
+    EXPECT_NE(r.err.find("--set"), std::string::npos) << r.err;
+  }
+  // After the user's file moves away, the same run goes through; the folder is gone with it.
+  fs::remove(tmp / "r.h5.parts" / "notes.txt");
+  r = gd::test::run_command(
+      run_cmd("run " + s + " -q -o " + (tmp / "r.h5").string() + " --set run.duration=0.02"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(tmp / "r.h5.parts"));
+}
+
 TEST(SimCli, PrepareCachesThePackingForLaterRuns) {
   TempDir tmp;
   std::ofstream(tmp / "p.toml")
