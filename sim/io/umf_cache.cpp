@@ -77,6 +77,17 @@ Entry read_entry(const fs::path& file, const std::string& key) {
     e.problem = "the Umf cache entry was made for other settings (its key differs)";
     return e;
   }
+  // Its contents against their checksum: a digit changed in umf_m_s is otherwise a valid entry.
+  if (!j.contains("checksum") || !j["checksum"].is_string()) {
+    e.problem = "the Umf cache entry has no checksum (written before them)";
+    return e;
+  }
+  const std::string sum = j["checksum"].get<std::string>();
+  j.erase("checksum");
+  if (fnv1a64_hex(j.dump()) != sum) {
+    e.problem = "damaged Umf cache entry (its contents do not match their checksum)";
+    return e;
+  }
   e.umf = j["umf_m_s"].get<double>();
   e.mean_eps = j["mean_eps"].get<double>();
   if (!(e.umf > 0 && std::isfinite(e.umf) && e.umf < 100)) {
@@ -106,6 +117,7 @@ void write_entry(const fs::path& file, const std::string& key, const Scenario& s
     j["points"].push_back(
         {{"U_m_s", p.U}, {"dp_Pa", p.dp}, {"mean_eps", p.mean_eps}, {"bed_height_m", p.height}});
   j["written_by"] = std::string("sim ") + std::string(gd::version());
+  j["checksum"] = fnv1a64_hex(j.dump());  // of everything above (keys in sorted order)
   fs::create_directories(file.parent_path());
   AtomicPath out(file);
   write_file_checked(out.partial(), j.dump(2) + "\n", file.string());

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iostream>
 #include <numbers>
 #include <sstream>
 
@@ -389,9 +390,37 @@ std::filesystem::path packing_cache_file(const Scenario& sc, const std::filesyst
   return dir / name;
 }
 
+namespace {
+
+template <class T>
+void hash_bytes(std::string& s, const std::vector<T>& v) {
+  s.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  s += '|';
+}
+
+// FNV-1a of everything a packing file holds, in the order it holds it: a byte flipped in a
+// radius or a position moved 0.1 mm leaves a valid file, which only this tells apart.
+std::string packing_checksum(const System& s, const ContactHistory& h) {
+  std::string b;
+  for (const auto* v : {&s.x, &s.v, &s.omega}) hash_bytes(b, *v);
+  hash_bytes(b, s.radius);
+  hash_bytes(b, s.type);
+  hash_bytes(b, s.id);
+  hash_bytes(b, h.a);
+  hash_bytes(b, h.b);
+  hash_bytes(b, h.xi);
+  hash_bytes(b, h.wall_particle);
+  hash_bytes(b, h.wall_index);
+  hash_bytes(b, h.wall_xi);
+  return fnv1a64_hex(b);
+}
+
+}  // namespace
+
 void write_packing(const std::filesystem::path& path, const Packing& p, const Scenario& sc,
                    const Provenance& prov) {
   H5Writer w(path, prov);
+  w.attribute("/", "content_checksum", packing_checksum(p.particles, p.history));
   write_system(w, "packing", p.particles, false);
   write_history(w, "packing/history", p.history);
   w.attribute("/", "packing_key", packing_key(sc));
@@ -406,8 +435,12 @@ Packing read_packing(const std::filesystem::path& path, const Scenario& sc) {
     throw Error(path.string(),
                 "not a granudrop packing (no /packing group; make one with `sim prepare`)");
   Packing p;
-  p.particles = sorted_by_id(read_system(r, "packing", sc.materials(), path.string()));
+  const System raw = read_system(r, "packing", sc.materials(), path.string());
   p.history = read_history(r, "packing/history");
+  if (r.has_attribute("/", "content_checksum") &&
+      r.string_attribute("/", "content_checksum") != packing_checksum(raw, p.history))
+    throw Error(path.string(), "damaged: its contents do not match their checksum");
+  p.particles = sorted_by_id(raw);
   for (std::size_t i = 0; i < p.particles.size(); ++i)
     p.surface = std::max(p.surface, p.particles.x[i].y + p.particles.radius[i]);
   return p;
@@ -433,12 +466,20 @@ Packing prepare_packing(const Scenario& sc, const PackingOptions& opt) {
   const bool use_cache = sc.packing.cache && !opt.cache_dir.empty();
   const auto file = use_cache ? packing_cache_file(sc, opt.cache_dir) : std::filesystem::path();
   if (use_cache && std::filesystem::exists(file)) {
-    const H5Reader r(file);
-    if (r.has_attribute("/", "packing_key") &&
-        r.string_attribute("/", "packing_key") == packing_key(sc)) {
-      Packing p = read_packing(file, sc);
-      p.from_cache = true;
-      return p;
+    // A damaged entry (truncated, flipped bytes, edited values) is prepared anew: the cache is
+    // ours, and the run must not start from a packing that differs from what was prepared.
+    try {
+      const H5Reader r(file);
+      if (r.has_attribute("/", "packing_key") &&
+          r.string_attribute("/", "packing_key") == packing_key(sc)) {
+        if (!r.has_attribute("/", "content_checksum"))
+          throw Error(file.string(), "written before checksums, so it cannot be checked");
+        Packing p = read_packing(file, sc);
+        p.from_cache = true;
+        return p;
+      }
+    } catch (const Error& e) {
+      std::cerr << "sim: warning: packing cache " << e.what() << "; preparing it afresh\n";
     }
   }
   Packing p = Preparation(sc, opt.quiet).run();

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
 #include "core/h5_file.hpp"
 #include "sim/io/snapshot.hpp"
@@ -377,6 +378,65 @@ TEST(SimCli, PrepareCachesThePackingForLaterRuns) {
               " --set packing.method=file --set packing.file=pk.h5 --set droplet.enabled=false"));
   ASSERT_EQ(r2.exit_code, 0) << r2.err;
   expect_same_snapshots(tmp / "a.h5", tmp / "b.h5");
+}
+
+// A damaged packing cache entry (positions moved 0.1 mm with the file's structure intact, or
+// bytes flipped in it) is not used: it is prepared afresh, with a warning, and the run starts
+// from the same particles as a run from the intact entry.
+TEST(SimCli, ADamagedPackingCacheIsPreparedAfresh) {
+  TempDir tmp;
+  std::ofstream(tmp / "p.toml")
+      << "[run]\nduration = 0.002\n[box]\nwidth = 0.010\nheight = 0.03\nthickness = 0.004\n"
+         "[packing]\nheight = 0.010\nmax_settle_time = 0.5\n"
+         "[droplet]\nsize = 0.004\ndepth = 0.005\n[output]\nsnapshot_interval = 0.001\n";
+  const std::string cache = " --cache-dir " + (tmp / "cache").string();
+  const auto run = [&](const std::string& out) {
+    return gd::test::run_command(
+        run_cmd("run " + (tmp / "p.toml").string() + " -o " + (tmp / out).string() + cache));
+  };
+  ASSERT_EQ(run("a.h5").exit_code, 0);
+  const auto files = gd::test::list_files(tmp / "cache");
+  ASSERT_EQ(files.size(), 1u);
+  const fs::path entry = tmp / "cache" / files[0];
+  // 1. Positions moved by 0.1 mm, written through HDF5: a valid file with other contents.
+  {
+    const hid_t f = H5Fopen(entry.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    const hid_t d = H5Dopen2(f, "packing/x", H5P_DEFAULT);
+    ASSERT_GE(d, 0);
+    const hid_t space = H5Dget_space(d);
+    std::vector<double> x(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)));
+    H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, x.data());
+    for (std::size_t i = 0; i < x.size(); i += 3) x[i] += 1e-4;
+    H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, x.data());
+    H5Sclose(space);
+    H5Dclose(d);
+    H5Fclose(f);
+  }
+  auto r = run("b.h5");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("do not match their checksum"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("preparing it afresh"), std::string::npos) << r.err;
+  expect_same_snapshots(tmp / "a.h5", tmp / "b.h5");
+  // 2. Bytes flipped in the middle of the file: whatever they hit, the entry is not used.
+  {
+    std::fstream f(entry, std::ios::in | std::ios::out | std::ios::binary);
+    const auto size = static_cast<long>(fs::file_size(entry));
+    for (long at = size / 3; at < size / 3 + 64; ++at) {
+      f.seekg(at);
+      const int c = f.get();
+      f.seekp(at);
+      f.put(static_cast<char>(c ^ 0x5a));
+    }
+  }
+  r = run("c.h5");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("preparing it afresh"), std::string::npos) << r.err;
+  expect_same_snapshots(tmp / "a.h5", tmp / "c.h5");
+  // The entry is whole again: the next run reads it.
+  r = run("d.h5");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("packing from the cache"), std::string::npos) << r.err;
 }
 
 std::string read_text(const fs::path& p) {

@@ -171,16 +171,23 @@ TEST(UmfCache, ACorruptEntryIsReportedAndMeasuredAgain) {
   const Timed c = sim(run_args(tmp, "c.h5"));
   ASSERT_EQ(c.r.exit_code, 0) << c.r.err;
   EXPECT_NE(c.r.err.find("from the cache"), std::string::npos) << c.r.err;
-  // An entry whose value is not a velocity is not used either.
-  auto j = nlohmann::json::parse(std::ifstream(entries[0]));
-  j["umf_m_s"] = -1.0;
-  std::ofstream(entries[0], std::ios::trunc) << j.dump();
-  const Timed d = sim("check " + ci_preset().string() + " --no-estimate --cache-dir " +
-                      (tmp / "cache").string() + kMeasure);
-  ASSERT_EQ(d.r.exit_code, 0) << d.r.err;
-  const auto cj = nlohmann::json::parse(d.r.out);
-  EXPECT_EQ(cj["gas"]["Umf"]["source"], "will be measured");
-  EXPECT_NE(cj["gas"]["Umf"]["note"].get<std::string>().find("corrupt"), std::string::npos);
+  // An entry whose value is not a velocity is not used either, nor one with a digit changed
+  // into another valid velocity (its checksum tells), nor one without a checksum.
+  const auto original = nlohmann::json::parse(std::ifstream(entries[0]));
+  const double v = original["umf_m_s"].get<double>();
+  for (const double edited : {-1.0, v + 0.01, v}) {
+    auto j = original;
+    j["umf_m_s"] = edited;
+    if (edited == v) j.erase("checksum");
+    std::ofstream(entries[0], std::ios::trunc) << j.dump();
+    const Timed d = sim("check " + ci_preset().string() + " --no-estimate --cache-dir " +
+                        (tmp / "cache").string() + kMeasure);
+    ASSERT_EQ(d.r.exit_code, 0) << d.r.err;
+    const auto cj = nlohmann::json::parse(d.r.out);
+    EXPECT_EQ(cj["gas"]["Umf"]["source"], "will be measured") << edited;
+    const std::string note = cj["gas"]["Umf"]["note"].get<std::string>();
+    EXPECT_NE(note.find(edited == v ? "no checksum" : "damaged"), std::string::npos) << note;
+  }
 }
 
 // A measured run killed mid-way and resumed: the same U (from the stored overrides, no second
