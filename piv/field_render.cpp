@@ -83,6 +83,24 @@ const char* display_speed_unit(const VectorField& f) {
   return f.calibration.has_scale() && f.calibration.has_fps() ? "mm/s" : "px/frame";
 }
 
+namespace {
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  const auto k = static_cast<std::size_t>(std::lround(q * static_cast<double>(v.size() - 1)));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+}  // namespace
+
+double robust_display_speed(const VectorField& f) {
+  std::vector<double> s;
+  for (std::size_t k = 0; k < f.size(); ++k)
+    if (const double v = display_speed(f, k); std::isfinite(v)) s.push_back(v);
+  return percentile(std::move(s), kDisplayPercentile);
+}
+
 double max_display_speed(const VectorField& f) {
   double m = 0;
   for (std::size_t k = 0; k < f.size(); ++k)
@@ -135,9 +153,10 @@ cv::Mat render_overlay(const cv::Mat& frame, const VectorField& f, double vmax, 
 
 double arrow_reference(const VectorField& f, double* length_px) {
   const double step = f.nx() > 1 ? f.x[1] - f.x[0] : 16.0;
-  double umax = 0;
+  std::vector<double> m;
   for (std::size_t k = 0; k < f.size(); ++k)
-    if (has_value(f.flag[k])) umax = std::max(umax, std::hypot(f.u[k], f.v[k]));
+    if (has_value(f.flag[k])) m.push_back(std::hypot(f.u[k], f.v[k]));
+  const double umax = percentile(std::move(m), kDisplayPercentile);
   if (length_px) *length_px = step;
   if (!(umax > 0)) return 0.0;
   if (f.calibration.has_scale() && f.calibration.has_fps())
@@ -195,7 +214,7 @@ void annotate_overlay(cv::Mat& bgr, const VectorField& f, double vmax) {
 
 void plot_field_png(const std::filesystem::path& png, const cv::Mat& frame, const VectorField& f,
                     double vmax_in, OutputSet* outputs) {
-  const double vmax = vmax_in > 0 ? vmax_in : std::max(max_display_speed(f), 1e-12);
+  const double vmax = vmax_in > 0 ? vmax_in : std::max(robust_display_speed(f), 1e-12);
   const cv::Mat full = render_overlay(frame, f, vmax, false);
   // gnuplot reads the picture as text: keep it near 600 px on its long side.
   const double k = std::min(1.0, 600.0 / std::max(full.cols, full.rows));
@@ -318,7 +337,7 @@ OverlayVideo::~OverlayVideo() = default;
 
 void OverlayVideo::write(const cv::Mat& frame, const VectorField& f) {
   auto& m = *impl_;
-  if (!(m.vmax > 0)) m.vmax = std::max(max_display_speed(f), 1e-12);
+  if (!(m.vmax > 0)) m.vmax = std::max(robust_display_speed(f), 1e-12);
   cv::Mat out = render_overlay(frame, f, m.vmax);
   annotate_overlay(out, f, m.vmax);
   m.sink->write(out);

@@ -21,13 +21,20 @@ double display_speed(const VectorField& f, std::size_t k);
 const char* display_speed_unit(const VectorField& f);
 // Largest displayed speed over the vectors with a value (0 if none).
 double max_display_speed(const VectorField& f);
+// The 95th percentile of the displayed speeds of the vectors with a value (0 if none): the top of
+// the colour scale by default, so that a few outliers (one vector beside a masked rod, the noise
+// over a particle-free freeboard) do not paint the rest of the field one dark colour.
+double robust_display_speed(const VectorField& f);
+// The percentile used (for the plots' captions and tests).
+inline constexpr double kDisplayPercentile = 0.95;
 
 // The frame (8/16-bit grey) as BGR with the speed (bilinear between vector centres, colour
 // map over [0, vmax]) blended in where vectors have values, and arrows drawn on top.
 cv::Mat render_overlay(const cv::Mat& frame, const VectorField& f, double vmax, bool arrows = true);
 
-// The longest arrow's length [px] (one grid step) and the speed it stands for, in the display
-// unit (0 when no vector has a value).
+// The reference arrow's length [px] (one grid step) and the speed it stands for, in the display
+// unit: the 95th percentile of the vectors with a value (0 when none has one), so that most arrows
+// are at most a grid step long and outliers do not shrink the rest to dots.
 double arrow_reference(const VectorField& f, double* length_px);
 // "t = 0.300 s   frames 0-15 (3 fields)" (no time without fps).
 std::string overlay_time_stamp(const VectorField& f);

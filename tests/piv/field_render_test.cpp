@@ -31,13 +31,22 @@ TEST(FieldRender, TimeStampAndReferenceArrow) {
   f.averaged = 3;
   EXPECT_EQ(overlay_time_stamp(f), "frames 10-15 (3 fields)");
   double len = 0;
-  const double umax = std::hypot(3.0 * 1.06, 4.0);
-  EXPECT_NEAR(arrow_reference(f, &len), umax, 1e-12);
+  // The field's speeds run from 5 to 5.19 px/frame; the reference is their 95th percentile.
+  const double umax = std::hypot(3.0 * 1.06, 4.0), umin = 5.0;
+  EXPECT_GT(arrow_reference(f, &len), umin + 0.8 * (umax - umin));
+  EXPECT_LE(arrow_reference(f, &len), umax);
   EXPECT_EQ(len, 16.0);
+  // A few outliers (a vector beside a mask, freeboard noise: 4 of 80 at 100×) set neither the
+  // reference arrow nor the colour scale.
+  VectorField o = f;
+  for (std::size_t k : {3u, 17u, 40u, 66u}) o.u[k] = 300;
+  EXPECT_LE(arrow_reference(o, &len), umax);
+  EXPECT_LE(robust_display_speed(o), umax);
+  EXPECT_GT(max_display_speed(o), 299);
   f.calibration.fps = 50;
   f.calibration.mm_per_px = 0.2;
   EXPECT_EQ(overlay_time_stamp(f), "t = 0.250 s   frames 10-15 (3 fields)");
-  EXPECT_NEAR(arrow_reference(f, &len), umax * 0.2 * 50, 1e-9);
+  EXPECT_NEAR(arrow_reference(f, &len) / (0.2 * 50), robust_display_speed(f) / (0.2 * 50), 1e-9);
   VectorField none(f.x, f.y);  // no vector with a value
   EXPECT_EQ(arrow_reference(none, &len), 0.0);
 }
