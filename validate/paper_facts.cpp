@@ -31,7 +31,8 @@ const std::map<std::string, std::string>& aliases() {
       {"fig4_mu0", "fig4_mu0"}, {"fig5a", "fig5a"},
       {"fig5b", "fig5b"},       {"fig5c", "fig5c"},
       {"fig5d", "fig5d"},       {"fig5e", "fig5e"},
-      {"fig5f", "fig5f"},       {"small_droplet", "small_droplet"}};
+      {"fig5f", "fig5f"},       {"small_droplet", "small_droplet"},
+      {"split", "split"},       {"split_search", "split"}};
   return a;
 }
 
@@ -129,6 +130,69 @@ Fact rises(const CaseView& v, const Tolerances& tol, const std::string& fig,
   return f;
 }
 
+// The PIV around the droplet at time `at` (Fig. 1b): a vortex each side, the peak speed on a circle
+// around each, and whether the bulk under the droplet is immobile (below a quarter of the peak).
+void piv_facts_at(double at, const Side& side, const SideCurves& curves, const Tolerances& tol,
+                  Fact& vort, Fact& speed, Fact& zone) {
+  bool piv = false;
+  for (const auto& r : side.reps) piv = piv || r.piv;
+  if (!piv) {
+    for (auto* f : {&vort, &speed, &zone}) f->reason = "the case has no PIV";
+  } else {
+    std::vector<double> times;
+    for (double t = curves.t_begin; t <= curves.t_end; t += 0.02) times.push_back(t);
+    SideCurves c = curves;
+    // Edge curves at these times, for the droplet centre.
+    c.lx.clear();
+    c.rx.clear();
+    c.ly.clear();
+    c.ry.clear();
+    for (double t : times) {
+      std::vector<double> a, b, e, d;
+      for (const auto& r : c.reps) {
+        a.push_back(interpolate(r.t, r.lx, t, 5 * r.frame_dt));
+        b.push_back(interpolate(r.t, r.rx, t, 5 * r.frame_dt));
+        e.push_back(interpolate(r.t, r.ly, t, 5 * r.frame_dt));
+        d.push_back(interpolate(r.t, r.ry, t, 5 * r.frame_dt));
+      }
+      double m = 0, s = 0;
+      mean_std(a, m, s);
+      c.lx.push_back(m);
+      mean_std(b, m, s);
+      c.rx.push_back(m);
+      mean_std(e, m, s);
+      c.ly.push_back(m);
+      mean_std(d, m, s);
+      c.ry.push_back(m);
+    }
+    double spacing = 0;
+    for (const auto& r : side.reps)
+      if (r.piv) spacing = std::max(spacing, field_spacing_mm(*r.piv));
+    const PivSnapshot snap =
+        side_snapshot(side, curves, at, droplet_centre(c, times, at), tol.piv_region_mm, spacing);
+    if (snap.empty()) {
+      for (auto* f : {&vort, &speed, &zone}) f->reason = "no PIV field near " + fmt(at) + " s";
+    } else {
+      const VortexPair p = find_vortices(snap, tol.circle_radius_mm);
+      if (!p.found) {
+        for (auto* f : {&vort, &speed, &zone}) f->reason = "no vorticity extremes found";
+      } else {
+        set(vort, p.w_left * p.w_right < 0,
+            "vorticity " + fmt(p.w_left) + " /s left at (" + fmt(p.left.x, 0) + ", " +
+                fmt(p.left.y, 0) + ") mm, " + fmt(p.w_right) + " /s right at (" +
+                fmt(p.right.x, 0) + ", " + fmt(p.right.y, 0) + ") mm");
+        const double sp = 0.5 * (p.speed_left + p.speed_right);
+        set(speed, std::abs(sp - 20.0) <= tol.paper_speed_relative * 20.0,
+            "peak " + fmt(p.speed_left, 1) + " / " + fmt(p.speed_right, 1) +
+                " mm/s (left / right)");
+        set(zone, p.below_speed < 0.25 * sp,
+            "mean speed under the droplet " + fmt(p.below_speed, 1) + " mm/s against peak " +
+                fmt(sp, 1) + " mm/s (immobile: below a quarter)");
+      }
+    }
+  }
+}
+
 }  // namespace
 
 nlohmann::json Fact::to_json() const {
@@ -207,67 +271,11 @@ std::vector<Fact> check_paper_facts(const std::string& preset_name, const Side& 
       facts.push_back(f);
     }
     // PIV at 1.7 s (Fig. 1b).
-    bool piv = false;
-    for (const auto& r : side.reps) piv = piv || r.piv;
     Fact vort = make("fig1b_vortices", "Fig. 1b", "one vortex each side of the droplet at 1.7 s");
     Fact speed = make("fig1b_speed_20mm_s", "Fig. 1b",
                       "bulk speeds up to ~20 mm/s on a circle of radius 20 mm around each vortex");
     Fact zone = make("fig1b_immobile_zone", "Fig. 1b", "an immobile zone under the droplet");
-    if (!piv) {
-      for (auto* f : {&vort, &speed, &zone}) f->reason = "the case has no PIV";
-    } else {
-      std::vector<double> times;
-      for (double t = curves.t_begin; t <= curves.t_end; t += 0.02) times.push_back(t);
-      SideCurves c = curves;
-      // Edge curves at these times, for the droplet centre.
-      c.lx.clear();
-      c.rx.clear();
-      c.ly.clear();
-      c.ry.clear();
-      for (double t : times) {
-        std::vector<double> a, b, e, d;
-        for (const auto& r : c.reps) {
-          a.push_back(interpolate(r.t, r.lx, t, 5 * r.frame_dt));
-          b.push_back(interpolate(r.t, r.rx, t, 5 * r.frame_dt));
-          e.push_back(interpolate(r.t, r.ly, t, 5 * r.frame_dt));
-          d.push_back(interpolate(r.t, r.ry, t, 5 * r.frame_dt));
-        }
-        double m = 0, s = 0;
-        mean_std(a, m, s);
-        c.lx.push_back(m);
-        mean_std(b, m, s);
-        c.rx.push_back(m);
-        mean_std(e, m, s);
-        c.ly.push_back(m);
-        mean_std(d, m, s);
-        c.ry.push_back(m);
-      }
-      double spacing = 0;
-      for (const auto& r : side.reps)
-        if (r.piv) spacing = std::max(spacing, field_spacing_mm(*r.piv));
-      const PivSnapshot snap = side_snapshot(side, curves, 1.7, droplet_centre(c, times, 1.7),
-                                             tol.piv_region_mm, spacing);
-      if (snap.empty()) {
-        for (auto* f : {&vort, &speed, &zone}) f->reason = "no PIV field near 1.7 s";
-      } else {
-        const VortexPair p = find_vortices(snap, tol.circle_radius_mm);
-        if (!p.found) {
-          for (auto* f : {&vort, &speed, &zone}) f->reason = "no vorticity extremes found";
-        } else {
-          set(vort, p.w_left * p.w_right < 0,
-              "vorticity " + fmt(p.w_left) + " /s left at (" + fmt(p.left.x, 0) + ", " +
-                  fmt(p.left.y, 0) + ") mm, " + fmt(p.w_right) + " /s right at (" +
-                  fmt(p.right.x, 0) + ", " + fmt(p.right.y, 0) + ") mm");
-          const double sp = 0.5 * (p.speed_left + p.speed_right);
-          set(speed, std::abs(sp - 20.0) <= tol.paper_speed_relative * 20.0,
-              "peak " + fmt(p.speed_left, 1) + " / " + fmt(p.speed_right, 1) +
-                  " mm/s (left / right)");
-          set(zone, p.below_speed < 0.25 * sp,
-              "mean speed under the droplet " + fmt(p.below_speed, 1) + " mm/s against peak " +
-                  fmt(sp, 1) + " mm/s (immobile: below a quarter)");
-        }
-      }
-    }
+    piv_facts_at(1.7, side, curves, tol, vort, speed, zone);
     facts.push_back(vort);
     facts.push_back(speed);
     facts.push_back(zone);
@@ -321,6 +329,81 @@ std::vector<Fact> check_paper_facts(const std::string& preset_name, const Side& 
     set(f, std::abs(y) < tol.paper_motion_mm && v.splits() == 0,
         "y_h at the end " + fmt(y, 1) + " mm, " + std::to_string(v.splits()) + " split(s)");
     facts.push_back(f);
+  } else if (preset == "split") {
+    // The paper's sequence on any bed, without Fig. 1's clock (its times are the 400 mm bed's and
+    // a 50 mm droplet's): it sinks, spreads into a cap whose two leading edges part, its lobes stay
+    // joined by a band that thins, an immobile zone lies under it before the split, and it splits
+    // in two (Metzger et al., III.1–3; FIG. 1 (a), FIG. 2, FIG. 3).
+    const double s1 = v.first_split(1);
+    {
+      Fact f = make("split_sinks", "Fig. 1a", "the droplet sinks");
+      const double y = v.final_y_h();
+      set(f, y > tol.paper_motion_mm, "travels " + fmt(y, 1) + " mm down");
+      facts.push_back(f);
+    }
+    {
+      // Edge separation in the first usable frame against the last before the first split.
+      Fact f = make("split_cap_edges", "Fig. 1a (1.7 s)",
+                    "it spreads into a cap: its two leading edges part (the width grows by half)");
+      double w0 = kNaN, w1 = kNaN;
+      for (const auto& r : side.reps)
+        for (const auto& rec : r.data().records) {
+          if (!rec.usable() || (std::isfinite(s1) && rec.t_s >= s1)) continue;
+          const double w = std::abs(rec.right.px.x - rec.left.px.x);
+          if (!std::isfinite(w0)) w0 = w;
+          w1 = w;
+        }
+      if (!std::isfinite(w0) || !(w0 > 0))
+        f.reason = "no frame with both leading edges";
+      else
+        set(f, w1 >= 1.5 * w0,
+            "edge separation " + fmt(w1 / w0, 2) + "x its first (before the first split)");
+      facts.push_back(f);
+    }
+    {
+      Fact f = make("split_band_thins", "Fig. 1a (3.7 s), Fig. 3",
+                    "the lobes stay joined by a band that thins before they detach");
+      double first = kNaN, thinnest = kNaN;
+      for (const auto& r : side.reps)
+        for (const auto& rec : r.data().records) {
+          if (!(rec.band_px > 0) || (std::isfinite(s1) && rec.t_s >= s1)) continue;
+          if (!std::isfinite(first)) first = rec.band_px;
+          thinnest = std::isfinite(thinnest) ? std::min(thinnest, rec.band_px) : rec.band_px;
+        }
+      if (!std::isfinite(first))
+        f.reason = "no band between two lobes was measured";
+      else
+        set(f, thinnest <= 0.5 * first,
+            "band " + fmt(first, 0) + " px when first seen, thinnest " + fmt(thinnest, 0) +
+                " px before the split");
+      facts.push_back(f);
+    }
+    {
+      // Before the split (halfway to it), or mid-footage without one.
+      const double t =
+          std::isfinite(s1) ? 0.5 * (curves.t_begin + s1) : 0.5 * (curves.t_begin + curves.t_end);
+      Fact vort = make("split_vortices", "Fig. 1b", "one vortex each side of the droplet");
+      Fact speed = make("split_speed", "Fig. 1b", "bulk speeds up to ~20 mm/s around each vortex");
+      Fact zone = make("split_immobile_zone", "Fig. 1b, Fig. 2",
+                       "an immobile zone under the droplet before it splits");
+      piv_facts_at(t, side, curves, tol, vort, speed, zone);
+      for (auto* f : {&vort, &zone}) {
+        if (!f->observed.empty()) f->observed += " (at " + fmt(t) + " s)";
+        facts.push_back(*f);
+      }
+    }
+    {
+      Fact f = make("split_binary", "Fig. 1a (7.5 s)", "it splits into two daughters");
+      int children = 0;
+      for (const auto& r : side.reps)
+        for (const auto& e : r.data().splits)
+          if (e.generation == 1)
+            children = std::max<int>(children, static_cast<int>(e.children.size()));
+      set(f, children == 2,
+          children ? "first split into " + std::to_string(children) + " parts at " + fmt(s1) + " s"
+                   : "no split");
+      facts.push_back(f);
+    }
   } else if (preset == "small_droplet") {
     Fact f = make("small_droplet_no_split", "Figs. 6-7 (experiments)",
                   "a droplet of D <= 10 mm sinks without splitting");

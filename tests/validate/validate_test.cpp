@@ -276,6 +276,44 @@ TEST_F(ValidateCases, PaperFactsOfFig1) {
   }
 }
 
+// The paper's sequence on any bed (--paper split): the synthetic droplet sinks, spreads and splits
+// in two, so those facts agree and each other fact has a verdict or a reason; the same case with
+// its split removed disagrees on the split and agrees that it sinks.
+TEST_F(ValidateCases, PaperFactsOfTheSplitSequence) {
+  ValidateJob job;
+  job.paper_preset = "split";
+  job.simulation.inputs = {base().string()};
+  job.output = (dir_.path() / "paper_split").string();
+  job.quiet = true;
+  gd::Provenance p;
+  p.tool = "validate";
+  const auto facts = [](const ValidateResult& r) {
+    std::map<std::string, gd::validate::Fact> v;
+    for (const auto& f : r.facts) v[f.id] = f;
+    return v;
+  };
+  auto f = facts(run_validate_job(job, p));
+  for (const char* id : {"split_sinks", "split_cap_edges", "split_band_thins", "split_vortices",
+                         "split_immobile_zone", "split_binary"}) {
+    ASSERT_TRUE(f.count(id)) << id;
+    EXPECT_TRUE(f[id].verdict != Verdict::NotComparable || !f[id].reason.empty()) << id;
+  }
+  EXPECT_EQ(f["split_sinks"].verdict, Verdict::Agree) << f["split_sinks"].observed;
+  EXPECT_EQ(f["split_binary"].verdict, Verdict::Agree) << f["split_binary"].observed;
+  EXPECT_EQ(f["split_cap_edges"].verdict, Verdict::Agree) << f["split_cap_edges"].observed;
+  // Its split removed from the track output: no binary split.
+  const fs::path nosplit = copy("paper_split_none");
+  gd::validate::test::edit_summary(nosplit / "track", [](nlohmann::json& j) {
+    j["splits"] = nlohmann::json::array();
+    for (auto& r : j["repetitions"]) r["splits"] = nlohmann::json::array();
+  });
+  job.simulation.inputs = {nosplit.string()};
+  job.output = (dir_.path() / "paper_split_none_report").string();
+  auto g = facts(run_validate_job(job, p));
+  EXPECT_EQ(g["split_binary"].verdict, Verdict::Disagree) << g["split_binary"].observed;
+  EXPECT_EQ(g["split_sinks"].verdict, Verdict::Agree);
+}
+
 // ------------------------------------------------------------------- the CLI and bad input
 
 std::string validate_cmd(const std::string& args) {
