@@ -155,6 +155,27 @@ auto guarded_write(const std::string& where, const fs::path& file, Id&& file_id,
   }
 }
 
+// The metadata cache of every file this project opens at most 2 MB (libhdf5 grows it
+// adaptively to 32 MB): assembling a run file from its segments touched every snapshot's object
+// headers, in the segments read and the file written, and the process grew with the run's length
+// (bench/RESULTS.md, "Memory over a run's length").
+void limit_metadata_cache(H5::FileAccPropList& access) {
+  H5AC_cache_config_t mdc;
+  mdc.version = H5AC__CURR_CACHE_CONFIG_VERSION;
+  H5Pget_mdc_config(access.getId(), &mdc);
+  mdc.set_initial_size = true;
+  mdc.initial_size = 512u << 10;
+  mdc.min_size = 512u << 10;
+  mdc.max_size = 2u << 20;
+  H5Pset_mdc_config(access.getId(), &mdc);
+}
+
+H5::FileAccPropList small_cache_access() {
+  H5::FileAccPropList access;
+  limit_metadata_cache(access);
+  return access;
+}
+
 // Closes an HDF5 file id without throwing or printing (error paths, destructors).
 herr_t close_quietly(hid_t id) {
   herr_t rc = -1;
@@ -350,6 +371,7 @@ H5Writer::H5Writer(const fs::path& path, const Provenance& p)
         // finished file back.
         H5::FileAccPropList access;
         access.setFcloseDegree(H5F_CLOSE_STRONG);
+        limit_metadata_cache(access);
         file_ = std::make_unique<H5::H5File>(path_.partial().string(), H5F_ACC_TRUNC,
                                              H5::FileCreatPropList::DEFAULT, access);
         set_string_attr(*file_, kAttrTool, p.tool);
@@ -554,7 +576,8 @@ H5Reader::H5Reader(const fs::path& path) : path_(path) {
   if (!fs::exists(path)) throw Error(path.string(), "no such file");
   guarded(path.string(), [&] {
     if (!H5::H5File::isHdf5(path.string())) throw Error(path.string(), "not an HDF5 file");
-    file_ = std::make_unique<H5::H5File>(path.string(), H5F_ACC_RDONLY);
+    file_ = std::make_unique<H5::H5File>(path.string(), H5F_ACC_RDONLY,
+                                         H5::FileCreatPropList::DEFAULT, small_cache_access());
   });
 }
 
