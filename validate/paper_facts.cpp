@@ -130,6 +130,24 @@ Fact rises(const CaseView& v, const Tolerances& tol, const std::string& fig,
   return f;
 }
 
+// The most parts a first-generation split made in any repetition (0: no split).
+int first_split_children(const Side& side) {
+  int children = 0;
+  for (const auto& r : side.reps)
+    for (const auto& e : r.data().splits)
+      if (e.generation == 1)
+        children = std::max<int>(children, static_cast<int>(e.children.size()));
+  return children;
+}
+
+// Every tracked frame of every repetition before the first split at s1 (all of them when NaN).
+template <class F>
+void before_split(const Side& side, double s1, F&& fn) {
+  for (const auto& r : side.reps)
+    for (const auto& rec : r.data().records)
+      if (!(std::isfinite(s1) && rec.t_s >= s1)) fn(rec);
+}
+
 // The PIV around the droplet at time `at` (Fig. 1b): a vortex each side, the peak speed on a circle
 // around each, and whether the bulk under the droplet is immobile (below a quarter of the peak).
 void piv_facts_at(double at, const Side& side, const SideCurves& curves, const Tolerances& tol,
@@ -288,11 +306,7 @@ std::vector<Fact> check_paper_facts(const std::string& preset_name, const Side& 
     facts.push_back(f);
   } else if (preset == "fig4_mu0.3") {
     Fact f = make("fig4_binary_split", "Fig. 4 (mu = 0.3)", "cap, thinning band, binary split");
-    int children = 0;
-    for (const auto& r : side.reps)
-      for (const auto& e : r.data().splits)
-        if (e.generation == 1)
-          children = std::max<int>(children, static_cast<int>(e.children.size()));
+    const int children = first_split_children(side);
     set(f, children == 2,
         children ? "first split into " + std::to_string(children) + " parts" : "no split");
     facts.push_back(f);
@@ -346,13 +360,12 @@ std::vector<Fact> check_paper_facts(const std::string& preset_name, const Side& 
       Fact f = make("split_cap_edges", "Fig. 1a (1.7 s)",
                     "it spreads into a cap: its two leading edges part (the width grows by half)");
       double w0 = kNaN, w1 = kNaN;
-      for (const auto& r : side.reps)
-        for (const auto& rec : r.data().records) {
-          if (!rec.usable() || (std::isfinite(s1) && rec.t_s >= s1)) continue;
-          const double w = std::abs(rec.right.px.x - rec.left.px.x);
-          if (!std::isfinite(w0)) w0 = w;
-          w1 = w;
-        }
+      before_split(side, s1, [&](const tracking::FrameRecord& rec) {
+        if (!rec.usable()) return;
+        const double w = std::abs(rec.right.px.x - rec.left.px.x);
+        if (!std::isfinite(w0)) w0 = w;
+        w1 = w;
+      });
       if (!std::isfinite(w0) || !(w0 > 0))
         f.reason = "no frame with both leading edges";
       else
@@ -364,12 +377,11 @@ std::vector<Fact> check_paper_facts(const std::string& preset_name, const Side& 
       Fact f = make("split_band_thins", "Fig. 1a (3.7 s), Fig. 3",
                     "the lobes stay joined by a band that thins before they detach");
       double first = kNaN, thinnest = kNaN;
-      for (const auto& r : side.reps)
-        for (const auto& rec : r.data().records) {
-          if (!(rec.band_px > 0) || (std::isfinite(s1) && rec.t_s >= s1)) continue;
-          if (!std::isfinite(first)) first = rec.band_px;
-          thinnest = std::isfinite(thinnest) ? std::min(thinnest, rec.band_px) : rec.band_px;
-        }
+      before_split(side, s1, [&](const tracking::FrameRecord& rec) {
+        if (!(rec.band_px > 0)) return;
+        if (!std::isfinite(first)) first = rec.band_px;
+        thinnest = std::isfinite(thinnest) ? std::min(thinnest, rec.band_px) : rec.band_px;
+      });
       if (!std::isfinite(first))
         f.reason = "no band between two lobes was measured";
       else
@@ -394,11 +406,7 @@ std::vector<Fact> check_paper_facts(const std::string& preset_name, const Side& 
     }
     {
       Fact f = make("split_binary", "Fig. 1a (7.5 s)", "it splits into two daughters");
-      int children = 0;
-      for (const auto& r : side.reps)
-        for (const auto& e : r.data().splits)
-          if (e.generation == 1)
-            children = std::max<int>(children, static_cast<int>(e.children.size()));
+      const int children = first_split_children(side);
       set(f, children == 2,
           children ? "first split into " + std::to_string(children) + " parts at " + fmt(s1) + " s"
                    : "no split");

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -73,6 +74,21 @@ pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
   const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&fa);
   return rc == 0 ? pid : -1;
+}
+
+// Starts `sim run SCENARIO -q -o OUT`, waits for its segment `segment` and kills it (SIGKILL):
+// whether it was killed mid-run (and not finished before the kill).
+bool killed_mid_run(const fs::path& scenario, const fs::path& out, int segment,
+                    const fs::path& log) {
+  const pid_t pid = spawn({sim_tool(), "run", scenario.string(), "-q", "-o", out.string()}, log);
+  if (pid <= 0) return false;
+  char name[32];
+  std::snprintf(name, sizeof name, "segment-%06d.h5", segment);
+  const bool seen = gd::test::wait_for_file(fs::path(out.string() + ".parts") / name);
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return seen && WIFSIGNALED(status);
 }
 
 TEST(SimCli, HelpVersionAndUsage) {
@@ -207,15 +223,9 @@ TEST(SimCli, ResumeAfterSigkillIsBitIdentical) {
           .exit_code,
       0);
 
-  const pid_t pid =
-      spawn({sim_tool(), "run", (tmp / "s.toml").string(), "-q", "-o", part.string()}, tmp / "log");
-  ASSERT_GT(pid, 0);
   // After the second periodic checkpoint (t = 0.02 s) and well before the end (0.12 s).
-  ASSERT_TRUE(gd::test::wait_for_file(tmp / "part.h5.parts" / "segment-000003.h5"));
-  kill(pid, SIGKILL);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be killed";
+  ASSERT_TRUE(killed_mid_run(tmp / "s.toml", part, 3, tmp / "log"))
+      << "the run finished before it could be killed";
   EXPECT_FALSE(fs::exists(part));
 
   // Resuming does not film (the live render's frames died with the process): the refusal says
@@ -275,14 +285,8 @@ TEST(SimCli, PeekGivesTheSnapshotsSoFarOfARunInProgress) {
   TempDir tmp;
   write_scenario(tmp / "s.toml");
   const fs::path part = tmp / "part.h5", so_far = tmp / "so_far.h5";
-  const pid_t pid =
-      spawn({sim_tool(), "run", (tmp / "s.toml").string(), "-q", "-o", part.string()}, tmp / "log");
-  ASSERT_GT(pid, 0);
-  ASSERT_TRUE(gd::test::wait_for_file(tmp / "part.h5.parts" / "segment-000004.h5"));
-  kill(pid, SIGKILL);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be stopped";
+  ASSERT_TRUE(killed_mid_run(tmp / "s.toml", part, 4, tmp / "log"))
+      << "the run finished before it could be stopped";
   const auto listing = gd::test::list_files(tmp / "part.h5.parts");
   const auto peek =
       gd::test::run_command(run_cmd("peek " + part.string() + " -o " + so_far.string()));
@@ -357,12 +361,17 @@ TEST(SimCli, AUsersFilesAndMistypedInputsAreRefusedBeforeAnyWork) {
   EXPECT_FALSE(fs::exists(tmp / "r.h5.parts"));
 }
 
-TEST(SimCli, PrepareCachesThePackingForLaterRuns) {
-  TempDir tmp;
-  std::ofstream(tmp / "p.toml")
+// A 10 mm poured bed with a 4 mm droplet: a packing prepared in a second.
+void write_tiny_poured_bed(const fs::path& p) {
+  std::ofstream(p)
       << "[run]\nduration = 0.002\n[box]\nwidth = 0.010\nheight = 0.03\nthickness = 0.004\n"
          "[packing]\nheight = 0.010\nmax_settle_time = 0.5\n"
          "[droplet]\nsize = 0.004\ndepth = 0.005\n[output]\nsnapshot_interval = 0.001\n";
+}
+
+TEST(SimCli, PrepareCachesThePackingForLaterRuns) {
+  TempDir tmp;
+  write_tiny_poured_bed(tmp / "p.toml");
   const std::string cache = " --cache-dir " + (tmp / "cache").string();
   const auto prep = gd::test::run_command(
       run_cmd("prepare " + (tmp / "p.toml").string() + " -o " + (tmp / "pk.h5").string() + cache));
@@ -385,10 +394,7 @@ TEST(SimCli, PrepareCachesThePackingForLaterRuns) {
 // from the same particles as a run from the intact entry.
 TEST(SimCli, ADamagedPackingCacheIsPreparedAfresh) {
   TempDir tmp;
-  std::ofstream(tmp / "p.toml")
-      << "[run]\nduration = 0.002\n[box]\nwidth = 0.010\nheight = 0.03\nthickness = 0.004\n"
-         "[packing]\nheight = 0.010\nmax_settle_time = 0.5\n"
-         "[droplet]\nsize = 0.004\ndepth = 0.005\n[output]\nsnapshot_interval = 0.001\n";
+  write_tiny_poured_bed(tmp / "p.toml");
   const std::string cache = " --cache-dir " + (tmp / "cache").string();
   const auto run = [&](const std::string& out) {
     return gd::test::run_command(
