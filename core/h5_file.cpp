@@ -329,7 +329,8 @@ void H5Appender::append_raw(const void* data, std::size_t n, int type_tag) {
   if (n != product(row_dims_))
     throw Error(where_, "appended row has " + std::to_string(n) + " values, expected " +
                             std::to_string(product(row_dims_)));
-  // The file of this dataset (its id shares the file's reference: hold one while using it).
+  // The file of this dataset. H5Iget_file_id adds a reference, given back at once: the writer
+  // holds the file open for as long as its appenders live.
   const auto file_of_dataset = [this]() -> hid_t {
     hid_t f = -1;
     H5E_BEGIN_TRY {
