@@ -1,7 +1,7 @@
 # The frame base classes, shared by gd_core and the video plugin (each holds its own copy;
 # the plugin is loaded RTLD_LOCAL).
 add_library(gd_frames_base STATIC atomic_path.cpp checked_file.cpp error.cpp frame_source_base.cpp
-  io_error.cpp output_lock.cpp output_set.cpp)
+  io_error.cpp output_lock.cpp output_manifest.cpp output_set.cpp)
 set_target_properties(gd_frames_base PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(gd_frames_base PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gd_frames_base PUBLIC gd_warnings opencv_core opencv_imgproc)

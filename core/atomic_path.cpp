@@ -15,6 +15,7 @@
 #include "core/error.hpp"
 #include "core/io_error.hpp"
 #include "core/output_lock.hpp"
+#include "core/output_manifest.hpp"
 #include "core/output_set.hpp"
 
 namespace gd {
@@ -88,6 +89,9 @@ void check_output_target(const fs::path& target_in, AtomicPath::Kind kind,
     if (!tool.empty() && owner != tool && owner != "granudrop")
       throw Error(where, "folder is an output of '" + owner + "', not of '" + tool +
                              "'; refusing to replace it");
+    if (const auto foreign = foreign_entry(target))
+      throw Error(where, "folder holds " + *foreign +
+                             "; refusing to replace it (move that out, or choose a new folder)");
     return;
   }
   if (!fs::exists(st)) return;

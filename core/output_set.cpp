@@ -6,6 +6,7 @@
 #include "core/error.hpp"
 #include "core/io_error.hpp"
 #include "core/output_lock.hpp"
+#include "core/output_manifest.hpp"
 
 namespace gd {
 
@@ -115,6 +116,10 @@ void OutputSet::commit_entries(std::vector<Entry>& entries, const std::string& t
       if (!it->aside.empty()) fs::rename(it->aside, it->e->final_path, ec);
     }
   };
+  // What this run wrote, so that a later replacement can tell the user's own files apart.
+  for (const auto& e : entries)
+    if (e.kind == AtomicPath::Kind::Directory)
+      write_output_manifest(e.partial, e.final_path.string());
   try {
     for (const auto& e : entries) {
       Step s{&e, {}};

@@ -83,6 +83,68 @@ TEST(OutputSafety, FolderOutputAcceptsAnEmptyFolderAndItsOwnEarlierOutput) {
   EXPECT_NE(e.find("output of 'track'"), std::string::npos) << e;
 }
 
+// A file the user put into (or edited inside) an earlier output folder is theirs: the folder is
+// not replaced, with a message naming the file, in every place a file can sit (fault 7).
+TEST(OutputSafety, FolderOutputKeepsAUsersFileInsideAnEarlierOutput) {
+  auto write_output = [](const fs::path& dir, const std::string& v) {
+    gd::OutputSet set("track");
+    gd::AtomicPath d(dir, gd::AtomicPath::Kind::Directory, false, &set);
+    write_text(d.partial() / "summary.json", v);
+    fs::create_directories(d.partial() / "rep-1/plots");
+    write_text(d.partial() / "rep-1/edges.csv", v);
+    d.commit();
+    set.commit();
+  };
+  struct Case {
+    std::string what;
+    std::function<void(const fs::path&)> touch;
+    std::string named;
+  };
+  const std::vector<Case> cases{
+      {"a note at the top", [](const fs::path& d) { write_text(d / "notes.txt", "mine"); },
+       "notes.txt (not written by track)"},
+      {"a note in a subfolder",
+       [](const fs::path& d) { write_text(d / "rep-1/plots/mine.png", "x"); },
+       "rep-1/plots/mine.png (not written by track)"},
+      {"a folder of the user's", [](const fs::path& d) { fs::create_directory(d / "draft"); },
+       "draft (not written by track)"},
+      {"an edited result", [](const fs::path& d) { write_text(d / "rep-1/edges.csv", "edited"); },
+       "rep-1/edges.csv (changed since track wrote it)"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.what);
+    TempDir tmp;
+    write_output(tmp / "out", "1");
+    write_output(tmp / "out", "2");  // its own earlier output, untouched: replaced
+    c.touch(tmp / "out");
+    const auto before = gd::test::list_files(tmp / "out");
+    const std::string e = error_of([&] { write_output(tmp / "out", "3"); });
+    EXPECT_NE(e.find(c.named), std::string::npos) << e;
+    EXPECT_EQ(gd::test::list_files(tmp / "out"), before);
+    EXPECT_EQ(gd::test::list_files(tmp.path()).size(), before.size() + 1);  // no partials
+  }
+  // Added while the new output was being written: caught at the commit, the old one kept.
+  TempDir tmp;
+  write_output(tmp / "out", "1");
+  const std::string e = error_of([&] {
+    gd::OutputSet set("track");
+    gd::AtomicPath d(tmp / "out", gd::AtomicPath::Kind::Directory, false, &set);
+    write_text(d.partial() / "summary.json", "2");
+    write_text(tmp / "out/late.txt", "mine");
+    d.commit();
+    set.commit();
+  });
+  EXPECT_NE(e.find("late.txt (not written by track)"), std::string::npos) << e;
+  EXPECT_TRUE(fs::exists(tmp / "out/late.txt"));
+  // A marker from before the list (the tool's name alone) is accepted as it always was.
+  TempDir old;
+  fs::create_directory(old / "out");
+  write_text(old / "out/.granudrop-output", "track\n");
+  write_text(old / "out/summary.json", "0");
+  write_output(old / "out", "1");
+  EXPECT_TRUE(fs::exists(old / "out/rep-1/plots"));
+}
+
 TEST(OutputSafety, FolderOutputRefusesTheCurrentFolderItsParentsHomeAndAFile) {
   TempDir tmp;
   fs::create_directory(tmp / "work");
