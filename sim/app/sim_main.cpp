@@ -17,6 +17,7 @@
 
 #include "core/cli.hpp"
 #include "core/error.hpp"
+#include "core/output_set.hpp"
 #include "sim/dem/materials.hpp"
 #include "sim/gas/gas_grid.hpp"
 #include "sim/io/run_estimate.hpp"
@@ -395,6 +396,11 @@ int main(int argc, char** argv) {
       if (!umf_plot.empty() && fs::path(umf_plot).extension() != ".png")
         throw gd::UsageError(umf_plot + ": the plot must be a .png");
       const auto sc = gd::sim::load_scenario(scenario_path, sets);
+      // The table and the plot land together or not at all, and are checked before the sweep.
+      prov.outputs = std::make_shared<gd::OutputSet>("sim");
+      prov.outputs->add_input(scenario_path);
+      prov.outputs->declare(output, gd::AtomicPath::Kind::File);
+      if (!umf_plot.empty()) prov.outputs->declare(umf_plot, gd::AtomicPath::Kind::File);
       // The scenario's [umf] keys (what gas.Umf = "measure" sweeps with) unless given here.
       if (umf->count("--u-max") == 0) umf_opt.u_max = sc.umf.u_max;
       if (umf->count("--u-min") == 0) umf_opt.u_min = sc.umf.u_min;
@@ -404,7 +410,8 @@ int main(int argc, char** argv) {
       umf_opt.quiet = common.quiet;
       const auto r = gd::sim::umf_sweep(sc, umf_opt);
       gd::sim::write_umf_csv(output, r, prov);
-      if (!umf_plot.empty()) gd::sim::plot_umf(umf_plot, r);
+      if (!umf_plot.empty()) gd::sim::plot_umf(umf_plot, r, prov.outputs.get());
+      prov.outputs->commit();
       std::cout << "Umf " << r.umf << " m/s (bed weight " << r.weight << " Pa, plateau "
                 << r.plateau << " Pa, " << r.particles << " particles)\n";
       return;
@@ -508,15 +515,26 @@ int main(int argc, char** argv) {
         cam_run.clip.output = render_out;
         cam_run.clip.quiet = true;
         cam_run.clip.provenance = prov;
+        // The run file, its sidecar, the clip and the truth land together or not at all; the
+        // clip's targets are checked now, before the packing and the stepping.
+        opt.outputs = std::make_shared<gd::OutputSet>("sim");
+        opt.outputs->add_input(scenario_path);
+        opt.outputs->declare(output, gd::AtomicPath::Kind::File);
+        opt.outputs->declare(render_out, gd::AtomicPath::Kind::File);
+        if (!cam_run.clip.truth.empty())
+          opt.outputs->declare(cam_run.clip.truth, gd::AtomicPath::Kind::File);
+        cam_run.clip.provenance.outputs = opt.outputs;
         opt.on_step = [&](const gd::sim::Simulation& s) {
           if (!live) live = std::make_unique<gd::sim::render::LiveRender>(cam_run.clip, sc, s);
           live->observe(s);
+        };
+        opt.before_commit = [&] {
+          if (live) live->finish();
         };
       } else if (!cam_run.clip.truth.empty()) {
         throw gd::UsageError("run: --truth goes with --render");
       }
       rep = gd::sim::run_scenario(sc, opt);
-      if (live && rep.completed) live->finish();
     }
     if (!rep.completed) {
       exit_code = 128 + rep.signal;

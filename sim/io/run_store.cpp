@@ -10,6 +10,7 @@
 #include <map>
 
 #include "core/error.hpp"
+#include "core/output_set.hpp"
 #include "core/progress.hpp"
 #include "sim/gas/vans_gas.hpp"
 #include "sim/io/snapshot.hpp"
@@ -421,7 +422,9 @@ Assembled assemble_segments(H5Writer& out, long n, const std::function<fs::path(
 }  // namespace
 
 void RunStore::finish(const Simulation& sim, std::size_t particles, long snapshots,
-                      const SnapshotOptions& opt, bool quiet) {
+                      const SnapshotOptions& opt, bool quiet, std::shared_ptr<OutputSet> outputs,
+                      const std::function<void()>& before_commit) {
+  if (!outputs) outputs = std::make_shared<OutputSet>(prov_.tool.empty() ? "sim" : prov_.tool);
   if (segment_) commit_segment(snapshots);
   Progress progress("sim: assembling " + output_.filename().string(), snapshots, quiet,
                     "snapshots");
@@ -430,6 +433,7 @@ void RunStore::finish(const Simulation& sim, std::size_t particles, long snapsho
   p.extra["scenario"] = info_.scenario;
   p.extra["scenario_overrides"] = info_.overrides;
   if (!info_.resumes.empty()) p.extra["resumed_by"] = info_.resumes;
+  p.outputs = outputs;
   H5Writer out(output_, p);
   const Assembled a = assemble_segments(
       out, info_.segments, [this](long k) { return segment_path(k); }, progress);
@@ -441,7 +445,9 @@ void RunStore::finish(const Simulation& sim, std::size_t particles, long snapsho
   const fs::path xdmf = fs::path(output_).replace_extension(".xdmf");
   const auto* vans = dynamic_cast<const VansGas*>(&sim.gas());
   write_xdmf(xdmf, output_.filename().string(), particles, a.index, opt.double_precision,
-             vans ? &vans->grid() : nullptr);
+             vans ? &vans->grid() : nullptr, outputs.get());
+  if (before_commit) before_commit();
+  outputs->commit();
   remove_run_files(dir_);  // what the run made; a file somebody put there stays
   checkpoints_ = 0;
 }

@@ -16,6 +16,7 @@
 // <run.xdmf>) and the folder is removed. A run that fails keeps its checkpoints: nothing that
 // can be resumed is ever deleted.
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -83,10 +84,12 @@ class RunStore {
   H5Writer& segment();
   // Commits the current segment and records the state `sim` is in (`g`: sim.gather()).
   void checkpoint(const Simulation& sim, const GatheredState& g, long snapshots);
-  // Assembles the output file and its XDMF sidecar (`snapshots` written in all), removes the
-  // parts.
+  // Assembles the output file and its XDMF sidecar (`snapshots` written in all) into `outputs`
+  // (a set of its own when null), calls `before_commit` (the run's other outputs join the set),
+  // commits the set, and only then removes the parts.
   void finish(const Simulation& sim, std::size_t particles, long snapshots,
-              const SnapshotOptions& opt, bool quiet);
+              const SnapshotOptions& opt, bool quiet, std::shared_ptr<OutputSet> outputs = {},
+              const std::function<void()>& before_commit = {});
   // After a failure: removes what this process wrote after its last checkpoint (all of the
   // folder when no checkpoint was written yet); the checkpoints stay so the run can be resumed.
   void discard();

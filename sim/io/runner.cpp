@@ -158,7 +158,8 @@ RunReport advance(const Scenario& sc, Simulation& sim, RunStore* store, long sna
     rep.snapshots = snapshots;
     if (rep.signal) return rep;
     progress.finish();
-    if (store) store->finish(sim, rep.particles, snapshots, so, opt.quiet);
+    if (store)
+      store->finish(sim, rep.particles, snapshots, so, opt.quiet, opt.outputs, opt.before_commit);
     comm.barrier();  // the run is complete when rank 0 has written it
     rep.completed = true;
   } catch (...) {

@@ -21,6 +21,12 @@ struct RunOptions {
   std::function<void(const Simulation&)> on_step;
   // The ranks the run is decomposed over (docs/parallel.md); rank 0 alone writes files.
   Communicator comm;
+  // Outputs that land with the run file or not at all (`sim run --render c.avi --truth t.h5`):
+  // the run file and its XDMF sidecar join this set, `before_commit` writes the others into it
+  // once the stepping is done, and the set is committed before the parts are removed. A failure
+  // there lands nothing and keeps the checkpoints. Null: the run's own set.
+  std::shared_ptr<OutputSet> outputs;
+  std::function<void()> before_commit;
 };
 
 struct RunReport {

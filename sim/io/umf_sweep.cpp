@@ -183,7 +183,7 @@ UmfResult read_umf_csv(const std::filesystem::path& path) {
   return r;
 }
 
-void plot_umf(const std::filesystem::path& png, const UmfResult& r) {
+void plot_umf(const std::filesystem::path& png, const UmfResult& r, OutputSet* outputs) {
   std::vector<double> u, dp, w;
   for (const auto& p : r.points) {
     u.push_back(p.U);
@@ -207,7 +207,7 @@ void plot_umf(const std::filesystem::path& png, const UmfResult& r) {
   }
   fig << "plot $sweep using 1:2 with linespoints pt 7 title 'Δp(U)', "
          "$sweep using 1:3 with lines title 'bed weight / area'";
-  fig.render_png(png);
+  fig.render_png(png, outputs);
 }
 
 }  // namespace gd::sim

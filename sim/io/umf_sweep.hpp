@@ -43,6 +43,6 @@ void write_umf_csv(const std::filesystem::path& path, const UmfResult& r, const 
 // Umf, plateau from the points and the weight (what umf_sweep does at its end).
 void find_umf(UmfResult& r);
 UmfResult read_umf_csv(const std::filesystem::path& path);
-void plot_umf(const std::filesystem::path& png, const UmfResult& r);
+void plot_umf(const std::filesystem::path& png, const UmfResult& r, OutputSet* outputs = nullptr);
 
 }  // namespace gd::sim

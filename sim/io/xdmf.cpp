@@ -10,8 +10,9 @@
 namespace gd::sim {
 
 void write_xdmf(const std::filesystem::path& path, const std::string& h5, std::size_t n,
-                const std::vector<XdmfSnapshot>& snaps, bool dbl, const GasGrid* gas) {
-  AtomicPath out(path);
+                const std::vector<XdmfSnapshot>& snaps, bool dbl, const GasGrid* gas,
+                OutputSet* outputs) {
+  AtomicPath out(path, AtomicPath::Kind::File, false, outputs);
   std::ostringstream f;
   const std::string prec = dbl ? "8" : "4";
   const auto item = [&](const std::string& dims, const std::string& type, const std::string& p,

@@ -10,6 +10,10 @@
 
 #include "sim/gas/gas_grid.hpp"
 
+namespace gd {
+class OutputSet;
+}
+
 namespace gd::sim {
 
 struct XdmfSnapshot {
@@ -20,6 +24,6 @@ struct XdmfSnapshot {
 // `h5_name`: the run file as the sidecar refers to it (relative, same folder).
 void write_xdmf(const std::filesystem::path& path, const std::string& h5_name,
                 std::size_t particles, const std::vector<XdmfSnapshot>& snapshots,
-                bool double_precision, const GasGrid* gas = nullptr);
+                bool double_precision, const GasGrid* gas = nullptr, OutputSet* outputs = nullptr);
 
 }  // namespace gd::sim

@@ -49,9 +49,11 @@ bool can_mount(const fs::path& where) {
 // Runs `cmd` (with @ for the small disk's folder) on tmpfs disks of each size; every run either
 // succeeds with all of `outputs` complete or fails cleanly with nothing.
 // `elsewhere`: outputs of the same run on another disk, which must land exactly when it succeeds.
+// `scratch`: what a failed try may keep on another disk (a run's checkpoints), cleared each time.
 void check_sizes(const std::string& cmd, const std::vector<std::string>& sizes,
                  const std::vector<std::string>& outputs,
-                 const std::vector<fs::path>& elsewhere = {}) {
+                 const std::vector<fs::path>& elsewhere = {},
+                 const std::vector<fs::path>& scratch = {}) {
   TempDir tmp;
   const fs::path disk = tmp / "disk";
   if (!can_mount(disk)) GTEST_SKIP() << "cannot mount a tmpfs here (needs root): not checked";
@@ -63,6 +65,7 @@ void check_sizes(const std::string& cmd, const std::vector<std::string>& sizes,
     std::string c = cmd;
     for (std::size_t at; (at = c.find('@')) != std::string::npos;) c.replace(at, 1, disk.string());
     for (const auto& e : elsewhere) fs::remove(e);
+    for (const auto& e : scratch) fs::remove_all(e);
     const auto r = gd::test::run_command(c + " < /dev/null");
     const auto left = gd::test::list_files(disk);
     for (const auto& e : elsewhere) EXPECT_EQ(fs::exists(e), r.exit_code == 0) << e;
@@ -135,6 +138,30 @@ TEST(FullDisk, SimRenderClipAndTruthTogether) {
   ASSERT_EQ(run.exit_code, 0) << run.err;
   check_sizes(sim + " render " + (tmp / "ci.h5").string() + " -q -o @/c.avi --truth @/t.h5",
               {"16k", "64k", "160k", "4m"}, {"c.avi", "t.h5"});
+}
+
+// `sim run --render c.avi --truth t.h5`: the run file and its sidecar land only with the clip and
+// the truth (here on the small disk while the run file is on a roomy one).
+TEST(FullDisk, SimRunLandsOnlyWithItsLiveClip) {
+  TempDir tmp;
+  const std::string sim = gd::test::tool("sim").string();
+  const std::string ci = (gd::test::source_dir() / "sim/scene/presets/ci.toml").string();
+  // A failure keeps the run's checkpoints beside r.h5 (the run is not lost): cleared each time.
+  check_sizes(sim + " run " + ci + " -q -o " + (tmp / "r.h5").string() +
+                  " --set run.duration=0.05 --cache-dir " + (tmp / "c").string() +
+                  " --render @/c.avi --truth @/t.h5 --scale 0.2",
+              {"16k", "160k", "8m"}, {"c.avi", "t.h5"}, {tmp / "r.h5", tmp / "r.xdmf"},
+              {tmp / "r.h5.parts"});
+}
+
+// `sim umf -o u.csv --plot u.png`: the table lands only with its plot.
+TEST(FullDisk, SimUmfTableLandsOnlyWithItsPlot) {
+  TempDir tmp;
+  const std::string sim = gd::test::tool("sim").string();
+  const std::string ci = (gd::test::source_dir() / "sim/scene/presets/ci.toml").string();
+  check_sizes(sim + " umf " + ci + " -q -o " + (tmp / "u.csv").string() +
+                  " --points 4 --relax 0.02 --plot @/u.png --cache-dir " + (tmp / "c").string(),
+              {"4k", "16k", "4m"}, {"u.png"}, {tmp / "u.csv"});
 }
 
 }  // namespace
