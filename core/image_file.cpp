@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.hpp"
+#include "core/image_integrity.hpp"
 #include "core/tiff_file.hpp"
 #include "core/video_backend.hpp"
 
@@ -98,6 +99,7 @@ ImageRead read_image(const std::string& file) {
     TiffPage p = read_tiff_page(file, 0);
     return p.unsupported ? from_plugin(file, 0) : p.read;
   }
+  if (std::string t = image_truncation(f.get()); !t.empty()) return {{}, std::move(t)};
   if (is_stb_format(f.get())) {
     cv::Mat m = decode_stb(f.get());
     if (!m.empty()) return {m, ""};

@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "core/error.hpp"
 #include "core/frame_sink.hpp"
@@ -82,6 +83,62 @@ TEST(FrameSourceErrors, TruncatedImageNamesFileAndFrame) {
   truncate_file(tmp / "seq/f_001.png", 0.5);
   const auto e = read_all_expect_error((tmp / "seq").string());
   EXPECT_NE(e.where().find("f_001.png: frame 1"), std::string::npos) << e.what();
+}
+
+// Decoders that fill a short file silently (stb's BMP: zeros; libjpeg: grey after a warning)
+// must not hand PIV a frame of filler: every truncation of BMPs (grey, colour, odd widths whose
+// rows are padded) and JPEGs (baseline, progressive) is an error naming the file and frame,
+// and the whole files, also with bytes after a JPEG's end, read as before.
+TEST(FrameSourceErrors, TruncatedBmpAndJpegAreErrorsWholeOnesRead) {
+  struct Kind {
+    std::string ext;
+    std::vector<int> params;
+    bool colour;
+    cv::Size size;
+  };
+  const std::vector<Kind> kinds{
+      {".bmp", {}, false, {64, 48}},
+      {".bmp", {}, true, {61, 37}},
+      {".bmp", {}, false, {33, 20}},
+      {".jpg", {cv::IMWRITE_JPEG_QUALITY, 95}, false, {64, 48}},
+      {".jpg", {cv::IMWRITE_JPEG_PROGRESSIVE, 1}, true, {61, 37}},
+  };
+  for (const auto& k : kinds) {
+    SCOPED_TRACE(k.ext + " " + std::to_string(k.size.width) + (k.colour ? " colour" : " grey"));
+    TempDir tmp;
+    fs::create_directories(tmp / "seq");
+    const auto frames = clip(3, k.size);
+    for (int i = 0; i < 3; ++i) {
+      cv::Mat m = frames[static_cast<std::size_t>(i)];
+      if (k.colour) cv::cvtColor(m, m, cv::COLOR_GRAY2BGR);
+      ASSERT_TRUE(
+          cv::imwrite((tmp / ("seq/f_00" + std::to_string(i) + k.ext)).string(), m, k.params));
+    }
+    {
+      auto src = gd::open_frames((tmp / "seq").string());
+      int n = 0;
+      while (src->next()) ++n;
+      EXPECT_EQ(n, 3);
+    }
+    const fs::path f1 = tmp / ("seq/f_001" + k.ext);
+    const std::uintmax_t whole = fs::file_size(f1);
+    if (k.ext == ".jpg") {
+      std::ofstream(f1, std::ios::app) << "trailing bytes after the end of the image";
+      auto src = gd::open_frames((tmp / "seq").string());
+      int n = 0;
+      while (src->next()) ++n;
+      EXPECT_EQ(n, 3);
+    }
+    for (const double keep : {0.3, 0.6, 0.9}) {
+      fs::resize_file(f1, static_cast<std::uintmax_t>(static_cast<double>(whole) * keep));
+      const auto e = read_all_expect_error((tmp / "seq").string());
+      EXPECT_NE(e.where().find("f_001" + k.ext + ": frame 1"), std::string::npos) << e.what();
+      EXPECT_NE(e.reason().find("truncated"), std::string::npos) << e.what();
+    }
+    fs::resize_file(f1, whole - 1);
+    EXPECT_NE(read_all_expect_error((tmp / "seq").string()).reason().find("truncated"),
+              std::string::npos);
+  }
 }
 
 TEST(FrameSourceErrors, MismatchedFrameSize) {
