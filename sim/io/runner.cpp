@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <iostream>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "core/error.hpp"
@@ -80,6 +81,18 @@ Simulation make_simulation(const Scenario& sc, System s, ContactHistory h) {
 }
 
 // A failure after a checkpoint keeps it (RunStore::discard): the error says how to go on.
+// A value out of the deterministic sums' range (sim/parallel/fixed_sum.hpp) is a run that
+// diverged: said as such, naming the run ("gas: Us: a term out of range" named nothing). A
+// resumption would diverge again, so none is suggested.
+Error diverged(const std::range_error& e, const RunOptions& opt) {
+  return Error(opt.output.string(),
+               std::string("the run diverged (") + e.what() +
+                   "): a time step too long for the contact stiffness or the gas (run.dt, "
+                   "gas.dt), a gas far above fluidization (gas.U_over_Umf), or particles "
+                   "overlapping at the start");
+}
+
+// A failure after a checkpoint keeps it (RunStore::discard): the error says how to go on.
 [[noreturn]] void rethrow_resumable(const RunStore* store, const RunOptions& opt) {
   try {
     throw;
@@ -88,6 +101,8 @@ Simulation make_simulation(const Scenario& sc, System s, ContactHistory h) {
     throw Error(e.where(), e.reason() + "; the checkpoints are kept in " +
                                RunStore::parts_dir(opt.output).string() +
                                ": continue with `sim run --resume " + opt.output.string() + "`");
+  } catch (const std::range_error& e) {
+    throw diverged(e, opt);
   }
 }
 
@@ -208,6 +223,9 @@ RunReport run_scenario(const Scenario& sc, const RunOptions& opt) {
     ++snapshots;
     checkpoint(store ? &*store : nullptr, sim, snapshots);  // step 0: a run can always resume
     if (opt.on_step) opt.on_step(sim);
+  } catch (const std::range_error& e) {
+    if (store) store->discard();
+    throw diverged(e, opt);
   } catch (...) {
     if (store) store->discard();
     throw;

@@ -227,6 +227,13 @@ const toml::table* TomlReader::array_table(const std::string& key, std::size_t i
 void TomlReader::check_node(const toml::node& n, const std::string& path) const {
   const bool container = n.is_table() || (n.is_array() && n.as_array()->is_array_of_tables());
   // A known table whose keys are all unknown is reported by its keys, not as a whole.
+  // A value where a table of settings belongs (`--set run=3`): say so, not "did you mean 'run'".
+  if (!path.empty() && !used_.count(path) && !container) {
+    const std::string g = generic_key(path) + ".";
+    const auto above = known_.lower_bound(g);
+    if (above != known_.end() && above->compare(0, g.size(), g) == 0)
+      fail(path, "is a table of settings ([" + generic_key(path) + "]), not one value");
+  }
   if (!path.empty() && !used_.count(path) && !(container && known_.count(path))) {
     // Suggest the closest known sibling key.
     const std::string generic = generic_key(path);
@@ -288,6 +295,15 @@ void apply_override(toml::table& root, const std::string& assignment) {
     }
     if (!n->is_table()) throw Error("--set " + key, "'" + parts[i] + "' is not a table");
     t = n->as_table();
+  }
+  const toml::node* old = t->get(parts.back());
+  if (old && old->is_table() && !parsed.get("v")->is_table()) {
+    const toml::table& sub = *old->as_table();
+    const std::string example =
+        sub.empty() ? ""
+                    : ", e.g. --set " + key + "." + std::string(sub.begin()->first.str()) + "=…";
+    throw Error("--set " + key,
+                "is a table of settings, not one value: set one of its keys" + example);
   }
   t->insert_or_assign(parts.back(), *parsed.get("v"));
 }

@@ -185,6 +185,26 @@ TEST(Scenario, TypeAndSyntaxErrorsNameTheKeyOrLine) {
             std::string::npos);
 }
 
+// A value where a table of settings belongs is named as such, in the file or from --set, for
+// every table (no "did you mean 'run'?" when the user wrote run).
+TEST(Scenario, AValueWhereATableBelongsIsNamedAsSuch) {
+  for (const char* table : {"run", "box", "gas", "output", "vibration", "packing", "droplet"}) {
+    SCOPED_TRACE(table);
+    const std::string from_file = error_of(std::string(table) + " = 3\n");
+    EXPECT_NE(from_file.find(std::string(table) + ": is a table of settings"), std::string::npos)
+        << from_file;
+    EXPECT_EQ(from_file.find("did you mean"), std::string::npos) << from_file;
+    const std::string from_set = error_of("", {std::string(table) + "=3"});
+    EXPECT_NE(from_set.find("is a table of settings"), std::string::npos) << from_set;
+    EXPECT_EQ(from_set.find("did you mean"), std::string::npos) << from_set;
+  }
+  // Inside a table present in the file, --set names one of its keys as the way to go.
+  const std::string e = error_of("[run]\nduration = 0.5\n", {"run=3"});
+  EXPECT_NE(e.find("--set run.duration="), std::string::npos) << e;
+  // A misspelt scalar still gets its suggestion.
+  EXPECT_NE(error_of("[run]\nduraton = 1\n").find("did you mean 'duration'"), std::string::npos);
+}
+
 // Issue 9, defect 7: no key takes a non-finite or overflowing value, in the file or from --set;
 // the errors name file and key and print readable numbers.
 TEST(Scenario, NonFiniteAndOverflowingValuesAreRejected) {

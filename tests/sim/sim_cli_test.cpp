@@ -125,6 +125,26 @@ TEST(SimCli, BadScenarioNamesTheKeyAndLeavesNothing) {
   EXPECT_NE(c.err.find("run.dt:"), std::string::npos);
 }
 
+// A run whose values leave the deterministic sums' range says it diverged and names the run
+// file, at setup and during the stepping (it said "gas: drag sum: a sum out of range").
+TEST(SimCli, ADivergedRunSaysSoAndNamesTheRun) {
+  const std::string ci = (gd::test::source_dir() / "sim/scene/presets/ci.toml").string();
+  for (const char* u : {"30", "300"}) {
+    SCOPED_TRACE(u);
+    TempDir tmp;
+    const auto r =
+        gd::test::run_command(run_cmd("run " + ci + " -q -o " + (tmp / "r.h5").string() +
+                                      " --set run.duration=0.05 --set gas.U_over_Umf=" + u +
+                                      " --cache-dir " + (tmp / "c").string()));
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("sim: error: " + (tmp / "r.h5").string() + ": the run diverged ("),
+              std::string::npos)
+        << r.err;
+    EXPECT_EQ(r.err.find("--resume"), std::string::npos) << "a resumption diverges again";
+    EXPECT_FALSE(fs::exists(tmp / "r.h5"));
+  }
+}
+
 TEST(SimCli, RunWritesSnapshotsXdmfAndProvenance) {
   TempDir tmp;
   write_scenario(tmp / "s.toml", "[output.more]\n");  // an unknown table is rejected...
