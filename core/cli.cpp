@@ -1,5 +1,7 @@
 #include "core/cli.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -116,8 +118,44 @@ CLI::Validator finite_number() {
       "finite", [](double) { return true; }, "a finite number");
 }
 
+namespace {
+
+// Every long and short option name of `app` and its subcommands, spelt as typed ("--windows").
+void option_names(const CLI::App& app, std::vector<std::string>& out) {
+  for (const CLI::Option* o : app.get_options()) {
+    for (const auto& l : o->get_lnames()) out.push_back("--" + l);
+    for (const auto& s : o->get_snames()) out.push_back("-" + s);
+  }
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+    option_names(*sub, out);
+}
+
+// "--windws: unknown option (did you mean '--windows'?)" for the first word of the command line
+// that looks like a flag and is none of the tool's, or empty. CLI11 would report a required
+// option missing first, which misleads when a typo is what hid it.
+std::string unknown_flag(const CLI::App& app, int argc, char** argv) {
+  std::vector<std::string> known;
+  option_names(app, known);
+  for (int i = 1; i < argc; ++i) {
+    const std::string w = argv[i];
+    if (w == "--") break;
+    // Not flags: "-", negative numbers ("-2,1", "-.5").
+    if (w.size() < 2 || w[0] != '-' || std::isdigit(static_cast<unsigned char>(w[1])) ||
+        w[1] == '.')
+      continue;
+    const std::string flag = w.substr(0, w.find('='));
+    if (flag.size() == 2 || std::find(known.begin(), known.end(), flag) != known.end()) continue;
+    return flag + ": unknown option" + did_you_mean(flag, known);
+  }
+  return {};
+}
+
+}  // namespace
+
 int run_cli(const std::string& tool, CLI::App& app, int argc, char** argv,
             const std::function<void()>& body) {
+  // The usage line names the tool, not the path it was started by.
+  if (app.get_name().empty()) app.name(tool);
   try {
     if (const std::string cfg = config_argument(argc, argv); !cfg.empty()) {
       std::error_code ec;
@@ -134,7 +172,8 @@ int run_cli(const std::string& tool, CLI::App& app, int argc, char** argv,
   } catch (const CLI::Success& e) {
     return app.exit(e);  // --help, --version
   } catch (const CLI::ParseError& e) {
-    std::cerr << tool << ": error: " << e.what() << "\n"
+    const std::string unknown = unknown_flag(app, argc, argv);
+    std::cerr << tool << ": error: " << (unknown.empty() ? e.what() : unknown) << "\n"
               << "Run with --help for more information.\n";
     return kExitUsage;
   }

@@ -25,7 +25,10 @@ std::string closest_name(const std::string& word, const std::vector<std::string>
   std::string best;
   std::size_t best_d = max_distance + 1;
   for (const auto& k : known)
-    if (const auto d = edit_distance(word, k); d < best_d) {
+    // A known name that starts with the word ("alpha_rms" for "alpha_rms_deg") is as close as
+    // a name gets.
+    if (const auto d = k.rfind(word, 0) == 0 && !word.empty() ? 0 : edit_distance(word, k);
+        d < best_d) {
       best_d = d;
       best = k;
     }

@@ -7,7 +7,8 @@
 namespace gd {
 
 std::size_t edit_distance(const std::string& a, const std::string& b);
-// The known name nearest to `word` (at most `max_distance` edits), or empty.
+// The known name nearest to `word` (at most `max_distance` edits; one that starts with `word`
+// counts as none), or empty.
 std::string closest_name(const std::string& word, const std::vector<std::string>& known,
                          std::size_t max_distance = 2);
 // " (did you mean 'x'?)" or empty.

@@ -11,6 +11,7 @@
 
 #include "core/csv_writer.hpp"
 #include "core/error.hpp"
+#include "core/suggest.hpp"
 #include "validate/piv_compare.hpp"
 
 namespace gd::validate {
@@ -24,15 +25,23 @@ std::string fmt(double v, int prec = 2) {
 }
 
 const std::map<std::string, std::string>& aliases() {
-  static const std::map<std::string, std::string> a = {
-      {"fig1", "fig1"},         {"paper_bed", "fig1"},
-      {"demo", "fig1"},         {"ci", "fig1"},
-      {"fig3", "fig3"},         {"fig4_mu0.3", "fig4_mu0.3"},
-      {"fig4_mu0", "fig4_mu0"}, {"fig5a", "fig5a"},
-      {"fig5b", "fig5b"},       {"fig5c", "fig5c"},
-      {"fig5d", "fig5d"},       {"fig5e", "fig5e"},
-      {"fig5f", "fig5f"},       {"small_droplet", "small_droplet"},
-      {"split", "split"},       {"split_search", "split"}};
+  static const std::map<std::string, std::string> a = {{"fig1", "fig1"},
+                                                       {"paper_bed", "fig1"},
+                                                       {"demo", "fig1"},
+                                                       {"ci", "fig1"},
+                                                       {"fig3", "fig3"},
+                                                       {"fig4_mu0.3", "fig4_mu0.3"},
+                                                       {"fig4_mu03", "fig4_mu0.3"},
+                                                       {"fig4_mu0", "fig4_mu0"},
+                                                       {"fig5a", "fig5a"},
+                                                       {"fig5b", "fig5b"},
+                                                       {"fig5c", "fig5c"},
+                                                       {"fig5d", "fig5d"},
+                                                       {"fig5e", "fig5e"},
+                                                       {"fig5f", "fig5f"},
+                                                       {"small_droplet", "small_droplet"},
+                                                       {"split", "split"},
+                                                       {"split_search", "split"}};
   return a;
 }
 
@@ -234,9 +243,12 @@ std::string canonical_preset(const std::string& name) {
   std::transform(key.begin(), key.end(), key.begin(),
                  [](unsigned char c) { return std::tolower(c); });
   const auto it = aliases().find(key);
-  if (it == aliases().end())
-    throw Error("paper", "'" + name + "': unknown preset (did you mean '" +
-                             closest_name(key, paper_presets()) + "'?)");
+  if (it == aliases().end()) {
+    std::string all;
+    for (const auto& p : paper_presets()) all += (all.empty() ? "" : ", ") + p;
+    throw Error("paper", "'" + name + "': unknown preset" + did_you_mean(key, paper_presets()) +
+                             " (the presets: " + all + ")");
+  }
   return it->second;
 }
 

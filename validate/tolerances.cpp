@@ -40,20 +40,6 @@ const std::vector<std::pair<std::string, double Tolerances::*>>& members() {
 
 }  // namespace
 
-std::string closest_name(const std::string& name, const std::vector<std::string>& known) {
-  std::string best;
-  std::size_t best_d = static_cast<std::size_t>(-1);
-  for (const auto& k : known) {
-    // A prefix ("alpha_rms" for "alpha_rms_deg") is as close as a name gets.
-    const std::size_t d = k.rfind(name, 0) == 0 ? 0 : gd::edit_distance(name, k);
-    if (d < best_d) {
-      best_d = d;
-      best = k;
-    }
-  }
-  return best;
-}
-
 std::vector<std::string> Tolerances::keys() {
   std::vector<std::string> k;
   for (const auto& [name, m] : members()) k.push_back(name);
@@ -86,9 +72,7 @@ Tolerances Tolerances::from_toml(const std::string& path) {
     auto it = std::find_if(members().begin(), members().end(),
                            [&](const auto& m) { return m.first == key; });
     if (it == members().end())
-      throw Error::at_key(
-          path, key,
-          "unknown metric tolerance (did you mean '" + closest_name(key, keys()) + "'?)");
+      throw Error::at_key(path, key, "unknown metric tolerance" + did_you_mean(key, keys()));
     const auto d = v.value<double>();
     if (!d || !std::isfinite(*d) || *d < 0.0)
       throw Error::at_key(path, key, "must be a number ≥ 0");

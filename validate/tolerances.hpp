@@ -37,7 +37,4 @@ struct Tolerances {
   static std::vector<std::string> keys();
 };
 
-// The known name closest to `name` (Levenshtein), for "did you mean" messages.
-std::string closest_name(const std::string& name, const std::vector<std::string>& known);
-
 }  // namespace gd::validate

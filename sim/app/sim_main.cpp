@@ -120,6 +120,21 @@ fs::path presets_dir() {
   return GD_PRESETS_DIR;
 }
 
+// A preset's name where a scenario file is asked for (`sim check fig1`): the preset's file, in
+// the spellings the other tools use too (validate's `fig4-mu0.3` is `fig4_mu03`). A path, or a
+// name that is a file here, is left as it is.
+std::string scenario_or_preset(const std::string& arg) {
+  std::error_code ec;
+  if (arg.empty() || arg.find('/') != std::string::npos || fs::exists(arg, ec)) return arg;
+  std::string key = fs::path(arg).extension() == ".toml" ? fs::path(arg).stem().string() : arg;
+  std::replace(key.begin(), key.end(), '-', '_');
+  key.erase(std::remove(key.begin(), key.end(), '.'), key.end());
+  std::transform(key.begin(), key.end(), key.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  const fs::path preset = presets_dir() / (key + ".toml");
+  return fs::is_regular_file(preset, ec) ? preset.string() : arg;
+}
+
 // One line per preset: its name and the first line of its leading comment.
 void list_presets(std::ostream& out) {
   const fs::path dir = presets_dir();
@@ -259,7 +274,8 @@ int main(int argc, char** argv) {
   bool no_cache = false;
 
   CLI::App* run = app.add_subcommand("run", "run a scenario, or resume an interrupted run");
-  run->add_option("scenario", scenario_path, "scenario TOML file");
+  run->add_option("scenario", scenario_path,
+                  "scenario TOML file, or a preset's name (sim presets)");
   run->add_option("-o,--output", output,
                   "run file to write (.h5; an .xdmf sidecar goes beside it)");
   run->add_option("--resume", resume, "continue the interrupted run that writes this file");
@@ -272,7 +288,9 @@ int main(int argc, char** argv) {
 
   CLI::App* prep =
       app.add_subcommand("prepare", "prepare a scenario's packing (II.B.2) and write it");
-  prep->add_option("scenario", scenario_path, "scenario TOML file")->required();
+  prep->add_option("scenario", scenario_path,
+                   "scenario TOML file, or a preset's name (sim presets)")
+      ->required();
   prep->add_option("-o,--output", output, "packing file to write (.h5)")->required();
   prep->add_option("--set", sets, "override a scenario key (repeatable)")
       ->expected(1)
@@ -289,7 +307,10 @@ int main(int argc, char** argv) {
 
   CLI::App* check =
       app.add_subcommand("check", "validate a scenario and print what it resolves to (JSON)");
-  check->add_option("scenario", scenario_path, "scenario TOML file")->required();
+  check
+      ->add_option("scenario", scenario_path,
+                   "scenario TOML file, or a preset's name (sim presets)")
+      ->required();
   check->add_option("--set", sets, "override a scenario key (repeatable)")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
@@ -302,7 +323,8 @@ int main(int argc, char** argv) {
 
   CLI::App* umf = app.add_subcommand(
       "umf", "minimum fluidization velocity of a scenario's bed by a defluidization sweep");
-  umf->add_option("scenario", scenario_path, "scenario TOML file (gas.model = \"vans\")")
+  umf->add_option("scenario", scenario_path,
+                  "scenario TOML file or preset name (gas.model = \"vans\")")
       ->required();
   umf->add_option("-o,--output", output, "table of the sweep to write (.csv)")->required();
   std::string umf_plot;
@@ -371,6 +393,7 @@ int main(int argc, char** argv) {
   std::optional<gd::sim::MpiSession> mpi;
   const int rc = gd::run_cli("sim", app, argc, argv, [&] {
     if (threads > 0) omp_set_num_threads(threads);
+    scenario_path = scenario_or_preset(scenario_path);
     gd::Provenance prov = gd::Provenance::for_tool("sim", argc, argv);
     if (*check) {
       const auto sc = gd::sim::load_scenario(scenario_path, sets);

@@ -523,6 +523,10 @@ Scenario load_scenario(const std::filesystem::path& path,
                        const std::vector<std::string>& overrides) {
   if (std::filesystem::is_directory(path))
     throw Error(path.string(), "is a folder, not a scenario file (.toml)");
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec))
+    throw Error(path.string(),
+                "no such scenario file (a preset's name works too: `sim presets` lists them)");
   std::ifstream f(path);
   if (!f) throw Error(path.string(), "cannot read the scenario file");
   std::stringstream s;

@@ -48,6 +48,38 @@ TEST(CliSafety, EveryToolRejectsAConfigTypoNamingTheKey) {
   }
 }
 
+// A mistyped flag gets "did you mean" as a mistyped --config key does, in every tool and in a
+// subcommand; the usage line names the tool, not the path it was started by.
+TEST(CliSafety, EveryToolSuggestsTheFlagAndNamesItselfInItsUsage) {
+  TempDir tmp;
+  struct Case {
+    std::string tool, args, suggestion;
+  };
+  const std::vector<Case> cases{
+      {"frames", "x --quite", "--quiet"},
+      {"synthclip", "-o c.avi --frame 3", "--frames"},
+      {"piv", "a.png b.png -o f.h5 --windws 64,32", "--windows"},
+      {"track", "c.avi -o t --scal 0.2", "--scale"},
+      {"zone", "t --pivv f.h5 -o z", "--piv"},
+      {"sim", "check ci --no-estimat", "--no-estimate"},
+      {"sim", "umf ci -o u.csv --u-maxx 1.2", "--u-max"},
+      {"validate", "t -o r --paperr fig1", "--paper"},
+  };
+  for (const auto& c : cases) {
+    const auto r = run_command(in_dir(tmp, bin(c.tool.c_str()) + " " + c.args));
+    EXPECT_EQ(r.exit_code, 2) << c.tool << ": " << r.err;
+    EXPECT_NE(r.err.find("(did you mean '" + c.suggestion + "'?)"), std::string::npos)
+        << c.tool << " " << c.args << ": " << r.err;
+  }
+  for (const char* t : {"frames", "synthclip", "piv", "track", "zone", "sim", "validate"}) {
+    const auto r = run_command(bin(t) + " --help");
+    EXPECT_NE(r.out.find(std::string("Usage: ") + t + " "), std::string::npos) << t << r.out;
+  }
+  EXPECT_NE(run_command(bin("sim") + " umf --help").out.find("Usage: sim umf "),
+            std::string::npos);
+  EXPECT_EQ(gd::test::list_files(tmp.path()), std::vector<std::string>{});
+}
+
 TEST(CliSafety, FolderOutputsNeverDeleteWhatTheToolDidNotWrite) {
   TempDir tmp;
   make_pair(tmp);

@@ -145,6 +145,29 @@ TEST(SimCli, ADivergedRunSaysSoAndNamesTheRun) {
   }
 }
 
+// A preset's name is accepted wherever a scenario file is, in sim's spelling and validate's;
+// an unknown name says where the names are.
+TEST(SimCli, APresetNameWorksWhereAScenarioFileDoes) {
+  TempDir tmp;
+  for (const char* name : {"ci", "fig4_mu03", "fig4-mu0.3", "FIG5A", "demo.toml"}) {
+    const auto r = gd::test::run_command("cd " + tmp.path().string() + " && " +
+                                         run_cmd(std::string("check -q --no-estimate ") + name));
+    EXPECT_EQ(r.exit_code, 0) << name << ": " << r.err;
+    EXPECT_NE(r.out.find("/presets/"), std::string::npos) << name << ": " << r.out;
+  }
+  const auto bad = gd::test::run_command("cd " + tmp.path().string() + " && " +
+                                         run_cmd("check -q --no-estimate fig9"));
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("fig9: no such scenario file"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("sim presets"), std::string::npos) << bad.err;
+  // A file of that name in the current folder is the user's scenario, not the preset.
+  write_scenario(tmp / "ci");
+  const auto own = gd::test::run_command("cd " + tmp.path().string() + " && " +
+                                         run_cmd("check -q --no-estimate ci"));
+  EXPECT_EQ(own.exit_code, 0) << own.err;
+  EXPECT_NE(own.out.find("\"file\": \"ci\""), std::string::npos) << own.out;
+}
+
 TEST(SimCli, RunWritesSnapshotsXdmfAndProvenance) {
   TempDir tmp;
   write_scenario(tmp / "s.toml", "[output.more]\n");  // an unknown table is rejected...

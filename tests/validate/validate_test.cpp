@@ -14,6 +14,7 @@
 #include "tests/support/test_support.hpp"
 #include "tests/validate/case_factory.hpp"
 #include "tracking/track_names.hpp"
+#include "validate/paper_facts.hpp"
 #include "validate/tolerances.hpp"
 #include "validate/validate_job.hpp"
 
@@ -445,6 +446,20 @@ TEST(Tolerances, ShippedFileIsTheDefaultsAndUnknownKeysAreNamed) {
   std::ofstream(tmp / "ok.toml") << "trajectory_rms_mm = 1.5\n";
   EXPECT_DOUBLE_EQ(Tolerances::from_toml((tmp / "ok.toml").string()).trajectory_rms_mm, 1.5);
   EXPECT_DOUBLE_EQ(Tolerances::from_toml((tmp / "ok.toml").string()).alpha_rms_deg, 5.0);
+}
+
+// The presets go by the same names as in `sim presets` (fig4_mu03) and by the paper's
+// (fig4-mu0.3); an unknown one lists them.
+TEST(PaperPresets, SimsNamesAndThePapersNamesAreOne) {
+  EXPECT_EQ(gd::validate::canonical_preset("fig4_mu03"), "fig4_mu0.3");
+  EXPECT_EQ(gd::validate::canonical_preset("fig4-mu0.3"), "fig4_mu0.3");
+  EXPECT_EQ(gd::validate::canonical_preset("FIG5A"), "fig5a");
+  try {
+    (void)gd::validate::canonical_preset("fig9");
+    FAIL() << "fig9 accepted";
+  } catch (const gd::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("the presets: "), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
