@@ -153,7 +153,7 @@ std::string unknown_flag(const CLI::App& app, int argc, char** argv) {
 }  // namespace
 
 int run_cli(const std::string& tool, CLI::App& app, int argc, char** argv,
-            const std::function<void()>& body) {
+            const std::function<void()>& body, const std::vector<RenamedFlag>& renamed) {
   // The usage line names the tool, not the path it was started by.
   if (app.get_name().empty()) app.name(tool);
   try {
@@ -176,6 +176,14 @@ int run_cli(const std::string& tool, CLI::App& app, int argc, char** argv,
     std::cerr << tool << ": error: " << (unknown.empty() ? e.what() : unknown) << "\n"
               << "Run with --help for more information.\n";
     return kExitUsage;
+  }
+  for (int i = 1; i < argc; ++i) {
+    const std::string w = std::string(argv[i]).substr(0, std::string(argv[i]).find('='));
+    if (w == "--") break;
+    for (const auto& r : renamed)
+      if (w == r.old_name)
+        std::cerr << tool << ": note: " << r.old_name << " is now " << r.new_name
+                  << " (the old name works until the next release)\n";
   }
   install_interrupt_handlers();
   // Library chatter (OpenCV's log) would come before the tool's own one-line error.

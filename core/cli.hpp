@@ -4,6 +4,7 @@
 // <reason>`, exit 1 for runtime errors, exit 2 for usage errors.
 #include <functional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -20,8 +21,13 @@ void add_common_options(CLI::App& app, CommonOptions& common, const std::string&
 
 // Parses argv and runs `body`; maps exceptions to messages and exit codes. Outputs begun by
 // `body` are atomic, so unwinding removes them.
+// `renamed`: old flag spellings that still work for one release (old, new): each use prints a
+// one-line note on stderr, so that scripts keep running while they are updated.
+struct RenamedFlag {
+  std::string old_name, new_name;
+};
 int run_cli(const std::string& tool, CLI::App& app, int argc, char** argv,
-            const std::function<void()>& body);
+            const std::function<void()>& body, const std::vector<RenamedFlag>& renamed = {});
 
 // Checks a --config TOML file against the options of `app` (and of its subcommands, as
 // [subcommand] tables) before CLI11 reads it: a syntax error or an unknown key is a usage

@@ -170,53 +170,58 @@ int main(int argc, char** argv) {
       ->group(d)
       ->capture_default_str();
 
-  return gd::run_cli("synthclip", app, argc, argv, [&] {
-    check_range("--fps", fps, 0, 1e6, true, "frames/s");
-    gd::Provenance prov = gd::Provenance::for_tool("synthclip", argc, argv);
-    prov.calibration.fps = fps;
-    if (out.empty()) throw gd::Error("-o", "empty output path");
-    prov.outputs = declare_outputs(out, truth);
-    if (!droplet.empty()) {
-      write_droplet_clip(droplet, dp, size, frames, fps, p.seed, out, truth, prov, common.quiet);
-      return;
-    }
-    field.shift = parse_pair(shift, "--shift");
-    check_range("--ppp", p.density_ppp, 0, 1, true, "particles per pixel");
-    check_range("--diameter", p.diameter_px, 0, 64, true, "px");
-    check_range("--noise", p.noise_sigma, 0, 1e4, false, "counts");
-    check_range("--shear", field.shear, -100, 100, false, "1/frame");
-    check_range("--circulation", field.circulation, -1e9, 1e9, false, "px^2/frame");
-    check_range("--core", field.core_px, 0, 1e6, true, "px");
-    check_range("--omega", field.omega, -10, 10, false, "rad/frame");
-    p.size = checked_size(size, p.density_ppp, p.margin_px);
-    // A grid of 0 (or less) never advances: the truth table would grow without end.
-    if (grid < 1 || grid > std::max(p.size.width, p.size.height))
-      throw gd::Error::at_key("", "--grid",
-                              "must be a whole number of px in [1, " +
-                                  std::to_string(std::max(p.size.width, p.size.height)) +
-                                  "] (got " + std::to_string(grid) + ")");
-    p.depth = bits == 16 ? CV_16U : CV_8U;
-    const auto f = gd::samples::make_field(field, p.size);
-
-    auto sink = gd::create_frame_sink(out, {fps, "", 95, prov.outputs.get()});
-    gd::ParticleImageGenerator gen(p);
-    gd::Progress progress("synthclip", frames, common.quiet);
-    for (int k = 0; k < frames; ++k) {
-      if (k) gen.advance(f);
-      sink->write(gen.render());
-      progress.advance();
-    }
-    if (!truth.empty()) {
-      gd::CsvWriter csv(truth, prov, {"x_px", "y_px", "u_px", "v_px"});
-      for (int y = grid / 2; y < p.size.height; y += grid)
-        for (int x = grid / 2; x < p.size.width; x += grid) {
-          const cv::Point2d d = f({double(x), double(y)});
-          csv.row({double(x), double(y), d.x, d.y});
+  const std::vector<gd::RenamedFlag> renamed{{"--mm-per-px", "--scale"}};
+  return gd::run_cli(
+      "synthclip", app, argc, argv,
+      [&] {
+        check_range("--fps", fps, 0, 1e6, true, "frames/s");
+        gd::Provenance prov = gd::Provenance::for_tool("synthclip", argc, argv);
+        prov.calibration.fps = fps;
+        if (out.empty()) throw gd::Error("-o", "empty output path");
+        prov.outputs = declare_outputs(out, truth);
+        if (!droplet.empty()) {
+          write_droplet_clip(droplet, dp, size, frames, fps, p.seed, out, truth, prov,
+                             common.quiet);
+          return;
         }
-      csv.commit();
-    }
-    sink->commit();
-    prov.outputs->commit();
-    progress.finish();
-  });
+        field.shift = parse_pair(shift, "--shift");
+        check_range("--ppp", p.density_ppp, 0, 1, true, "particles per pixel");
+        check_range("--diameter", p.diameter_px, 0, 64, true, "px");
+        check_range("--noise", p.noise_sigma, 0, 1e4, false, "counts");
+        check_range("--shear", field.shear, -100, 100, false, "1/frame");
+        check_range("--circulation", field.circulation, -1e9, 1e9, false, "px^2/frame");
+        check_range("--core", field.core_px, 0, 1e6, true, "px");
+        check_range("--omega", field.omega, -10, 10, false, "rad/frame");
+        p.size = checked_size(size, p.density_ppp, p.margin_px);
+        // A grid of 0 (or less) never advances: the truth table would grow without end.
+        if (grid < 1 || grid > std::max(p.size.width, p.size.height))
+          throw gd::Error::at_key("", "--grid",
+                                  "must be a whole number of px in [1, " +
+                                      std::to_string(std::max(p.size.width, p.size.height)) +
+                                      "] (got " + std::to_string(grid) + ")");
+        p.depth = bits == 16 ? CV_16U : CV_8U;
+        const auto f = gd::samples::make_field(field, p.size);
+
+        auto sink = gd::create_frame_sink(out, {fps, "", 95, prov.outputs.get()});
+        gd::ParticleImageGenerator gen(p);
+        gd::Progress progress("synthclip", frames, common.quiet);
+        for (int k = 0; k < frames; ++k) {
+          if (k) gen.advance(f);
+          sink->write(gen.render());
+          progress.advance();
+        }
+        if (!truth.empty()) {
+          gd::CsvWriter csv(truth, prov, {"x_px", "y_px", "u_px", "v_px"});
+          for (int y = grid / 2; y < p.size.height; y += grid)
+            for (int x = grid / 2; x < p.size.width; x += grid) {
+              const cv::Point2d d = f({double(x), double(y)});
+              csv.row({double(x), double(y), d.x, d.y});
+            }
+          csv.commit();
+        }
+        sink->commit();
+        prov.outputs->commit();
+        progress.finish();
+      },
+      renamed);
 }

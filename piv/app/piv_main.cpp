@@ -252,87 +252,93 @@ int main(int argc, char** argv) {
       ->check(gd::non_negative_number())
       ->capture_default_str()
       ->group(g_seq);
-  app.add_option("--count,--pairs", job.selection.max_pairs, "stop after N pairs")
+  app.add_option("--pairs,--count", job.selection.max_pairs,
+                 "stop after N pairs (--count is the old name: it counts frames in track)")
       ->check(gd::positive_number())
       ->group(g_seq);
   app.add_option("--threads", job.settings.threads, "worker threads (default: all cores)")
       ->check(gd::positive_number())
       ->group(g_piv);
 
-  return gd::run_cli("piv", app, argc, argv, [&] {
-    if (preset == "granular") {
-      if (!opt_windows->count()) windows = "128,64,64";
-      if (!opt_snr->count()) job.settings.post.snr = 0;
-    }
-    job.settings.windows = parse_windows(windows);
-    if (deform_flag && offset == "integer")
-      throw gd::UsageError("--deform contradicts --offset integer");
-    if (deform_flag) offset = "deform";
-    if (offset == "integer") {
-      // MATPIV's own filters too, except where given on the command line.
-      const gd::piv::PivSettings given = job.settings;
-      gd::piv::apply_matpiv_filters(job.settings);
-      job.settings.deform = false;
-      if (opt_global->count()) job.settings.post.global = given.post.global;
-      if (opt_pglobal->count()) job.settings.pass_global = given.pass_global;
-      if (opt_plocal->count()) job.settings.pass_local = given.pass_local;
-      if (opt_pnm->count()) job.settings.pass_normalized_median = given.pass_normalized_median;
-    }
-    job.settings.cubic_predictor = predictor == "cubic";
-    job.settings.window_mean_predictor = !centre_predictor;
-    job.settings.correlation = correlation == "circular" ? gd::piv::CorrelationMode::Circular
-                                                         : gd::piv::CorrelationMode::Linear;
-    job.settings.subpixel = subpixel == "parabolic"  ? gd::piv::SubpixelMethod::Parabolic
-                            : subpixel == "centroid" ? gd::piv::SubpixelMethod::Centroid
-                                                     : gd::piv::SubpixelMethod::Gaussian;
-    auto interpolation = [](const std::string& name) {
-      return name == "bilinear"   ? gd::piv::ImageInterpolation::Bilinear
-             : name == "bspline5" ? gd::piv::ImageInterpolation::BSpline5
-                                  : gd::piv::ImageInterpolation::BSpline;
-    };
-    job.settings.deform_interpolation = interpolation(interp);
-    job.settings.predictor_interpolation = interpolation(pred_interp);
-    job.settings.predictor_correlation = pred_corr == "linear" ? gd::piv::CorrelationMode::Linear
-                                                               : gd::piv::CorrelationMode::Circular;
-    job.settings.overlap_weight_correction = !matpiv_peak;
-    job.settings.post.replace = !no_replace;
-    if (!csv.empty()) job.outputs.push_back(csv);
-    if (average == "all") {
-      job.average_all = true;
-    } else {
-      std::size_t used = 0;
-      try {
-        job.average = std::stoi(average, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != average.size() || job.average < 1)
-        throw gd::Error("--average", "expected a number >= 1 or 'all', got '" + average + "'");
-    }
-    job.preprocess.background = gd::piv::parse_background(background);
-    if (clahe) {
-      if (*clahe < 8)
-        throw gd::Error("--clahe",
-                        "the tile size must be at least 8 px, got " + std::to_string(*clahe));
-      job.preprocess.clahe_tile = *clahe;
-    }
-    if (highpass) {
-      if (!(*highpass > 0 && std::isfinite(*highpass)))
-        throw gd::Error("--highpass",
-                        "σ must be a finite number of px > 0, got " + gd::format_number(*highpass));
-      job.preprocess.highpass_sigma = *highpass;
-    }
-    job.quiet = common.quiet;
-    job.calibration = calib.resolve();
-    const auto sum = gd::piv::run_piv_job(job, gd::Provenance::for_tool("piv", argc, argv));
-    if (!sum.warning.empty()) std::cerr << sum.warning << "\n";
-    if (!common.quiet) {
-      const double n = static_cast<double>(sum.valid + sum.replaced + sum.masked + sum.failed);
-      std::cerr << "piv: " << sum.fields << " field(s) of " << sum.nx << "x" << sum.ny
-                << " vectors from " << sum.pairs << " pair(s) in " << sum.seconds << " s; valid "
-                << 100.0 * sum.valid / n << " %, replaced " << 100.0 * sum.replaced / n
-                << " %, masked " << 100.0 * sum.masked / n << " %, failed "
-                << 100.0 * sum.failed / n << " %\n";
-    }
-  });
+  const std::vector<gd::RenamedFlag> renamed{{"--count", "--pairs"}};
+  return gd::run_cli(
+      "piv", app, argc, argv,
+      [&] {
+        if (preset == "granular") {
+          if (!opt_windows->count()) windows = "128,64,64";
+          if (!opt_snr->count()) job.settings.post.snr = 0;
+        }
+        job.settings.windows = parse_windows(windows);
+        if (deform_flag && offset == "integer")
+          throw gd::UsageError("--deform contradicts --offset integer");
+        if (deform_flag) offset = "deform";
+        if (offset == "integer") {
+          // MATPIV's own filters too, except where given on the command line.
+          const gd::piv::PivSettings given = job.settings;
+          gd::piv::apply_matpiv_filters(job.settings);
+          job.settings.deform = false;
+          if (opt_global->count()) job.settings.post.global = given.post.global;
+          if (opt_pglobal->count()) job.settings.pass_global = given.pass_global;
+          if (opt_plocal->count()) job.settings.pass_local = given.pass_local;
+          if (opt_pnm->count()) job.settings.pass_normalized_median = given.pass_normalized_median;
+        }
+        job.settings.cubic_predictor = predictor == "cubic";
+        job.settings.window_mean_predictor = !centre_predictor;
+        job.settings.correlation = correlation == "circular" ? gd::piv::CorrelationMode::Circular
+                                                             : gd::piv::CorrelationMode::Linear;
+        job.settings.subpixel = subpixel == "parabolic"  ? gd::piv::SubpixelMethod::Parabolic
+                                : subpixel == "centroid" ? gd::piv::SubpixelMethod::Centroid
+                                                         : gd::piv::SubpixelMethod::Gaussian;
+        auto interpolation = [](const std::string& name) {
+          return name == "bilinear"   ? gd::piv::ImageInterpolation::Bilinear
+                 : name == "bspline5" ? gd::piv::ImageInterpolation::BSpline5
+                                      : gd::piv::ImageInterpolation::BSpline;
+        };
+        job.settings.deform_interpolation = interpolation(interp);
+        job.settings.predictor_interpolation = interpolation(pred_interp);
+        job.settings.predictor_correlation = pred_corr == "linear"
+                                                 ? gd::piv::CorrelationMode::Linear
+                                                 : gd::piv::CorrelationMode::Circular;
+        job.settings.overlap_weight_correction = !matpiv_peak;
+        job.settings.post.replace = !no_replace;
+        if (!csv.empty()) job.outputs.push_back(csv);
+        if (average == "all") {
+          job.average_all = true;
+        } else {
+          std::size_t used = 0;
+          try {
+            job.average = std::stoi(average, &used);
+          } catch (const std::exception&) {
+            used = 0;
+          }
+          if (used == 0 || used != average.size() || job.average < 1)
+            throw gd::Error("--average", "expected a number >= 1 or 'all', got '" + average + "'");
+        }
+        job.preprocess.background = gd::piv::parse_background(background);
+        if (clahe) {
+          if (*clahe < 8)
+            throw gd::Error("--clahe",
+                            "the tile size must be at least 8 px, got " + std::to_string(*clahe));
+          job.preprocess.clahe_tile = *clahe;
+        }
+        if (highpass) {
+          if (!(*highpass > 0 && std::isfinite(*highpass)))
+            throw gd::Error("--highpass", "σ must be a finite number of px > 0, got " +
+                                              gd::format_number(*highpass));
+          job.preprocess.highpass_sigma = *highpass;
+        }
+        job.quiet = common.quiet;
+        job.calibration = calib.resolve();
+        const auto sum = gd::piv::run_piv_job(job, gd::Provenance::for_tool("piv", argc, argv));
+        if (!sum.warning.empty()) std::cerr << sum.warning << "\n";
+        if (!common.quiet) {
+          const double n = static_cast<double>(sum.valid + sum.replaced + sum.masked + sum.failed);
+          std::cerr << "piv: " << sum.fields << " field(s) of " << sum.nx << "x" << sum.ny
+                    << " vectors from " << sum.pairs << " pair(s) in " << sum.seconds
+                    << " s; valid " << 100.0 * sum.valid / n << " %, replaced "
+                    << 100.0 * sum.replaced / n << " %, masked " << 100.0 * sum.masked / n
+                    << " %, failed " << 100.0 * sum.failed / n << " %\n";
+        }
+      },
+      renamed);
 }

@@ -1,5 +1,6 @@
 #include "sim/render/camera_options.hpp"
 
+#include <iostream>
 #include <sstream>
 
 #include "core/cli.hpp"
@@ -17,7 +18,7 @@ void add_camera_options(CLI::App* app, CameraCli& c) {
   app->add_option("--substeps", k.substeps,
                   "motion-blur sub-steps per exposure (0: enough for 0.5 px of motion each)")
       ->capture_default_str();
-  app->add_option("--size", c.size, "image size WxH [px] (default: the container at --scale)");
+  app->add_option("--size", c.size, "image size W,H [px] (default: the container at --scale)");
   app->add_option("--margin", k.margin_mm, "view beyond the container on each side [mm]")
       ->capture_default_str();
   app->add_option("--layer-depth", k.layer_depth_mm,
@@ -51,8 +52,13 @@ void finish_camera_options(CameraCli& c) {
     std::istringstream in(c.size);
     int w = 0, h = 0;
     char x = 0;
-    if (!(in >> w >> x >> h) || (x != 'x' && x != 'X') || w <= 0 || h <= 0)
-      throw UsageError("--size: expected WxH, got '" + c.size + "'");
+    // W,H as synthclip's --size; WxH, the old spelling, still works for one release.
+    if (!(in >> w >> x >> h) || (x != ',' && x != 'x' && x != 'X') || w <= 0 || h <= 0 ||
+        !(in >> std::ws).eof())
+      throw UsageError("--size: expected W,H (e.g. 1000,1500), got '" + c.size + "'");
+    if (x != ',')
+      std::cerr << "sim: note: --size WxH is now W,H (the old form works until the next "
+                   "release)\n";
     k.size = {w, h};
   }
   if (c.lighting == "front") {

@@ -75,9 +75,43 @@ TEST(CliSafety, EveryToolSuggestsTheFlagAndNamesItselfInItsUsage) {
     const auto r = run_command(bin(t) + " --help");
     EXPECT_NE(r.out.find(std::string("Usage: ") + t + " "), std::string::npos) << t << r.out;
   }
-  EXPECT_NE(run_command(bin("sim") + " umf --help").out.find("Usage: sim umf "),
-            std::string::npos);
+  EXPECT_NE(run_command(bin("sim") + " umf --help").out.find("Usage: sim umf "), std::string::npos);
   EXPECT_EQ(gd::test::list_files(tmp.path()), std::vector<std::string>{});
+}
+
+// One vocabulary: the renamed flags (piv --count → --pairs, track --background →
+// --background-image, synthclip --mm-per-px → --scale, sim render --size WxH → W,H) still work
+// for one release, each with a one-line note; the new names give no note.
+TEST(CliSafety, OldFlagSpellingsStillWorkWithANote) {
+  TempDir tmp;
+  make_pair(tmp);
+  struct Case {
+    std::string cmd, note;
+  };
+  const std::vector<Case> cases{
+      {bin("piv") + " pair/ -q -o old.h5 --count 1", "piv: note: --count is now --pairs"},
+      {bin("piv") + " pair/ -q -o new.h5 --pairs 1", ""},
+      {bin("synthclip") + " -q --droplet split --frames 2 --mm-per-px 0.4 -o d1.avi",
+       "synthclip: note: --mm-per-px is now --scale"},
+      {bin("synthclip") + " -q --droplet split --frames 2 --scale 0.4 -o d2.avi", ""},
+  };
+  for (const auto& c : cases) {
+    const auto r = run_command(in_dir(tmp, c.cmd));
+    EXPECT_EQ(r.exit_code, 0) << c.cmd << ": " << r.err;
+    if (c.note.empty())
+      EXPECT_EQ(r.err.find("note:"), std::string::npos) << c.cmd << ": " << r.err;
+    else
+      EXPECT_NE(r.err.find(c.note), std::string::npos) << c.cmd << ": " << r.err;
+  }
+  // track's background image under its old name: the note, and the option still read (a
+  // missing file is refused as before).
+  const auto t = run_command(
+      in_dir(tmp, bin("track") + " d2.avi -q -o t --scale 0.4 --background no_such.png"));
+  EXPECT_EQ(t.exit_code, 2) << t.err;
+  EXPECT_NE(t.err.find("no_such.png"), std::string::npos) << t.err;
+  const auto tn = run_command(
+      in_dir(tmp, bin("track") + " d2.avi -q -o t --scale 0.4 --background-image no_such.png"));
+  EXPECT_NE(tn.err.find("no_such.png"), std::string::npos) << tn.err;
 }
 
 TEST(CliSafety, FolderOutputsNeverDeleteWhatTheToolDidNotWrite) {

@@ -97,7 +97,9 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile)
       ->excludes(mask_opt)
       ->group(g);
-  app.add_option("--background", background_file, "background frame subtracted from every frame")
+  app.add_option("--background-image,--background", background_file,
+                 "background frame subtracted from every frame (--background is the old name: "
+                 "in piv it is min|mean)")
       ->check(CLI::ExistingPath)
       ->group(g);
   auto* e = "Leading edges";
@@ -185,78 +187,82 @@ int main(int argc, char** argv) {
 
   bool fit_failed = false;
   std::string fit_status;
-  const int rc = gd::run_cli("track", app, argc, argv, [&] {
-    gd::Provenance prov = gd::Provenance::for_tool("track", argc, argv);
-    gd::Calibration cal = calib.resolve();
-    s.segmentation.white = Threshold::parse(white, "--white-threshold");
-    s.segmentation.fraction = Threshold::parse(fraction, "--fraction-threshold");
-    s.segmentation.lighting = lighting_from_string(lighting);
-    s.origin = origin_from_string(origin);
-    if (first_droplet == "largest") {
-      s.first_droplet = -1;
-    } else if (!first_droplet.empty()) {
-      std::size_t used = 0;
-      int k = 0;
-      try {
-        k = std::stoi(first_droplet, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != first_droplet.size() || k < 1)
-        throw gd::UsageError("--droplet: must be 'largest' or a number from 1, not '" +
-                             first_droplet + "'");
-      s.first_droplet = k;
-    }
-    s.edges.anchored_slices = slice_grid_from_string(slice_grid) == SliceGrid::Anchored;
-    s.fit.require_split = !fit_without_split;
-    if (fit_range.size() == 2) {
-      s.fit.y_min_mm = fit_range[0];
-      s.fit.y_max_mm = fit_range[1];
-    }
-    job.settings = s;
-    job.calibration = cal;
-    job.inputs = inputs;
-    job.output = output;
-    job.roi_mask = roi_mask_file.empty() ? mask_file : roi_mask_file;
-    job.roi_mask_excludes = roi_mask_file.empty() && !mask_file.empty();
-    if (count > 0) ropt.last_frame = ropt.first_frame + count - 1;
-    job.background = background_file;
-    job.overlay = overlay;
-    ropt.quiet = common.quiet;
-    job.track = ropt;
-    s.validate();
-    // A missing scale or frame rate is a usage error of this front end: name its flags.
-    if (!cal.has_scale())
-      throw gd::UsageError("--scale (mm per px) is required: particle sizes are in mm");
-    TrackJobResult result;
-    try {
-      result = run_track_job(job, prov);
-    } catch (const gd::Error& e) {
-      if (e.where() == kSettingFps)
-        throw gd::UsageError("--fps is required: " + inputs.front() + " carries no frame rate");
-      throw;
-    }
-    const TrackReport& report = result.report;
-    const FitResult& fit = report.fit;
-    if (fit.converged) {
-      std::cout << "alpha_asym = " << fit.alpha_asym_deg << " +- " << fit.alpha_asym_se
-                << " deg, k1 = " << fit.k1_deg << " deg, k2 = " << fit.k2_per_mm
-                << " /mm, R^2 = " << fit.r2 << "\n";
-    } else if (report.no_split && s.fit.require_split) {
-      std::cout << "no split detected: no splitting angle fitted\n";
-    } else {
-      fit_failed = true;
-      fit_status = fit.status;
-    }
-    const VelocitySummary& v = report.velocities;
-    if (v.valid)
-      std::cout << "v_vert = " << v.v_vert_mm_s << " mm/s, v_hor = " << v.v_hor_mm_s
-                << " mm/s, alpha from velocities = " << v.alpha_velocity_deg << " deg\n";
-    std::cout << "splits: ";
-    std::size_t n = 0;
-    for (const auto& r : report.repetitions) n += r.splits.size();
-    std::cout << n << "; results in " << output << "\n";
-  });
+  const std::vector<gd::RenamedFlag> renamed{{"--background", "--background-image"}};
+  const int rc = gd::run_cli(
+      "track", app, argc, argv,
+      [&] {
+        gd::Provenance prov = gd::Provenance::for_tool("track", argc, argv);
+        gd::Calibration cal = calib.resolve();
+        s.segmentation.white = Threshold::parse(white, "--white-threshold");
+        s.segmentation.fraction = Threshold::parse(fraction, "--fraction-threshold");
+        s.segmentation.lighting = lighting_from_string(lighting);
+        s.origin = origin_from_string(origin);
+        if (first_droplet == "largest") {
+          s.first_droplet = -1;
+        } else if (!first_droplet.empty()) {
+          std::size_t used = 0;
+          int k = 0;
+          try {
+            k = std::stoi(first_droplet, &used);
+          } catch (const std::exception&) {
+            used = 0;
+          }
+          if (used != first_droplet.size() || k < 1)
+            throw gd::UsageError("--droplet: must be 'largest' or a number from 1, not '" +
+                                 first_droplet + "'");
+          s.first_droplet = k;
+        }
+        s.edges.anchored_slices = slice_grid_from_string(slice_grid) == SliceGrid::Anchored;
+        s.fit.require_split = !fit_without_split;
+        if (fit_range.size() == 2) {
+          s.fit.y_min_mm = fit_range[0];
+          s.fit.y_max_mm = fit_range[1];
+        }
+        job.settings = s;
+        job.calibration = cal;
+        job.inputs = inputs;
+        job.output = output;
+        job.roi_mask = roi_mask_file.empty() ? mask_file : roi_mask_file;
+        job.roi_mask_excludes = roi_mask_file.empty() && !mask_file.empty();
+        if (count > 0) ropt.last_frame = ropt.first_frame + count - 1;
+        job.background = background_file;
+        job.overlay = overlay;
+        ropt.quiet = common.quiet;
+        job.track = ropt;
+        s.validate();
+        // A missing scale or frame rate is a usage error of this front end: name its flags.
+        if (!cal.has_scale())
+          throw gd::UsageError("--scale (mm per px) is required: particle sizes are in mm");
+        TrackJobResult result;
+        try {
+          result = run_track_job(job, prov);
+        } catch (const gd::Error& e) {
+          if (e.where() == kSettingFps)
+            throw gd::UsageError("--fps is required: " + inputs.front() + " carries no frame rate");
+          throw;
+        }
+        const TrackReport& report = result.report;
+        const FitResult& fit = report.fit;
+        if (fit.converged) {
+          std::cout << "alpha_asym = " << fit.alpha_asym_deg << " +- " << fit.alpha_asym_se
+                    << " deg, k1 = " << fit.k1_deg << " deg, k2 = " << fit.k2_per_mm
+                    << " /mm, R^2 = " << fit.r2 << "\n";
+        } else if (report.no_split && s.fit.require_split) {
+          std::cout << "no split detected: no splitting angle fitted\n";
+        } else {
+          fit_failed = true;
+          fit_status = fit.status;
+        }
+        const VelocitySummary& v = report.velocities;
+        if (v.valid)
+          std::cout << "v_vert = " << v.v_vert_mm_s << " mm/s, v_hor = " << v.v_hor_mm_s
+                    << " mm/s, alpha from velocities = " << v.alpha_velocity_deg << " deg\n";
+        std::cout << "splits: ";
+        std::size_t n = 0;
+        for (const auto& r : report.repetitions) n += r.splits.size();
+        std::cout << n << "; results in " << output << "\n";
+      },
+      renamed);
   if (rc == gd::kExitOk && fit_failed) {
     std::cerr << "track: error: " << output << ": alpha(y_h) fit: " << fit_status
               << " (edges, plots and masks written; no alpha_asym)\n";
