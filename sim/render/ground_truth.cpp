@@ -92,6 +92,9 @@ const FrameTruth& TruthBuilder::build(long frame, double t, double delta, const 
   f.daughters = dc.daughters;
   f.shares[0] = dc.largest;
   f.shares[1] = dc.second;
+  // And from those the camera sees: the front layer's band can part while the beads behind it
+  // still hold the halves together, and the picture is all a tracker has.
+  f.daughters_seen = droplet_components(now, r_.radius(), f.droplet_ids, s_.components).daughters;
   // Window means through integral images.
   cv::Mat &sb = sb_, &su = su_, &sv = sv_;
   cv::integral(bulk_, sb, CV_64F);
@@ -192,9 +195,11 @@ void TruthWriter::write(const FrameTruth& f) {
   w_.attribute(g, "time", f.time);
   w_.attribute(g, "container_displacement", f.delta);
   w_.attribute(g, tn::kDaughters, static_cast<double>(f.daughters));
+  w_.attribute(g, tn::kDaughtersSeen, static_cast<double>(f.daughters_seen));
   edges_.insert(edges_.end(), std::begin(f.edges), std::end(f.edges));
   time_.push_back(f.time);
   daughters_.push_back(f.daughters);
+  daughters_seen_.push_back(f.daughters_seen);
   shares_.insert(shares_.end(), std::begin(f.shares), std::end(f.shares));
 }
 
@@ -204,8 +209,11 @@ void TruthWriter::commit() {
   const std::vector<std::int32_t> d(daughters_.begin(), daughters_.end());
   w_.write(tn::kDaughters, d, "1");
   w_.write<double>(tn::kShares, shares_, {time_.size(), 2}, "1");
+  const std::vector<std::int32_t> ds(daughters_seen_.begin(), daughters_seen_.end());
+  w_.write(tn::kDaughtersSeen, ds, "1");
   const ComponentSettings& c = s_.components;
   w_.attribute("/", tn::kDetachment, detachment_time(time_, daughters_, c.persist_s));
+  w_.attribute("/", tn::kDetachmentSeen, detachment_time(time_, daughters_seen_, c.persist_s));
   w_.attribute("/", "gap_fraction", c.gap_fraction);
   w_.attribute("/", "min_fraction", c.min_fraction);
   w_.attribute("/", "persist_s", c.persist_s);
@@ -277,6 +285,17 @@ std::vector<int> TruthReader::daughters() const {
 double TruthReader::detachment_time() const {
   return r_.has_attribute("/", tn::kDetachment) ? r_.number_attribute("/", tn::kDetachment)
                                                 : std::numeric_limits<double>::quiet_NaN();
+}
+
+std::vector<int> TruthReader::daughters_seen() const {
+  if (!r_.has(tn::kDaughtersSeen)) return {};
+  const auto d = r_.read<std::int32_t>(tn::kDaughtersSeen);
+  return {d.begin(), d.end()};
+}
+
+double TruthReader::detachment_time_seen() const {
+  return r_.has_attribute("/", tn::kDetachmentSeen) ? r_.number_attribute("/", tn::kDetachmentSeen)
+                                                    : std::numeric_limits<double>::quiet_NaN();
 }
 
 std::vector<BeadKind> TruthReader::kinds() const {

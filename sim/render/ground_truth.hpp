@@ -17,6 +17,10 @@
 //   attribute detachment_time [s] the first time from which daughters ≥ 2 for persist_s (NaN:
 //                                  none), with gap_fraction, min_fraction, persist_s
 //                                  (droplet_components.hpp)
+//   /droplet_daughters_seen (F) int32, attribute detachment_time_seen [s]: the same for the
+//                                  droplet beads the camera sees (the front layer): where the
+//                                  picture parts, which can be long before the beads behind do
+//                                  (docs/rendering.md, "Split truth")
 // Leading edges follow the tracker's definition (SM S1, tracking/leading_edges.hpp): its slice
 // width, inset and slice grid, applied to the droplet region the beads seen form (the mask
 // closed over one droplet-bead diameter, components below the tracker's minimum area dropped).
@@ -52,6 +56,8 @@ inline constexpr const char* kKind = "particles/kind";
 inline constexpr const char* kDaughters = "droplet_daughters";
 inline constexpr const char* kShares = "droplet_shares";
 inline constexpr const char* kDetachment = "detachment_time";
+inline constexpr const char* kDaughtersSeen = "droplet_daughters_seen";
+inline constexpr const char* kDetachmentSeen = "detachment_time_seen";
 }  // namespace truth_names
 std::string truth_frame_group(long frame);
 
@@ -73,10 +79,11 @@ struct FrameTruth {
   cv::Mat droplet_mask;  // CV_8U
   std::vector<double> droplet_px;
   std::vector<std::int32_t> droplet_ids;
-  cv::Mat u, v;         // CV_64F (ny, nx)
-  cv::Mat bulk_pixels;  // CV_32S
-  double edges[4];      // left x, y, right x, y
-  int daughters = 0;    // of the droplet beads' contact graph
+  cv::Mat u, v;            // CV_64F (ny, nx)
+  cv::Mat bulk_pixels;     // CV_32S
+  double edges[4];         // left x, y, right x, y
+  int daughters = 0;       // of the droplet beads' contact graph
+  int daughters_seen = 0;  // of the graph of the droplet beads the camera sees
   double shares[2] = {0, 0};
 };
 
@@ -113,7 +120,7 @@ class TruthWriter {
   H5Writer w_;
   TruthSettings s_;
   std::vector<double> edges_, time_, shares_;
-  std::vector<int> daughters_;
+  std::vector<int> daughters_, daughters_seen_;
 };
 
 class TruthReader {
@@ -134,6 +141,9 @@ class TruthReader {
   // Per frame: daughters of the contact graph (empty for a file written before they were).
   std::vector<int> daughters() const;
   double detachment_time() const;  // [s]; NaN: none, or a file without it
+  // The same for the droplet beads the camera sees (empty / NaN in files from before them).
+  std::vector<int> daughters_seen() const;
+  double detachment_time_seen() const;
   const H5Reader& h5() const { return r_; }
 
  private:

@@ -211,6 +211,60 @@ TEST(SplitTruth, TheRenderTruthTimesTheDetachmentOfTwoPartingHalves) {
   for (long k = 0; k < t.frames(); ++k)
     EXPECT_EQ(dau[static_cast<std::size_t>(k)], k >= 13 ? 2 : 1) << "frame " << k;
   EXPECT_NEAR(t.detachment_time(), t.time(13), 1e-9);
+  // The camera sees the whole droplet here (it is no thicker than the bed), so the beads it sees
+  // part at the same frame.
+  EXPECT_NEAR(t.detachment_time_seen(), t.time(13), 1e-9);
+}
+
+// The front layer parts while a slab of droplet beads behind it, deeper than the camera sees
+// (FrameRenderer's layer depth, 1.7 mm), keeps holding both halves: the picture splits at frame
+// 13, the droplet never does. The truth tells the two apart.
+TEST(SplitTruth, TheFrontLayerCanPartWhileTheBeadsBehindItHold) {
+  gd::sim::test::FakeRun r;
+  r.width = 0.06;
+  r.height = 0.04;
+  const double d = 1.1e-3;
+  Cloud front, back;
+  for (double y = 0.015; y < 0.021; y += d)
+    for (double x = 0.019; x < 0.0295; x += d) {
+      front.add(x, y, d / 2, d / 2);
+      front.add(x + 10 * d, y, d / 2, d / 2);
+    }
+  // The slab: centres from 1.8 mm deep (unseen), within the joining gap of the front beads.
+  for (double z = 1.8e-3; z < 0.0095; z += d)
+    for (double y = 0.015; y < 0.021; y += d)
+      for (double x = 0.017; x < 0.043; x += d) back.add(x, y, z, d / 2);
+  const std::size_t nf = front.radius.size(), nb = back.radius.size();
+  for (std::size_t i = 0; i < nf + nb; ++i) r.radius.push_back(d / 2), r.type.push_back(1);
+  const int frames = 30;
+  for (int k = 0; k < frames; ++k) {
+    r.times.push_back(0.02 * k);
+    const double shift = k > 10 ? 0.5e-4 * (k - 10) : 0.0;
+    std::vector<double> x;
+    for (std::size_t i = 0; i < nf; ++i) {
+      const double sx = front.xyz[3 * i] < 0.0295 ? -shift : shift;  // left half left
+      x.insert(x.end(), {front.xyz[3 * i] + sx, front.xyz[3 * i + 1], front.xyz[3 * i + 2]});
+    }
+    x.insert(x.end(), back.xyz.begin(), back.xyz.end());
+    r.x.push_back(x);
+  }
+  gd::test::TempDir dir;
+  gd::sim::test::write_run(dir / "run.h5", r);
+  ClipOptions o;
+  o.output = dir / "clip.avi";
+  o.truth = dir / "truth.h5";
+  o.camera.exposure_s = 0;
+  o.quiet = true;
+  render_run(dir / "run.h5", o);
+  const TruthReader t(o.truth);
+  const auto all = t.daughters(), seen = t.daughters_seen();
+  ASSERT_EQ(static_cast<long>(seen.size()), t.frames());
+  for (long k = 0; k < t.frames(); ++k) {
+    EXPECT_EQ(all[static_cast<std::size_t>(k)], 1) << "frame " << k;
+    EXPECT_EQ(seen[static_cast<std::size_t>(k)], k >= 13 ? 2 : 1) << "frame " << k;
+  }
+  EXPECT_TRUE(std::isnan(t.detachment_time()));
+  EXPECT_NEAR(t.detachment_time_seen(), t.time(13), 1e-9);
 }
 
 }  // namespace
