@@ -149,7 +149,9 @@ void write_tiff_stack(const std::filesystem::path& file, const std::vector<cv::M
         TIFFSetField(t, TIFFTAG_PHOTOMETRIC, colour ? PHOTOMETRIC_RGB : PHOTOMETRIC_MINISBLACK) ==
             1 &&
         TIFFSetField(t, TIFFTAG_PLANARCONFIG, PLANARCONFIG_CONTIG) == 1 &&
-        TIFFSetField(t, TIFFTAG_COMPRESSION, COMPRESSION_LZW) == 1 &&
+        // Deflate: lossless and read by every common reader without plugins (Python's
+        // tifffile needs imagecodecs for LZW; ImageJ, MATLAB and libtiff read both).
+        TIFFSetField(t, TIFFTAG_COMPRESSION, COMPRESSION_ADOBE_DEFLATE) == 1 &&
         TIFFSetField(t, TIFFTAG_ROWSPERSTRIP, TIFFDefaultStripSize(t, 0)) == 1 &&
         TIFFSetField(t, TIFFTAG_SUBFILETYPE, FILETYPE_PAGE) == 1 &&
         TIFFSetField(t, TIFFTAG_PAGENUMBER, static_cast<std::uint16_t>(p),

@@ -1,5 +1,10 @@
 // Every FrameSource kind reads a generated clip back frame-identical (lossless containers) or
 // within a stated tolerance (MJPG).
+#include <tiffio.h>
+
+#include <memory>
+#include <sstream>
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -126,6 +131,53 @@ TEST(FrameSource, TiffStackIsIdentical8And16Bit) {
     expect_identical(*src, frames);
     EXPECT_EQ(max_abs_diff(src->at(4).image, frames[4]), 0.0);
   }
+}
+
+// Our TIFF stacks are deflate-compressed, which every common reader has built in, and a second
+// library (Python's tifffile, Debian's python3-tifffile; skipped without it) reads the same
+// pixels, page by page, 8 and 16 bit.
+TEST(FrameSource, TiffStacksAreDeflateAndASecondLibraryReadsTheSamePixels) {
+  const bool tifffile =
+      gd::test::run_command("/usr/bin/python3 -c 'import tifffile' 2>/dev/null").exit_code == 0;
+  for (int depth : {CV_8U, CV_16U}) {
+    TempDir tmp;
+    const auto frames = clip(depth);
+    write_all(tmp / "stack.tif", frames);
+    std::unique_ptr<TIFF, void (*)(TIFF*)> t(TIFFOpen((tmp / "stack.tif").c_str(), "r"), TIFFClose);
+    ASSERT_TRUE(t);
+    std::uint16_t compression = 0;
+    ASSERT_EQ(TIFFGetField(t.get(), TIFFTAG_COMPRESSION, &compression), 1);
+    EXPECT_EQ(compression, COMPRESSION_ADOBE_DEFLATE);
+    if (!tifffile) continue;
+    const auto r = gd::test::run_command(
+        "/usr/bin/python3 -c 'import sys, numpy, tifffile\n"
+        "for p in tifffile.TiffFile(sys.argv[1]).pages:\n"
+        "    a = p.asarray()\n"
+        "    w = numpy.arange(a.size, dtype=numpy.int64) % 9973 + 1\n"
+        "    print(a.shape[1], a.shape[0], a.dtype.itemsize, int((a.ravel().astype(numpy.int64) "
+        "* w).sum()))' " +
+        (tmp / "stack.tif").string());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::istringstream lines(r.out);
+    for (const auto& f : frames) {
+      long w = 0, h = 0, bytes = 0;
+      long long weighted = 0;
+      ASSERT_TRUE(lines >> w >> h >> bytes >> weighted) << r.out;
+      EXPECT_EQ(w, f.cols);
+      EXPECT_EQ(h, f.rows);
+      EXPECT_EQ(bytes, depth == CV_16U ? 2 : 1);
+      // Every pixel weighted by its place (row-major), so a permutation shows too.
+      cv::Mat v;
+      f.convertTo(v, CV_64F);
+      long long expect = 0;
+      for (int i = 0; i < static_cast<int>(v.total()); ++i)
+        expect += static_cast<long long>(v.at<double>(i / v.cols, i % v.cols)) * (i % 9973 + 1);
+      EXPECT_EQ(weighted, expect);
+    }
+  }
+  if (!tifffile)
+    GTEST_SKIP() << "no tifffile for /usr/bin/python3 (python3-tifffile): deflate "
+                    "checked, the second reader not";
 }
 
 TEST(FrameSource, Ffv1VideoIsIdenticalWithTimesAndRandomAccess) {
