@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.hpp"
+#include "core/photron_header.hpp"
 
 namespace gd {
 
@@ -149,6 +150,7 @@ std::unique_ptr<FrameSource> open_frames(const std::string& spec, const FrameSou
     return open_image_list(expand_glob(spec), spec, opt);
   if (!fs::exists(spec, ec)) throw Error(spec, "no such file or folder");
   if (!fs::is_regular_file(spec, ec)) throw Error(spec, "not a regular file");
+  if (is_photron_name(spec)) return open_photron(spec, opt);
   // A TIFF is a stack when it has several pages; the stack source validates the chain.
   if (is_tiff(spec)) return open_tiff_stack(spec, opt);
   if (is_image_file_name(spec)) return open_image_list({spec}, spec, opt);

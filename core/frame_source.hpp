@@ -1,7 +1,8 @@
 #pragma once
 // One interface over every kind of footage: video containers (OpenCV + FFmpeg), image
-// sequences (a directory, a printf pattern or a glob, naturally sorted, or an explicit list)
-// and multi-page TIFF stacks. Frames come out grey (colour is converted), 8- or 16-bit.
+// sequences (a directory, a printf pattern or a glob, naturally sorted, or an explicit list),
+// multi-page TIFF stacks and Photron FASTCAM recordings (.cih/.cihx + .mraw). Frames come out grey
+// (colour is converted), 8- or 16-bit.
 #include <memory>
 #include <optional>
 #include <string>
@@ -63,6 +64,9 @@ std::unique_ptr<FrameSource> open_image_list(std::vector<std::string> files, std
 std::unique_ptr<FrameSource> open_tiff_stack(const std::string& file,
                                              const FrameSourceOptions& = {});
 std::unique_ptr<FrameSource> open_video(const std::string& file, const FrameSourceOptions& = {});
+// A Photron FASTCAM recording: its .cih or .cihx header, or its .mraw with the header beside it
+// (core/photron_header.hpp); the frame rate comes from the header unless given.
+std::unique_ptr<FrameSource> open_photron(const std::string& file, const FrameSourceOptions& = {});
 
 // "img2" < "img10": digit runs compare as numbers.
 bool natural_less(const std::string& a, const std::string& b);

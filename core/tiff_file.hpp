@@ -26,7 +26,7 @@ struct TiffPage {
 };
 TiffPage read_tiff_page(const std::string& file, long index);
 
-// Writes every page (8/16-bit grey or 8-bit BGR, LZW as OpenCV writes them) to `file` and
+// Writes every page (8/16-bit grey or 8-bit BGR, deflate-compressed) to `file` and
 // checks every libtiff call; throws gd::Error naming `where` with the reason.
 void write_tiff_stack(const std::filesystem::path& file, const std::vector<cv::Mat>& pages,
                       const std::string& where);
