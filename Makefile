@@ -46,7 +46,7 @@ fuzz:
 
 # The demo needs only the tools, not the test suite: building them alone saves a third of the
 # build on 2 cores (bench/RESULTS.md, "make demo").
-DEMO_TOOLS = sim piv track validate synthclip frames
+DEMO_TOOLS = sim piv track zone validate synthclip frames
 demo: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
 	cmake --build $(BUILD) -j$(JOBS) --target $(DEMO_TOOLS)
