@@ -10,9 +10,10 @@
 namespace gd {
 
 std::string FootageFingerprint::to_json() const {
-  return nlohmann::json{
-      {"inputs", inputs}, {"width", width}, {"height", height}, {"frames", frames}, {"hash", hash}}
-      .dump();
+  nlohmann::json j{
+      {"inputs", inputs}, {"width", width}, {"height", height}, {"frames", frames}, {"hash", hash}};
+  if (!camera.empty()) j["camera"] = nlohmann::json::parse(camera);
+  return j.dump();
 }
 
 std::optional<FootageFingerprint> FootageFingerprint::from_json(const std::string& text) {
@@ -25,6 +26,7 @@ std::optional<FootageFingerprint> FootageFingerprint::from_json(const std::strin
     f.height = j.at("height").get<int>();
     f.frames = j.at("frames").get<long>();
     f.hash = j.at("hash").get<std::string>();
+    if (j.contains("camera")) f.camera = j["camera"].dump();
     return f;
   } catch (const nlohmann::json::exception&) {
     return std::nullopt;
@@ -75,6 +77,7 @@ FootageFingerprint fingerprint_footage(const std::vector<std::string>& specs,
   fp.height = sz.height;
   fp.frames = n;
   fp.hash = fnv1a64_hex(bytes);
+  fp.camera = src->camera_header();
   return fp;
 }
 

@@ -20,7 +20,8 @@ struct FootageFingerprint {
   std::string inputs;  // the footage as given (for messages only)
   int width = 0, height = 0;
   long frames = 0;
-  std::string hash;  // FNV-1a 64 of the sampled frames' pixels and their indices
+  std::string hash;    // FNV-1a 64 of the sampled frames' pixels and their indices
+  std::string camera;  // the camera header's JSON (FrameSource::camera_header), or empty
 
   std::string to_json() const;
   // nullopt for text that is not a fingerprint (a file written before they were).

@@ -32,6 +32,9 @@ class FrameSource {
   cv::Size frame_size() const { return size_; }
   int depth() const { return depth_; }  // CV_8U or CV_16U
   double fps() const { return fps_; }   // 0 when unknown
+  // What the camera's own header says (a JSON object's text: record rate, resolution, recorded
+  // and held frames, ...), for the provenance of every output; empty for footage without one.
+  virtual std::string camera_header() const { return {}; }
 
  protected:
   FrameSource(std::string name, double fps) : name_(std::move(name)), fps_(fps) {}

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <fstream>
 
+#include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.hpp"
@@ -37,6 +38,21 @@ class PhotronSource final : public FrameSource {
     return load(index);
   }
   long size() const override { return h_.frames; }
+  std::string camera_header() const override {
+    return nlohmann::json{{"format", "Photron MRaw"},
+                          {"header", h_.header.filename().string()},
+                          {"camera", h_.camera},
+                          {"record_rate_fps", h_.fps},
+                          {"width", h_.width},
+                          {"height", h_.height},
+                          {"bits", h_.bits},
+                          {"effective_bits", h_.effective_bits},
+                          {"effective_side", h_.effective_high ? "higher" : "lower"},
+                          {"recorded_frames", h_.recorded},
+                          {"total_frames", h_.frames},
+                          {"start_frame", h_.start_frame}}
+        .dump();
+  }
   bool random_access() const override { return true; }
 
  private:

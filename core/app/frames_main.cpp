@@ -154,6 +154,8 @@ int main(int argc, char** argv) {
     summary["bit_depth"] = src->depth() == CV_16U ? 16 : 8;
     summary["random_access"] = src->random_access();
     summary["source_fps"] = src->fps();
+    if (const std::string cam = src->camera_header(); !cam.empty())
+      summary["camera"] = nlohmann::json::parse(cam);
     summary["calibration"] = prov.calibration.to_json();
     if (prov.calibration.has_scale())
       summary["field_of_view_mm"] = {prov.calibration.length_mm(src->frame_size().width),

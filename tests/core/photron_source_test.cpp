@@ -8,7 +8,10 @@
 
 #include <opencv2/core.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include "core/error.hpp"
+#include "core/footage_fingerprint.hpp"
 #include "core/frame_source.hpp"
 #include "core/photron_header.hpp"
 #include "tests/support/test_support.hpp"
@@ -152,6 +155,19 @@ TEST(Photron, TheRealSaZRecordingDecodesWithItsHeader) {
   EXPECT_EQ(h.effective_bits, 12);
   EXPECT_FALSE(h.effective_high);
   EXPECT_EQ(h.camera, "FASTCAM SA-Z type 2100K-M-64GB");
+  // The header rides along in the footage's fingerprint, which piv and track record in every
+  // output, and in `frames`' summary.
+  const auto fp = gd::fingerprint_footage({cihx.string()});
+  const auto cam = nlohmann::json::parse(fp.camera);
+  EXPECT_EQ(cam.at("record_rate_fps").get<double>(), 50000.0);
+  EXPECT_EQ(cam.at("recorded_frames").get<long>(), 400);
+  EXPECT_EQ(cam.at("total_frames").get<long>(), 4);
+  EXPECT_EQ(cam.at("width").get<int>(), 1024);
+  EXPECT_EQ(gd::FootageFingerprint::from_json(fp.to_json())->camera, fp.camera);
+  const auto fr = gd::test::run_command(gd::test::tool("frames").string() + " -q " + cihx.string());
+  ASSERT_EQ(fr.exit_code, 0) << fr.err;
+  EXPECT_EQ(nlohmann::json::parse(fr.out).at("camera").at("camera").get<std::string>(),
+            "FASTCAM SA-Z type 2100K-M-64GB");
   // The plain-text .cih of a SA-Z: every key this reader needs is there.
   const fs::path cih = kReal / "sample_60k_16bit_header_only.cih";
   TempDir tmp;
