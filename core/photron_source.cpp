@@ -24,6 +24,10 @@ class PhotronSource final : public FrameSource {
         in_(h_.mraw, std::ios::binary) {
     if (!in_) throw Error(h_.mraw.string(), "cannot open");
     buf_.resize(static_cast<std::size_t>(h_.frame_bytes()));
+    // Known from the header before any frame is read, as the other sources know it on opening
+    // (piv lays out its grid from it).
+    size_ = {h_.width, h_.height};
+    depth_ = h_.bits == 8 || h_.bits == 24 ? CV_8U : CV_16U;
   }
 
   std::optional<Frame> next() override {

@@ -123,6 +123,8 @@ TEST(Photron, TheRealSaZRecordingDecodesWithItsHeader) {
   if (!fs::exists(cihx)) GTEST_SKIP() << cihx << " absent: the real recording is not checked";
   auto s = gd::open_frames(cihx.string());
   EXPECT_EQ(s->size(), 4);
+  EXPECT_EQ(s->frame_size(), cv::Size(1024, 80));  // before a frame is read, as piv needs it
+  EXPECT_EQ(s->depth(), CV_16U);
   EXPECT_DOUBLE_EQ(s->fps(), 50000.0);
   // The .mraw's bytes, little-endian 16-bit, are the frames.
   std::ifstream raw(kReal / "pymraw_beam_16bit/beam.mraw", std::ios::binary);
