@@ -7,6 +7,7 @@
 #include <optional>
 #include <sstream>
 #include <system_error>
+#include <type_traits>
 
 #include "core/error.hpp"
 
@@ -58,24 +59,28 @@ std::optional<std::string> xml_value(const std::string& xml, const std::string& 
   return trim(xml.substr(from, to - from));
 }
 
-long to_long(const std::string& file, const std::string& key, const std::string& v) {
+// The header's value `v` of `key` as a T (long or double), all of it, else an Error naming the
+// file and the key.
+template <typename T>
+T parse_value(const std::string& file, const std::string& key, const std::string& v) {
   try {
     std::size_t used = 0;
-    const long n = std::stol(v, &used);
-    if (trim(v.substr(used)).empty()) return n;
-  } catch (const std::exception&) {
-  }
-  throw Error(file, key + ": not a whole number ('" + v + "')");
-}
-
-double to_double(const std::string& file, const std::string& key, const std::string& v) {
-  try {
-    std::size_t used = 0;
-    const double x = std::stod(v, &used);
+    const T x = std::is_integral_v<T> ? static_cast<T>(std::stol(v, &used))
+                                      : static_cast<T>(std::stod(v, &used));
     if (trim(v.substr(used)).empty()) return x;
   } catch (const std::exception&) {
   }
-  throw Error(file, key + ": not a number ('" + v + "')");
+  throw Error(
+      file,
+      key + (std::is_integral_v<T> ? ": not a whole number ('" : ": not a number ('") + v + "')");
+}
+
+long to_long(const std::string& file, const std::string& key, const std::string& v) {
+  return parse_value<long>(file, key, v);
+}
+
+double to_double(const std::string& file, const std::string& key, const std::string& v) {
+  return parse_value<double>(file, key, v);
 }
 
 fs::path header_beside(const fs::path& mraw) {

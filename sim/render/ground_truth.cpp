@@ -276,26 +276,31 @@ std::vector<double> TruthReader::grid_y() const {
   return r_.read<double>(tn::kGridY);
 }
 
-std::vector<int> TruthReader::daughters() const {
-  if (!r_.has(tn::kDaughters)) return {};
-  const auto d = r_.read<std::int32_t>(tn::kDaughters);
+std::vector<int> TruthReader::daughter_counts(const char* dataset) const {
+  if (!r_.has(dataset)) return {};
+  const auto d = r_.read<std::int32_t>(dataset);
   return {d.begin(), d.end()};
+}
+
+double TruthReader::root_number(const char* attribute) const {
+  return r_.has_attribute("/", attribute) ? r_.number_attribute("/", attribute)
+                                          : std::numeric_limits<double>::quiet_NaN();
+}
+
+std::vector<int> TruthReader::daughters() const {
+  return daughter_counts(tn::kDaughters);
 }
 
 double TruthReader::detachment_time() const {
-  return r_.has_attribute("/", tn::kDetachment) ? r_.number_attribute("/", tn::kDetachment)
-                                                : std::numeric_limits<double>::quiet_NaN();
+  return root_number(tn::kDetachment);
 }
 
 std::vector<int> TruthReader::daughters_seen() const {
-  if (!r_.has(tn::kDaughtersSeen)) return {};
-  const auto d = r_.read<std::int32_t>(tn::kDaughtersSeen);
-  return {d.begin(), d.end()};
+  return daughter_counts(tn::kDaughtersSeen);
 }
 
 double TruthReader::detachment_time_seen() const {
-  return r_.has_attribute("/", tn::kDetachmentSeen) ? r_.number_attribute("/", tn::kDetachmentSeen)
-                                                    : std::numeric_limits<double>::quiet_NaN();
+  return root_number(tn::kDetachmentSeen);
 }
 
 std::vector<BeadKind> TruthReader::kinds() const {

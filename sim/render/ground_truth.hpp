@@ -148,6 +148,9 @@ class TruthReader {
 
  private:
   cv::Mat grid_field(long k, const char* name, int type) const;
+  // A per-frame int32 dataset (empty when absent) and a root attribute (NaN when absent).
+  std::vector<int> daughter_counts(const char* dataset) const;
+  double root_number(const char* attribute) const;
   H5Reader r_;
   std::vector<double> time_, edges_;
 };

@@ -167,6 +167,18 @@ TEST(DetachmentTime, NeedsTheSplitToPersist) {
   EXPECT_TRUE(std::isnan(detachment_time({}, {}, 0.2)));
 }
 
+// Films a fake run (no exposure blur) and reads back its truth.
+TruthReader render_truth(const gd::sim::test::FakeRun& r, const gd::test::TempDir& dir) {
+  gd::sim::test::write_run(dir / "run.h5", r);
+  ClipOptions o;
+  o.output = dir / "clip.avi";
+  o.truth = dir / "truth.h5";
+  o.camera.exposure_s = 0;
+  o.quiet = true;
+  render_run(dir / "run.h5", o);
+  return TruthReader(o.truth);
+}
+
 // End to end through `sim render --truth`: a droplet of two halves that part at 0.1 mm per frame
 // from frame 10 on. The truth's detachment is the first frame whose gap exceeds the joining
 // distance (0.275 mm: frame 13, from jitter-free halves), every frame before it one daughter.
@@ -197,14 +209,7 @@ TEST(SplitTruth, TheRenderTruthTimesTheDetachmentOfTwoPartingHalves) {
     r.x.push_back(x);
   }
   gd::test::TempDir dir;
-  gd::sim::test::write_run(dir / "run.h5", r);
-  ClipOptions o;
-  o.output = dir / "clip.avi";
-  o.truth = dir / "truth.h5";
-  o.camera.exposure_s = 0;
-  o.quiet = true;
-  render_run(dir / "run.h5", o);
-  const TruthReader t(o.truth);
+  const TruthReader t = render_truth(r, dir);
   const auto dau = t.daughters();
   ASSERT_EQ(static_cast<long>(dau.size()), t.frames());
   // Gap at frame k > 10: 0.1 mm × (k − 10); above 0.275 mm from k = 13.
@@ -249,14 +254,7 @@ TEST(SplitTruth, TheFrontLayerCanPartWhileTheBeadsBehindItHold) {
     r.x.push_back(x);
   }
   gd::test::TempDir dir;
-  gd::sim::test::write_run(dir / "run.h5", r);
-  ClipOptions o;
-  o.output = dir / "clip.avi";
-  o.truth = dir / "truth.h5";
-  o.camera.exposure_s = 0;
-  o.quiet = true;
-  render_run(dir / "run.h5", o);
-  const TruthReader t(o.truth);
+  const TruthReader t = render_truth(r, dir);
   const auto all = t.daughters(), seen = t.daughters_seen();
   ASSERT_EQ(static_cast<long>(seen.size()), t.frames());
   for (long k = 0; k < t.frames(); ++k) {
