@@ -60,8 +60,11 @@ TrackReport make_report(std::vector<RepetitionResult> repetitions, const Tracker
   auto& v = rep.velocities;
   v.repetitions = static_cast<int>(vv.size());
   v.valid = !vv.empty();
-  v.status =
-      v.valid ? "mean over " + std::to_string(vv.size()) + " repetitions" : "no run has velocities";
+  v.status = v.valid
+                 ? "mean over " + std::to_string(vv.size()) + " repetitions"
+                 : "no run has velocities" +
+                       (rep.repetitions.empty() ? std::string()
+                                                : ": " + rep.repetitions.front().velocities.status);
   mean_sd(vv, v.v_vert_mm_s, v.v_vert_sd);
   mean_sd(vh, v.v_hor_mm_s, v.v_hor_sd);
   mean_sd(av, v.alpha_velocity_deg, v.alpha_velocity_sd);

@@ -1,5 +1,6 @@
 // `track`: leading-edge tracker and splitting-angle fit (Metzger et al., II.A, Figs. 6-7, SM S1).
 // Each input is one repetition of an experiment; several are averaged on a common y_h grid.
+#include <cmath>
 #include <iostream>
 
 #include "core/calibration.hpp"
@@ -254,9 +255,13 @@ int main(int argc, char** argv) {
           fit_status = fit.status;
         }
         const VelocitySummary& v = report.velocities;
-        if (v.valid)
+        // A figure that cannot be computed says why, never a bare nan.
+        if (v.valid && std::isfinite(v.alpha_velocity_deg))
           std::cout << "v_vert = " << v.v_vert_mm_s << " mm/s, v_hor = " << v.v_hor_mm_s
                     << " mm/s, alpha from velocities = " << v.alpha_velocity_deg << " deg\n";
+        else
+          std::cout << "velocities: none ("
+                    << (v.status.empty() ? "no repetition gave them" : v.status) << ")\n";
         std::cout << "splits: ";
         std::size_t n = 0;
         for (const auto& r : report.repetitions) n += r.splits.size();
