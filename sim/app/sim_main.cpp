@@ -13,9 +13,11 @@
 #include <optional>
 #include <string>
 
+#include <toml++/toml.h>
 #include <nlohmann/json.hpp>
 
 #include "core/cli.hpp"
+#include "core/csv_writer.hpp"
 #include "core/error.hpp"
 #include "core/output_set.hpp"
 #include "sim/dem/materials.hpp"
@@ -418,7 +420,22 @@ int main(int argc, char** argv) {
         throw gd::UsageError(output + ": the output must be a .csv table");
       if (!umf_plot.empty() && fs::path(umf_plot).extension() != ".png")
         throw gd::UsageError(umf_plot + ": the plot must be a .png");
-      const auto sc = gd::sim::load_scenario(scenario_path, sets);
+      // The sweep sets U itself, so a scenario written for it needs none: one without gas.U or
+      // gas.U_over_Umf (in the file or a --set) gets the sweep's first velocity.
+      std::vector<std::string> umf_sets = sets;
+      {
+        bool has_u = false;
+        for (const auto& st : sets)
+          has_u |= st.rfind("gas.U=", 0) == 0 || st.rfind("gas.U_over_Umf=", 0) == 0;
+        try {
+          const toml::table t = toml::parse_file(scenario_path);
+          has_u |= t["gas"]["U"] || t["gas"]["U_over_Umf"];
+        } catch (const toml::parse_error&) {
+          has_u = true;  // load_scenario names the syntax error
+        }
+        if (!has_u) umf_sets.push_back("gas.U=" + gd::format_number(umf_opt.u_max));
+      }
+      const auto sc = gd::sim::load_scenario(scenario_path, umf_sets);
       // The table and the plot land together or not at all, and are checked before the sweep.
       prov.outputs = std::make_shared<gd::OutputSet>("sim");
       prov.outputs->add_input(scenario_path);

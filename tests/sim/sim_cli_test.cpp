@@ -168,6 +168,25 @@ TEST(SimCli, APresetNameWorksWhereAScenarioFileDoes) {
   EXPECT_NE(own.out.find("\"file\": \"ci\""), std::string::npos) << own.out;
 }
 
+// `sim umf` sets U itself: a scenario written for it needs no gas.U or gas.U_over_Umf.
+TEST(SimCli, UmfNeedsNoGasVelocityInItsScenario) {
+  TempDir tmp;
+  std::ofstream(tmp / "s.toml") << "[run]\nduration = 0.1\n"
+                                   "[box]\nwidth = 0.030\nheight = 0.05\nthickness = 0.010\n"
+                                   "[packing]\nmethod = \"lattice\"\nheight = 0.030\n"
+                                   "[gas]\nmodel = \"vans\"\ncell_size = 0.005\ndt = 1e-4\n";
+  const auto r = gd::test::run_command(run_cmd("umf " + (tmp / "s.toml").string() + " -q -o " +
+                                               (tmp / "u.csv").string() +
+                                               " --points 3 --relax 0.01 --no-cache"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(tmp / "u.csv"));
+  // `sim run` still needs it.
+  const auto run = gd::test::run_command(
+      run_cmd("run " + (tmp / "s.toml").string() + " -q -o " + (tmp / "r.h5").string()));
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find("gas.U: required"), std::string::npos) << run.err;
+}
+
 TEST(SimCli, RunWritesSnapshotsXdmfAndProvenance) {
   TempDir tmp;
   write_scenario(tmp / "s.toml", "[output.more]\n");  // an unknown table is rejected...
