@@ -1,6 +1,7 @@
 #include "core/calibration.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <sstream>
 
@@ -8,7 +9,10 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "core/atomic_path.hpp"
+#include "core/checked_file.hpp"
 #include "core/cli.hpp"
+#include "core/csv_writer.hpp"
 #include "core/error.hpp"
 #include "core/suggest.hpp"
 
@@ -157,13 +161,37 @@ void CalibrationOptions::add_to(CLI::App& app) {
       ->group("Calibration");
 }
 
-Calibration CalibrationOptions::resolve() const {
-  Calibration c = file_.empty() ? Calibration{} : Calibration::from_toml(file_);
+std::string calibration_sidecar(const std::string& footage) {
+  std::filesystem::path p(footage);
+  if (!p.has_filename()) p = p.parent_path();  // "frames/" -> "frames"
+  return p.string() + ".calibration.toml";
+}
+
+void write_calibration_sidecar(const std::string& path, const Calibration& c, OutputSet* outputs) {
+  AtomicPath out(path, AtomicPath::Kind::File, false, outputs);
+  std::ostringstream t;
+  t << "# The calibration of the footage beside this file, read by every granudrop tool when no\n"
+       "# calibration is given (flags override it).\n";
+  if (c.has_scale()) t << "mm_per_px = " << format_number(c.mm_per_px) << "\n";
+  if (c.has_fps()) t << "fps = " << format_number(c.fps) << "\n";
+  t << "origin_px = [" << format_number(c.origin_px.x) << ", " << format_number(c.origin_px.y)
+    << "]\ny_direction = \"" << (c.y_up ? "up" : "down") << "\"\n";
+  write_file_checked(out.partial(), t.str(), path);
+  out.commit();
+}
+
+Calibration CalibrationOptions::resolve(const std::string& footage) const {
+  std::string file = file_;
+  std::error_code ec;
+  if (file.empty() && !footage.empty() &&
+      std::filesystem::is_regular_file(calibration_sidecar(footage), ec))
+    file = calibration_sidecar(footage);
+  Calibration c = file.empty() ? Calibration{} : Calibration::from_toml(file);
   if (scale_) c.mm_per_px = *scale_;
   if (fps_) c.fps = *fps_;
   if (origin_) c.origin_px = parse_point(*origin_, "--origin-px");
   if (y_up_) c.y_up = true;
-  c.validate(file_.empty() ? "calibration" : file_);
+  c.validate(file.empty() ? "calibration" : file);
   return c;
 }
 

@@ -14,6 +14,8 @@ class App;
 
 namespace gd {
 
+class OutputSet;
+
 struct Calibration {
   double mm_per_px = 0.0;           // 0: unknown, calibrated columns come out NaN
   double fps = 0.0;                 // 0: unknown, times come out NaN
@@ -39,12 +41,22 @@ struct Calibration {
   void validate(const std::string& where) const;
 };
 
+// The calibration sidecar of footage: `clip.avi` → `clip.avi.calibration.toml`, a frame folder
+// `frames/` → `frames.calibration.toml`, in the TOML of Calibration::from_toml. `sim render`
+// writes one beside every clip (the camera knows its scale), and every tool reads it when no
+// calibration is given, so simulated footage needs no --scale retyped for each tool.
+std::string calibration_sidecar(const std::string& footage);
+// Writes `c` as the sidecar `path` (atomic; in `outputs` when given).
+void write_calibration_sidecar(const std::string& path, const Calibration& c,
+                               OutputSet* outputs = nullptr);
+
 // The calibration flags every CLI shares: --scale, --fps, --origin-px, --y-up, --calibration FILE.
-// Flags given on the command line override the file's values.
+// Flags given on the command line override the file's values; without a file, the sidecar of
+// `footage` (when there is one) stands in for it.
 class CalibrationOptions {
  public:
   void add_to(CLI::App& app);
-  Calibration resolve() const;
+  Calibration resolve(const std::string& footage = "") const;
 
  private:
   std::optional<double> scale_;

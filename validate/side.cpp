@@ -70,8 +70,17 @@ Side load_side(const SideSpec& spec, const AnalysisSettings& settings, const fs:
                 fs::exists(in / tracking::names::kMasksH5) || fs::exists(in / "track"))) {
       throw Error(in.string(), "incomplete track output: no summary.json (a half-written output?)");
     } else {
-      // Footage: analyse it here.
-      if (!spec.calibration || !spec.calibration->has_scale())
+      // Footage: analyse it here, with the side's calibration, else the footage's own sidecar
+      // (sim render writes one; the side's frame rate still overrides it).
+      std::optional<Calibration> cal = spec.calibration;
+      std::error_code sec;
+      if ((!cal || !cal->has_scale()) &&
+          fs::is_regular_file(calibration_sidecar(in.string()), sec)) {
+        Calibration c = Calibration::from_toml(calibration_sidecar(in.string()));
+        if (cal && cal->has_fps()) c.fps = cal->fps;
+        cal = c;
+      }
+      if (!cal || !cal->has_scale())
         throw Error(in.string(), spec.name +
                                      ".calibration: missing: footage needs its mm per px (give "
                                      "the side's calibration)");
@@ -81,7 +90,7 @@ Side load_side(const SideSpec& spec, const AnalysisSettings& settings, const fs:
       tj.inputs = {in.string()};
       tj.output = (rep_dir / "track").string();
       tj.settings = settings.tracker;
-      tj.calibration = *spec.calibration;
+      tj.calibration = *cal;
       tj.track.quiet = quiet;
       tj.log_name = "validate";
       const auto res = tracking::run_track_job(tj, job_provenance("track", spec.name));

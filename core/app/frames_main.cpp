@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
 
   return gd::run_cli("frames", app, argc, argv, [&] {
     gd::Provenance prov = gd::Provenance::for_tool("frames", argc, argv);
-    prov.calibration = calib.resolve();
+    prov.calibration = calib.resolve(inputs.empty() ? "" : inputs.front());
     for (const auto& o : outputs)
       if (const auto e = lower_ext(o); e != ".json" && e != ".csv" && e != ".h5" && e != ".hdf5")
         throw gd::Error(o, "unknown output format (use .json, .csv or .h5)");

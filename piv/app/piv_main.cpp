@@ -328,7 +328,7 @@ int main(int argc, char** argv) {
           job.preprocess.highpass_sigma = *highpass;
         }
         job.quiet = common.quiet;
-        job.calibration = calib.resolve();
+        job.calibration = calib.resolve(job.inputs.empty() ? "" : job.inputs.front());
         const auto sum = gd::piv::run_piv_job(job, gd::Provenance::for_tool("piv", argc, argv));
         if (!sum.warning.empty()) std::cerr << sum.warning << "\n";
         if (!common.quiet) {

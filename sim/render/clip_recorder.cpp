@@ -6,6 +6,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/calibration.hpp"
 #include "core/error.hpp"
 #include "core/output_set.hpp"
 #include "core/progress.hpp"
@@ -141,6 +142,12 @@ void ClipRecorder::finish() {
     truth_->commit();
   }
   sink_->commit();
+  // The clip's calibration beside it, so that no tool needs --scale or --fps retyped for it.
+  Calibration cal;
+  cal.mm_per_px = cam_.mm_per_px;
+  cal.fps = cam_.fps;
+  write_calibration_sidecar(calibration_sidecar(o_.output.string()), cal,
+                            own_outputs_ ? own_outputs_.get() : o_.provenance.outputs.get());
   if (own_outputs_) own_outputs_->commit();
 }
 

@@ -52,6 +52,48 @@ TEST(Calibration, TomlFileAndFlagOverrides) {
   EXPECT_DOUBLE_EQ(r.mm_per_px, 0.39);
 }
 
+// Footage's calibration sidecar (clip.avi.calibration.toml, frames.calibration.toml): written as
+// Calibration::from_toml reads it, used when no calibration is given, overridden by flags and by
+// --calibration; the tools read it (frames here; sim render writes it: RenderCli tests).
+TEST(Calibration, TheFootagesSidecarStandsInWhenNoCalibrationIsGiven) {
+  EXPECT_EQ(gd::calibration_sidecar("a/clip.avi"), "a/clip.avi.calibration.toml");
+  EXPECT_EQ(gd::calibration_sidecar("a/frames/"), "a/frames.calibration.toml");
+  TempDir tmp;
+  gd::Calibration c;
+  c.mm_per_px = 0.13;
+  c.fps = 50;
+  c.origin_px = {12.5, 300};
+  c.y_up = true;
+  const std::string side = gd::calibration_sidecar((tmp / "clip.avi").string());
+  gd::write_calibration_sidecar(side, c);
+  const auto back = gd::Calibration::from_toml(side);
+  EXPECT_DOUBLE_EQ(back.mm_per_px, 0.13);
+  EXPECT_DOUBLE_EQ(back.fps, 50);
+  EXPECT_EQ(back.origin_px, cv::Point2d(12.5, 300));
+  EXPECT_TRUE(back.y_up);
+  auto resolve = [&](std::vector<std::string> args) {
+    CLI::App app;
+    gd::CalibrationOptions opt;
+    opt.add_to(app);
+    std::reverse(args.begin(), args.end());
+    app.parse(args);
+    return opt.resolve((tmp / "clip.avi").string());
+  };
+  EXPECT_DOUBLE_EQ(resolve({}).mm_per_px, 0.13);
+  EXPECT_DOUBLE_EQ(resolve({}).fps, 50);
+  EXPECT_DOUBLE_EQ(resolve({"--scale", "0.2"}).mm_per_px, 0.2);  // a flag wins
+  EXPECT_DOUBLE_EQ(resolve({"--scale", "0.2"}).fps, 50);
+  std::ofstream(tmp / "own.toml") << "mm_per_px = 0.5\n";
+  EXPECT_DOUBLE_EQ(resolve({"--calibration", (tmp / "own.toml").string()}).mm_per_px, 0.5);
+  EXPECT_FALSE(resolve({"--calibration", (tmp / "own.toml").string()}).has_fps());
+  // No sidecar: nothing known.
+  CLI::App app;
+  gd::CalibrationOptions opt;
+  opt.add_to(app);
+  app.parse(std::vector<std::string>{});
+  EXPECT_FALSE(opt.resolve((tmp / "other.avi").string()).has_scale());
+}
+
 TEST(Calibration, BadFilesNameTheKey) {
   TempDir tmp;
   std::ofstream(tmp / "a.toml") << "mm_per_px = 0.3\nframerate = 50\n";

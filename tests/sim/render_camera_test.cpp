@@ -11,6 +11,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "core/calibration.hpp"
+#include "core/csv_writer.hpp"
 #include "core/frame_source.hpp"
 #include "sim/render/clip_recorder.hpp"
 #include "sim/render/frame_renderer.hpp"
@@ -325,6 +327,32 @@ TEST(RenderCamera, BitIdenticalAcrossRunsAndThreads) {
       EXPECT_EQ(cv::norm(clips[c][k], clips[0][k], cv::NORM_INF), 0.0) << "frame " << k;
     ASSERT_EQ(edges[c].size(), edges[0].size());
     EXPECT_EQ(std::memcmp(edges[c].data(), edges[0].data(), edges[0].size() * sizeof(double)), 0);
+  }
+}
+
+}  // namespace
+}  // namespace gd::sim::render
+
+namespace gd::sim::render {
+namespace {
+
+// The clip carries its camera's calibration in a sidecar beside it (the clip's name +
+// .calibration.toml), landing with the clip, so the tools need no --scale or --fps retyped.
+TEST(RenderCamera, TheClipCarriesItsCalibrationInASidecar) {
+  TempDir dir;
+  write_run(dir / "run.h5", patch_run(kDropR, 2, 0, 0, 3));
+  for (const double scale : {0.39, 0.13}) {
+    ClipOptions o = options(dir.path(), scale);
+    o.camera.fps = 40;
+    o.camera.max_frames = 2;
+    render_run(dir / "run.h5", o);
+    const auto c = Calibration::from_toml((dir / "clip.avi.calibration.toml").string());
+    EXPECT_DOUBLE_EQ(c.mm_per_px, scale);
+    EXPECT_DOUBLE_EQ(c.fps, 40);
+    const auto r = gd::test::run_command(gd::test::tool("frames").string() + " -q " +
+                                         (dir / "clip.avi").string());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("\"mm_per_px\": " + gd::format_number(scale)), std::string::npos) << r.out;
   }
 }
 

@@ -193,7 +193,7 @@ int main(int argc, char** argv) {
       "track", app, argc, argv,
       [&] {
         gd::Provenance prov = gd::Provenance::for_tool("track", argc, argv);
-        gd::Calibration cal = calib.resolve();
+        gd::Calibration cal = calib.resolve(inputs.empty() ? "" : inputs.front());
         s.segmentation.white = Threshold::parse(white, "--white-threshold");
         s.segmentation.fraction = Threshold::parse(fraction, "--fraction-threshold");
         s.segmentation.lighting = lighting_from_string(lighting);
