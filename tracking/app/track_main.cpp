@@ -256,12 +256,17 @@ int main(int argc, char** argv) {
         }
         const VelocitySummary& v = report.velocities;
         // A figure that cannot be computed says why, never a bare nan.
-        if (v.valid && std::isfinite(v.alpha_velocity_deg))
+        if (v.valid) {
           std::cout << "v_vert = " << v.v_vert_mm_s << " mm/s, v_hor = " << v.v_hor_mm_s
-                    << " mm/s, alpha from velocities = " << v.alpha_velocity_deg << " deg\n";
-        else
+                    << " mm/s, alpha from velocities = ";
+          if (std::isfinite(v.alpha_velocity_deg))
+            std::cout << v.alpha_velocity_deg << " deg\n";
+          else
+            std::cout << "none (" << v.status << ")\n";
+        } else {
           std::cout << "velocities: none ("
                     << (v.status.empty() ? "no repetition gave them" : v.status) << ")\n";
+        }
         std::cout << "splits: ";
         std::size_t n = 0;
         for (const auto& r : report.repetitions) n += r.splits.size();
