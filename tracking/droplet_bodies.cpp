@@ -127,6 +127,43 @@ cv::Mat particle_disc(double d) {
   return k;
 }
 
+// The holes of the droplet's texture, as the radius [px] of a disc that closes them: a droplet
+// whose particles are interleaved with bulk beads (in the independent clip they covered about
+// 60 % of its area; lighting, depth of field and compression thin the texture further) is a
+// percolating cloud at particle resolution, and its band falls apart into particles long before
+// the band's envelope is thinner than one particle. The holes are the dark pixels of the coarse
+// components' interior (eroded by two particle diameters, so that the outline's notches do not
+// count) in pieces of dark no larger than a disc 3 d across: a larger piece is no hole of the
+// texture but bed between lobes that the coarse view holds (its closing bridges such gaps).
+// Each hole pixel counts with its distance to the nearest white pixel; the 95th percentile of
+// those distances is the typical largest hole's inscribed radius.
+double hole_radius_px(const cv::Mat& white01, const cv::Mat& coarse_labels, double d) {
+  cv::Mat inside;
+  cv::compare(coarse_labels, 0, inside, cv::CMP_GT);
+  const int e = static_cast<int>(std::lround(2.0 * d));
+  cv::erode(inside, inside,
+            cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * e + 1, 2 * e + 1)));
+  if (cv::countNonZero(inside) < 50) return 0.0;
+  cv::Mat dark, dist, pieces, stats, centroids;
+  cv::compare(white01, 0.5f, dark, cv::CMP_LT);
+  cv::distanceTransform(dark, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  cv::Mat dark_inside = dark & inside;
+  cv::connectedComponentsWithStats(dark_inside, pieces, stats, centroids, 8, CV_32S);
+  const double largest_hole = M_PI * 2.25 * d * d;
+  std::vector<float> holes;
+  for (int y = 0; y < dist.rows; ++y) {
+    const int* l = pieces.ptr<int>(y);
+    const float* dd = dist.ptr<float>(y);
+    for (int x = 0; x < dist.cols; ++x)
+      if (l[x] > 0 && stats.at<int>(l[x], cv::CC_STAT_AREA) <= largest_hole) holes.push_back(dd[x]);
+  }
+  if (holes.empty()) return 0.0;
+  auto q =
+      holes.begin() + static_cast<std::ptrdiff_t>(0.95 * static_cast<double>(holes.size() - 1));
+  std::nth_element(holes.begin(), q, holes.end());
+  return static_cast<double>(*q);
+}
+
 }  // namespace
 
 Bodies find_bodies(const cv::Mat& white, const Components& coarse, const BodyParams& p,
@@ -157,6 +194,17 @@ Bodies find_bodies(const cv::Mat& white, const Components& coarse, const BodyPar
   cv::Mat white01, cover;
   cv::compare(white(box), 0, white01, cv::CMP_GT);
   white01.convertTo(white01, CV_32F, 1.0 / 255.0);
+  const double holes = hole_radius_px(white01, cl, p.droplet_px);
+  // A sparse texture's holes are closed (twice their radius, so that runs of two or three
+  // missing particles along a band close too, but never by more than 1.5 d: the closing also
+  // bridges a gap narrower than its diameter between detached lobes, a tracer in the gap
+  // halving it). A full packing is left as it is: its holes are the notches between touching
+  // particles, about d/3 as imaged (0.35 d on tests/tracking/band_clip.hpp's packings), while a
+  // single missing particle leaves a hole d/2 in radius.
+  if (const int r = static_cast<int>(std::lround(std::min(1.5 * p.droplet_px, 2.0 * holes)));
+      p.close_sparse_texture && holes >= 0.45 * p.droplet_px && r >= 1)
+    cv::morphologyEx(white01, white01, cv::MORPH_CLOSE,
+                     cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1)));
   cv::filter2D(white01, cover, CV_32F, disc / cv::sum(disc)[0], {-1, -1}, 0, cv::BORDER_CONSTANT);
   std::vector<float> inside;
   for (int y = 0; y < cover.rows; ++y) {

@@ -34,6 +34,9 @@ struct BodyParams {
   double join_diameters = 1.0;
   double lobe_min_diameters = 4.0;
   double lobe_persistence_diameters = 1.0;
+  // Close the holes of a droplet whose particles are interleaved with bulk before F is taken
+  // (a full packing is left as it is; droplet_bodies.cpp).
+  bool close_sparse_texture = true;
 };
 
 struct Lobe {

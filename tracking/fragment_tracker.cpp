@@ -7,7 +7,64 @@
 
 namespace gd::tracking {
 
-FragmentTracker::FragmentTracker(int persist_frames) : persist_(std::max(1, persist_frames)) {}
+FragmentTracker::FragmentTracker(int persist_frames, int rejoin_frames)
+    : persist_(std::max(1, persist_frames)), rejoin_(std::max(0, rejoin_frames)) {}
+
+int FragmentTracker::index_of(int id) const {
+  for (std::size_t i = 0; i < tracked_.size(); ++i)
+    if (tracked_[i].info.id == id) return static_cast<int>(i);
+  return -1;
+}
+
+void FragmentTracker::undo_rejoined_splits(long frame) {
+  for (auto ev = splits_.begin(); ev != splits_.end();) {
+    bool undo = frame - ev->frame <= rejoin_;
+    // Only a split whose daughters have not split themselves, all of them merged into one.
+    for (const auto& other : splits_)
+      undo = undo && std::find(ev->children.begin(), ev->children.end(), other.parent) ==
+                         ev->children.end();
+    int survivor = -1, alive = 0;
+    for (int id : ev->children) {
+      const int k = index_of(id);
+      if (k < 0) {
+        undo = false;
+        continue;
+      }
+      if (tracked_[static_cast<std::size_t>(k)].alive) {
+        ++alive;
+        survivor = k;
+      }
+    }
+    undo = undo && alive == 1;
+    for (int id : ev->children) {
+      const int k = index_of(id);
+      if (!undo || k == survivor) continue;
+      undo = tracked_[static_cast<std::size_t>(k)].info.merged_into ==
+             tracked_[static_cast<std::size_t>(survivor)].info.id;
+    }
+    const int pk = index_of(ev->parent);
+    if (!undo || pk < 0) {
+      ++ev;
+      continue;
+    }
+    Tracked& parent = tracked_[static_cast<std::size_t>(pk)];
+    const Tracked& s = tracked_[static_cast<std::size_t>(survivor)];
+    parent.alive = true;
+    parent.labels = s.labels;
+    parent.info.last_frame = frame;
+    parent.pending_since = s.pending_since;
+    parent.pending_time = s.pending_time;
+    parent.pending_frames = s.pending_frames;
+    const std::vector<int> children = ev->children;
+    tracked_.erase(std::remove_if(tracked_.begin(), tracked_.end(),
+                                  [&](const Tracked& t) {
+                                    return std::find(children.begin(), children.end(), t.info.id) !=
+                                           children.end();
+                                  }),
+                   tracked_.end());
+    ev = splits_.erase(ev);
+  }
+}
 
 void FragmentTracker::start(const Components& first, int droplet_label, long frame, double) {
   if (droplet_label < 1 || droplet_label > static_cast<int>(first.list.size()))
@@ -94,6 +151,7 @@ std::vector<int> FragmentTracker::update(const Components& cur, long frame, doub
     t.info.last_frame = t.pending_since - 1;
   }
   for (auto& b : born) tracked_.push_back(b);
+  undo_rejoined_splits(frame);
   std::vector<int> labels;
   for (const auto& t : tracked_)
     if (t.alive) labels.insert(labels.end(), t.labels.begin(), t.labels.end());

@@ -6,7 +6,11 @@
 //
 // A fragment seen in several pieces is split only once the pieces have stayed apart for
 // `persist` frames; the split is dated to the first of those frames. A connecting band that
-// flickers at the segmentation's resolution therefore makes no spurious split.
+// flickers at the segmentation's resolution therefore makes no spurious split. A split whose
+// daughters join again into one within `rejoin` frames of it is undone: the band was still there
+// (a sparse band, its droplet particles interleaved with bulk, shows and hides its last chain
+// for longer than the persistence), and the fragment goes on as the parent; otherwise the
+// parent's next parting counted as a second-generation split of a daughter that never split.
 #include <vector>
 
 #include <opencv2/core/mat.hpp>
@@ -18,7 +22,7 @@ namespace gd::tracking {
 
 class FragmentTracker {
  public:
-  explicit FragmentTracker(int persist_frames);
+  FragmentTracker(int persist_frames, int rejoin_frames);
 
   // The droplet is component `droplet_label` of the first frame.
   void start(const Components& first, int droplet_label, long frame, double t_s);
@@ -46,7 +50,9 @@ class FragmentTracker {
     int pending_frames = 0;
     bool alive = true;
   };
-  int persist_;
+  void undo_rejoined_splits(long frame);
+  int index_of(int id) const;  // into tracked_, -1: none
+  int persist_, rejoin_;
   int next_id_ = 0;
   int pieces_ = 0;
   cv::Mat prev_labels_;

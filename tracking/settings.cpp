@@ -72,6 +72,7 @@ void TrackerSettings::validate() const {
   positive(band.criterion_diameters, "--band-criterion");
   if (first_droplet < -1) throw Error("--droplet", "must be 'largest' or a number from 1");
   if (split_persist_frames < 1) throw Error("--split-persist", "must be at least 1 frame");
+  if (split_rejoin_frames < 0) throw Error("--split-rejoin", "must not be negative");
   if (min_velocity_frames < 2) throw Error("--min-velocity-frames", "must be at least 2");
   if (fit.min_points < 4) throw Error("--fit-min-points", "the fit has 3 parameters: at least 4");
   if (fit.y_min_mm && fit.y_max_mm && !(*fit.y_max_mm > *fit.y_min_mm))
@@ -104,11 +105,13 @@ nlohmann::json TrackerSettings::to_json() const {
   j["band"] = {{"join_droplet_diameters", band.join_diameters},
                {"lobe_min_droplet_diameters", band.lobe_min_diameters},
                {"lobe_persistence_droplet_diameters", band.lobe_persistence_diameters},
-               {"criterion_droplet_diameters", band.criterion_diameters}};
+               {"criterion_droplet_diameters", band.criterion_diameters},
+               {"close_sparse_texture", band.close_sparse_texture}};
   j["first_droplet"] = first_droplet == 0    ? nlohmann::json("the only one")
                        : first_droplet == -1 ? nlohmann::json("largest")
                                              : nlohmann::json(first_droplet);
   j["split_persist_frames"] = split_persist_frames;
+  j["split_rejoin_frames"] = split_rejoin_frames;
   j["min_velocity_frames"] = min_velocity_frames;
   j["fit"] = {{"min_points", fit.min_points},
               {"y_min_mm", fit.y_min_mm ? nlohmann::json(*fit.y_min_mm) : nlohmann::json()},

@@ -65,6 +65,7 @@ struct BandSettings {
   double lobe_min_diameters = 4.0;
   double lobe_persistence_diameters = 1.0;
   double criterion_diameters = 10.0;  // Fig. 3: below ~10 d the immobilized zone vanishes
+  bool close_sparse_texture = true;   // close a sparse droplet's holes (droplet_bodies.hpp)
 };
 
 enum class OriginMode { BottomCentre, Centre };
@@ -90,6 +91,9 @@ struct TrackerSettings {
   OriginMode origin = OriginMode::BottomCentre;
   BandSettings band;
   int split_persist_frames = 3;  // a split counts once the pieces stay apart this long
+  // A split whose daughters join again within this many frames of it is undone (a sparse band
+  // hides and shows its last chain; tracking/fragment_tracker.hpp). 0: never undone.
+  int split_rejoin_frames = 15;
   // Which droplet of the first frame to track when it holds several: 0 = none (an error
   // naming the frame and the count), k ≥ 1 = the k-th from the left, -1 = the largest.
   int first_droplet = 0;

@@ -96,11 +96,12 @@ RepetitionResult Tracker::track(FrameSource& src, const TrackSinks& sinks,
                                 " frames to track; the alpha(y_h) fit needs at least " +
                                 std::to_string(s_.fit.min_points) + " (--fit-min-points)");
   DropletSegmenter seg(s_, cal_.mm_per_px, roi_, background_);
-  FragmentTracker fragments(s_.split_persist_frames);
+  FragmentTracker fragments(s_.split_persist_frames, s_.split_rejoin_frames);
   Progress progress("track " + src.name(), available, opt.quiet);
   const double jump_px = seg.px().max_jump_px;
   const BodyParams body_params{seg.px().droplet_px, s_.band.join_diameters,
-                               s_.band.lobe_min_diameters, s_.band.lobe_persistence_diameters};
+                               s_.band.lobe_min_diameters, s_.band.lobe_persistence_diameters,
+                               s_.band.close_sparse_texture};
   const double criterion_px = s_.band.criterion_diameters * seg.px().droplet_px;
   std::map<int, std::pair<long, double>> band_below;  // fragment id -> first frame, time
   res.droplet_px = seg.px().droplet_px;

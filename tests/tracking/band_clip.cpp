@@ -3,10 +3,35 @@
 #include <cmath>
 #include <random>
 
+#include <opencv2/imgproc.hpp>
+
 #include "core/error.hpp"
 #include "core/generated_source.hpp"
 
 namespace gd::testing {
+
+namespace {
+
+std::uint64_t mix(std::uint64_t x) {  // splitmix64's finaliser
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+std::uint64_t site_key(std::uint64_t kind, std::uint64_t part, long row, long col) {
+  return (kind << 56) ^ (part << 48) ^ (static_cast<std::uint64_t>(row + 4096) << 20) ^
+         static_cast<std::uint64_t>(col + 4096);
+}
+
+}  // namespace
+
+bool BandClip::site_kept(std::uint64_t site, double share) const {
+  if (share >= 1.0) return true;
+  const double u =
+      static_cast<double>(mix(p_.seed * 0x2545f4914f6cdd1dULL ^ mix(site)) >> 11) * 0x1.0p-53;
+  return u < share;
+}
 
 BandClip::BandClip(BandClipParams p) : p_(p) {
   std::mt19937_64 rng(p_.seed);
@@ -48,8 +73,13 @@ double BandClip::band_px(int f) const {
 }
 
 int BandClip::detachment_frame() const {
-  for (int f = 0;; ++f)
+  for (int f = 0; f < p_.frames; ++f)
     if (band_px(f) <= 0.0) return f;
+  return p_.frames;
+}
+
+double BandClip::velocity_angle_deg() const {
+  return 2.0 * std::atan2(p_.apart_mm_per_frame, p_.sink_mm_per_frame) * 180.0 / M_PI;
 }
 
 cv::Rect2d BandClip::band(int f) const {
@@ -82,14 +112,21 @@ cv::Mat BandClip::render(int f) const {
   // Lobes: a hexagonal packing of whole particles inside each disc.
   const double pitch = d * std::sqrt(3.0) / 2.0;
   std::normal_distribution<double> small(0.0, 0.05 * d);
-  for (const auto& k : discs)
-    for (double y = k.c.y - k.r; y <= k.c.y + k.r; y += pitch) {
-      const long row = std::lround((y - k.c.y) / pitch);
-      for (double x = k.c.x - k.r + (row % 2 ? d / 2.0 : 0.0); x <= k.c.x + k.r; x += d) {
+  // A site's particle is there or not for the whole clip (it moves with its lobe).
+  for (std::size_t k = 0; k < discs.size(); ++k) {
+    const Disc& disc = discs[k];
+    for (double y = disc.c.y - disc.r; y <= disc.c.y + disc.r; y += pitch) {
+      const long row = std::lround((y - disc.c.y) / pitch);
+      long col = 0;
+      for (double x = disc.c.x - disc.r + (row % 2 ? d / 2.0 : 0.0); x <= disc.c.x + disc.r;
+           x += d, ++col) {
         const cv::Point2d q(x + small(rng), y + small(rng));
-        if (cv::norm(q - k.c) <= k.r - d / 2.0) gd::draw_bead_max(acc, q, d, a.droplet, a);
+        if (cv::norm(q - disc.c) <= disc.r - d / 2.0 &&
+            site_kept(site_key(1, k, row, col), p_.coverage))
+          gd::draw_bead_max(acc, q, d, a.droplet, a);
       }
     }
+  }
   // The band: rows of touching particles spread evenly so that the outer rows' outlines lie on
   // the band's edges.
   if (b.area() > 0) {
@@ -97,11 +134,21 @@ cv::Mat BandClip::render(int f) const {
     const double step = rows > 1 ? (b.height - d) / (rows - 1) : 0.0;
     for (int i = 0; i < rows; ++i) {
       const double y = b.y + d / 2.0 + i * step;
-      for (double x = b.x + (i % 2 ? d / 2.0 : 0.0); x <= b.x + b.width; x += d)
-        gd::draw_bead_max(acc, {x + small(rng), y}, d, a.droplet, a);
+      long col = 0;
+      for (double x = b.x + (i % 2 ? d / 2.0 : 0.0); x <= b.x + b.width; x += d, ++col) {
+        const cv::Point2d q(x + small(rng), y);
+        if (!site_kept(site_key(2, 0, i, col), 1.0 - p_.band_bulk_fraction)) {
+          const bool tracer = site_kept(site_key(3, 0, i, col), p_.tracer_fraction);
+          gd::draw_bead_max(acc, q, db, tracer ? a.tracer : a.bulk, a);
+        } else if (site_kept(site_key(1, 7, i, col), p_.coverage)) {
+          gd::draw_bead_max(acc, q, d, a.droplet, a);
+        }
+      }
     }
   }
-  gd::SensorModel sensor{6.0, 0, p_.seed * 7919ULL};
+  if (p_.blur_px > 0) cv::GaussianBlur(acc, acc, cv::Size(0, 0), p_.blur_px);
+  gd::SensorModel sensor{p_.noise_sigma, 0, p_.seed * 7919ULL};
+  sensor.gradient = p_.gradient;
   return gd::expose(acc, sensor, static_cast<std::uint64_t>(f));
 }
 

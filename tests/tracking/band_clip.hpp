@@ -30,6 +30,16 @@ struct BandClipParams {
   double apart_mm_per_frame = 0.0;  // each lobe moves outwards this much per frame
   // A second droplet (a disc of this radius) to the right, apart from the lobes; 0: none.
   double second_droplet_mm = 0.0;
+  // Texture and camera classes (the trust issue's split classes): the share of the droplet's
+  // lattice sites that hold a droplet particle (real droplets are interleaved with bulk: ~60 %
+  // of the area in the independent clip), the share of the band's sites taken by bulk beads
+  // instead (black, or a tracer at tracer_fraction), read noise, a Gaussian blur of this sigma
+  // (depth of field) and an illumination gradient from top to bottom.
+  double coverage = 1.0;
+  double band_bulk_fraction = 0.0;
+  double noise_sigma = 6.0;
+  double blur_px = 0.0;
+  double gradient = 0.0;
   std::uint64_t seed = 1;
 };
 
@@ -39,7 +49,9 @@ class BandClip {
   const BandClipParams& params() const { return p_; }
   cv::Mat render(int frame) const;
   double band_px(int frame) const;  // the white band's thickness T (0 once it is gone)
-  int detachment_frame() const;     // first frame with T < d
+  int detachment_frame() const;     // first frame with T < d (frames if it never detaches)
+  // The angle between the two lobes' velocities (the velocity angle of edge_velocity.hpp).
+  double velocity_angle_deg() const;
   double droplet_px() const { return p_.droplet_mm / p_.mm_per_px; }
 
  private:
@@ -48,7 +60,8 @@ class BandClip {
     double r;
   };
   std::vector<Disc> lobes(int frame) const;
-  cv::Rect2d band(int frame) const;  // empty once gone
+  bool site_kept(std::uint64_t site, double share) const;  // stable over frames
+  cv::Rect2d band(int frame) const;                        // empty once gone
   BandClipParams p_;
   std::vector<cv::Point2d> bulk_;
   std::vector<char> tracer_;

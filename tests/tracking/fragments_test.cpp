@@ -33,7 +33,7 @@ TEST(Components, AreaFilterAndBorder) {
 }
 
 TEST(FragmentTracker, SplitCountsOnceThePiecesStayApart) {
-  FragmentTracker t(3);
+  FragmentTracker t(3, 0);
   t.start(comps({{20, 20, 60, 20}}), 1, 0, 0.0);
   EXPECT_EQ(t.update(comps({{21, 20, 60, 20}}), 1, 0.02).size(), 1u);
   // Apart from frame 2 on.
@@ -52,7 +52,7 @@ TEST(FragmentTracker, SplitCountsOnceThePiecesStayApart) {
 }
 
 TEST(FragmentTracker, AFlickeringBandIsNoSplit) {
-  FragmentTracker t(3);
+  FragmentTracker t(3, 0);
   t.start(comps({{20, 20, 60, 20}}), 1, 0, 0.0);
   t.update(comps({{20, 20, 25, 20}, {55, 20, 25, 20}}), 1, 0.02);  // apart for 2 frames
   t.update(comps({{20, 20, 25, 20}, {55, 20, 25, 20}}), 2, 0.04);
@@ -62,7 +62,7 @@ TEST(FragmentTracker, AFlickeringBandIsNoSplit) {
 }
 
 TEST(FragmentTracker, ForeignComponentsAreNotDroplet) {
-  FragmentTracker t(2);
+  FragmentTracker t(2, 0);
   // A droplet and, at frame 0 already, a tracer cluster elsewhere; later a new blob appears.
   const Components first = comps({{20, 20, 30, 20}, {90, 5, 10, 10}});
   t.start(first, 1, 0, 0.0);
@@ -72,7 +72,7 @@ TEST(FragmentTracker, ForeignComponentsAreNotDroplet) {
 }
 
 TEST(FragmentTracker, MergedFragmentsAreRecorded) {
-  FragmentTracker t(1);
+  FragmentTracker t(1, 0);
   t.start(comps({{10, 20, 100, 20}}), 1, 0, 0.0);
   t.update(comps({{10, 20, 30, 20}, {80, 20, 30, 20}}), 1, 0.02);  // split (persist 1)
   ASSERT_EQ(t.splits().size(), 1u);
@@ -80,6 +80,48 @@ TEST(FragmentTracker, MergedFragmentsAreRecorded) {
   EXPECT_EQ(l.size(), 1u);
   int merged = 0;
   for (const auto& f : t.fragments()) merged += f.merged_into >= 0;
+  EXPECT_EQ(merged, 1);
+}
+
+// A sparse band hides its last chain for longer than the persistence and shows it again: the
+// daughters join again soon after the split, which is then undone, and the later parting is
+// the first split, not a second generation.
+TEST(FragmentTracker, DaughtersJoiningAgainSoonUndoTheSplit) {
+  for (const int rejoin : {0, 4}) {
+    FragmentTracker t(2, rejoin);
+    t.start(comps({{10, 20, 100, 20}}), 1, 0, 0.0);
+    long f = 1;
+    for (; f <= 3; ++f) t.update(comps({{10, 20, 40, 20}, {70, 20, 40, 20}}), f, 0.02 * f);
+    ASSERT_EQ(t.splits().size(), 1u);  // apart from frame 1, counted at frame 2
+    for (; f <= 5; ++f) t.update(comps({{10, 20, 100, 20}}), f, 0.02 * f);  // joined at 4
+    for (; f <= 9; ++f) t.update(comps({{10, 20, 40, 20}, {70, 20, 40, 20}}), f, 0.02 * f);
+    const auto& s = t.splits();
+    if (rejoin == 0) {  // as before: the survivor's parting is a second-generation split
+      ASSERT_EQ(s.size(), 2u);
+      EXPECT_EQ(s[1].generation, 2);
+      continue;
+    }
+    ASSERT_EQ(s.size(), 1u) << "rejoin " << rejoin;
+    EXPECT_EQ(s[0].frame, 6);
+    EXPECT_EQ(s[0].generation, 1);
+    EXPECT_EQ(s[0].parent, 0);
+    // The undone daughters are gone; the parent lived on to frame 5.
+    const auto fr = t.fragments();
+    ASSERT_EQ(fr.size(), 3u);
+    EXPECT_EQ(fr[0].last_frame, 5);
+    EXPECT_EQ(fr[1].first_frame, 6);
+  }
+}
+
+TEST(FragmentTracker, DaughtersJoiningAfterTheWindowStaySplit) {
+  FragmentTracker t(1, 2);
+  t.start(comps({{10, 20, 100, 20}}), 1, 0, 0.0);
+  long f = 1;
+  for (; f <= 4; ++f) t.update(comps({{10, 20, 40, 20}, {70, 20, 40, 20}}), f, 0.02 * f);
+  t.update(comps({{10, 20, 100, 20}}), f, 0.02 * f);  // 4 frames after the split: a merge
+  ASSERT_EQ(t.splits().size(), 1u);
+  int merged = 0;
+  for (const auto& fr : t.fragments()) merged += fr.merged_into >= 0;
   EXPECT_EQ(merged, 1);
 }
 

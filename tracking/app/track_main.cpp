@@ -129,11 +129,20 @@ int main(int argc, char** argv) {
                  "frames the pieces must stay apart before a split counts")
       ->group(e)
       ->capture_default_str();
+  app.add_option("--split-rejoin", s.split_rejoin_frames,
+                 "a split whose daughters join again within this many frames is undone (0: "
+                 "never)")
+      ->group(e)
+      ->capture_default_str();
   app.add_option("--band-join", s.band.join_diameters,
                  "parts joined by a band at least this many droplet-particle diameters wide "
                  "are one droplet (no split)")
       ->group(e)
       ->capture_default_str();
+  app.add_flag("!--keep-sparse-texture", s.band.close_sparse_texture,
+               "do not close the holes of a droplet whose particles are interleaved with bulk "
+               "before its band is measured (the call of earlier versions)")
+      ->group(e);
   app.add_option("--band-criterion", s.band.criterion_diameters,
                  "band thickness [droplet-particle diameters] whose first crossing summary.json "
                  "reports (Fig. 3: below ~10 the immobilized zone vanishes)")
