@@ -157,70 +157,105 @@ void before_split(const Side& side, double s1, F&& fn) {
       if (!(std::isfinite(s1) && rec.t_s >= s1)) fn(rec);
 }
 
+// The vortex pair around the droplet at time `at` (Fig. 1b), or why there is none.
+struct PivLook {
+  VortexPair pair;
+  std::string reason;  // empty: `pair` is found
+};
+
+PivLook piv_look_at(double at, const Side& side, const SideCurves& curves, const Tolerances& tol) {
+  bool piv = false;
+  for (const auto& r : side.reps) piv = piv || r.piv;
+  if (!piv) return {{}, "the case has no PIV"};
+  std::vector<double> times;
+  for (double t = curves.t_begin; t <= curves.t_end; t += 0.02) times.push_back(t);
+  SideCurves c = curves;
+  // Edge curves at these times, for the droplet centre.
+  c.lx.clear();
+  c.rx.clear();
+  c.ly.clear();
+  c.ry.clear();
+  for (double t : times) {
+    std::vector<double> a, b, e, d;
+    for (const auto& r : c.reps) {
+      a.push_back(interpolate(r.t, r.lx, t, 5 * r.frame_dt));
+      b.push_back(interpolate(r.t, r.rx, t, 5 * r.frame_dt));
+      e.push_back(interpolate(r.t, r.ly, t, 5 * r.frame_dt));
+      d.push_back(interpolate(r.t, r.ry, t, 5 * r.frame_dt));
+    }
+    double m = 0, s = 0;
+    mean_std(a, m, s);
+    c.lx.push_back(m);
+    mean_std(b, m, s);
+    c.rx.push_back(m);
+    mean_std(e, m, s);
+    c.ly.push_back(m);
+    mean_std(d, m, s);
+    c.ry.push_back(m);
+  }
+  double spacing = 0;
+  for (const auto& r : side.reps)
+    if (r.piv) spacing = std::max(spacing, field_spacing_mm(*r.piv));
+  const PivSnapshot snap =
+      side_snapshot(side, curves, at, droplet_centre(c, times, at), tol.piv_region_mm, spacing);
+  if (snap.empty()) return {{}, "no PIV field near " + fmt(at) + " s"};
+  const VortexPair p = find_vortices(snap, tol.circle_radius_mm);
+  if (!p.found) return {{}, "no vorticity extremes found"};
+  return {p, {}};
+}
+
 // The PIV around the droplet at time `at` (Fig. 1b): a vortex each side, the peak speed on a circle
 // around each, and whether the bulk under the droplet is immobile (below a quarter of the peak).
 void piv_facts_at(double at, const Side& side, const SideCurves& curves, const Tolerances& tol,
                   Fact& vort, Fact& speed, Fact& zone) {
-  bool piv = false;
-  for (const auto& r : side.reps) piv = piv || r.piv;
-  if (!piv) {
-    for (auto* f : {&vort, &speed, &zone}) f->reason = "the case has no PIV";
-  } else {
-    std::vector<double> times;
-    for (double t = curves.t_begin; t <= curves.t_end; t += 0.02) times.push_back(t);
-    SideCurves c = curves;
-    // Edge curves at these times, for the droplet centre.
-    c.lx.clear();
-    c.rx.clear();
-    c.ly.clear();
-    c.ry.clear();
-    for (double t : times) {
-      std::vector<double> a, b, e, d;
-      for (const auto& r : c.reps) {
-        a.push_back(interpolate(r.t, r.lx, t, 5 * r.frame_dt));
-        b.push_back(interpolate(r.t, r.rx, t, 5 * r.frame_dt));
-        e.push_back(interpolate(r.t, r.ly, t, 5 * r.frame_dt));
-        d.push_back(interpolate(r.t, r.ry, t, 5 * r.frame_dt));
-      }
-      double m = 0, s = 0;
-      mean_std(a, m, s);
-      c.lx.push_back(m);
-      mean_std(b, m, s);
-      c.rx.push_back(m);
-      mean_std(e, m, s);
-      c.ly.push_back(m);
-      mean_std(d, m, s);
-      c.ry.push_back(m);
-    }
-    double spacing = 0;
-    for (const auto& r : side.reps)
-      if (r.piv) spacing = std::max(spacing, field_spacing_mm(*r.piv));
-    const PivSnapshot snap =
-        side_snapshot(side, curves, at, droplet_centre(c, times, at), tol.piv_region_mm, spacing);
-    if (snap.empty()) {
-      for (auto* f : {&vort, &speed, &zone}) f->reason = "no PIV field near " + fmt(at) + " s";
-    } else {
-      const VortexPair p = find_vortices(snap, tol.circle_radius_mm);
-      if (!p.found) {
-        for (auto* f : {&vort, &speed, &zone}) f->reason = "no vorticity extremes found";
-      } else {
-        set(vort, p.w_left * p.w_right < 0,
-            "vorticity " + fmt(p.w_left) + " /s left at (" + fmt(p.left.x, 0) + ", " +
-                fmt(p.left.y, 0) + ") mm, " + fmt(p.w_right) + " /s right at (" +
-                fmt(p.right.x, 0) + ", " + fmt(p.right.y, 0) + ") mm");
-        const double sp = 0.5 * (p.speed_left + p.speed_right);
-        set(speed, std::abs(sp - 20.0) <= tol.paper_speed_relative * 20.0,
-            "peak " + fmt(p.speed_left, 1) + " / " + fmt(p.speed_right, 1) +
-                " mm/s (left / right)");
-        set(zone, p.below_speed < 0.25 * sp,
-            "mean speed under the droplet " + fmt(p.below_speed, 1) + " mm/s against peak " +
-                fmt(sp, 1) + " mm/s (immobile: below a quarter)");
-      }
-    }
+  const PivLook look = piv_look_at(at, side, curves, tol);
+  if (!look.reason.empty()) {
+    for (auto* f : {&vort, &speed, &zone}) f->reason = look.reason;
+    return;
   }
+  const VortexPair& p = look.pair;
+  set(vort, p.w_left * p.w_right < 0,
+      "vorticity " + fmt(p.w_left) + " /s left at (" + fmt(p.left.x, 0) + ", " + fmt(p.left.y, 0) +
+          ") mm, " + fmt(p.w_right) + " /s right at (" + fmt(p.right.x, 0) + ", " +
+          fmt(p.right.y, 0) + ") mm");
+  const double sp = 0.5 * (p.speed_left + p.speed_right);
+  set(speed, std::abs(sp - 20.0) <= tol.paper_speed_relative * 20.0,
+      "peak " + fmt(p.speed_left, 1) + " / " + fmt(p.speed_right, 1) + " mm/s (left / right)");
+  set(zone, p.below_speed < 0.25 * sp,
+      "mean speed under the droplet " + fmt(p.below_speed, 1) + " mm/s against peak " + fmt(sp, 1) +
+          " mm/s (immobile: below a quarter)");
 }
 
 }  // namespace
+
+void judge_zone_before_split(const std::vector<ZoneSample>& samples, Fact& zone) {
+  std::vector<const ZoneSample*> seen;
+  for (const auto& z : samples)
+    if (z.reason.empty()) seen.push_back(&z);
+  if (seen.empty()) {
+    zone.verdict = Verdict::NotComparable;
+    zone.reason = samples.empty() ? "no time before the split to look at" : samples.back().reason;
+    return;
+  }
+  const auto immobile = [](const ZoneSample& z) { return z.below_speed < 0.25 * z.peak_speed; };
+  int n = 0;
+  const ZoneSample* first = nullptr;
+  const ZoneSample* least = seen.front();  // the lowest ratio, for the observed text
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    n += immobile(*seen[i]);
+    if (seen[i]->below_speed * least->peak_speed < least->below_speed * seen[i]->peak_speed)
+      least = seen[i];
+    if (!first && i + 1 < seen.size() && immobile(*seen[i]) && immobile(*seen[i + 1]))
+      first = seen[i];
+  }
+  const ZoneSample& shown = first ? *first : *least;
+  set(zone, first != nullptr,
+      "immobile (under a quarter of the peak) at " + std::to_string(n) + " of " +
+          std::to_string(seen.size()) + " times from " + fmt(seen.front()->t_s) + " to " +
+          fmt(seen.back()->t_s) + " s" + (first ? ", first for two in a row at " : "; lowest at ") +
+          fmt(shown.t_s) + " s: " + fmt(shown.below_speed, 1) + " mm/s under the droplet against " +
+          fmt(shown.peak_speed, 1) + " mm/s peak");
+}
 
 nlohmann::json Fact::to_json() const {
   return {{"id", id},
@@ -403,18 +438,28 @@ std::vector<Fact> check_paper_facts(const std::string& preset_name, const Side& 
       facts.push_back(f);
     }
     {
-      // Before the split (halfway to it), or mid-footage without one.
-      const double t =
-          std::isfinite(s1) ? 0.5 * (curves.t_begin + s1) : 0.5 * (curves.t_begin + curves.t_end);
+      // The vortices halfway to the split (or mid-footage without one). The zone at every
+      // 0.1 s before the split: the paper's statement is "before it splits", and on a bed other
+      // than the paper's the zone's time is not Fig. 1's (bench/RESULTS.md, bed200_D30: it forms
+      // shortly before the split, and halfway there is none yet).
+      const double t_end = std::isfinite(s1) ? s1 : curves.t_end;
+      const double t = 0.5 * (curves.t_begin + t_end);
       Fact vort = make("split_vortices", "Fig. 1b", "one vortex each side of the droplet");
       Fact speed = make("split_speed", "Fig. 1b", "bulk speeds up to ~20 mm/s around each vortex");
+      Fact unused = make("", "", "");
+      piv_facts_at(t, side, curves, tol, vort, speed, unused);
+      if (!vort.observed.empty()) vort.observed += " (at " + fmt(t) + " s)";
+      facts.push_back(vort);
       Fact zone = make("split_immobile_zone", "Fig. 1b, Fig. 2",
                        "an immobile zone under the droplet before it splits");
-      piv_facts_at(t, side, curves, tol, vort, speed, zone);
-      for (auto* f : {&vort, &zone}) {
-        if (!f->observed.empty()) f->observed += " (at " + fmt(t) + " s)";
-        facts.push_back(*f);
+      std::vector<ZoneSample> samples;
+      for (double at = curves.t_begin + 0.1; at < t_end + 1e-9; at += 0.1) {
+        const PivLook look = piv_look_at(at, side, curves, tol);
+        samples.push_back({at, look.pair.below_speed,
+                           0.5 * (look.pair.speed_left + look.pair.speed_right), look.reason});
       }
+      judge_zone_before_split(samples, zone);
+      facts.push_back(zone);
     }
     {
       Fact f = make("split_binary", "Fig. 1a (7.5 s)", "it splits into two daughters");

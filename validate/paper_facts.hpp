@@ -27,6 +27,17 @@ struct Fact {
 std::vector<std::string> paper_presets();
 std::string canonical_preset(const std::string& name);
 
+// The bulk under the droplet at one time before the split (`reason` non-empty: no vortex pair
+// was found then, and why).
+struct ZoneSample {
+  double t_s = 0, below_speed = 0, peak_speed = 0;
+  std::string reason;
+};
+// --paper split's immobile zone (Fig. 1b, Fig. 2): there before the split when, at two times in
+// a row, the mean speed under the droplet is below a quarter of the peak speed around its
+// vortices (two, so that one quiet PIV snapshot makes no zone).
+void judge_zone_before_split(const std::vector<ZoneSample>& samples, Fact& zone);
+
 std::vector<Fact> check_paper_facts(const std::string& preset, const Side& side,
                                     const SideCurves& curves, const Tolerances& tol);
 

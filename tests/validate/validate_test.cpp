@@ -315,6 +315,42 @@ TEST_F(ValidateCases, PaperFactsOfTheSplitSequence) {
   EXPECT_EQ(g["split_sinks"].verdict, Verdict::Agree);
 }
 
+// The zone before the split (--paper split) is judged on the times before it: a zone that forms
+// only shortly before the split counts, one quiet snapshot does not, and without any vortex pair
+// there is no verdict.
+TEST(PaperFacts, TheZoneBeforeTheSplitIsLookedForAtEveryTimeBeforeIt) {
+  using gd::validate::ZoneSample;
+  const auto judge = [](std::vector<ZoneSample> z) {
+    gd::validate::Fact f;
+    gd::validate::judge_zone_before_split(z, f);
+    return f;
+  };
+  std::vector<ZoneSample> late;  // moving bulk under it until the last two times
+  for (int i = 1; i <= 10; ++i) late.push_back({0.1 * i, i >= 9 ? 3.0 : 12.0, 20.0, ""});
+  const auto f = judge(late);
+  EXPECT_EQ(f.verdict, Verdict::Agree) << f.observed;
+  EXPECT_NE(f.observed.find("2 of 10"), std::string::npos) << f.observed;
+  EXPECT_NE(f.observed.find("at 0.90 s"), std::string::npos) << f.observed;
+  std::vector<ZoneSample> once = late;  // one quiet snapshot
+  once[9].below_speed = 12.0;
+  EXPECT_EQ(judge(once).verdict, Verdict::Disagree) << judge(once).observed;
+  std::vector<ZoneSample> gaps = late;  // the two quiet times apart: no zone
+  gaps[8].below_speed = 12.0;
+  gaps[6].below_speed = 3.0;
+  EXPECT_EQ(judge(gaps).verdict, Verdict::Disagree);
+  // A time without a vortex pair is skipped: the two quiet times around it are in a row.
+  std::vector<ZoneSample> skip = late;
+  skip[8] = {0.9, 0, 0, "no vorticity extremes found"};
+  skip[9].below_speed = 3.0;
+  skip[7].below_speed = 3.0;
+  EXPECT_EQ(judge(skip).verdict, Verdict::Agree) << judge(skip).observed;
+  std::vector<ZoneSample> none(3, {0.1, 0, 0, "no vorticity extremes found"});
+  const auto g = judge(none);
+  EXPECT_EQ(g.verdict, Verdict::NotComparable);
+  EXPECT_EQ(g.reason, "no vorticity extremes found");
+  EXPECT_EQ(judge({}).verdict, Verdict::NotComparable);
+}
+
 // ------------------------------------------------------------------- the CLI and bad input
 
 std::string validate_cmd(const std::string& args) {
