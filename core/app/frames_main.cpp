@@ -1,14 +1,19 @@
 // `frames`: look at footage the way every granudrop tool will read it — count, size, depth,
-// rate, per-frame statistics — and convert between containers (video, TIFF stack, PNG folder).
+// rate, per-frame statistics, a contact sheet — and convert between containers (video, TIFF
+// stack, PNG folder).
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include "core/atomic_path.hpp"
 #include "core/calibration.hpp"
+#include "core/checked_file.hpp"
 #include "core/cli.hpp"
+#include "core/contact_sheet.hpp"
 #include "core/csv_writer.hpp"
 #include "core/error.hpp"
 #include "core/frame_sink.hpp"
@@ -16,6 +21,7 @@
 #include "core/h5_file.hpp"
 #include "core/json_writer.hpp"
 #include "core/output_set.hpp"
+#include "core/png_codec.hpp"
 #include "core/progress.hpp"
 
 namespace {
@@ -64,13 +70,16 @@ int main(int argc, char** argv) {
   gd::add_common_options(
       app, common,
       "frames clip.avi --scale 0.39 --fps 50 -o stats.csv\n"
-      "  frames frames/ --convert clip.avi   (PNG folder -> lossless FFV1 video)");
+      "  frames frames/ --convert clip.avi   (PNG folder -> lossless FFV1 video)\n"
+      "  frames clip.avi --sheet look.png    (12 frames with their time stamps)");
   gd::CalibrationOptions calib;
   calib.add_to(app);
   std::vector<std::string> inputs;
   std::vector<std::string> outputs;
   std::string convert, codec;
   long first = 0, count = -1, stride = 1;
+  std::string sheet;
+  int sheet_frames = 12, sheet_columns = 4, sheet_width = 320;
   app.add_option("input", inputs, "video, image folder, pattern (%05d), glob, TIFF stack or images")
       ->required();
   app.add_option("-o,--output", outputs,
@@ -79,6 +88,19 @@ int main(int argc, char** argv) {
                  "write the frames to a video (.avi/.mkv/.mp4), .tif stack or PNG folder");
   app.add_option("--codec", codec,
                  "video codec for --convert: ffv1 (lossless), mjpg, mp4v (default for .mp4), h264");
+  app.add_option("--sheet", sheet,
+                 "a contact sheet (.png): evenly spaced frames of the selection with their frame "
+                 "index and time");
+  app.add_option("--sheet-frames", sheet_frames, "frames on the contact sheet")
+      ->check(CLI::Range(1, 400))
+      ->capture_default_str();
+  app.add_option("--sheet-columns", sheet_columns, "frames in a row of the contact sheet")
+      ->check(CLI::Range(1, 50))
+      ->capture_default_str();
+  app.add_option("--sheet-width", sheet_width,
+                 "width of each frame on the contact sheet [px] (never enlarged)")
+      ->check(CLI::Range(16, 4096))
+      ->capture_default_str();
   app.add_option("--first", first, "first frame index")->check(gd::non_negative_number());
   app.add_option("--count", count, "number of frames (default: all)")->check(gd::positive_number());
   app.add_option("--stride", stride, "take every n-th frame")->check(gd::positive_number());
@@ -100,6 +122,9 @@ int main(int argc, char** argv) {
                                                 !std::filesystem::path(convert).has_extension());
     const bool to_video = !convert.empty() && !to_folder && lower_ext(convert) != ".tif" &&
                           lower_ext(convert) != ".tiff";
+    if (!sheet.empty() && lower_ext(sheet) != ".png")
+      throw gd::Error(sheet, "a contact sheet is a .png");
+    if (!sheet.empty()) set->declare(sheet, gd::AtomicPath::Kind::File);
     if (!convert.empty())
       set->declare(convert,
                    to_folder ? gd::AtomicPath::Kind::Directory : gd::AtomicPath::Kind::File);
@@ -122,8 +147,13 @@ int main(int argc, char** argv) {
     FrameStats s;
     const long total =
         src->size() < 0 ? -1 : std::max(0L, (src->size() - first + stride - 1) / stride);
-    gd::Progress progress("frames", count >= 0 && total >= 0 ? std::min(count, total) : total,
-                          common.quiet);
+    const long selected = count >= 0 && total >= 0 ? std::min(count, total) : total;
+    gd::Progress progress("frames", selected, common.quiet);
+    // Without a frame count (a source that cannot tell) the sheet shows the first frames.
+    const std::vector<long> picks =
+        sheet.empty() ? std::vector<long>{}
+                      : gd::sheet_picks(selected >= 0 ? selected : sheet_frames, sheet_frames);
+    std::vector<gd::SheetFrame> tiles;
     long taken = 0;
     while (auto f = src->next()) {
       if (f->index < first || (f->index - first) % stride != 0) continue;
@@ -139,6 +169,10 @@ int main(int argc, char** argv) {
       s.min.push_back(mn);
       s.max.push_back(mx);
       if (sink) sink->write(f->image);
+      if (std::binary_search(picks.begin(), picks.end(), taken))
+        tiles.push_back({f->index,
+                         prov.calibration.has_fps() ? prov.calibration.time_s(f->index) : -1.0,
+                         f->image.clone()});
       ++taken;
       progress.advance();
     }
@@ -161,6 +195,21 @@ int main(int argc, char** argv) {
       summary["field_of_view_mm"] = {prov.calibration.length_mm(src->frame_size().width),
                                      prov.calibration.length_mm(src->frame_size().height)};
     for (const auto& o : outputs) write_stats(o, s, summary, prov);
+    if (!sheet.empty()) {
+      std::ostringstream title;
+      title << src->name() << "   " << src->frame_size().width << " x " << src->frame_size().height
+            << " px, " << taken << " frames"
+            << (prov.calibration.has_fps()
+                    ? " at " + gd::format_number(prov.calibration.fps) + " fps"
+                    : std::string(", no frame rate"));
+      const cv::Mat pic = gd::render_contact_sheet(tiles, sheet_columns, sheet_width, title.str());
+      const std::vector<std::uint8_t> png = gd::encode_png(pic, sheet);
+      gd::AtomicPath out(sheet, gd::AtomicPath::Kind::File, false, set.get());
+      gd::write_file_checked(
+          out.partial(), std::string_view(reinterpret_cast<const char*>(png.data()), png.size()),
+          sheet);
+      out.commit();
+    }
     if (sink) sink->commit();
     set->commit();
     if (outputs.empty()) std::cout << summary.dump(2) << "\n";
