@@ -6,6 +6,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "core/calibration.hpp"
 #include "core/checked_file.hpp"
 #include "core/csv_writer.hpp"
 #include "core/error.hpp"
@@ -14,6 +15,7 @@
 #include "core/json_writer.hpp"
 #include "core/png_codec.hpp"
 #include "tracking/track_names.hpp"
+#include "validate/tolerances.hpp"
 
 namespace gd::validate {
 
@@ -50,6 +52,32 @@ std::string esc(const std::string& s) {
 
 std::string fmt(double v, int prec = 3) {
   return std::isfinite(v) ? format_fixed(v, prec) : "–";
+}
+
+// A figure with its unit: "0.833" for a ratio (unit "1"), "n/a" with no unit when there is none.
+std::string with_unit(double v, const std::string& unit) {
+  if (!std::isfinite(v)) return "n/a";
+  return unit.empty() || unit == "1" ? fmt(v) : fmt(v) + " " + unit;
+}
+
+// What one side is, in words: its repetitions and where their footage came from. Footage
+// with `sim render`'s calibration sidecar beside it is simulated footage; a side called
+// "experiment" may well be a second simulated repetition (make demo compares two).
+std::string side_description(const Side& s) {
+  int simulated = 0, footage = 0;
+  for (const auto& r : s.reps) {
+    if (r.footage.empty()) continue;
+    ++footage;
+    std::error_code ec;
+    simulated += fs::exists(calibration_sidecar(r.footage), ec);
+  }
+  std::string d = std::to_string(s.reps.size()) + " repetition" + (s.reps.size() == 1 ? "" : "s");
+  if (footage == 0) return d + " (track outputs; their footage is not at hand)";
+  if (simulated == footage)
+    return d + ", simulated footage (each clip has sim render's calibration sidecar)";
+  if (simulated == 0)
+    return d + ", footage without a simulator's sidecar (a camera's, or converted)";
+  return d + ", " + std::to_string(simulated) + " of them simulated footage (sim render's sidecar)";
 }
 
 void render_both(const GnuplotFigure& g, const fs::path& dir, const std::string& stem) {
@@ -306,14 +334,21 @@ json write_report(const fs::path& dir, const ReportInput& in) {
     }
     doc["metrics"] = metrics;
     doc["common_time_s"] = {c->t.front(), c->t.back()};
+    h << "<h2>Sides</h2>\n<table><tr><th>side</th><th>what it is</th></tr>\n";
+    for (const Side* s : {in.simulation, in.experiment})
+      if (s)
+        h << "<tr><td>" << esc(s->name) << "</td><td>" << esc(side_description(*s))
+          << "</td></tr>\n";
+    h << "</table>\n";
     h << "<h2>Metrics</h2>\n<p>" << counts[0] << " agree, " << counts[1] << " disagree, "
-      << counts[2] << " not comparable.</p>\n<table><tr><th>metric</th><th>simulation</th>"
-      << "<th>experiment</th><th>compared value</th><th>tolerance</th><th>test</th>"
-      << "<th>verdict</th><th>note</th></tr>\n";
+      << counts[2] << " not comparable. Each compared value is followed by its tolerance.</p>\n"
+      << "<table><tr><th>metric</th><th>simulation</th><th>experiment</th>"
+      << "<th>compared value (tolerance)</th><th>test</th><th>verdict</th><th>note</th></tr>\n";
     for (const auto& m : c->metrics)
       h << "<tr class=\"" << verdict_class(m.verdict) << "\"><td>" << esc(m.title) << " <code>"
-        << m.id << "</code></td><td>" << fmt(m.simulation) << "</td><td>" << fmt(m.experiment)
-        << "</td><td>" << fmt(m.value) << " " << esc(m.unit) << "</td><td>" << fmt(m.tolerance)
+        << m.id << "</code></td><td>" << esc(with_unit(m.simulation, m.unit)) << "</td><td>"
+        << esc(with_unit(m.experiment, m.unit)) << "</td><td>" << esc(with_unit(m.value, m.unit))
+        << (std::isfinite(m.tolerance) ? " (" + esc(with_unit(m.tolerance, m.unit)) + ")" : "")
         << "</td><td>" << esc(m.test) << "</td><td>" << to_string(m.verdict) << "</td><td>"
         << esc(m.reason) << "</td></tr>\n";
     h << "</table>\n";
@@ -354,9 +389,23 @@ json write_report(const fs::path& dir, const ReportInput& in) {
   const SideCurves* only = c ? nullptr : in.paper_curves;
   if (c || only) {
     plot_alpha(dir, c, only);
+    // The caption says what plot_alpha drew: a band only where a side has several
+    // repetitions, a fit only where it converged.
+    std::string caption;
+    for (int side = 0; side < 2; ++side) {
+      const SideCurves* sc = c ? (side ? &c->exp : &c->sim) : (side ? nullptr : only);
+      if (!sc || sc->alpha.y_mm.empty()) continue;
+      const std::string name = c ? (side ? "experiment" : "simulation") : "case";
+      caption += (caption.empty() ? "" : "; ") + name + ": mean of " +
+                 std::to_string(sc->reps.size()) + " repetition" +
+                 (sc->reps.size() == 1 ? "" : "s") +
+                 (sc->reps.size() > 1 ? " with its ± std band" : " (no spread to draw)") +
+                 (sc->fit.converged ? ", fit dashed" : ", no converged fit");
+    }
     h << "<h2>Splitting angle</h2>\n<div class=\"pair\"><figure><img src=\"plots/alpha.png\" "
-         "alt=\"alpha(y_h)\"><figcaption>Mean ± std band over the repetitions and each side's "
-         "fit. Also as <a href=\"plots/alpha.svg\">SVG</a>.</figcaption></figure></div>\n";
+         "alt=\"alpha(y_h)\"><figcaption>"
+      << esc(caption.empty() ? "No alpha(y_h) on either side." : caption + ".")
+      << " Also as <a href=\"plots/alpha.svg\">SVG</a>.</figcaption></figure></div>\n";
   }
   if (c && !c->piv_sim.empty() && !c->piv_exp.empty()) {
     double vmax = 0;
@@ -410,8 +459,18 @@ json write_report(const fs::path& dir, const ReportInput& in) {
         << esc(r.track->command_line) << "</code></td></tr>\n";
   }
   h << "</table>\n<p>Alignment: time origin " << to_string(in.align.time) << ", spatial origin "
-    << to_string(in.align.space) << ". Tolerances: <code>" << esc(in.tolerances.to_json().dump())
-    << "</code>. Made by validate " << esc(in.provenance.version) << ".</p>\n</body></html>\n";
+    << to_string(in.align.space) << ". Made by validate " << esc(in.provenance.version)
+    << ".</p>\n<h2>Tolerances</h2>\n<table><tr><th>key</th><th>value</th></tr>\n";
+  const json tolerances = in.tolerances.to_json();
+  for (const std::string& key : Tolerances::keys()) {  // in the order of the shipped file
+    if (!tolerances.contains(key)) continue;
+    const json& value = tolerances.at(key);
+    h << "<tr><td><code>" << esc(key) << "</code></td><td>"
+      << esc(value.is_number() ? format_number(value.get<double>()) : value.dump())
+      << "</td></tr>\n";
+  }
+  h << "</table>\n<p>docs/validate.md says what each key compares; <code>--tolerances "
+       "FILE.toml</code> changes any of them.</p>\n</body></html>\n";
   doc["sides"] = sides;
   {
     std::ofstream f(dir / "index.html");

@@ -437,6 +437,17 @@ TEST_F(ValidateCases, TheCliWritesAReportThatRendersOffline) {
     images += (*it)[1] == "src";
   }
   EXPECT_GE(images, 6);
+  // It reads unaided: what each side is, every compared value with its unit and tolerance
+  // ("0.000 mm (2.000 mm)"), the tolerances as a table and not as raw JSON, and a caption that
+  // promises no band where a side has one repetition.
+  EXPECT_NE(html.find("<h2>Sides</h2>"), std::string::npos);
+  EXPECT_NE(html.find("1 repetition,"), std::string::npos);
+  EXPECT_TRUE(std::regex_search(html, std::regex(R"(<td>[0-9.]+ mm \([0-9.]+ mm\)</td>)")));
+  EXPECT_NE(html.find("<h2>Tolerances</h2>"), std::string::npos);
+  EXPECT_NE(html.find("<code>trajectory_rms_mm</code></td><td>2</td>"), std::string::npos);
+  EXPECT_EQ(html.find("{&quot;"), std::string::npos);
+  EXPECT_EQ(html.find("± std band"), std::string::npos);
+  EXPECT_NE(html.find("no spread to draw"), std::string::npos);
   // Headless Chromium renders it.
   if (gd::test::run_command("command -v chromium").exit_code != 0)
     GTEST_SKIP()
