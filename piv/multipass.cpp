@@ -114,6 +114,7 @@ PivSettings deformation_settings() {
   s.pass_local = 0;
   s.pass_normalized_median = 3.0;
   s.post.global = 0;
+  s.no_signal_contrast = 0.2;
   return s;
 }
 
@@ -133,6 +134,8 @@ void validate(const PivSettings& s) {
     throw Error("--overlap", "must be at least 0 and below 1, got " + std::to_string(s.overlap));
   if (s.threads < 0) throw Error("--threads", "must be 0 (automatic) or positive");
   if (s.refine < 0 || s.refine > 10) throw Error("--refine", "must be 0 to 10");
+  if (!(s.no_signal_contrast >= 0.0 && s.no_signal_contrast < 1.0))
+    throw Error("--no-signal", "must be at least 0 and below 1");
   const PostFilterSettings& p = s.post;
   for (double t : {p.snr, p.peak, p.global, p.local_median, p.normalized_median, p.nm_epsilon,
                    s.pass_global, s.pass_local, s.pass_normalized_median})
@@ -206,6 +209,7 @@ nlohmann::json PivEngine::describe() const {
                        {"normalized_median", s_.post.normalized_median},
                        {"normalized_median_epsilon_px", s_.post.nm_epsilon},
                        {"replace", s_.post.replace}};
+  j["no_signal_contrast"] = s_.no_signal_contrast;
   j["roi_px"] = {roi_.x, roi_.y, roi_.width, roi_.height};
   return j;
 }
@@ -213,7 +217,7 @@ nlohmann::json PivEngine::describe() const {
 void PivEngine::run_pass(int pass, const cv::Mat& a, const cv::Mat& b,
                          const std::vector<int>& off_x, const std::vector<int>& off_y,
                          const std::vector<double>& pred_x, const std::vector<double>& pred_y,
-                         PassOutput& out) const {
+                         const std::vector<char>& no_signal, PassOutput& out) const {
   const WindowGrid& g = grids_[pass];
   const FftCorrelator& corr = *correlators_.at({g.size, mode_of(pass)});
   const bool last = pass + 1 == static_cast<int>(grids_.size());
@@ -241,6 +245,10 @@ void PivEngine::run_pass(int pass, const cv::Mat& a, const cv::Mat& b,
     for (long k = 0; k < count; ++k) {
       if (masked[k]) {
         out.flag[k] = VectorFlag::Masked;
+        continue;
+      }
+      if (last && !no_signal.empty() && no_signal[k]) {
+        out.flag[k] = VectorFlag::NoSignal;
         continue;
       }
       const int i = static_cast<int>(k % g.nx), j = static_cast<int>(k / g.nx);
@@ -271,8 +279,47 @@ void PivEngine::run_pass(int pass, const cv::Mat& a, const cv::Mat& b,
   }
 }
 
+std::vector<char> PivEngine::blank_windows(const cv::Mat& a, const cv::Mat& b) const {
+  if (!(s_.no_signal_contrast > 0.0)) return {};
+  const WindowGrid& g = final_grid();
+  const std::vector<char>& masked = masked_.back();
+  // Window standard deviations from integral images of the (undeformed) frames, smoothed
+  // first by a Gaussian of 1 px: that takes sensor noise down to about a quarter while a
+  // particle image of 2-3 px keeps most of its contrast, so a noisy blank region stays apart
+  // from a textured one (at noise 6 on unsmoothed frames a fifth of the blank windows passed).
+  const auto window_std = [&](const cv::Mat& raw) {
+    cv::Mat img, sum, sq;
+    cv::GaussianBlur(raw, img, cv::Size(0, 0), 1.0);
+    cv::integral(img, sum, sq, CV_64F, CV_64F);
+    std::vector<double> sd(g.count(), 0.0);
+    const double n = static_cast<double>(g.size) * g.size;
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        const int x0 = g.x0(i), y0 = g.y0(j), x1 = x0 + g.size, y1 = y0 + g.size;
+        const double s = sum.at<double>(y1, x1) - sum.at<double>(y0, x1) - sum.at<double>(y1, x0) +
+                         sum.at<double>(y0, x0);
+        const double q = sq.at<double>(y1, x1) - sq.at<double>(y0, x1) - sq.at<double>(y1, x0) +
+                         sq.at<double>(y0, x0);
+        sd[static_cast<std::size_t>(j) * g.nx + i] = std::sqrt(std::max(0.0, (q - s * s / n) / n));
+      }
+    return sd;
+  };
+  const std::vector<double> sa = window_std(a), sb = window_std(b);
+  std::vector<double> all;
+  for (std::size_t k = 0; k < sa.size(); ++k)
+    if (!masked[k]) all.push_back(std::max(sa[k], sb[k]));
+  std::vector<char> out(sa.size(), 0);
+  if (all.empty()) return out;
+  auto mid = all.begin() + static_cast<std::ptrdiff_t>(all.size() / 2);
+  std::nth_element(all.begin(), mid, all.end());
+  const double level = s_.no_signal_contrast * *mid;
+  for (std::size_t k = 0; k < sa.size(); ++k) out[k] = !masked[k] && sa[k] < level && sb[k] < level;
+  return out;
+}
+
 VectorField PivEngine::process(const cv::Mat& a8, const cv::Mat& b8) const {
   const cv::Mat a0 = to_float(a8, "frame A", size_), b0 = to_float(b8, "frame B", size_);
+  const std::vector<char> no_signal = blank_windows(a0, b0);
   const int passes = static_cast<int>(grids_.size());
   std::vector<int> off_x(grids_[0].count(), 0), off_y(grids_[0].count(), 0);
   std::vector<double> pred_x(grids_[0].count(), 0.0), pred_y(grids_[0].count(), 0.0);
@@ -288,7 +335,7 @@ VectorField PivEngine::process(const cv::Mat& a8, const cv::Mat& b8) const {
   };
   PassOutput out;
   for (int p = 0; p < passes; ++p) {
-    run_pass(p, a, b, off_x, off_y, pred_x, pred_y, out);
+    run_pass(p, a, b, off_x, off_y, pred_x, pred_y, no_signal, out);
     if (p + 1 == passes) break;
     const WindowGrid& g = grids_[p];
     const WindowGrid& next = grids_[p + 1];
@@ -382,15 +429,18 @@ void PivEngine::post_process(PassOutput& out, VectorField& f) const {
   if (p.local_median > 0) remove(local_median_outliers(g.nx, g.ny, u, v, p.local_median), u, v);
   if (p.normalized_median > 0)
     remove(normalized_median_outliers(g.nx, g.ny, u, v, p.normalized_median, p.nm_epsilon), u, v);
-  std::vector<char> missing(n, 0);
-  for (std::size_t k = 0; k < n; ++k)
-    missing[k] = out.flag[k] != VectorFlag::Masked && std::isnan(u[k]);
-  if (p.replace) fill_missing(g.nx, g.ny, u, v, masked_.back());
+  std::vector<char> missing(n, 0), excluded = masked_.back();
+  for (std::size_t k = 0; k < n; ++k) {
+    const bool none = out.flag[k] == VectorFlag::Masked || out.flag[k] == VectorFlag::NoSignal;
+    missing[k] = !none && std::isnan(u[k]);
+    if (out.flag[k] == VectorFlag::NoSignal) excluded[k] = 1;
+  }
+  if (p.replace) fill_missing(g.nx, g.ny, u, v, excluded);
   for (std::size_t k = 0; k < n; ++k) {
     f.snr[k] = out.snr[k];
     f.peak[k] = out.peak[k];
-    if (out.flag[k] == VectorFlag::Masked) {
-      f.flag[k] = VectorFlag::Masked;
+    if (out.flag[k] == VectorFlag::Masked || out.flag[k] == VectorFlag::NoSignal) {
+      f.flag[k] = out.flag[k];
     } else if (!missing[k]) {
       f.flag[k] = VectorFlag::Valid;
       f.u_sigma[k] = out.su[k];

@@ -54,6 +54,10 @@ struct PivSettings {
   double pass_local = 3.0;              //   localfilt with validvec = 3)
   double pass_normalized_median = 0.0;  // between passes too (ε from post.nm_epsilon)
   PostFilterSettings post;
+  // A last-pass window whose intensity standard deviation is below this fraction of the
+  // median window's in both frames holds no particles (a blank region): VectorFlag::NoSignal
+  // instead of a vector of noise or one filled from its neighbours. 0: off (MATPIV's way).
+  double no_signal_contrast = 0.0;
   int threads = 0;  // 0: OpenMP's default
 };
 
@@ -92,7 +96,10 @@ class PivEngine {
   struct PassOutput;
   void run_pass(int pass, const cv::Mat& a, const cv::Mat& b, const std::vector<int>& off_x,
                 const std::vector<int>& off_y, const std::vector<double>& pred_x,
-                const std::vector<double>& pred_y, PassOutput& out) const;
+                const std::vector<double>& pred_y, const std::vector<char>& no_signal,
+                PassOutput& out) const;
+  // The last pass's windows without texture in frames a and b (no_signal_contrast).
+  std::vector<char> blank_windows(const cv::Mat& a, const cv::Mat& b) const;
   void post_process(PassOutput& out, VectorField& f) const;
 
   cv::Size size_;

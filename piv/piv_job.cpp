@@ -182,6 +182,7 @@ PivJobSummary run_piv_job(const PivJob& job, Provenance prov) {
     sum.replaced += f.count(VectorFlag::Replaced);
     sum.masked += f.count(VectorFlag::Masked);
     sum.failed += f.count(VectorFlag::Failed);
+    sum.no_signal += f.count(VectorFlag::NoSignal);
     if (!job.plot.empty() && sum.fields == job.plot_field) {
       plot_field = std::move(f);
       plot_frame = frame;

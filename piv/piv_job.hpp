@@ -41,7 +41,7 @@ struct PivJob {
 struct PivJobSummary {
   long pairs = 0, fields = 0;
   int nx = 0, ny = 0;
-  std::size_t valid = 0, replaced = 0, masked = 0, failed = 0;  // over all output fields
+  std::size_t valid = 0, replaced = 0, masked = 0, failed = 0, no_signal = 0;  // all fields
   double seconds = 0;
   ParticleImageStats particles;  // estimated from the first frame A
   std::string warning;           // one line, empty when nothing looks wrong

@@ -14,12 +14,15 @@ const char* flag_name(VectorFlag f) {
       return "masked";
     case VectorFlag::Failed:
       return "failed";
+    case VectorFlag::NoSignal:
+      return "no signal";
   }
   return "unknown";
 }
 
 std::string flag_legend() {
-  return "0 valid, 1 replaced (interpolated), 2 masked, 3 failed (u, v NaN)";
+  return "0 valid, 1 replaced (interpolated), 2 masked, 3 failed (u, v NaN), 4 no signal (no "
+         "texture in the window, u, v NaN)";
 }
 
 VectorField::VectorField(std::vector<double> xs, std::vector<double> ys)

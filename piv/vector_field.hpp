@@ -17,6 +17,9 @@ enum class VectorFlag : std::uint8_t {
   Replaced = 1,  // rejected by a filter, value interpolated from its neighbours
   Masked = 2,    // window centre inside the mask: no measurement, u = v = NaN
   Failed = 3,    // no correlation (blank window) or rejected without a replacement: NaN
+  // No particle texture in the window in either frame (a blank region: the freeboard above the
+  // bed, a wall): not measured and not filled from its neighbours, u = v = NaN.
+  NoSignal = 4,
 };
 
 const char* flag_name(VectorFlag f);

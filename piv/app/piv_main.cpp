@@ -132,6 +132,14 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 10))
       ->capture_default_str()
       ->group(g_piv);
+  auto* opt_nosignal =
+      app.add_option("--no-signal", job.settings.no_signal_contrast,
+                     "windows whose intensity std is below this fraction of the median window's "
+                     "in both frames hold no particles: flagged 4 (no signal), not filled (0: "
+                     "off; off with --offset integer unless given)")
+          ->check(CLI::Range(0.0, 0.99))
+          ->capture_default_str()
+          ->group(g_piv);
   bool centre_predictor = false;
   app.add_flag("--predictor-centre", centre_predictor,
                "add the predictor's value at the window centre (OpenPIV, PIVlab) instead of its "
@@ -281,6 +289,7 @@ int main(int argc, char** argv) {
           if (opt_pglobal->count()) job.settings.pass_global = given.pass_global;
           if (opt_plocal->count()) job.settings.pass_local = given.pass_local;
           if (opt_pnm->count()) job.settings.pass_normalized_median = given.pass_normalized_median;
+          job.settings.no_signal_contrast = opt_nosignal->count() ? given.no_signal_contrast : 0.0;
         }
         job.settings.cubic_predictor = predictor == "cubic";
         job.settings.window_mean_predictor = !centre_predictor;
@@ -332,12 +341,14 @@ int main(int argc, char** argv) {
         const auto sum = gd::piv::run_piv_job(job, gd::Provenance::for_tool("piv", argc, argv));
         if (!sum.warning.empty()) std::cerr << sum.warning << "\n";
         if (!common.quiet) {
-          const double n = static_cast<double>(sum.valid + sum.replaced + sum.masked + sum.failed);
+          const double n = static_cast<double>(sum.valid + sum.replaced + sum.masked + sum.failed +
+                                               sum.no_signal);
           std::cerr << "piv: " << sum.fields << " field(s) of " << sum.nx << "x" << sum.ny
                     << " vectors from " << sum.pairs << " pair(s) in " << sum.seconds
                     << " s; valid " << 100.0 * sum.valid / n << " %, replaced "
                     << 100.0 * sum.replaced / n << " %, masked " << 100.0 * sum.masked / n
-                    << " %, failed " << 100.0 * sum.failed / n << " %\n";
+                    << " %, failed " << 100.0 * sum.failed / n << " %, no signal "
+                    << 100.0 * sum.no_signal / n << " %\n";
         }
       },
       renamed);

@@ -6,11 +6,13 @@
 #include "core/error.hpp"
 #include "piv/field_average.hpp"
 #include "piv/field_resample.hpp"
+#include "piv/multipass.hpp"
 #include "piv/nan_fill.hpp"
 #include "piv/pair_stream.hpp"
 #include "piv/piv_mask.hpp"
 #include "piv/vector_filters.hpp"
 #include "piv/window_grid.hpp"
+#include "tests/piv/piv_test_helpers.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace gd::piv {
@@ -212,6 +214,55 @@ TEST(PivMask, PolygonRoiAndParsing) {
   EXPECT_EQ(parse_roi("1,2,30,20", {40, 30}, "--roi"), cv::Rect(1, 2, 30, 20));
   EXPECT_THROW(parse_roi("1,2,40,20", {40, 30}, "--roi"), Error);
   EXPECT_THROW(parse_roi("1,2,30", {40, 30}, "--roi"), Error);
+}
+
+// A blank region (the freeboard above a bed: background and sensor noise, no particles) is
+// flagged no-signal instead of measured from noise or filled from its neighbours; the textured
+// part is measured as before, and with the criterion off the blank windows get vectors again.
+TEST(NoSignal, BlankWindowsAreFlaggedNotFilled) {
+  const cv::Point2d shift(2.3, 1.7);
+  for (const std::uint64_t seed : {41u, 42u, 43u})
+    for (const double noise : {2.0, 6.0}) {
+      ParticleImageParams pp = test::default_particles({256, 256}, seed);
+      pp.noise_sigma = noise;
+      test::Pair pr = test::make_pair_images(pp, [&](cv::Point2d) { return shift; });
+      // Rows above 100: background and noise only, as a freeboard.
+      cv::Mat n(100, 256, CV_32F);
+      cv::RNG rng(seed);
+      for (cv::Mat* im : {&pr.a, &pr.b}) {
+        rng.fill(n, cv::RNG::NORMAL, pp.background, noise);
+        n.convertTo((*im)(cv::Rect(0, 0, 256, 100)), im->type());
+      }
+      PivSettings s = deformation_settings();
+      s.windows = {64, 32};
+      for (const double contrast : {s.no_signal_contrast, 0.0}) {
+        s.no_signal_contrast = contrast;
+        const PivEngine engine({256, 256}, s);
+        const VectorField f = engine.process(pr.a, pr.b);
+        const WindowGrid& g = engine.final_grid();
+        int blank = 0, flagged = 0, textured = 0, good = 0;
+        for (int j = 0; j < g.ny; ++j)
+          for (int i = 0; i < g.nx; ++i) {
+            const std::size_t k = static_cast<std::size_t>(j) * g.nx + i;
+            if (g.y0(j) + g.size <= 100) {
+              ++blank;
+              flagged += f.flag[k] == VectorFlag::NoSignal && std::isnan(f.u[k]);
+            } else if (g.y0(j) >= 100) {
+              ++textured;
+              good += f.flag[k] == VectorFlag::Valid && std::abs(f.u[k] - shift.x) < 0.1 &&
+                      std::abs(f.v[k] - shift.y) < 0.1;
+              EXPECT_NE(f.flag[k], VectorFlag::NoSignal) << "seed " << seed << " k " << k;
+            }
+          }
+        ASSERT_GT(blank, 10);
+        if (contrast > 0) {
+          EXPECT_EQ(flagged, blank) << "seed " << seed << " noise " << noise;
+        } else {
+          EXPECT_EQ(flagged, 0) << "seed " << seed << " noise " << noise;
+        }
+        EXPECT_GE(good, textured - 1) << "seed " << seed << " noise " << noise << " contrast " << contrast;
+      }
+    }
 }
 
 }  // namespace

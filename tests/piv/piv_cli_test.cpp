@@ -226,7 +226,8 @@ TEST(PivCli, BlankFramesGiveFailedVectorsAndNoNaNInValidOnes) {
       EXPECT_TRUE(std::isnan(row[t.col("u_px")]));
     }
   }
-  // Half textured, half black: the black side fails or is interpolated, never a NaN that
+  // Half textured, half black: the black side is no signal (flag 4, not filled from the
+  // textured side) by default; with --no-signal 0 it fails or is interpolated. Never a NaN that
   // claims to be a value.
   const Pair p = make_pair_images(default_particles({256, 160}, 8),
                                   [](cv::Point2d) { return cv::Point2d(1.5, 0.5); });
@@ -235,22 +236,32 @@ TEST(PivCli, BlankFramesGiveFailedVectorsAndNoNaNInValidOnes) {
   b(cv::Rect(128, 0, 128, 160)).setTo(0);
   cv::imwrite((d / "a.png").string(), a);
   cv::imwrite((d / "b.png").string(), b);
-  for (const char* extra : {"", " --no-replace"}) {
+  for (const char* extra : {"", " --no-replace", " --no-signal 0", " --no-signal 0 --no-replace"}) {
     const auto r = run_command(piv() + " " + q(d / "a.png") + " " + q(d / "b.png") + extra +
                                " -q -o " + q(d / "h.csv"));
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const Table t = read_csv((d / "h.csv").string());
-    int failed = 0, valid = 0;
+    int failed = 0, valid = 0, blank = 0;
     for (const auto& row : t.rows) {
       const int fl = static_cast<int>(row[t.col("flag")]);
       const bool finite = std::isfinite(row[t.col("u_px")]) && std::isfinite(row[t.col("v_px")]);
-      EXPECT_EQ(finite, fl == 0 || fl == 1);
+      EXPECT_EQ(finite, fl == 0 || fl == 1) << extra;
       failed += fl == 3;
       valid += fl == 0;
+      blank += fl == 4;
+      // The black side starts at x = 128: a window centred beyond 128 + 16 holds no particle.
+      const bool off = std::string(extra).find("--no-signal 0") != std::string::npos;
+      if (!off && row[t.col("x_px")] >= 128 + 16) {
+        EXPECT_EQ(fl, 4) << extra << " x " << row[t.col("x_px")];
+      }
     }
-    EXPECT_GT(valid, 0);
-    if (std::string(extra).empty()) continue;
-    EXPECT_GT(failed, 0);
+    EXPECT_GT(valid, 0) << extra;
+    if (std::string(extra).find("--no-signal 0") != std::string::npos) {
+      EXPECT_EQ(blank, 0) << extra;
+      if (std::string(extra).find("--no-replace") != std::string::npos) {
+        EXPECT_GT(failed, 0) << extra;
+      }
+    }
   }
 }
 
