@@ -163,54 +163,66 @@ struct PivLook {
   std::string reason;  // empty: `pair` is found
 };
 
-PivLook piv_look_at(double at, const Side& side, const SideCurves& curves, const Tolerances& tol) {
-  bool piv = false;
-  for (const auto& r : side.reps) piv = piv || r.piv;
-  if (!piv) return {{}, "the case has no PIV"};
-  std::vector<double> times;
-  for (double t = curves.t_begin; t <= curves.t_end; t += 0.02) times.push_back(t);
-  SideCurves c = curves;
-  // Edge curves at these times, for the droplet centre.
-  c.lx.clear();
-  c.rx.clear();
-  c.ly.clear();
-  c.ry.clear();
-  for (double t : times) {
-    std::vector<double> a, b, e, d;
-    for (const auto& r : c.reps) {
-      a.push_back(interpolate(r.t, r.lx, t, 5 * r.frame_dt));
-      b.push_back(interpolate(r.t, r.rx, t, 5 * r.frame_dt));
-      e.push_back(interpolate(r.t, r.ly, t, 5 * r.frame_dt));
-      d.push_back(interpolate(r.t, r.ry, t, 5 * r.frame_dt));
+// Looks at one side's PIV around its droplet at any time. The droplet-centre curves (the mean
+// edges every 0.02 s over the footage) are resampled once, not for every time looked at.
+class PivLooker {
+ public:
+  PivLooker(const Side& side, const SideCurves& curves, const Tolerances& tol)
+      : side_(side), curves_(curves), tol_(tol), centre_(curves) {
+    for (const auto& r : side.reps) {
+      has_piv_ = has_piv_ || r.piv;
+      if (r.piv) spacing_ = std::max(spacing_, field_spacing_mm(*r.piv));
     }
-    double m = 0, s = 0;
-    mean_std(a, m, s);
-    c.lx.push_back(m);
-    mean_std(b, m, s);
-    c.rx.push_back(m);
-    mean_std(e, m, s);
-    c.ly.push_back(m);
-    mean_std(d, m, s);
-    c.ry.push_back(m);
+    if (!has_piv_) return;
+    for (double t = curves.t_begin; t <= curves.t_end; t += 0.02) times_.push_back(t);
+    centre_.lx.clear();
+    centre_.rx.clear();
+    centre_.ly.clear();
+    centre_.ry.clear();
+    for (double t : times_) {
+      std::vector<double> a, b, e, d;
+      for (const auto& r : centre_.reps) {
+        a.push_back(interpolate(r.t, r.lx, t, 5 * r.frame_dt));
+        b.push_back(interpolate(r.t, r.rx, t, 5 * r.frame_dt));
+        e.push_back(interpolate(r.t, r.ly, t, 5 * r.frame_dt));
+        d.push_back(interpolate(r.t, r.ry, t, 5 * r.frame_dt));
+      }
+      double m = 0, sd = 0;
+      mean_std(a, m, sd);
+      centre_.lx.push_back(m);
+      mean_std(b, m, sd);
+      centre_.rx.push_back(m);
+      mean_std(e, m, sd);
+      centre_.ly.push_back(m);
+      mean_std(d, m, sd);
+      centre_.ry.push_back(m);
+    }
   }
-  double spacing = 0;
-  for (const auto& r : side.reps)
-    if (r.piv) spacing = std::max(spacing, field_spacing_mm(*r.piv));
-  const PivSnapshot snap =
-      side_snapshot(side, curves, at, droplet_centre(c, times, at), tol.piv_region_mm, spacing);
-  if (snap.empty()) return {{}, "no PIV field near " + fmt(at) + " s"};
-  const VortexPair p = find_vortices(snap, tol.circle_radius_mm);
-  if (!p.found) return {{}, "no vorticity extremes found"};
-  return {p, {}};
-}
 
-// The PIV around the droplet at time `at` (Fig. 1b): a vortex each side, the peak speed on a circle
-// around each, and whether the bulk under the droplet is immobile (below a quarter of the peak).
-void piv_facts_at(double at, const Side& side, const SideCurves& curves, const Tolerances& tol,
-                  Fact& vort, Fact& speed, Fact& zone) {
-  const PivLook look = piv_look_at(at, side, curves, tol);
+  PivLook at(double t) const {
+    if (!has_piv_) return {{}, "the case has no PIV"};
+    const PivSnapshot snap = side_snapshot(side_, curves_, t, droplet_centre(centre_, times_, t),
+                                           tol_.piv_region_mm, spacing_);
+    if (snap.empty()) return {{}, "no PIV field near " + fmt(t) + " s"};
+    const VortexPair p = find_vortices(snap, tol_.circle_radius_mm);
+    if (!p.found) return {{}, "no vorticity extremes found"};
+    return {p, {}};
+  }
+
+ private:
+  const Side& side_;
+  const SideCurves& curves_;
+  const Tolerances& tol_;
+  SideCurves centre_;  // the edge curves at times_, for the droplet centre
+  std::vector<double> times_;
+  bool has_piv_ = false;
+  double spacing_ = 0;
+};
+
+// Fig. 1b: one vortex each side, turning opposite ways.
+void set_vortices(const PivLook& look, Fact& vort) {
   if (!look.reason.empty()) {
-    for (auto* f : {&vort, &speed, &zone}) f->reason = look.reason;
+    vort.reason = look.reason;
     return;
   }
   const VortexPair& p = look.pair;
@@ -218,6 +230,19 @@ void piv_facts_at(double at, const Side& side, const SideCurves& curves, const T
       "vorticity " + fmt(p.w_left) + " /s left at (" + fmt(p.left.x, 0) + ", " + fmt(p.left.y, 0) +
           ") mm, " + fmt(p.w_right) + " /s right at (" + fmt(p.right.x, 0) + ", " +
           fmt(p.right.y, 0) + ") mm");
+}
+
+// The PIV around the droplet at time `at` (Fig. 1b): a vortex each side, the peak speed on a circle
+// around each, and whether the bulk under the droplet is immobile (below a quarter of the peak).
+void piv_facts_at(double at, const Side& side, const SideCurves& curves, const Tolerances& tol,
+                  Fact& vort, Fact& speed, Fact& zone) {
+  const PivLook look = PivLooker(side, curves, tol).at(at);
+  set_vortices(look, vort);
+  if (!look.reason.empty()) {
+    for (auto* f : {&speed, &zone}) f->reason = look.reason;
+    return;
+  }
+  const VortexPair& p = look.pair;
   const double sp = 0.5 * (p.speed_left + p.speed_right);
   set(speed, std::abs(sp - 20.0) <= tol.paper_speed_relative * 20.0,
       "peak " + fmt(p.speed_left, 1) + " / " + fmt(p.speed_right, 1) + " mm/s (left / right)");
@@ -444,17 +469,16 @@ std::vector<Fact> check_paper_facts(const std::string& preset_name, const Side& 
       // shortly before the split, and halfway there is none yet).
       const double t_end = std::isfinite(s1) ? s1 : curves.t_end;
       const double t = 0.5 * (curves.t_begin + t_end);
+      const PivLooker piv(side, curves, tol);
       Fact vort = make("split_vortices", "Fig. 1b", "one vortex each side of the droplet");
-      Fact speed = make("split_speed", "Fig. 1b", "bulk speeds up to ~20 mm/s around each vortex");
-      Fact unused = make("", "", "");
-      piv_facts_at(t, side, curves, tol, vort, speed, unused);
+      set_vortices(piv.at(t), vort);
       if (!vort.observed.empty()) vort.observed += " (at " + fmt(t) + " s)";
       facts.push_back(vort);
       Fact zone = make("split_immobile_zone", "Fig. 1b, Fig. 2",
                        "an immobile zone under the droplet before it splits");
       std::vector<ZoneSample> samples;
       for (double at = curves.t_begin + 0.1; at < t_end + 1e-9; at += 0.1) {
-        const PivLook look = piv_look_at(at, side, curves, tol);
+        const PivLook look = piv.at(at);
         samples.push_back({at, look.pair.below_speed,
                            0.5 * (look.pair.speed_left + look.pair.speed_right), look.reason});
       }
