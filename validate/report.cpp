@@ -120,6 +120,23 @@ void plot_trajectories(const fs::path& dir, const Comparison& c) {
   render_both(g, dir, "trajectories");
 }
 
+// The sides with an alpha(y_h) curve: both of a comparison, or the one case of --paper alone.
+struct AlphaSide {
+  const SideCurves* curves;
+  std::string name;
+  bool experiment;
+};
+std::vector<AlphaSide> alpha_sides(const Comparison* c, const SideCurves* only) {
+  std::vector<AlphaSide> out;
+  if (c) {
+    out = {{&c->sim, "simulation", false}, {&c->exp, "experiment", true}};
+  } else if (only) {
+    out = {{only, "case", false}};
+  }
+  std::erase_if(out, [](const AlphaSide& a) { return a.curves->alpha.y_mm.empty(); });
+  return out;
+}
+
 void plot_alpha(const fs::path& dir, const Comparison* c, const SideCurves* only) {
   GnuplotFigure g(900, 600);
   std::string plot = "plot ";
@@ -128,11 +145,10 @@ void plot_alpha(const fs::path& dir, const Comparison* c, const SideCurves* only
     plot += (first ? "" : ", ") + s;
     first = false;
   };
-  for (int side = 0; side < 2; ++side) {
-    const SideCurves* s = c ? (side ? &c->exp : &c->sim) : (side ? nullptr : only);
-    if (!s || s->alpha.y_mm.empty()) continue;
-    const std::string name = c ? (side ? "experiment" : "simulation") : "case";
-    const std::string col = side ? kExpColour : kSimColour;
+  for (const AlphaSide& a : alpha_sides(c, only)) {
+    const SideCurves* s = a.curves;
+    const std::string& name = a.name;
+    const std::string col = a.experiment ? kExpColour : kSimColour;
     std::vector<double> lo, hi;
     for (std::size_t i = 0; i < s->alpha.y_mm.size(); ++i) {
       const double sd = std::isfinite(s->alpha.std_deg[i]) ? s->alpha.std_deg[i] : 0.0;
@@ -392,11 +408,9 @@ json write_report(const fs::path& dir, const ReportInput& in) {
     // The caption says what plot_alpha drew: a band only where a side has several
     // repetitions, a fit only where it converged.
     std::string caption;
-    for (int side = 0; side < 2; ++side) {
-      const SideCurves* sc = c ? (side ? &c->exp : &c->sim) : (side ? nullptr : only);
-      if (!sc || sc->alpha.y_mm.empty()) continue;
-      const std::string name = c ? (side ? "experiment" : "simulation") : "case";
-      caption += (caption.empty() ? "" : "; ") + name + ": mean of " +
+    for (const AlphaSide& a : alpha_sides(c, only)) {
+      const SideCurves* sc = a.curves;
+      caption += (caption.empty() ? "" : "; ") + a.name + ": mean of " +
                  std::to_string(sc->reps.size()) + " repetition" +
                  (sc->reps.size() == 1 ? "" : "s") +
                  (sc->reps.size() > 1 ? " with its ± std band" : " (no spread to draw)") +
