@@ -158,10 +158,9 @@ std::vector<SplitClass> classes() {
 // kEarlyDiameters droplet-particle diameters of band before it, never again, and a band that never
 // thins never splits.
 TEST(SplitClasses, SparseAndDegradedDropletsSplitOnceNearTheirDetachment) {
-  // The bench's classes (bench/RESULTS.md, "The split call on classes of clips") were called at
-  // most 2.5 d of band early (bulk beads in the band; 0.5-0.7 d for most) and their velocity
-  // angle within 5.0 deg; the call before them was up to 12 d early, split daughters again and
-  // missed the angle by up to 60 deg. The goal (2 frames, 1.5 deg) is not met.
+  // Bounds a little above the worst early call and velocity-angle error of the bench's classes
+  // (bench/RESULTS.md, "The split call on classes of clips", where the figures and the issue's
+  // missed goal are); the call before them fails these by far.
   constexpr double kEarlyDiameters = 3.0, kAngleDeg = 6.0;
   std::vector<std::pair<SplitClass, std::uint64_t>> cases;
   const auto add = [&](std::uint64_t seed, double cov, int thin, auto set) {
