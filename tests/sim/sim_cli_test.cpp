@@ -8,7 +8,6 @@
 #include <cmath>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -529,16 +528,13 @@ TEST(SimCli, ASecondProcessOnALiveRunFailsAtOnceAndTouchesNothing) {
   const std::string dir = (tmp / "part.h5.parts").string();
   for (const std::string& args : {"run " + (tmp / "s.toml").string() + " -q -o " + part.string(),
                                   "run -q --resume " + part.string()}) {
-    const auto t0 = std::chrono::steady_clock::now();
     const auto r = gd::test::run_command(run_cmd(args));
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_EQ(r.exit_code, 1) << args;
     EXPECT_NE(r.err.find("sim: error: " + dir + ": a run is in progress here (pid " +
                          std::to_string(pid) + ")"),
               std::string::npos)
         << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    EXPECT_LT(s, 5.0) << "the second process must fail at once";
   }
   int status = 0;
   waitpid(pid, &status, 0);

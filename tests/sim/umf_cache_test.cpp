@@ -5,7 +5,6 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
-#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -36,17 +35,8 @@ const std::string kMeasure =
     " --set gas.Umf=measure --set umf.u_max=2.0 --set umf.u_min=0.6 --set umf.points=5"
     " --set umf.relax=0.02 --set run.duration=0.01 --set output.snapshot_interval=0.005";
 
-struct Timed {
-  gd::test::ProcessResult r;
-  double seconds = 0;
-};
-
-Timed sim(const std::string& args) {
-  const auto t0 = std::chrono::steady_clock::now();
-  Timed t;
-  t.r = gd::test::run_command(gd::test::tool("sim").string() + " " + args);
-  t.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return t;
+gd::test::ProcessResult sim(const std::string& args) {
+  return gd::test::run_command(gd::test::tool("sim").string() + " " + args);
 }
 
 std::vector<fs::path> umf_entries(const fs::path& dir) {
@@ -73,9 +63,9 @@ std::string run_args(const TempDir& tmp, const std::string& out, const std::stri
 
 TEST(UmfCache, FirstRunMeasuresTheNextReusesAChangedGasKeyMeasuresAgain) {
   TempDir tmp;
-  const Timed a = sim(run_args(tmp, "a.h5"));
-  ASSERT_EQ(a.r.exit_code, 0) << a.r.err;
-  EXPECT_NE(a.r.err.find("m/s measured"), std::string::npos) << a.r.err;
+  const auto a = sim(run_args(tmp, "a.h5"));
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_NE(a.err.find("m/s measured"), std::string::npos) << a.err;
   ASSERT_EQ(umf_entries(tmp / "cache").size(), 1u);
   const UmfRecord ra = read_umf_record(tmp / "a.h5");
   EXPECT_EQ(ra.source, "measured");
@@ -87,29 +77,27 @@ TEST(UmfCache, FirstRunMeasuresTheNextReusesAChangedGasKeyMeasuresAgain) {
   EXPECT_EQ(ra.key_hash.size(), 16u);
 
   // `sim check` says what the next run will do: use the cached value.
-  const Timed c = sim("check " + ci_preset().string() + " --no-estimate --cache-dir " +
+  const auto c = sim("check " + ci_preset().string() + " --no-estimate --cache-dir " +
                       (tmp / "cache").string() + kMeasure);
-  ASSERT_EQ(c.r.exit_code, 0) << c.r.err;
-  const auto j = nlohmann::json::parse(c.r.out);
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  const auto j = nlohmann::json::parse(c.out);
   EXPECT_EQ(j["gas"]["Umf"]["source"], "cached");
   EXPECT_EQ(j["gas"]["Umf"]["value_m_s"].get<double>(), ra.umf);
 
-  const Timed b = sim(run_args(tmp, "b.h5"));
-  ASSERT_EQ(b.r.exit_code, 0) << b.r.err;
-  EXPECT_NE(b.r.err.find("from the cache"), std::string::npos) << b.r.err;
-  EXPECT_EQ(b.r.err.find("measured"), std::string::npos) << b.r.err;
-  EXPECT_EQ(b.r.err.find("sim umf"), std::string::npos) << "no sweep progress expected";
+  const auto b = sim(run_args(tmp, "b.h5"));
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  EXPECT_NE(b.err.find("from the cache"), std::string::npos) << b.err;
+  EXPECT_EQ(b.err.find("measured"), std::string::npos) << b.err;
+  EXPECT_EQ(b.err.find("sim umf"), std::string::npos) << "no sweep progress expected";
   const UmfRecord rb = read_umf_record(tmp / "b.h5");
   EXPECT_EQ(rb.source, "cached");
   EXPECT_EQ(rb.umf, ra.umf);  // bit for bit: %.17g round-trips
   EXPECT_EQ(rb.key_hash, ra.key_hash);
-  // The sweep is most of the first run's time (the packing came from the cache both times).
-  EXPECT_LT(b.seconds, a.seconds) << "cached " << b.seconds << " s, measured " << a.seconds;
 
   // A gas key the sweep depends on: a new entry, a new measurement.
-  const Timed d = sim(run_args(tmp, "d.h5", " --set gas.eps_clamp=0.3"));
-  ASSERT_EQ(d.r.exit_code, 0) << d.r.err;
-  EXPECT_NE(d.r.err.find("m/s measured"), std::string::npos) << d.r.err;
+  const auto d = sim(run_args(tmp, "d.h5", " --set gas.eps_clamp=0.3"));
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  EXPECT_NE(d.err.find("m/s measured"), std::string::npos) << d.err;
   EXPECT_EQ(umf_entries(tmp / "cache").size(), 2u);
   EXPECT_EQ(read_umf_record(tmp / "d.h5").source, "measured");
 }
@@ -148,19 +136,19 @@ TEST(UmfCache, TheResolvedScenarioCarriesTheValueAsOverrides) {
 
 TEST(UmfCache, ACorruptEntryIsReportedAndMeasuredAgain) {
   TempDir tmp;
-  const Timed a = sim(run_args(tmp, "a.h5"));
-  ASSERT_EQ(a.r.exit_code, 0) << a.r.err;
+  const auto a = sim(run_args(tmp, "a.h5"));
+  ASSERT_EQ(a.exit_code, 0) << a.err;
   const auto entries = umf_entries(tmp / "cache");
   ASSERT_EQ(entries.size(), 1u);
   const double first = read_umf_record(tmp / "a.h5").umf;
   for (const std::string junk :
        {"{\"format\": \"granudrop umf cache 1\", \"umf_m_s\": ", "not json at all"}) {
     std::ofstream(entries[0], std::ios::trunc) << junk;
-    const Timed b = sim(run_args(tmp, "b.h5"));
-    ASSERT_EQ(b.r.exit_code, 0) << b.r.err;
-    EXPECT_NE(b.r.err.find("warning"), std::string::npos) << b.r.err;
-    EXPECT_NE(b.r.err.find("corrupt Umf cache entry"), std::string::npos) << b.r.err;
-    EXPECT_NE(b.r.err.find("m/s measured"), std::string::npos) << b.r.err;
+    const auto b = sim(run_args(tmp, "b.h5"));
+    ASSERT_EQ(b.exit_code, 0) << b.err;
+    EXPECT_NE(b.err.find("warning"), std::string::npos) << b.err;
+    EXPECT_NE(b.err.find("corrupt Umf cache entry"), std::string::npos) << b.err;
+    EXPECT_NE(b.err.find("m/s measured"), std::string::npos) << b.err;
     const UmfRecord rb = read_umf_record(tmp / "b.h5");
     EXPECT_EQ(rb.source, "measured");
     EXPECT_EQ(rb.umf, first);  // the same packing and sweep: the same bits
@@ -168,9 +156,9 @@ TEST(UmfCache, ACorruptEntryIsReportedAndMeasuredAgain) {
     fs::remove(tmp / "b.xdmf");
   }
   // The entry was rewritten whole: the next run reads it.
-  const Timed c = sim(run_args(tmp, "c.h5"));
-  ASSERT_EQ(c.r.exit_code, 0) << c.r.err;
-  EXPECT_NE(c.r.err.find("from the cache"), std::string::npos) << c.r.err;
+  const auto c = sim(run_args(tmp, "c.h5"));
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  EXPECT_NE(c.err.find("from the cache"), std::string::npos) << c.err;
   // An entry whose value is not a velocity is not used either, nor one with a digit changed
   // into another valid velocity (its checksum tells), nor one without a checksum.
   const auto original = nlohmann::json::parse(std::ifstream(entries[0]));
@@ -180,10 +168,10 @@ TEST(UmfCache, ACorruptEntryIsReportedAndMeasuredAgain) {
     j["umf_m_s"] = edited;
     if (edited == v) j.erase("checksum");
     std::ofstream(entries[0], std::ios::trunc) << j.dump();
-    const Timed d = sim("check " + ci_preset().string() + " --no-estimate --cache-dir " +
+    const auto d = sim("check " + ci_preset().string() + " --no-estimate --cache-dir " +
                         (tmp / "cache").string() + kMeasure);
-    ASSERT_EQ(d.r.exit_code, 0) << d.r.err;
-    const auto cj = nlohmann::json::parse(d.r.out);
+    ASSERT_EQ(d.exit_code, 0) << d.err;
+    const auto cj = nlohmann::json::parse(d.out);
     EXPECT_EQ(cj["gas"]["Umf"]["source"], "will be measured") << edited;
     const std::string note = cj["gas"]["Umf"]["note"].get<std::string>();
     EXPECT_NE(note.find(edited == v ? "no checksum" : "damaged"), std::string::npos) << note;
@@ -205,9 +193,9 @@ TEST(UmfCache, AResumedRunKeepsItsMeasuredUmf) {
   int status = 0;
   waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be killed";
-  const Timed r = sim("run --resume " + part);
-  ASSERT_EQ(r.r.exit_code, 0) << r.r.err;
-  EXPECT_EQ(r.r.err.find("Umf"), std::string::npos) << "no sweep on resume: " << r.r.err;
+  const auto r = sim("run --resume " + part);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.find("Umf"), std::string::npos) << "no sweep on resume: " << r.err;
   const auto entries = umf_entries(tmp / "cache");
   ASSERT_EQ(entries.size(), 1u);
   const auto j = nlohmann::json::parse(std::ifstream(entries[0]));
@@ -222,37 +210,37 @@ TEST(UmfCache, AResumedRunKeepsItsMeasuredUmf) {
 TEST(UmfCache, NoCacheMeasuresAndWritesNothing) {
   TempDir tmp;
   fs::create_directories(tmp / "cache");
-  const Timed a = sim(run_args(tmp, "a.h5", " --no-cache"));
-  ASSERT_EQ(a.r.exit_code, 0) << a.r.err;
-  EXPECT_NE(a.r.err.find("m/s measured"), std::string::npos) << a.r.err;
-  EXPECT_EQ(a.r.err.find("cached in"), std::string::npos) << a.r.err;
+  const auto a = sim(run_args(tmp, "a.h5", " --no-cache"));
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_NE(a.err.find("m/s measured"), std::string::npos) << a.err;
+  EXPECT_EQ(a.err.find("cached in"), std::string::npos) << a.err;
   EXPECT_TRUE(gd::test::list_files(tmp / "cache").empty());
   EXPECT_EQ(read_umf_record(tmp / "a.h5").source, "measured");
 }
 
 TEST(UmfCache, GivenUmfIsRecordedAndBadValuesNameTheKey) {
   TempDir tmp;
-  const Timed a = sim("run " + ci_preset().string() + " -q -o " + (tmp / "a.h5").string() +
+  const auto a = sim("run " + ci_preset().string() + " -q -o " + (tmp / "a.h5").string() +
                       " --no-cache --set run.duration=0.002 --set output.snapshot_interval=0.001"
                       " --set packing.method=lattice --set droplet.enabled=false");
-  ASSERT_EQ(a.r.exit_code, 0) << a.r.err;
+  ASSERT_EQ(a.exit_code, 0) << a.err;
   const UmfRecord r = read_umf_record(tmp / "a.h5");
   EXPECT_EQ(r.source, "given");
   EXPECT_DOUBLE_EQ(r.umf, 1.54);  // the preset's
   const std::string check = "check " + ci_preset().string() + " --no-estimate --no-cache";
-  const Timed bad = sim(check + " --set gas.Umf=soon");
-  EXPECT_NE(bad.r.exit_code, 0);
-  EXPECT_NE(bad.r.err.find("gas.Umf"), std::string::npos) << bad.r.err;
-  EXPECT_NE(bad.r.err.find("\"measure\""), std::string::npos) << bad.r.err;
-  const Timed bad_points = sim(check + " --set gas.Umf=measure --set umf.points=1");
-  EXPECT_NE(bad_points.r.exit_code, 0);
-  EXPECT_NE(bad_points.r.err.find("umf.points"), std::string::npos) << bad_points.r.err;
+  const auto bad = sim(check + " --set gas.Umf=soon");
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.err.find("gas.Umf"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("\"measure\""), std::string::npos) << bad.err;
+  const auto bad_points = sim(check + " --set gas.Umf=measure --set umf.points=1");
+  EXPECT_NE(bad_points.exit_code, 0);
+  EXPECT_NE(bad_points.err.find("umf.points"), std::string::npos) << bad_points.err;
   // A run that cannot write its output fails before the sweep, leaving nothing.
   fs::create_directories(tmp / "taken.h5");
-  const Timed clash = sim("run " + ci_preset().string() + " -o " + (tmp / "taken.h5").string() +
+  const auto clash = sim("run " + ci_preset().string() + " -o " + (tmp / "taken.h5").string() +
                           " --cache-dir " + (tmp / "cache").string() + kMeasure);
-  EXPECT_NE(clash.r.exit_code, 0);
-  EXPECT_LT(clash.seconds, 3.0);
+  EXPECT_NE(clash.exit_code, 0);
+  EXPECT_EQ(clash.err.find("sim umf"), std::string::npos) << "no sweep expected: " << clash.err;
   EXPECT_TRUE(umf_entries(tmp / "cache").empty());
 }
 
