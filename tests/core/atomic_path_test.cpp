@@ -4,7 +4,6 @@
 #include <unistd.h>
 
 #include <fstream>
-#include <thread>
 
 #include "core/atomic_path.hpp"
 #include "core/csv_writer.hpp"
@@ -96,9 +95,7 @@ TEST(AtomicPath, KilledWriterLeavesNoFinalFile) {
       }
       ::_exit(0);
     }
-    for (int i = 0; i < 500 && !fs::exists(ready); ++i)
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    ASSERT_TRUE(fs::exists(ready));
+    ASSERT_TRUE(gd::test::wait_for_file(ready));
     ::kill(pid, SIGKILL);
     int status = 0;
     ::waitpid(pid, &status, 0);

@@ -216,9 +216,10 @@ TEST(CliSafety, InterruptedToolsLeaveNothingBehind) {
               static_cast<char*>(nullptr));
       ::_exit(127);
     }
-    // Wait until it is working (its partials exist), then interrupt it.
+    // Wait until it is working (its partials exist), then interrupt it; up to 300 s, so that a
+    // loaded machine's slow start is waited for.
     bool working = false;
-    for (int i = 0; i < 2000 && !working; ++i) {
+    for (int i = 0; i < 60000 && !working; ++i) {
       for (const auto& e : fs::directory_iterator(tmp.path()))
         working = working || e.path().filename().string().find(".partial-") != std::string::npos;
       if (!working) std::this_thread::sleep_for(std::chrono::milliseconds(5));

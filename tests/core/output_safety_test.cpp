@@ -6,9 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <fstream>
-#include <thread>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -252,17 +250,15 @@ TEST(OutputSafety, ASecondProcessWritingTheSameOutputFailsAtOnce) {
       gd::H5Writer w(out, prov);
       w.write("a", std::vector<double>(10, 1.0), "m");
       write_text(ready, "1");
-      for (int i = 0; i < 1000 && !fs::exists(go); ++i)
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      // Holds its lock until the parent has tried, however slowly a loaded machine gets there.
+      gd::test::wait_for_file(go);
       w.commit();
       rc = 0;
     } catch (...) {
     }
     ::_exit(rc);
   }
-  for (int i = 0; i < 1000 && !fs::exists(ready); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  ASSERT_TRUE(fs::exists(ready));
+  ASSERT_TRUE(gd::test::wait_for_file(ready));
   gd::Provenance prov;
   prov.tool = "test";
   const std::string e = error_of([&] { gd::H5Writer w(out, prov); });
@@ -291,8 +287,7 @@ TEST(OutputSafety, AKilledWritersLockAndPartialDoNotBlockTheNextRun) {
     ::pause();
     ::_exit(0);
   }
-  for (int i = 0; i < 1000 && !fs::exists(ready); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_TRUE(gd::test::wait_for_file(ready));
   ::kill(pid, SIGKILL);
   ::waitpid(pid, nullptr, 0);
   fs::remove(ready);
