@@ -124,14 +124,14 @@ TEST(RunEstimate, CiPresetCountsFileSizeAndCpuTime) {
   // tests gave 2.1× its idle run), so the comparison with measured runs is bench/sim/run_estimate
   // and bench/RESULTS.md, not an assertion here.
   const auto& cal = e["calibration"];
-  const double dem_step = cal["dem_s_per_step"].get<double>() +
-                          n * cal["dem_s_per_particle_step"].get<double>();
-  const double gas_coupling = cal["gas_s_per_coupling"].get<double>() +
-                              n * cal["gas_s_per_particle_coupling"].get<double>() +
-                              e["gas_cell_count"].get<double>() *
-                                  cal["gas_s_per_cell_coupling"].get<double>();
-  const double wall = e["steps"].get<double>() * dem_step +
-                      e["gas_couplings"].get<double>() * gas_coupling;
+  const double dem_step =
+      cal["dem_s_per_step"].get<double>() + n * cal["dem_s_per_particle_step"].get<double>();
+  const double gas_coupling =
+      cal["gas_s_per_coupling"].get<double>() +
+      n * cal["gas_s_per_particle_coupling"].get<double>() +
+      e["gas_cell_count"].get<double>() * cal["gas_s_per_cell_coupling"].get<double>();
+  const double wall =
+      e["steps"].get<double>() * dem_step + e["gas_couplings"].get<double>() * gas_coupling;
   const double est = e["cpu_seconds"]["run"].get<double>();
   EXPECT_GT(cal["dem_s_per_particle_step"].get<double>(), 0);
   EXPECT_NEAR(e["wall_seconds"]["run"].get<double>(), wall, 1e-9 * wall);
