@@ -19,7 +19,7 @@ namespace gd::tracking {
 // the repetition's origin, fit, velocities and splits.
 struct TrackRepetitionData {
   std::string input;
-  std::string footage;  // fingerprint JSON; "" for folders written before fingerprints
+  std::string footage;               // fingerprint JSON; "" for folders written before fingerprints
   std::vector<FrameRecord> records;  // px as written; y_h_px, area in px from the calibration
   std::vector<double> y_h_mm, area_mm2;
   std::vector<double> band_mm, band_diameters;  // the band per frame (NaN: no two lobes)

@@ -138,10 +138,9 @@ ZoneJobResult run_zone_job(const ZoneJob& job, Provenance prov) {
   const piv::FieldSeries series = piv::read_field(job.piv);
   if (series.fields.empty()) throw Error(job.piv, "holds no vector field");
   // The PIV must be of the footage this repetition tracked, not merely of its mm per px.
-  check_same_footage(job.piv, series.footage,
-                     job.track + " (repetition " + std::to_string(job.repetition) + ")",
-                     track.repetitions[static_cast<std::size_t>(job.repetition)].footage,
-                     job.quiet);
+  check_same_footage(
+      job.piv, series.footage, job.track + " (repetition " + std::to_string(job.repetition) + ")",
+      track.repetitions[static_cast<std::size_t>(job.repetition)].footage, job.quiet);
   const Calibration cal =
       resolve_calibration(track.calibration, series.calibration,
                           (fs::path(job.track) / "summary.json").string(), job.piv);

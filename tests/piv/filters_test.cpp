@@ -260,7 +260,8 @@ TEST(NoSignal, BlankWindowsAreFlaggedNotFilled) {
         } else {
           EXPECT_EQ(flagged, 0) << "seed " << seed << " noise " << noise;
         }
-        EXPECT_GE(good, textured - 1) << "seed " << seed << " noise " << noise << " contrast " << contrast;
+        EXPECT_GE(good, textured - 1)
+            << "seed " << seed << " noise " << noise << " contrast " << contrast;
       }
     }
 }

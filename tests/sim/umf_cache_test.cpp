@@ -78,7 +78,7 @@ TEST(UmfCache, FirstRunMeasuresTheNextReusesAChangedGasKeyMeasuresAgain) {
 
   // `sim check` says what the next run will do: use the cached value.
   const auto c = sim("check " + ci_preset().string() + " --no-estimate --cache-dir " +
-                      (tmp / "cache").string() + kMeasure);
+                     (tmp / "cache").string() + kMeasure);
   ASSERT_EQ(c.exit_code, 0) << c.err;
   const auto j = nlohmann::json::parse(c.out);
   EXPECT_EQ(j["gas"]["Umf"]["source"], "cached");
@@ -169,7 +169,7 @@ TEST(UmfCache, ACorruptEntryIsReportedAndMeasuredAgain) {
     if (edited == v) j.erase("checksum");
     std::ofstream(entries[0], std::ios::trunc) << j.dump();
     const auto d = sim("check " + ci_preset().string() + " --no-estimate --cache-dir " +
-                        (tmp / "cache").string() + kMeasure);
+                       (tmp / "cache").string() + kMeasure);
     ASSERT_EQ(d.exit_code, 0) << d.err;
     const auto cj = nlohmann::json::parse(d.out);
     EXPECT_EQ(cj["gas"]["Umf"]["source"], "will be measured") << edited;
@@ -221,8 +221,8 @@ TEST(UmfCache, NoCacheMeasuresAndWritesNothing) {
 TEST(UmfCache, GivenUmfIsRecordedAndBadValuesNameTheKey) {
   TempDir tmp;
   const auto a = sim("run " + ci_preset().string() + " -q -o " + (tmp / "a.h5").string() +
-                      " --no-cache --set run.duration=0.002 --set output.snapshot_interval=0.001"
-                      " --set packing.method=lattice --set droplet.enabled=false");
+                     " --no-cache --set run.duration=0.002 --set output.snapshot_interval=0.001"
+                     " --set packing.method=lattice --set droplet.enabled=false");
   ASSERT_EQ(a.exit_code, 0) << a.err;
   const UmfRecord r = read_umf_record(tmp / "a.h5");
   EXPECT_EQ(r.source, "given");
@@ -238,7 +238,7 @@ TEST(UmfCache, GivenUmfIsRecordedAndBadValuesNameTheKey) {
   // A run that cannot write its output fails before the sweep, leaving nothing.
   fs::create_directories(tmp / "taken.h5");
   const auto clash = sim("run " + ci_preset().string() + " -o " + (tmp / "taken.h5").string() +
-                          " --cache-dir " + (tmp / "cache").string() + kMeasure);
+                         " --cache-dir " + (tmp / "cache").string() + kMeasure);
   EXPECT_NE(clash.exit_code, 0);
   EXPECT_EQ(clash.err.find("sim umf"), std::string::npos) << "no sweep expected: " << clash.err;
   EXPECT_TRUE(umf_entries(tmp / "cache").empty());

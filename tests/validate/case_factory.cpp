@@ -171,7 +171,7 @@ void rescale(const fs::path& case_dir, int factor) {
       for (std::size_t r = 0; r < repetitions.size(); ++r) {
         const int s = repetitions[r].subsample;
         w.begin_repetition(static_cast<int>(r), {before.repetitions[r].frame_size.width * factor,
-                                          before.repetitions[r].frame_size.height * factor});
+                                                 before.repetitions[r].frame_size.height * factor});
         for (std::size_t k = 0; k < repetitions[r].masks.size(); ++k) {
           cv::Mat full;
           cv::resize(repetitions[r].masks[k], full, {}, s * f, s * f, cv::INTER_NEAREST);
