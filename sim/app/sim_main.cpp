@@ -264,6 +264,7 @@ int main(int argc, char** argv) {
   gd::add_common_options(app, common,
                          "sim run sim/scene/presets/paper_bed.toml -o run.h5 --set run.duration=2\n"
                          "  sim run --resume run.h5          (after a crash, SIGINT or SIGTERM)\n"
+                         "  sim run --resume run.h5 --until 5   (continue a run to t = 5 s)\n"
                          "  sim check scenario.toml          (validate, print the resolved setup)\n"
                          "  sim sweep sweep.toml -o DIR --jobs 2   (a campaign, docs/sweep.md)");
   int threads = 0;
@@ -281,6 +282,11 @@ int main(int argc, char** argv) {
   run->add_option("-o,--output", output,
                   "run file to write (.h5; an .xdmf sidecar goes beside it)");
   run->add_option("--resume", resume, "continue the interrupted run that writes this file");
+  double until = 0;
+  run->add_option("--until", until,
+                  "with --resume: continue to this simulated time [s], also a complete run (its "
+                  "snapshots are those of one run to that time)")
+      ->check(CLI::PositiveNumber);
   run->add_option("--set", sets, "override a scenario key: --set run.duration=2 (repeatable)")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
@@ -519,11 +525,21 @@ int main(int argc, char** argv) {
             resume + " -o " + render_out + "`");
       check_h5_name(resume);
       opt.output = resume;
+      opt.until = until;
       for (const auto& [k, v] :
            gd::sim::umf_attributes_of_parts(gd::sim::RunStore::parts_dir(resume)))
         opt.provenance.extra[k] = v;
+      // A complete run continued: its Umf record carries over from its run file.
+      if (until > 0 && gd::sim::RunStore::extendable(resume)) {
+        const gd::H5Reader h(resume);
+        for (const char* k :
+             {gd::sim::kUmfAttrValue, gd::sim::kUmfAttrSource, gd::sim::kUmfAttrRatio,
+              gd::sim::kUmfAttrMeanEps, gd::sim::kUmfAttrKey})
+          if (h.has_attribute("/", k)) opt.provenance.extra[k] = h.string_attribute("/", k);
+      }
       rep = gd::sim::resume_run(opt);
     } else {
+      if (until > 0) throw gd::UsageError("--until goes with --resume (use --set run.duration=T)");
       if (scenario_path.empty()) throw gd::UsageError("run: give a scenario file (or --resume)");
       if (output.empty()) throw gd::UsageError("run: give the output file with -o run.h5");
       check_h5_name(output);

@@ -66,6 +66,14 @@ constexpr double kGasCellBytes = (3 + 1 + 3 + 12 + 1 + 10) * 8 + 2 * 7 * 12 + 6 
 // Gas per particle: divided void fraction (8 cells × (4 + 8) B + count); its frozen terms are
 // in the System.
 constexpr double kGasParticleBytes = 1 + 8 * 12;
+// The run file's /restart state (a checkpoint's content, in double precision): per particle x, v,
+// omega, f, torque, f_fluid, x_ref (7 × 24 B), radius, type and id; with the gas its frozen drag
+// coefficient, fluid velocity and explicit force, and per cell its 23 saved fields; per contact
+// history entry its pair and ξ.
+constexpr double kRestartParticleBytes = 7 * 24 + 8 + 4 + 4;
+constexpr double kRestartGasParticleBytes = 8 + 2 * 24;
+constexpr double kRestartGasCellBytes = 23 * 8;
+constexpr double kRestartHistoryBytes = 4 + 4 + 24;
 // Per snapshot, per particle: x, v, omega (3 × 12 B as float32), coordination, normal force.
 constexpr double kSnapshotParticleBytes = 36 + 4 + 4;
 constexpr double kSnapshotGasParticleBytes = 12;      // drag
@@ -425,8 +433,12 @@ RunEstimate estimate_run(const Scenario& sc, const fs::path& packing_cache_dir,
   if (gas) per_snap += (n * kSnapshotGasParticleBytes + gas_cells * kSnapshotGasCellBytes) * prec;
   // Contacts: about half the list's entries touch, 8 B of pair ids and the force each.
   if (sc.output.contacts) per_snap += n * 0.5 * e.pairs_per_particle * (8 + 4 * prec);
+  // The restart state's histories: at most the touching half of the list's entries.
+  const double restart =
+      n * (kRestartParticleBytes + 0.5 * e.pairs_per_particle * kRestartHistoryBytes) +
+      (gas ? n * kRestartGasParticleBytes + gas_cells * kRestartGasCellBytes : 0.0);
   e.run_file_bytes = static_cast<double>(e.snapshots) * (per_snap + kSnapshotOverheadBytes) +
-                     n * (8 + 8 + 4) + kFileOverheadBytes;
+                     n * (8 + 8 + 4) + restart + kFileOverheadBytes;
 
   MemoryEstimate& m = e.memory;
   m.baseline = cal.baseline_rss_bytes + kRunOverheadBytes;

@@ -118,20 +118,27 @@ long check_segment(const fs::path& p, long first) {
   }
 }
 
-// The header of a checkpoint, after checking that its state arrays can be read.
-CheckpointInfo read_checkpoint_header(const fs::path& p) {
+// The object a checkpoint's header attributes are on: "/" or the prefix's group.
+std::string header_object(const std::string& prefix) {
+  return prefix.empty() ? "/" : "/" + prefix.substr(0, prefix.size() - 1);
+}
+
+// The header of a checkpoint (under `prefix`: "" or "restart/"), after checking that its state
+// arrays can be read.
+CheckpointInfo read_checkpoint_header(const fs::path& p, const std::string& prefix = "") {
   try {
     const H5Reader r(p);
+    const std::string o = header_object(prefix);
     CheckpointInfo i;
-    i.step = static_cast<long>(r.number_attribute("/", "step"));
-    i.snapshots = static_cast<long>(r.number_attribute("/", "snapshots"));
-    i.segments = static_cast<long>(r.number_attribute("/", "segments"));
-    i.scenario = r.string_attribute("/", "scenario");
-    i.overrides = r.string_attribute("/", "scenario_overrides");
-    i.command_line = r.string_attribute("/", "run_command_line");
-    i.resumes = r.string_attribute("/", "resumes");
+    i.step = static_cast<long>(r.number_attribute(o, "step"));
+    i.snapshots = static_cast<long>(r.number_attribute(o, "snapshots"));
+    i.segments = static_cast<long>(r.number_attribute(o, "segments"));
+    i.scenario = r.string_attribute(o, "scenario");
+    i.overrides = r.string_attribute(o, "scenario_overrides");
+    i.command_line = r.string_attribute(o, "run_command_line");
+    i.resumes = r.string_attribute(o, "resumes");
     for (const char* a : {"state/x", "state/v", "state/omega", "state/f", "state/torque"})
-      (void)r.read<double>(a);
+      (void)r.read<double>(prefix + a);
     return i;
   } catch (const Error&) {
     throw;
@@ -145,7 +152,11 @@ std::string describe_output(const fs::path& output) {
   try {
     const H5Reader r(output);
     if (r.has("snapshots/time") && r.has(kParticleRadius))
-      return "this run is complete; there is nothing to resume";
+      return r.has("restart/state/x")
+                 ? "this run is complete; there is nothing to resume (continue it to a later "
+                   "time with --until T)"
+                 : "this run is complete; there is nothing to resume (it has no /restart state "
+                   "to continue from: it was written by an older granudrop)";
     return "an HDF5 file but not a run file of `sim run`; there is nothing to resume";
   } catch (const Error& e) {
     return "not a run file of `sim run` (" + e.reason() + "); there is nothing to resume";
@@ -314,22 +325,89 @@ RunStore RunStore::open(const fs::path& output, const Provenance& prov) {
   return s;
 }
 
+bool RunStore::extendable(const fs::path& output) {
+  std::error_code ec;
+  if (!fs::is_regular_file(output, ec) || has_checkpoint(parts_dir(output))) return false;
+  try {
+    const H5Reader r(output);
+    return r.has("snapshots/time") && r.has("restart/state/x");
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+RunStore RunStore::extend(const fs::path& output, const Provenance& prov, bool quiet) {
+  if (!extendable(output)) {
+    if (has_checkpoint(parts_dir(output)))
+      throw Error(output.string(),
+                  "an interrupted run is here: continue it first with `sim run "
+                  "--resume " +
+                      output.string() + "`");
+    throw Error(output.string(),
+                fs::exists(output) ? describe_output(output) : "no such run file to continue");
+  }
+  RunStore s(output, prov);
+  if (fs::is_directory(s.dir_))
+    if (const auto f = foreign_files(s.dir_); !f.empty())
+      throw Error(s.dir_.string(), "holds files that are not a run's (" + f.front() +
+                                       "): move them away to continue the run here");
+  const fs::path parent = output.parent_path().empty() ? fs::path(".") : output.parent_path();
+  if (access(parent.c_str(), W_OK | X_OK) != 0)
+    throw Error(output.string(),
+                "cannot write in " + parent.string() + ": " + std::strerror(errno));
+  s.lock_ = RunLock::acquire(s.dir_, true);
+  try {
+    const H5Reader in(output);
+    s.info_ = read_checkpoint_header(output, "restart/");
+    const auto times = in.read<double>("snapshots/time");
+    const auto n = static_cast<long>(times.size());
+    if (n != s.info_.snapshots)
+      throw Error(output.string(), "its /restart state follows snapshot " +
+                                       std::to_string(s.info_.snapshots) + " but it holds " +
+                                       std::to_string(n));
+    // The run's snapshots as they are stored (not decompressed): the new run file's first ones.
+    Progress progress("sim: copying " + output.filename().string() + "'s snapshots", n, quiet,
+                      "snapshots");
+    H5Writer seg(s.segment_path(1), part_provenance(prov));
+    seg.copy(in, "particles");
+    seg.copy(in, "types");
+    for (long k = 0; k < n; ++k) {
+      seg.copy(in, snapshot_group(k));
+      progress.advance();
+    }
+    seg.attribute("/", "first_snapshot", 0.0);
+    seg.attribute("/", "snapshots", static_cast<double>(n));
+    seg.commit();
+    progress.finish();
+  } catch (...) {
+    remove_run_files(s.dir_);
+    throw;
+  }
+  s.info_.segments = 1;
+  s.info_.resumes += prov.command_line + "\n";
+  s.current_ck_ = output;
+  s.state_prefix_ = "restart/";
+  s.ck_segments_ = 1;
+  return s;
+}
+
 RunStore::State RunStore::read_state(Simulation& sim) const {
   const H5Reader r(current_ck_);
-  if (!r.has("state/x_ref"))
+  const std::string& q = state_prefix_;
+  if (!r.has(q + "state/x_ref"))
     throw Error(current_ck_.string(),
                 "a checkpoint of an older granudrop (particles in internal order, no "
                 "state/x_ref): finish the run with that version, or start it afresh");
   State st;
-  st.system = read_system(r, "state", sim.materials(), current_ck_.string());
+  st.system = read_system(r, q + "state", sim.materials(), current_ck_.string());
   // Id order: row k is particle k (read_system checked the ids are 0..N-1).
   for (std::size_t i = 0; i < st.system.size(); ++i)
     if (st.system.id[i] != static_cast<std::int32_t>(i))
       throw Error(current_ck_.string() + ": state/id", "not in id order");
-  st.x_ref = read_positions(r, "state/x_ref", st.system.size(), current_ck_.string());
-  st.history = read_history(r, "history");
-  st.builds = static_cast<long>(r.number_attribute("/", "builds"));
-  sim.gas().load(r, "gas", st.system);
+  st.x_ref = read_positions(r, q + "state/x_ref", st.system.size(), current_ck_.string());
+  st.history = read_history(r, q + "history");
+  st.builds = static_cast<long>(r.number_attribute(header_object(q), "builds"));
+  sim.gas().load(r, q + "gas", st.system);
   return st;
 }
 
@@ -360,18 +438,7 @@ void RunStore::checkpoint(const Simulation& sim, const GatheredState& g, long sn
   // checkpoint whole.
   const fs::path path = checkpoint_path(info_.segments);
   H5Writer w(path, part_provenance(prov_));
-  write_system(w, "state", g.system, true);
-  write_positions(w, "state/x_ref", g.x_ref);
-  write_history(w, "history", g.history);
-  w.attribute("/", "builds", static_cast<double>(sim.neighbors().builds));
-  sim.gas().save(w, "gas", g.system);
-  w.attribute("/", "step", static_cast<double>(info_.step));
-  w.attribute("/", "snapshots", static_cast<double>(info_.snapshots));
-  w.attribute("/", "segments", static_cast<double>(info_.segments));
-  w.attribute("/", "scenario", info_.scenario);
-  w.attribute("/", "scenario_overrides", info_.overrides);
-  w.attribute("/", "run_command_line", info_.command_line);
-  w.attribute("/", "resumes", info_.resumes);
+  write_state(w, "", sim, g);
   w.commit();
   ++checkpoints_;
   ck_segments_ = info_.segments;
@@ -380,8 +447,27 @@ void RunStore::checkpoint(const Simulation& sim, const GatheredState& g, long sn
     std::error_code ec;
     fs::remove(previous_ck_, ec);
   }
-  previous_ck_ = current_ck_;
+  // The run file an extension started from is not a checkpoint of this folder's to remove.
+  previous_ck_ = state_prefix_.empty() ? current_ck_ : fs::path();
   current_ck_ = path;
+  state_prefix_.clear();
+}
+
+void RunStore::write_state(H5Writer& w, const std::string& prefix, const Simulation& sim,
+                           const GatheredState& g) const {
+  write_system(w, prefix + "state", g.system, true);
+  write_positions(w, prefix + "state/x_ref", g.x_ref);
+  write_history(w, prefix + "history", g.history);
+  sim.gas().save(w, prefix + "gas", g.system);
+  const std::string o = header_object(prefix);
+  w.attribute(o, "builds", static_cast<double>(sim.neighbors().builds));
+  w.attribute(o, "step", static_cast<double>(info_.step));
+  w.attribute(o, "snapshots", static_cast<double>(info_.snapshots));
+  w.attribute(o, "segments", static_cast<double>(info_.segments));
+  w.attribute(o, "scenario", info_.scenario);
+  w.attribute(o, "scenario_overrides", info_.overrides);
+  w.attribute(o, "run_command_line", info_.command_line);
+  w.attribute(o, "resumes", info_.resumes);
 }
 
 namespace {
@@ -421,8 +507,9 @@ Assembled assemble_segments(H5Writer& out, long n, const std::function<fs::path(
 
 }  // namespace
 
-void RunStore::finish(const Simulation& sim, std::size_t particles, long snapshots,
-                      const SnapshotOptions& opt, bool quiet, std::shared_ptr<OutputSet> outputs,
+void RunStore::finish(const Simulation& sim, const GatheredState& g, std::size_t particles,
+                      long snapshots, const SnapshotOptions& opt, bool quiet,
+                      std::shared_ptr<OutputSet> outputs,
                       const std::function<void()>& before_commit) {
   if (!outputs) outputs = std::make_shared<OutputSet>(prov_.tool.empty() ? "sim" : prov_.tool);
   if (segment_) commit_segment(snapshots);
@@ -440,6 +527,8 @@ void RunStore::finish(const Simulation& sim, std::size_t particles, long snapsho
   out.attribute("/", "particles", static_cast<double>(particles));
   out.attribute("/", "steps", static_cast<double>(sim.step_count()));
   out.attribute("/", "time", sim.time());
+  info_.step = sim.step_count();
+  write_state(out, "restart/", sim, g);
   out.commit();
   progress.finish();
   const fs::path xdmf = fs::path(output_).replace_extension(".xdmf");

@@ -13,8 +13,11 @@
 // A resumed run checks the segments and checkpoints, sets damaged ones aside (renamed
 // *.damaged, reported), drops what came after the newest good checkpoint and continues from it
 // bit-identically. When the run completes, the segments are assembled into <run.h5> (and
-// <run.xdmf>) and the folder is removed. A run that fails keeps its checkpoints: nothing that
-// can be resumed is ever deleted.
+// <run.xdmf>), the final state goes into its /restart group (a checkpoint's content) and the
+// folder is removed. A run that fails keeps its checkpoints: nothing that can be resumed is ever
+// deleted. A complete run is extended (`sim run --resume run.h5 --until T`) by extend(): its
+// snapshots become the first segment of a new parts folder and /restart its checkpoint, so the
+// extension is resumable like any run and lands as a new run.h5 only when it completes.
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -56,6 +59,15 @@ class RunStore {
   // An interrupted run: reads the checkpoint (into `sim`, which must have been built from the
   // scenario in info()) and discards what came after it.
   static RunStore open(const std::filesystem::path& output, const Provenance& prov);
+  // A complete run to be continued: takes the lock, makes the parts folder with the run's
+  // snapshots as its first segment and reads the state from the run file's /restart group. The
+  // run file stays as it is until the extension completes.
+  static RunStore extend(const std::filesystem::path& output, const Provenance& prov, bool quiet);
+  // Whether `output` is a complete run file that extend() can continue.
+  static bool extendable(const std::filesystem::path& output);
+  // The scenario overrides the run continues with (`--until`: a longer run.duration); the
+  // checkpoints and the run file record them.
+  void set_overrides(const std::string& overrides) { info_.overrides = overrides; }
   RunStore(RunStore&&) noexcept;
   RunStore& operator=(RunStore&&) = delete;
   ~RunStore();
@@ -87,7 +99,8 @@ class RunStore {
   // Assembles the output file and its XDMF sidecar (`snapshots` written in all) into `outputs`
   // (a set of its own when null), calls `before_commit` (the run's other outputs join the set),
   // commits the set, and only then removes the parts.
-  void finish(const Simulation& sim, std::size_t particles, long snapshots,
+  // `g` is the final state (sim.gather(nullptr)), kept as /restart.
+  void finish(const Simulation& sim, const GatheredState& g, std::size_t particles, long snapshots,
               const SnapshotOptions& opt, bool quiet, std::shared_ptr<OutputSet> outputs = {},
               const std::function<void()>& before_commit = {});
   // After a failure: removes what this process wrote after its last checkpoint (all of the
@@ -103,6 +116,10 @@ class RunStore {
   std::filesystem::path segment_path(long k) const;
   std::filesystem::path checkpoint_path(long segments) const;
   void commit_segment(long snapshots);
+  // A checkpoint's content under `prefix` ("" or "restart/"): the state, its histories, the
+  // gas and the header attributes on the prefix's group.
+  void write_state(H5Writer& w, const std::string& prefix, const Simulation& sim,
+                   const GatheredState& g) const;
   std::filesystem::path output_, dir_;
   Provenance prov_;
   RunLock lock_;
@@ -110,6 +127,7 @@ class RunStore {
   long checkpoints_ = 0;  // checkpoint files in the folder
   long ck_segments_ = 0;  // segments the newest checkpoint refers to
   std::filesystem::path current_ck_, previous_ck_;
+  std::string state_prefix_;  // of current_ck_'s state: "restart/" when it is the run file
   std::vector<std::string> repairs_;
   std::unique_ptr<H5Writer> segment_;
   long segment_first_ = 0;

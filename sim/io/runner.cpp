@@ -1,6 +1,7 @@
 #include "sim/io/runner.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -173,8 +174,11 @@ RunReport advance(const Scenario& sc, Simulation& sim, RunStore* store, long sna
     rep.snapshots = snapshots;
     if (rep.signal) return rep;
     progress.finish();
+    // Collective: the final state, kept in the run file so that the run can be extended.
+    const GatheredState final_state = sim.gather(nullptr);
     if (store)
-      store->finish(sim, rep.particles, snapshots, so, opt.quiet, opt.outputs, opt.before_commit);
+      store->finish(sim, final_state, rep.particles, snapshots, so, opt.quiet, opt.outputs,
+                    opt.before_commit);
     comm.barrier();  // the run is complete when rank 0 has written it
     rep.completed = true;
   } catch (...) {
@@ -235,16 +239,52 @@ RunReport run_scenario(const Scenario& sc, const RunOptions& opt) {
   return rep;
 }
 
+namespace {
+
+// The overrides with run.duration = `until` after the user's (before the two that with_umf
+// appended, which umf_attributes_of_parts expects last).
+std::string with_duration(const std::string& scenario, const std::string& where,
+                          const std::string& overrides, double until) {
+  std::vector<std::string> v = split_overrides(overrides);
+  const Scenario sc = parse_scenario(scenario, where, v);
+  // The shortest text that reads back as `until` ("0.06", not "0.059999999999999998").
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, until);
+  const bool umf_pair = sc.umf.source != "given" && v.size() >= 2;
+  v.insert(umf_pair ? v.end() - 2 : v.end(), "run.duration=" + std::string(buf, r.ptr));
+  std::string out;
+  for (const auto& o : v) out += o + "\n";  // as Scenario::overrides_text
+  return out;
+}
+
+}  // namespace
+
 RunReport resume_run(const RunOptions& opt) {
   const Communicator& comm = opt.comm;
   std::optional<RunStore> store;
   std::string scenario, overrides, where = opt.output.string();
+  long extending = 0;
   if (comm.root()) {
-    store.emplace(RunStore::open(opt.output, opt.provenance));
+    extending = opt.until > 0 && RunStore::extendable(opt.output) ? 1 : 0;
+    store.emplace(extending ? RunStore::extend(opt.output, opt.provenance, opt.quiet)
+                            : RunStore::open(opt.output, opt.provenance));
     for (const auto& line : store->repairs()) std::cerr << "sim: warning: " << line << "\n";
     scenario = store->info().scenario;
     overrides = store->info().overrides;
     where = store->checkpoint_file().string();
+    if (opt.until > 0) {
+      const Scenario now =
+          parse_scenario(scenario, where + " (scenario)", split_overrides(overrides));
+      const double t = static_cast<double>(store->info().step) * now.dt;
+      if (opt.until <= t + 0.5 * now.dt) {
+        if (extending) store->discard();
+        throw Error("--until " + std::to_string(opt.until),
+                    "the run is already at t = " + std::to_string(t) +
+                        " s: give a later time to continue to");
+      }
+      overrides = with_duration(scenario, where + " (scenario)", overrides, opt.until);
+      store->set_overrides(overrides);
+    }
   }
   scenario = broadcast(comm, scenario);
   overrides = broadcast(comm, overrides);
@@ -253,10 +293,10 @@ RunReport resume_run(const RunOptions& opt) {
   Simulation sim = make_simulation(sc, System{}, {});
   sim.set_communicator(comm);
   RunStore::State st;
-  std::vector<long> counts(3, 0);  // step, builds, snapshots
+  std::vector<long> counts(4, 0);  // step, builds, snapshots, extending
   if (store) {
     st = store->read_state(sim);
-    counts = {store->info().step, st.builds, store->info().snapshots};
+    counts = {store->info().step, st.builds, store->info().snapshots, extending};
   }
   comm.broadcast(counts);
   // The gas grid is replicated: every rank reads its fields (rank 0 did in read_state, with the
@@ -264,9 +304,19 @@ RunReport resume_run(const RunOptions& opt) {
   if (!comm.root()) {
     const H5Reader r(where);
     System none;
-    sim.gas().load(r, "gas", none);
+    sim.gas().load(r, counts[3] ? "restart/gas" : "gas", none);
   }
   sim.restore(std::move(st.system), st.x_ref, std::move(st.history), counts[0], counts[1]);
+  // An extension's first checkpoint is its own, in the parts folder: from then on it resumes
+  // like any interrupted run, and the run file it started from is only read.
+  if (counts[3]) {
+    try {
+      checkpoint(store ? &*store : nullptr, sim, counts[2]);
+    } catch (...) {
+      if (store) store->discard();
+      throw;
+    }
+  }
   return advance(sc, sim, store ? &*store : nullptr, counts[2], opt);
 }
 

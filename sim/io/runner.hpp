@@ -27,6 +27,11 @@ struct RunOptions {
   // there lands nothing and keeps the checkpoints. Null: the run's own set.
   std::shared_ptr<OutputSet> outputs;
   std::function<void()> before_commit;
+  // resume_run: the simulated time [s] to continue to (0: the run's own duration). Extends an
+  // interrupted run, or a complete one from its run file's /restart state; the snapshots are
+  // those of one run of that duration (bit for bit), plus the complete run's last one when its
+  // duration was not a multiple of output.snapshot_interval.
+  double until = 0;
 };
 
 struct RunReport {
@@ -47,7 +52,7 @@ struct RunReport {
 };
 
 RunReport run_scenario(const Scenario& sc, const RunOptions& opt);
-// Continues the interrupted run whose output is opt.output.
+// Continues the interrupted run whose output is opt.output, or with opt.until the complete one.
 RunReport resume_run(const RunOptions& opt);
 
 }  // namespace gd::sim

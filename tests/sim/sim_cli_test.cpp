@@ -605,6 +605,88 @@ TEST(SimCli, AFailedRunKeepsItsCheckpointsAndResumes) {
 }
 
 // Issue 9, weak messages: unusable outputs and resumptions are named before the first step.
+// Issue 25 item 7 (LAMMPS users continue from a restart with a new run length): `--resume
+// RUN.h5 --until T` continues a complete run from its /restart state, or an interrupted one past
+// its duration, and gives the snapshots of one run to T bit for bit (on another thread count).
+TEST(SimCli, UntilContinuesACompleteOrAnInterruptedRunAsOneLongRun) {
+  TempDir tmp;
+  write_scenario(tmp / "s.toml");  // 0.12 s
+  const fs::path full = tmp / "full.h5", part = tmp / "part.h5", cut = tmp / "cut.h5";
+  const std::string scenario = (tmp / "s.toml").string();
+  ASSERT_EQ(gd::test::run_command(run_cmd("run " + scenario + " -q -o " + full.string())).exit_code,
+            0);
+  // A complete run of 0.06 s, continued to 0.12 s.
+  ASSERT_EQ(gd::test::run_command(run_cmd("--threads 1 run " + scenario + " -q -o " +
+                                          part.string() + " --set run.duration=0.06"))
+                .exit_code,
+            0);
+  const auto r = gd::test::run_command(
+      run_cmd("--threads 2 run -q --resume " + part.string() + " --until 0.12"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(tmp / "part.h5.parts"));
+  expect_same_snapshots(full, part);
+  {
+    const H5Reader a(full), b(part);
+    EXPECT_EQ(a.read<double>("restart/state/x"), b.read<double>("restart/state/x"));
+    EXPECT_EQ(a.read<double>("restart/history/xi"), b.read<double>("restart/history/xi"));
+    EXPECT_EQ(b.number_attribute("/", "time"), a.number_attribute("/", "time"));
+    const std::string ov = b.string_attribute("/", "scenario_overrides");
+    EXPECT_NE(ov.find("run.duration=0.06\nrun.duration=0.12\n"), std::string::npos) << ov;
+    EXPECT_NE(b.string_attribute("/", "resumed_by").find("--until 0.12"), std::string::npos);
+  }
+  // A time it has reached already: refused, the run file untouched, no parts left.
+  const std::string before = read_text(part);
+  const auto early =
+      gd::test::run_command(run_cmd("run -q --resume " + part.string() + " --until 0.1"));
+  EXPECT_EQ(early.exit_code, 1);
+  EXPECT_NE(early.err.find("already at t = 0.12"), std::string::npos) << early.err;
+  EXPECT_EQ(std::count(early.err.begin(), early.err.end(), '\n'), 1) << early.err;
+  EXPECT_EQ(read_text(part), before);
+  EXPECT_FALSE(fs::exists(tmp / "part.h5.parts"));
+  // Without --resume it means nothing; without --until a complete run says how to continue it.
+  EXPECT_EQ(gd::test::run_command(
+                run_cmd("run " + scenario + " -q -o " + (tmp / "x.h5").string() + " --until 1"))
+                .exit_code,
+            2);
+  const auto done = gd::test::run_command(run_cmd("run -q --resume " + part.string()));
+  EXPECT_EQ(done.exit_code, 1);
+  EXPECT_NE(done.err.find("--until"), std::string::npos) << done.err;
+
+  // An extension killed after its own checkpoints: the run file is still the complete 0.12 s
+  // run, and a plain --resume finishes the extension (to 0.24 s, the time it was given).
+  const pid_t pid =
+      spawn({sim_tool(), "run", "-q", "--resume", part.string(), "--until", "0.24"}, tmp / "log");
+  ASSERT_GT(pid, 0);
+  ASSERT_TRUE(gd::test::wait_for_file(tmp / "part.h5.parts" / "segment-000004.h5"));
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the extension finished before it could be killed";
+  EXPECT_EQ(read_text(part), before);
+  const auto rest = gd::test::run_command(run_cmd("run -q --resume " + part.string()));
+  ASSERT_EQ(rest.exit_code, 0) << rest.err;
+  {
+    const RunReader a(full), b(part);
+    ASSERT_EQ(b.snapshots(), 25u);
+    EXPECT_DOUBLE_EQ(b.time(24), 0.24);
+    for (std::size_t k = 0; k < a.snapshots(); ++k)
+      EXPECT_EQ(a.array(k, "x"), b.array(k, "x")) << "snapshot " << k;
+  }
+
+  // An interrupted run continued past the duration it was started with.
+  ASSERT_TRUE(killed_mid_run(tmp / "s.toml", cut, 3, tmp / "log2"))
+      << "the run finished before it could be killed";
+  const auto c =
+      gd::test::run_command(run_cmd("run -q --resume " + cut.string() + " --until 0.14"));
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  {
+    const RunReader a(full), b(cut);
+    ASSERT_EQ(b.snapshots(), 15u);
+    for (std::size_t k = 0; k < a.snapshots(); ++k)
+      EXPECT_EQ(a.array(k, "x"), b.array(k, "x")) << "snapshot " << k;
+  }
+}
+
 TEST(SimCli, UnusableOutputsAndResumptionsAreNamedUpFront) {
   TempDir tmp;
   write_scenario(tmp / "s.toml");
