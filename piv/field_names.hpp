@@ -29,6 +29,11 @@ inline constexpr const char* kDivergence = "divergence";
 inline constexpr const char* kShearStrain = "shear_strain";
 inline constexpr const char* kSpeed = "speed";
 inline constexpr const char* kSpeedMm = "speed_mm_s";
+// The velocity as one (…, ny, nx, 3) array (u, v, 0) for ParaView's glyphs (the XDMF sidecar's
+// Vector attribute): in mm/s when the calibration has a scale and a frame rate (then as u_mm_s,
+// v_mm_s, on the mm grid), else in px/frame (as u, v); its `units` attribute says which. In
+// mean/ too after `--average all`.
+inline constexpr const char* kVelocity = "velocity";
 // `--average all` (piv/field_statistics.hpp): groups of (ny, nx) datasets. mean/ holds u, v,
 // u_mm_s, v_mm_s, snr, peak, flag, u_sigma, v_sigma, the derived fields of the mean and
 // `samples`; rms/ holds u, v, u_mm_s, v_mm_s. Root attribute `mean_fields`: pair fields

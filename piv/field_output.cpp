@@ -24,13 +24,30 @@ std::vector<double> calibrated_velocity(const VectorField& f, bool x_component) 
   return out;
 }
 
+bool vector_in_mm(const VectorField& f) {
+  return f.calibration.has_scale() && f.calibration.has_fps();
+}
+
+// (u, v, 0) per vector, row-major (ny, nx, 3): names::kVelocity.
+std::vector<double> velocity_vectors(const VectorField& f) {
+  const bool mm = vector_in_mm(f);
+  std::vector<double> out(3 * f.size(), 0.0);
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    const cv::Point2d w =
+        mm ? f.calibration.velocity_mm_s({f.u[k], f.v[k]}) : cv::Point2d(f.u[k], f.v[k]);
+    out[3 * k] = w.x;
+    out[3 * k + 1] = w.y;
+  }
+  return out;
+}
+
 }  // namespace
 
 struct FieldH5Output::Impl {
   H5Writer h5;
   std::vector<double> x, y;
   H5Appender frame_a, frame_b, t, u, v, u_mm, v_mm, snr, peak, flag, u_sigma, v_sigma;
-  H5Appender vorticity, divergence, shear, speed, speed_mm;
+  H5Appender vorticity, divergence, shear, speed, speed_mm, velocity;
   Impl(const std::filesystem::path& path, const Provenance& prov, const VectorField& f)
       : h5(path, prov),
         x(f.x),
@@ -51,9 +68,16 @@ struct FieldH5Output::Impl {
         divergence(h5.appender<double>(names::kDivergence, grid(f), gradient_units(f))),
         shear(h5.appender<double>(names::kShearStrain, grid(f), gradient_units(f))),
         speed(h5.appender<double>(names::kSpeed, grid(f), "px/frame")),
-        speed_mm(h5.appender<double>(names::kSpeedMm, grid(f), "mm/s")) {}
+        speed_mm(h5.appender<double>(names::kSpeedMm, grid(f), "mm/s")),
+        velocity(h5.appender<double>(names::kVelocity, vector_grid(f),
+                                     vector_in_mm(f) ? "mm/s" : "px/frame")) {}
   static H5Dims grid(const VectorField& f) {
     return {static_cast<unsigned long long>(f.ny()), static_cast<unsigned long long>(f.nx())};
+  }
+  static H5Dims vector_grid(const VectorField& f) {
+    H5Dims d = grid(f);
+    d.push_back(3);
+    return d;
   }
 };
 
@@ -110,6 +134,7 @@ void FieldH5Output::append(const VectorField& f) {
   m.shear.append(std::span<const double>(d.shear_strain));
   m.speed.append(std::span<const double>(d.speed));
   m.speed_mm.append(std::span<const double>(d.speed_mm_s));
+  m.velocity.append(std::span<const double>(velocity_vectors(f)));
   ++fields_;
 }
 
@@ -145,6 +170,8 @@ void FieldH5Output::write_moments(const FieldMoments& mo) {
   put(mean + names::kShearStrain, d.shear_strain, gradient_units(f));
   put(mean + names::kSpeed, d.speed, "px/frame");
   put(mean + names::kSpeedMm, d.speed_mm_s, "mm/s");
+  h5.write<double>(mean + names::kVelocity, std::span<const double>(velocity_vectors(f)),
+                   Impl::vector_grid(f), vector_in_mm(f) ? "mm/s" : "px/frame");
   // A fluctuation scales like a velocity (no offset), so the mm/s form is the plain factor.
   const double k_mm = f.calibration.has_scale() && f.calibration.has_fps()
                           ? f.calibration.mm_per_px * f.calibration.fps

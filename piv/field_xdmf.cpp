@@ -95,6 +95,16 @@ void write_field_xdmf(const std::filesystem::path& path, const XdmfFieldFile& f,
         << " Format=\"HDF\">" << f.h5_name << ":/" << ds << "</DataItem>\n"
         << "   </DataItem>\n  </Attribute>\n";
     }
+    // The (u, v, 0) vectors, for ParaView's Glyph filter (scalar u and v alone give no arrows).
+    x << "  <Attribute Name=\"" << names::kVelocity
+      << "\" AttributeType=\"Vector\" Center=\"Node\">\n"
+      << "   <DataItem ItemType=\"HyperSlab\" Dimensions=\"" << grid << " 3\" Type=\"HyperSlab\">\n"
+      << "    <DataItem Dimensions=\"3 4\" Format=\"XML\">" << k << " 0 0 0 1 1 1 1 1 " << grid
+      << " 3</DataItem>\n"
+      << "    <DataItem Dimensions=\"" << nt << " " << grid
+      << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << f.h5_name << ":/"
+      << names::kVelocity << "</DataItem>\n"
+      << "   </DataItem>\n  </Attribute>\n";
     x << " </Grid>\n";
   }
   x << "</Grid>\n";
@@ -106,6 +116,11 @@ void write_field_xdmf(const std::filesystem::path& path, const XdmfFieldFile& f,
         << "\" AttributeType=\"Scalar\" Center=\"Node\">\n"
         << "  <DataItem Dimensions=\"" << grid << "\" " << number_type(ds) << " Format=\"HDF\">"
         << f.h5_name << ":/" << ds << "</DataItem>\n </Attribute>\n";
+    x << " <Attribute Name=\"mean_" << names::kVelocity
+      << "\" AttributeType=\"Vector\" Center=\"Node\">\n"
+      << "  <DataItem Dimensions=\"" << grid << " 3\" NumberType=\"Float\" Precision=\"8\" "
+      << "Format=\"HDF\">" << f.h5_name << ":/" << names::kMeanGroup << "/" << names::kVelocity
+      << "</DataItem>\n </Attribute>\n";
     x << "</Grid>\n";
   }
   x << "</Domain>\n</Xdmf>\n";

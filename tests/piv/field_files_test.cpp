@@ -135,6 +135,22 @@ TEST_P(FieldFiles, XdmfNamesDatasetsThatExist) {
   EXPECT_EQ(back.times, times);
   for (std::size_t k = 0; k < nt; ++k)
     EXPECT_DOUBLE_EQ(times[k], std::isfinite(t[k]) ? t[k] : static_cast<double>(k));
+
+  // A second reader (Python's XML parser and h5py, tests/piv/xdmf_vectors.py) finds each grid's
+  // Vector attribute, the (u, v, 0) that ParaView's Glyph filter draws, and checks it against
+  // the grid's scalar u and v (mm/s when calibrated in time and space, else px/frame).
+  if (gd::test::run_command("/usr/bin/python3 -c 'import h5py' 2>/dev/null").exit_code != 0)
+    GTEST_SKIP() << "no h5py for /usr/bin/python3 (python3-h5py, scripts/install-deps): the "
+                    "second reader of the XDMF vectors did not run";
+  const auto second = gd::test::run_command(
+      "/usr/bin/python3 " + q(gd::test::source_dir() / "tests/piv/xdmf_vectors.py") + " " +
+      q(xdmf));
+  EXPECT_EQ(second.exit_code, 0) << second.out << second.err;
+  EXPECT_NE(second.out.find("ok " + std::to_string(nt + (c.mean ? 1 : 0)) + "\n"),
+            std::string::npos)
+      << second.out;
+  const bool mm = c.flags.find("--fps") != std::string::npos;
+  EXPECT_NE(second.out.find(mm ? "units=mm/s" : "units=px/frame"), std::string::npos) << second.out;
 }
 
 TEST_P(FieldFiles, MatFileLayout) {
