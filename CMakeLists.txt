@@ -32,6 +32,7 @@ pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 pkg_check_modules(TIFF REQUIRED IMPORTED_TARGET libtiff-4)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)  # MAT-files (core/mat_file.hpp)
 find_package(PNG REQUIRED)  # PNG frames through libpng directly (core/image_file.hpp)
 
 add_library(gd_warnings INTERFACE)

@@ -17,7 +17,7 @@ add_library(gd_video_runtime INTERFACE)
 add_dependencies(gd_video_runtime gd_video)
 
 add_library(gd_core
-  bead_drawing.cpp calibration.cpp cli.cpp contact_sheet.cpp csv_reader.cpp csv_writer.cpp frame_sink.cpp
+  bead_drawing.cpp calibration.cpp cli.cpp contact_sheet.cpp csv_reader.cpp csv_writer.cpp frame_sink.cpp mat_file.cpp
   footage_fingerprint.cpp frame_source.cpp gnuplot.cpp h5_file.cpp image_file.cpp image_integrity.cpp image_list_source.cpp interrupt.cpp json_writer.cpp
   photron_header.cpp photron_source.cpp piv_grid.cpp png_codec.cpp progress.cpp provenance.cpp suggest.cpp synthetic_particles.cpp
   tiff_file.cpp tiff_stack_source.cpp video_backend.cpp ${GD_VERSION_CPP})
@@ -29,7 +29,8 @@ target_link_libraries(gd_core
   PUBLIC gd_frames_base gd_warnings opencv_core opencv_imgproc Eigen3::Eigen
          CLI11::CLI11 nlohmann_json::nlohmann_json PkgConfig::TOMLPP OpenMP::OpenMP_CXX
          gd_video_runtime ${CMAKE_DL_LIBS}
-  PRIVATE ${HDF5_LIBRARIES} ${HDF5_CXX_LIBRARIES} PkgConfig::TIFF PNG::PNG PkgConfig::STB)
+  PRIVATE ${HDF5_LIBRARIES} ${HDF5_CXX_LIBRARIES} PkgConfig::TIFF PNG::PNG PkgConfig::STB
+          PkgConfig::MATIO)
 
 add_executable(frames app/frames_main.cpp)
 target_link_libraries(frames PRIVATE gd_core)

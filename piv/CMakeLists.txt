@@ -9,7 +9,7 @@ add_library(gd_piv
   mat_output.cpp multipass.cpp nan_fill.cpp pair_stream.cpp particle_image_stats.cpp piv_job.cpp piv_mask.cpp
   preprocess.cpp
   vector_field.cpp vector_filters.cpp)
-# HDF5 directly for the MAT-file's user block (core's H5Writer makes none).
+# HDF5 directly for the XDMF and field outputs.
 target_link_libraries(gd_piv PUBLIC gd_core PRIVATE PkgConfig::FFTW3F ${HDF5_CXX_LIBRARIES}
   ${HDF5_LIBRARIES})
 

@@ -12,6 +12,7 @@
 #include "core/error.hpp"
 #include "core/footage_fingerprint.hpp"
 #include "core/h5_file.hpp"
+#include "core/mat_file.hpp"
 #include "piv/field_names.hpp"
 #include "piv/mat_output.hpp"
 
@@ -264,36 +265,32 @@ FieldSeries read_field_csv(const fs::path& path) {
 }
 
 FieldSeries read_field_mat(const fs::path& path) {
-  if (!fs::exists(path)) throw Error(path.string(), "no such file");
-  {
-    std::ifstream in(path, std::ios::binary);
-    std::string head(std::strlen(mat::kHeaderStart), '\0');
-    in.read(head.data(), static_cast<std::streamsize>(head.size()));
-    if (!in || head != mat::kHeaderStart)
-      throw Error(path.string(), "not a MATLAB v7.3 MAT-file (no MAT-file header)");
-  }
-  const H5Reader h5(path);
+  const MatReader in(path);
   for (const char* n :
        {mat::kX, mat::kY, mat::kU, mat::kV, mat::kSnr, mat::kPeak, mat::kFlag, mat::kT})
-    if (!h5.has(n)) throw Error(path.string(), std::string("no variable '") + n + "'");
-  const H5Dims grid = h5.dims(mat::kX), ud = h5.dims(mat::kU);
-  if (grid.size() != 2 || h5.dims(mat::kY) != grid)
+    if (!in.has(n)) throw Error(path.string(), std::string("no variable '") + n + "'");
+  const MatArray gx = in.read(mat::kX), gy = in.read(mat::kY);
+  if (gx.dims.size() != 2 || gy.dims != gx.dims)
     throw Error(path.string(), "x and y are not ny×nx matrices of one size");
-  const std::size_t nx = grid[0], ny = grid[1];
-  const auto gx = h5.read<double>(mat::kX), gy = h5.read<double>(mat::kY);
+  const std::size_t ny = gx.dims[0], nx = gx.dims[1];
   std::vector<double> x(nx), y(ny);
-  // HDF5 [i][j] is MATLAB (j, i) (column-major).
-  for (std::size_t i = 0; i < nx; ++i) x[i] = gx[i * ny];
-  for (std::size_t j = 0; j < ny; ++j) y[j] = gy[j];
-  const std::size_t nt = ud.empty() ? 0 : ud[0];
-  std::vector<std::vector<double>> data;
+  // Column-major: MATLAB (j, i) is element i ny + j.
+  for (std::size_t i = 0; i < nx; ++i) x[i] = gx.data[i * ny];
+  for (std::size_t j = 0; j < ny; ++j) y[j] = gy.data[j];
+  std::vector<MatArray> data;
+  std::size_t nt = 0;
   for (const char* n : {mat::kU, mat::kV, mat::kSnr, mat::kPeak, mat::kFlag}) {
-    if (h5.dims(n) != H5Dims{nt, nx, ny})
+    MatArray a = in.read(n);
+    // MATLAB drops a trailing singleton: one field is ny×nx.
+    const std::size_t t = a.dims.size() == 2 ? 1 : (a.dims.size() == 3 ? a.dims[2] : 0);
+    if (a.dims.size() < 2 || a.dims.size() > 3 || a.dims[0] != ny || a.dims[1] != nx ||
+        (!data.empty() && t != nt))
       throw Error(path.string(), std::string("variable '") + n + "' does not match the grid");
-    data.push_back(h5.read<double>(n));
+    nt = t;
+    data.push_back(std::move(a));
   }
-  const auto t = h5.read<double>(mat::kT);
-  if (t.size() != nt) throw Error(path.string(), "t does not hold one time per field");
+  const MatArray t = in.read(mat::kT);
+  if (t.numel() != nt) throw Error(path.string(), "t does not hold one time per field");
   if (nt == 0) throw Error(path.string(), "holds no vector field");
   FieldSeries s;
   for (std::size_t k = 0; k < nt; ++k) {
@@ -301,16 +298,16 @@ FieldSeries read_field_mat(const fs::path& path) {
     for (std::size_t i = 0; i < nx; ++i)
       for (std::size_t j = 0; j < ny; ++j) {
         const std::size_t m = (k * nx + i) * ny + j, e = j * nx + i;
-        f.u[e] = data[0][m];
-        f.v[e] = data[1][m];
-        f.snr[e] = data[2][m];
-        f.peak[e] = data[3][m];
-        f.flag[e] = static_cast<VectorFlag>(static_cast<int>(data[4][m]));
+        f.u[e] = data[0].data[m];
+        f.v[e] = data[1].data[m];
+        f.snr[e] = data[2].data[m];
+        f.peak[e] = data[3].data[m];
+        f.flag[e] = static_cast<VectorFlag>(static_cast<int>(data[4].data[m]));
       }
     f.frame_a = static_cast<long>(k);
     f.frame_b = static_cast<long>(k) + 1;
     s.fields.push_back(std::move(f));
-    s.t_s.push_back(t[k]);
+    s.t_s.push_back(t.data[k]);
   }
   return s;
 }

@@ -33,11 +33,10 @@ FieldSeries read_field_h5(const std::filesystem::path& path);
 // CSV: rows grouped into fields by `frame`; the calibration is read from the `# calibration:`
 // line (6 decimals) and frame_b is not stored, so it is frame_a + the nominal separation 1.
 FieldSeries read_field_csv(const std::filesystem::path& path);
-// MATLAB v7.3 (.mat) as FieldMatOutput writes it (piv/mat_output.hpp): fields, flags and
-// times (frame_a is the field index: the file holds no frame numbers); the calibration,
-// settings and provenance are not in it. gd::Error naming the file and
-// the variable when one is missing or does not match the grid, or when the user block does not
-// start as a v7.3 MAT-file.
+// MATLAB v5 or v7.3 (.mat) as FieldMatOutput writes it (piv/mat_output.hpp), through matio:
+// fields, flags and times (frame_a is the field index: the file holds no frame numbers); the
+// settings and provenance are not in it. gd::Error naming the file and the variable when one is
+// missing or does not match the grid, or when it is not a MAT-file.
 FieldSeries read_field_mat(const std::filesystem::path& path);
 // By extension.
 FieldSeries read_field(const std::filesystem::path& path);

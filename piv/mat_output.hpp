@@ -1,21 +1,23 @@
 #pragma once
-// `-o field.mat`: the fields as a MATLAB v7.3 MAT-file (docs/piv.md, "MATLAB"), which is HDF5
-// behind a 512-byte user block whose text starts "MATLAB 7.3 MAT-file". Variables as MATPIV
-// saves them: x, y (ny×nx, meshgrid) [px], u, v (ny×nx×nt) [px/frame], snr, pkh (peak height),
-// and ours: flag (ny×nx×nt) and t (1×nt) [s]; each a double dataset with the attribute MATLAB_class
-// = "double". MATLAB arrays are column-major and HDF5's are row-major, so an ny×nx×nt array is
-// stored with HDF5 dims (nt, nx, ny), as MATLAB itself writes it. Fields are appended one at a
-// time; atomic. read_field_mat (piv/field_reader.hpp) reads it back.
+// `-o field.mat`: the fields as a MATLAB MAT-file through matio (core/mat_file.hpp; docs/piv.md,
+// "MATLAB"), version 5 by default (MATLAB, Octave and scipy.io.loadmat read it) or 7.3
+// (`--mat-version 7.3`, for variables over 2 GiB). Variables as MATPIV saves them: x, y (ny×nx,
+// meshgrid) [px], u, v (ny×nx×nt) [px/frame], snr, pkh (peak height); and ours: flag (ny×nx×nt),
+// t (1×nt) [s], the calibrated x_mm, y_mm [mm] and u_mm_s, v_mm_s [mm/s] under the names of the
+// HDF5 output (NaN where the calibration lacks a scale or a frame rate), and `calibration` (its
+// one-line summary). The fields are held until commit() (a v5 file is written whole); atomic.
+// read_field_mat (piv/field_reader.hpp) reads it back.
 #include <filesystem>
 #include <memory>
 
+#include "core/mat_file.hpp"
 #include "core/provenance.hpp"
 #include "piv/field_statistics.hpp"
 #include "piv/vector_field.hpp"
 
 namespace gd::piv {
 
-// Variable names (the MAT-file's datasets) and the user block's layout, for writer and tests.
+// Variable names, for writer, reader and tests.
 namespace mat {
 inline constexpr const char* kX = "x";
 inline constexpr const char* kY = "y";
@@ -25,20 +27,22 @@ inline constexpr const char* kSnr = "snr";
 inline constexpr const char* kPeak = "pkh";
 inline constexpr const char* kFlag = "flag";  // as piv/vector_field.hpp's VectorFlag, in double
 inline constexpr const char* kT = "t";        // 1×nt [s], NaN without fps
+inline constexpr const char* kXmm = "x_mm";   // ny×nx [mm]
+inline constexpr const char* kYmm = "y_mm";
+inline constexpr const char* kUmm = "u_mm_s";  // ny×nx×nt [mm/s]
+inline constexpr const char* kVmm = "v_mm_s";
+inline constexpr const char* kCalibration = "calibration";  // char: Calibration::summary()
 // `--average all` (piv/field_statistics.hpp), ny×nx each.
 inline constexpr const char* kUMean = "u_mean";
 inline constexpr const char* kVMean = "v_mean";
 inline constexpr const char* kURms = "u_rms";
 inline constexpr const char* kVRms = "v_rms";
-inline constexpr const char* kClassAttr = "MATLAB_class";
-inline constexpr const char* kHeaderStart = "MATLAB 7.3 MAT-file";
-inline constexpr int kUserBlock = 512;
 }  // namespace mat
 
 class FieldMatOutput {
  public:
   FieldMatOutput(const std::filesystem::path& path, const Provenance& provenance,
-                 const VectorField& first);
+                 const VectorField& first, MatVersion version = MatVersion::V5);
   ~FieldMatOutput();
   void append(const VectorField& f);
   // u_mean, v_mean, u_rms, v_rms, once, before commit().
@@ -49,9 +53,5 @@ class FieldMatOutput {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
-
-// The 128 header bytes of the user block: text padded with spaces to 116 bytes, 8 bytes of
-// subsystem offset (zero), version 0x0200 and the endian indicator "IM" (little-endian).
-std::string mat73_header(const std::string& created);
 
 }  // namespace gd::piv

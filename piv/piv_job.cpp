@@ -159,7 +159,7 @@ PivJobSummary run_piv_job(const PivJob& job, Provenance prov) {
         if (is_h5(o))
           h5.push_back(std::make_unique<FieldH5Output>(o, prov, f, settings));
         else if (is_mat(o))
-          mat.push_back(std::make_unique<FieldMatOutput>(o, prov, f));
+          mat.push_back(std::make_unique<FieldMatOutput>(o, prov, f, job.mat_version));
         else
           csv.push_back(std::make_unique<FieldCsvOutput>(o, prov));
       }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/calibration.hpp"
+#include "core/mat_file.hpp"
 #include "core/provenance.hpp"
 #include "piv/multipass.hpp"
 #include "piv/pair_stream.hpp"
@@ -25,16 +26,17 @@ struct PivJob {
   PairSelection selection;
   int average = 1;           // fields averaged per output field
   bool average_all = false;  // every pair field, plus the mean and RMS over all (HDF5 mean/, rms/)
-  PreprocessSettings preprocess;           // applied to both frames of every pair
-  std::string mask_file;                   // non-zero pixels masked
-  std::vector<std::string> mask_polygons;  // "x,y;x,y;..." interiors masked
-  std::string roi;                         // "x,y,w,h"
-  Calibration calibration;                 // fps 0: taken from the footage when it says
-  std::vector<std::string> outputs;        // .h5/.hdf5 (+ .xdmf sidecar), .csv or .mat each
-  std::string plot;                        // PNG of one field
-  int plot_field = 0;                      // which output field goes into the PNG
-  std::string overlay;                     // overlay video
-  double speed_max = 0.0;                  // colour scale of PNG and video (0: automatic)
+  PreprocessSettings preprocess;            // applied to both frames of every pair
+  std::string mask_file;                    // non-zero pixels masked
+  std::vector<std::string> mask_polygons;   // "x,y;x,y;..." interiors masked
+  std::string roi;                          // "x,y,w,h"
+  Calibration calibration;                  // fps 0: taken from the footage when it says
+  std::vector<std::string> outputs;         // .h5/.hdf5 (+ .xdmf sidecar), .csv or .mat each
+  MatVersion mat_version = MatVersion::V5;  // of the .mat outputs
+  std::string plot;                         // PNG of one field
+  int plot_field = 0;                       // which output field goes into the PNG
+  std::string overlay;                      // overlay video
+  double speed_max = 0.0;                   // colour scale of PNG and video (0: automatic)
   bool quiet = false;
 };
 

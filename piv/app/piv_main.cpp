@@ -86,7 +86,12 @@ int main(int argc, char** argv) {
       ->required();
   app.add_option("-o,--output", job.outputs,
                  "vector fields: .h5 (HDF5, with a ParaView .xdmf beside it), .csv or .mat "
-                 "(MATLAB v7.3); repeatable");
+                 "(MATLAB, --mat-version); repeatable");
+  std::string mat_version = "5";
+  app.add_option("--mat-version", mat_version,
+                 "MAT-file version of .mat outputs: 5 (MATLAB, Octave, scipy read it) or 7.3 "
+                 "(HDF5 inside, for variables over 2 GiB)")
+      ->capture_default_str();
   app.add_option("--csv", csv, "also write the vectors as CSV");
   app.add_option("--plot", job.plot, "PNG: speed colour-coded with arrows over the frame");
   app.add_option("--plot-field", job.plot_field, "which output field the PNG shows (0 = first)")
@@ -338,6 +343,7 @@ int main(int argc, char** argv) {
         }
         job.quiet = common.quiet;
         job.calibration = calib.resolve(job.inputs.empty() ? "" : job.inputs.front());
+        job.mat_version = gd::parse_mat_version(mat_version);
         const auto sum = gd::piv::run_piv_job(job, gd::Provenance::for_tool("piv", argc, argv));
         if (!sum.warning.empty()) std::cerr << sum.warning << "\n";
         if (!common.quiet) {

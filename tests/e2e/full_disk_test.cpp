@@ -106,6 +106,13 @@ TEST(FullDisk, PivMatFile) {
               {"16k", "64k", "160k", "4m"}, {"f.mat"});
 }
 
+// matio's v7.3 writer is HDF5 underneath: the same checks.
+TEST(FullDisk, PivMatFileVersion73) {
+  check_sizes(gd::test::tool("piv").string() + " " + clip().string() +
+                  " -o @/f.mat --mat-version 7.3 -q",
+              {"16k", "64k", "160k", "4m"}, {"f.mat"});
+}
+
 TEST(FullDisk, PivPlotLeavesNoGnuplotScript) {
   TempDir tmp;
   // The field on the real disk lands only with its plot (all or none).

@@ -15,6 +15,7 @@
 
 #include "core/error.hpp"
 #include "core/h5_file.hpp"
+#include "core/mat_file.hpp"
 #include "piv/derived_fields.hpp"
 #include "piv/field_reader.hpp"
 #include "piv/field_xdmf.hpp"
@@ -153,121 +154,106 @@ TEST_P(FieldFiles, XdmfNamesDatasetsThatExist) {
   EXPECT_NE(second.out.find(mm ? "units=mm/s" : "units=px/frame"), std::string::npos) << second.out;
 }
 
+// `-o field.mat` in both versions (through matio): MATPIV's variables and ours, column-major
+// ny×nx(×nt), equal to the HDF5 output of the same run; read back by read_field_mat and, as a
+// second reader, by scipy.io.loadmat (v5) or h5py (v7.3) in tests/piv/mat_second_reader.py.
 TEST_P(FieldFiles, MatFileLayout) {
   const Case c = GetParam();
   gd::test::TempDir d;
   write_frames(d.path(), c.frames, c.size, 22);
-  const auto r = gd::test::run_command(gd::test::tool("piv").string() + " " + q(d / "f%d.png") +
-                                       " -o " + q(d / "field.h5") + " -o " + q(d / "field.mat") +
-                                       " --quiet " + c.flags);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const FieldSeries s = read_field_h5(d / "field.h5");
-  const std::string bytes = slurp(d / "field.mat");
-  ASSERT_GT(bytes.size(), 512u);
-  EXPECT_EQ(bytes.rfind(mat::kHeaderStart, 0), 0u);
-  EXPECT_NE(bytes.substr(0, 116).find("HDF5 schema 1.00"), std::string::npos);
-  EXPECT_EQ(bytes.substr(116, 8), std::string(8, '\0'));  // no subsystem data
-  EXPECT_EQ(bytes[124], '\0');                            // version 0x0200, little-endian
-  EXPECT_EQ(bytes[125], '\x02');
-  EXPECT_EQ(bytes.substr(126, 2), "IM");
-
-  H5::H5File mat((d / "field.mat").string(), H5F_ACC_RDONLY);
-  const hsize_t block = mat.getCreatePlist().getUserblock();
-  EXPECT_EQ(block, 512u);
-  const hsize_t nx = s.fields[0].x.size(), ny = s.fields[0].y.size(), nt = s.fields.size();
-  for (const char* name : {mat::kX, mat::kY, mat::kU, mat::kV, mat::kSnr, mat::kPeak, mat::kFlag}) {
-    H5::DataSet ds = mat.openDataSet(name);
-    H5::Attribute a = ds.openAttribute(mat::kClassAttr);
-    std::string cls;
-    a.read(a.getStrType(), cls);
-    EXPECT_EQ(cls.c_str(), std::string("double")) << name;
-    EXPECT_EQ(ds.getDataType().getClass(), H5T_FLOAT) << name;
-    EXPECT_EQ(ds.getDataType().getSize(), 8u) << name;
-    const int rank = ds.getSpace().getSimpleExtentNdims();
-    std::vector<hsize_t> dims(rank);
-    ds.getSpace().getSimpleExtentDims(dims.data());
-    const bool grid = std::string(name) == mat::kX || std::string(name) == mat::kY;
-    // MATLAB ny×nx (×nt), column-major: HDF5 dims reversed.
-    const std::vector<hsize_t> want_dims =
-        grid ? std::vector<hsize_t>{nx, ny} : std::vector<hsize_t>{nt, nx, ny};
-    EXPECT_EQ(dims, want_dims) << name;
-    std::vector<double> v(ds.getSpace().getSimpleExtentNpoints());
-    ds.read(v.data(), H5::PredType::NATIVE_DOUBLE);
-    for (hsize_t k = 0; k < (grid ? 1 : nt); ++k) {
-      const VectorField& f = s.fields[k];
-      for (hsize_t i = 0; i < nx; ++i)
-        for (hsize_t j = 0; j < ny; ++j) {
-          const double got = v[(k * nx + i) * ny + j];
-          const std::size_t e = f.index(static_cast<int>(i), static_cast<int>(j));
-          const std::string n(name);
-          const double want = n == mat::kX      ? f.x[i]
-                              : n == mat::kY    ? f.y[j]
-                              : n == mat::kU    ? f.u[e]
-                              : n == mat::kV    ? f.v[e]
-                              : n == mat::kSnr  ? f.snr[e]
-                              : n == mat::kPeak ? f.peak[e]
-                                                : static_cast<double>(f.flag[e]);
-          if (std::isnan(want))
-            EXPECT_TRUE(std::isnan(got));
-          else
-            EXPECT_EQ(got, want) << name << " " << k << " " << i << " " << j;
-        }
-    }
-  }
-  {
-    // t, 1×nt: HDF5 (nt, 1).
-    H5::DataSet ds = mat.openDataSet(mat::kT);
-    hsize_t dims[2] = {0, 0};
-    ASSERT_EQ(ds.getSpace().getSimpleExtentNdims(), 2);
-    ds.getSpace().getSimpleExtentDims(dims);
-    EXPECT_EQ(dims[0], nt);
-    EXPECT_EQ(dims[1], 1u);
-  }
-  // read_field_mat gives back what the HDF5 holds.
-  const FieldSeries back = read_field(d / "field.mat");
-  ASSERT_EQ(back.fields.size(), s.fields.size());
-  for (std::size_t k = 0; k < nt; ++k) {
-    const VectorField &a = s.fields[k], &b = back.fields[k];
-    EXPECT_EQ(a.x, b.x);
-    EXPECT_EQ(a.y, b.y);
-    EXPECT_EQ(a.flag, b.flag);
-    for (std::size_t e = 0; e < a.size(); ++e)
-      if (has_value(a.flag[e])) {
-        EXPECT_EQ(a.u[e], b.u[e]);
-        EXPECT_EQ(a.v[e], b.v[e]);
+  for (const std::string version : {"5", "7.3"}) {
+    const fs::path matf = d / ("field-" + version + ".mat");
+    const auto r = gd::test::run_command(gd::test::tool("piv").string() + " " + q(d / "f%d.png") +
+                                         " -o " + q(d / "field.h5") + " -o " + q(matf) +
+                                         " --mat-version " + version + " --quiet " + c.flags);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const FieldSeries s = read_field_h5(d / "field.h5");
+    const std::string bytes = slurp(matf);
+    ASSERT_GT(bytes.size(), 128u);
+    EXPECT_EQ(bytes.rfind(version == "5" ? "MATLAB 5.0 MAT-file" : "MATLAB 7.3 MAT-file", 0), 0u)
+        << bytes.substr(0, 116);
+    const MatReader m(matf);
+    EXPECT_EQ(m.version(), parse_mat_version(version));
+    const std::size_t nx = s.fields[0].x.size(), ny = s.fields[0].y.size(), nt = s.fields.size();
+    const H5Reader h5(d / "field.h5");
+    const auto umm = h5.read<double>("u_mm_s");
+    for (const char* name :
+         {mat::kX, mat::kY, mat::kU, mat::kV, mat::kSnr, mat::kPeak, mat::kFlag, mat::kUmm}) {
+      const MatArray a = m.read(name);
+      const std::string n(name);
+      const bool grid = n == mat::kX || n == mat::kY;
+      const std::vector<std::size_t> want_dims =
+          grid ? std::vector<std::size_t>{ny, nx} : std::vector<std::size_t>{ny, nx, nt};
+      EXPECT_EQ(a.dims, want_dims) << name;
+      for (std::size_t k = 0; k < (grid ? 1 : nt); ++k) {
+        const VectorField& f = s.fields[k];
+        for (std::size_t i = 0; i < nx; ++i)
+          for (std::size_t j = 0; j < ny; ++j) {
+            const double got = a.data[(k * nx + i) * ny + j];
+            const std::size_t e = f.index(static_cast<int>(i), static_cast<int>(j));
+            const double want = n == mat::kX      ? f.x[i]
+                                : n == mat::kY    ? f.y[j]
+                                : n == mat::kU    ? f.u[e]
+                                : n == mat::kV    ? f.v[e]
+                                : n == mat::kSnr  ? f.snr[e]
+                                : n == mat::kPeak ? f.peak[e]
+                                : n == mat::kUmm  ? umm[k * nx * ny + e]
+                                                  : static_cast<double>(f.flag[e]);
+            if (std::isnan(want))
+              EXPECT_TRUE(std::isnan(got)) << name;
+            else
+              EXPECT_EQ(got, want) << name << " " << k << " " << i << " " << j;
+          }
       }
-    if (std::isfinite(s.t_s[k])) {
-      EXPECT_EQ(back.t_s[k], s.t_s[k]);
     }
-  }
-  EXPECT_THROW((void)read_field_mat(d / "field.h5"), Error);  // no MAT-file header
-  // --average all: the mean and RMS as ny×nx matrices, as the HDF5's mean/ and rms/.
-  EXPECT_EQ(s.moments.has_value(), c.mean);
-  if (s.moments) {
-    for (const auto& [name, want] :
-         {std::pair{mat::kUMean, &s.moments->mean.u}, std::pair{mat::kVMean, &s.moments->mean.v},
-          std::pair{mat::kURms, &s.moments->u_rms}, std::pair{mat::kVRms, &s.moments->v_rms}}) {
-      H5::DataSet ds = mat.openDataSet(name);
-      hsize_t dims[2] = {0, 0};
-      ds.getSpace().getSimpleExtentDims(dims);
-      EXPECT_EQ(dims[0], nx);
-      EXPECT_EQ(dims[1], ny);
-      std::vector<double> v(nx * ny);
-      ds.read(v.data(), H5::PredType::NATIVE_DOUBLE);
-      for (hsize_t i = 0; i < nx; ++i)
-        for (hsize_t j = 0; j < ny; ++j) {
-          const double w = (*want)[j * nx + i], g = v[i * ny + j];
-          EXPECT_TRUE(std::isnan(w) ? std::isnan(g) : g == w) << name << " " << i << "," << j;
+    EXPECT_EQ(m.read(mat::kT).dims, (std::vector<std::size_t>{1, nt}));
+    EXPECT_EQ(m.read_text(mat::kCalibration), s.calibration.summary());
+    // read_field_mat gives back what the HDF5 holds.
+    const FieldSeries back = read_field(matf);
+    ASSERT_EQ(back.fields.size(), s.fields.size());
+    for (std::size_t k = 0; k < nt; ++k) {
+      const VectorField &a = s.fields[k], &b = back.fields[k];
+      EXPECT_EQ(a.x, b.x);
+      EXPECT_EQ(a.y, b.y);
+      EXPECT_EQ(a.flag, b.flag);
+      for (std::size_t e = 0; e < a.size(); ++e)
+        if (has_value(a.flag[e])) {
+          EXPECT_EQ(a.u[e], b.u[e]);
+          EXPECT_EQ(a.v[e], b.v[e]);
         }
+      if (std::isfinite(s.t_s[k])) {
+        EXPECT_EQ(back.t_s[k], s.t_s[k]);
+      }
     }
+    // --average all: the mean and RMS as ny×nx matrices, as the HDF5's mean/ and rms/.
+    EXPECT_EQ(s.moments.has_value(), c.mean);
+    EXPECT_EQ(m.has(mat::kUMean), c.mean);
+    if (s.moments) {
+      for (const auto& [name, want] :
+           {std::pair{mat::kUMean, &s.moments->mean.u}, std::pair{mat::kVMean, &s.moments->mean.v},
+            std::pair{mat::kURms, &s.moments->u_rms}, std::pair{mat::kVRms, &s.moments->v_rms}}) {
+        const MatArray a = m.read(name);
+        EXPECT_EQ(a.dims, (std::vector<std::size_t>{ny, nx}));
+        for (std::size_t i = 0; i < nx; ++i)
+          for (std::size_t j = 0; j < ny; ++j) {
+            const double w = (*want)[j * nx + i], g = a.data[i * ny + j];
+            EXPECT_TRUE(std::isnan(w) ? std::isnan(g) : g == w) << name << " " << i << "," << j;
+          }
+      }
+    }
+    // A second reader, not matio: scipy.io.loadmat (v5) or h5py (v7.3).
+    if (gd::test::run_command("/usr/bin/python3 -c 'import h5py, scipy.io' 2>/dev/null")
+            .exit_code != 0) {
+      GTEST_SKIP() << "no h5py and scipy for /usr/bin/python3 (python3-h5py, python3-scipy: "
+                      "scripts/install-deps installs them): the second reader did not run";
+    }
+    const auto second = gd::test::run_command(
+        "/usr/bin/python3 " + q(gd::test::source_dir() / "tests/piv/mat_second_reader.py") + " " +
+        q(matf) + " " + q(d / "field.h5"));
+    EXPECT_EQ(second.exit_code, 0) << second.out << second.err;
+    EXPECT_NE(second.out.find("ok " + version + " 12"), std::string::npos) << second.out;
   }
-  if (std::system("command -v h5dump >/dev/null 2>&1") == 0) {
-    const auto dump = gd::test::run_command("h5dump -B -H " + q(d / "field.mat"));
-    EXPECT_EQ(dump.exit_code, 0) << dump.err;
-    EXPECT_NE(dump.out.find("USER_BLOCK"), std::string::npos);
-    EXPECT_NE(dump.out.find("USERBLOCK_SIZE 512"), std::string::npos) << dump.out.substr(0, 800);
-    EXPECT_NE(dump.out.find("MATLAB_class"), std::string::npos);
-  }
+  EXPECT_THROW((void)read_field_mat(d / "field.h5"), Error);  // not a MAT-file
 }
 
 // What the files hold is what derive_fields gives for the fields they hold, from HDF5 and CSV.
