@@ -1,5 +1,5 @@
-// Full disks (docs/architecture.md, Safety of your data): each tool that writes HDF5 (piv .h5 and
-// MAT v7.3, sim prepare, sim run with its final assembly, sim render with its truth) run with its
+// Full disks (docs/architecture.md, Safety of your data): each tool that writes HDF5 or MAT-files
+// (piv .h5 and .mat in both versions, sim prepare, sim run with its final assembly, sim render with its truth) run with its
 // output on a tmpfs too small for it, at sizes that make it fail in each phase (creating the
 // file, the first rows, the middle, the metadata at close, the sidecar, the assembly). Each must
 // exit 1 with "no space left on device" naming the file, never crash (libhdf5 1.10 crashed on a

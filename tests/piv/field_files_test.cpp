@@ -1,6 +1,7 @@
 // The files people open: the XDMF sidecar (well-formed XML naming datasets that exist in the
-// HDF5 with the dimensions it states), the MATLAB v7.3 MAT-file (user block, MATLAB_class,
-// column-major layout) and the derived fields read back as written, from HDF5 and CSV.
+// HDF5 with the dimensions it states, its vectors read by a second reader), the MATLAB MAT-file
+// in versions 5 and 7.3 (column-major layout, read back by us and by a second reader) and the
+// derived fields read back as written, from HDF5 and CSV.
 #include <gtest/gtest.h>
 
 #include <H5Cpp.h>
