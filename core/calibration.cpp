@@ -14,6 +14,7 @@
 #include "core/cli.hpp"
 #include "core/csv_writer.hpp"
 #include "core/error.hpp"
+#include "core/mat_file.hpp"
 #include "core/suggest.hpp"
 
 namespace gd {
@@ -32,6 +33,10 @@ cv::Point2d parse_point(const std::string& text, const std::string& where) {
 }  // namespace
 
 cv::Point2d Calibration::to_mm(cv::Point2d px) const {
+  if (world_map) {
+    const auto& a = *world_map;
+    return {a[0] + a[1] * px.x + a[2] * px.y, a[3] + a[4] * px.x + a[5] * px.y};
+  }
   if (!has_scale()) return {kNaN, kNaN};
   const double dy = y_up ? origin_px.y - px.y : px.y - origin_px.y;
   return {(px.x - origin_px.x) * mm_per_px, dy * mm_per_px};
@@ -39,6 +44,10 @@ cv::Point2d Calibration::to_mm(cv::Point2d px) const {
 
 cv::Point2d Calibration::velocity_mm_s(cv::Point2d d) const {
   if (!has_scale() || !has_fps()) return {kNaN, kNaN};
+  if (world_map) {
+    const auto& a = *world_map;
+    return {(a[1] * d.x + a[2] * d.y) * fps, (a[4] * d.x + a[5] * d.y) * fps};
+  }
   const double k = mm_per_px * fps;
   return {d.x * k, (y_up ? -d.y : d.y) * k};
 }
@@ -57,6 +66,7 @@ nlohmann::json Calibration::to_json() const {
   j["fps"] = has_fps() ? nlohmann::json(fps) : nlohmann::json(nullptr);
   j["origin_px"] = {origin_px.x, origin_px.y};
   j["y_direction"] = y_up ? "up" : "down";
+  if (world_map) j["world_map_mm"] = *world_map;
   return j;
 }
 
@@ -70,6 +80,7 @@ Calibration Calibration::from_json(const nlohmann::json& j, const std::string& w
     if (j.contains("origin_px"))
       c.origin_px = {j["origin_px"].at(0).get<double>(), j["origin_px"].at(1).get<double>()};
     if (j.contains("y_direction")) c.y_up = j["y_direction"].get<std::string>() == "up";
+    if (j.contains("world_map_mm")) c.world_map = j["world_map_mm"].get<std::array<double, 6>>();
   } catch (const nlohmann::json::exception& e) {
     throw Error(where, std::string("calibration: ") + e.what());
   }
@@ -81,6 +92,11 @@ std::string Calibration::summary() const {
   s << "mm_per_px=" << (has_scale() ? std::to_string(mm_per_px) : "unknown")
     << " fps=" << (has_fps() ? std::to_string(fps) : "unknown") << " origin_px=" << origin_px.x
     << "," << origin_px.y << " y_direction=" << (y_up ? "up" : "down");
+  if (world_map) {
+    const auto& a = *world_map;
+    s << " world_map_mm=" << a[0] << "," << a[1] << "," << a[2] << ";" << a[3] << "," << a[4] << ","
+      << a[5];
+  }
   return s.str();
 }
 
@@ -91,6 +107,43 @@ void Calibration::validate(const std::string& where) const {
     throw Error::at_key(where, "fps", "must be a positive number");
   if (!std::isfinite(origin_px.x) || !std::isfinite(origin_px.y))
     throw Error::at_key(where, "origin_px", "must be finite");
+  if (world_map) {
+    for (double v : *world_map)
+      if (!std::isfinite(v)) throw Error::at_key(where, "world map", "must be finite");
+    const auto& a = *world_map;
+    if (!(std::abs(a[1] * a[5] - a[2] * a[4]) > 0))
+      throw Error::at_key(where, "world map", "is singular (maps the image onto a line)");
+  }
+}
+
+void Calibration::require_similarity(const std::string& where) const {
+  if (world_map)
+    throw Error(where,
+                "calibrated with a world map (MATPIV's worldco.mat): this tool needs a "
+                "scale, an origin and a y direction (--scale, --origin-px, --y-up)");
+}
+
+Calibration Calibration::from_matpiv_worldco(const std::string& path, double mm_per_unit) {
+  const MatReader in(path);
+  if (!in.has("comap")) throw Error(path, "no variable 'comap' (not MATPIV's worldco.mat)");
+  const MatArray m = in.read("comap");
+  if (m.dims != std::vector<std::size_t>{3, 2})
+    throw Error(path + ": comap", "must be 3×2 (MATPIV's linear world map)");
+  // Column-major 3×2: column 1 is xw's coefficients, column 2 yw's. MATPIV's pixels are 1-based:
+  // our pixel x is its x − 1, which moves the constant terms by one step of each slope.
+  const auto at = [&](int row, int col) { return m.data[static_cast<std::size_t>(col * 3 + row)]; };
+  Calibration c;
+  std::array<double, 6> a{};
+  for (int col = 0; col < 2; ++col) {
+    const double c0 = at(0, col), cx = at(1, col), cy = at(2, col);
+    a[static_cast<std::size_t>(3 * col)] = mm_per_unit * (c0 + cx + cy);
+    a[static_cast<std::size_t>(3 * col + 1)] = mm_per_unit * cx;
+    a[static_cast<std::size_t>(3 * col + 2)] = mm_per_unit * cy;
+  }
+  c.world_map = a;
+  c.mm_per_px = std::sqrt(std::abs(a[1] * a[5] - a[2] * a[4]));
+  c.validate(path);
+  return c;
 }
 
 Calibration Calibration::from_toml(const std::string& path) {
@@ -145,7 +198,8 @@ Calibration Calibration::from_toml(const std::string& path) {
   return c;
 }
 
-void CalibrationOptions::add_to(CLI::App& app) {
+void CalibrationOptions::add_to(CLI::App& app, bool world_maps) {
+  world_maps_ = world_maps;
   app.add_option("--scale", scale_, "calibration: millimetres per pixel")
       ->check(positive_number())
       ->group("Calibration");
@@ -156,9 +210,17 @@ void CalibrationOptions::add_to(CLI::App& app) {
       ->group("Calibration");
   app.add_flag("--y-up", y_up_, "calibrated y grows upwards (bed convention)")
       ->group("Calibration");
-  app.add_option("--calibration", file_, "calibration TOML file (flags override it)")
+  app.add_option("--calibration", file_,
+                 world_maps ? "calibration TOML file (flags override it), or MATPIV's worldco.mat "
+                              "(with --world-units)"
+                            : "calibration TOML file (flags override it)")
       ->check(CLI::ExistingFile)
       ->group("Calibration");
+  if (world_maps)
+    app.add_option("--world-units", world_units_,
+                   "with --calibration worldco.mat: the unit of its world coordinates (mm, cm, m)")
+        ->check(CLI::IsMember({"mm", "cm", "m"}))
+        ->group("Calibration");
 }
 
 std::string calibration_sidecar(const std::string& footage) {
@@ -186,6 +248,28 @@ Calibration CalibrationOptions::resolve(const std::string& footage) const {
   if (file.empty() && !footage.empty() &&
       std::filesystem::is_regular_file(calibration_sidecar(footage), ec))
     file = calibration_sidecar(footage);
+  const bool mat = std::filesystem::path(file).extension() == ".mat";
+  if (!world_units_.empty() && !mat)
+    throw UsageError("--world-units goes with --calibration worldco.mat (MATPIV's world map)");
+  if (mat && !world_maps_)
+    throw Error(file,
+                "a MAT-file calibration (MATPIV's worldco.mat) is a world map, which only "
+                "piv takes: give a calibration TOML file or --scale here");
+  if (mat) {
+    if (world_units_.empty())
+      throw UsageError(file +
+                       ": give --world-units (mm, cm or m): MATPIV's world coordinates "
+                       "carry no unit");
+    if (scale_ || origin_ || y_up_)
+      throw UsageError(file +
+                       ": a world map has its own scale, origin and directions: give no "
+                       "--scale, --origin-px or --y-up with it");
+    const double k = world_units_ == "mm" ? 1.0 : world_units_ == "cm" ? 10.0 : 1000.0;
+    Calibration c = Calibration::from_matpiv_worldco(file, k);
+    if (fps_) c.fps = *fps_;
+    c.validate(file);
+    return c;
+  }
   Calibration c = file.empty() ? Calibration{} : Calibration::from_toml(file);
   if (scale_) c.mm_per_px = *scale_;
   if (fps_) c.fps = *fps_;

@@ -2,6 +2,7 @@
 // Image calibration: the one place where image pixels become millimetres and frames become
 // seconds (docs/architecture.md, Conventions: image coordinates top-left/y down, bed coordinates y
 // up).
+#include <array>
 #include <optional>
 #include <string>
 
@@ -21,6 +22,12 @@ struct Calibration {
   double fps = 0.0;                 // 0: unknown, times come out NaN
   cv::Point2d origin_px{0.0, 0.0};  // image pixel that becomes (0, 0) mm
   bool y_up = false;                // true: calibrated y grows upwards (bed convention)
+  // A general linear map from pixels to world millimetres (MATPIV's worldco.mat: other scales
+  // in x and y, a rotation), used instead of scale, origin and y direction when set:
+  // (x_mm, y_mm) = (a0 + a1 x + a2 y, b0 + b1 x + b2 y) for our 0-based pixel centres, stored
+  // {a0, a1, a2, b0, b1, b2}. mm_per_px is then sqrt|a1 b2 − a2 b1| (lengths). Only piv takes it
+  // (require_similarity says so elsewhere).
+  std::optional<std::array<double, 6>> world_map;
 
   bool has_scale() const { return mm_per_px > 0.0; }
   bool has_fps() const { return fps > 0.0; }
@@ -39,6 +46,12 @@ struct Calibration {
   // Reads what to_json() writes (outputs carry it); errors name `where`.
   static Calibration from_json(const nlohmann::json& j, const std::string& where);
   void validate(const std::string& where) const;
+  // Throws naming `where` when the calibration is a world map: the tools that measure lengths
+  // and directions in the image (track, zone, validate) need a scale, an origin and a direction.
+  void require_similarity(const std::string& where) const;
+  // MATPIV's worldco.mat (`comap`, 3×2: xw = c11 + c21 x + c31 y, yw = c12 + c22 x + c32 y for
+  // 1-based pixels) in world units of `mm_per_unit` mm (10 for cm).
+  static Calibration from_matpiv_worldco(const std::string& path, double mm_per_unit);
 };
 
 // The calibration sidecar of footage: `clip.avi` → `clip.avi.calibration.toml`, a frame folder
@@ -52,10 +65,11 @@ void write_calibration_sidecar(const std::string& path, const Calibration& c,
 
 // The calibration flags every CLI shares: --scale, --fps, --origin-px, --y-up, --calibration FILE.
 // Flags given on the command line override the file's values; without a file, the sidecar of
-// `footage` (when there is one) stands in for it.
+// `footage` (when there is one) stands in for it. With `world_maps` (piv), --calibration also
+// takes MATPIV's worldco.mat, with --world-units saying what its world coordinates are in.
 class CalibrationOptions {
  public:
-  void add_to(CLI::App& app);
+  void add_to(CLI::App& app, bool world_maps = false);
   Calibration resolve(const std::string& footage = "") const;
 
  private:
@@ -64,6 +78,8 @@ class CalibrationOptions {
   std::optional<std::string> origin_;
   bool y_up_ = false;
   std::string file_;
+  std::string world_units_;
+  bool world_maps_ = false;
 };
 
 }  // namespace gd

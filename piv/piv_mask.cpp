@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "core/image_file.hpp"
+#include "core/mat_file.hpp"
 
 namespace gd::piv {
 
@@ -19,7 +20,22 @@ std::string size_text(cv::Size s) {
 
 cv::Mat read_mask(const std::string& path, cv::Size frame_size) {
   if (!std::filesystem::is_regular_file(path)) throw Error(path, "no such mask file");
-  const cv::Mat m = read_grey_image(path, "mask");
+  cv::Mat m;
+  if (std::filesystem::path(path).extension() == ".mat") {
+    // MATPIV's polymask.mat: the struct `maske` whose `msk` is the frame-sized mask, 1 = masked.
+    const MatReader in(path);
+    if (!in.has("maske")) throw Error(path, "no struct 'maske' (not MATPIV's polymask.mat)");
+    const MatArray a = in.read_field("maske", "msk");
+    if (a.dims.size() != 2) throw Error(path + ": maske.msk", "is not a matrix");
+    m = cv::Mat(static_cast<int>(a.dims[0]), static_cast<int>(a.dims[1]), CV_8U);
+    for (int j = 0; j < m.rows; ++j)
+      for (int i = 0; i < m.cols; ++i)
+        m.at<std::uint8_t>(j, i) =
+            a.data[static_cast<std::size_t>(i) * a.dims[0] + static_cast<std::size_t>(j)] != 0 ? 1
+                                                                                               : 0;
+  } else {
+    m = read_grey_image(path, "mask");
+  }
   if (m.size() != frame_size)
     throw Error(path, "mask is " + size_text(m.size()) + " px but the frames are " +
                           size_text(frame_size) + " px");

@@ -137,6 +137,7 @@ ZoneJobResult run_zone_job(const ZoneJob& job, Provenance prov) {
   if (!fs::exists(job.piv)) throw Error(job.piv, "no such PIV file");
   const piv::FieldSeries series = piv::read_field(job.piv);
   if (series.fields.empty()) throw Error(job.piv, "holds no vector field");
+  series.calibration.require_similarity(job.piv);
   // The PIV must be of the footage this repetition tracked, not merely of its mm per px.
   check_same_footage(
       job.piv, series.footage, job.track + " (repetition " + std::to_string(job.repetition) + ")",

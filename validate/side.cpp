@@ -117,6 +117,7 @@ Side load_side(const SideSpec& spec, const AnalysisSettings& settings, const fs:
     std::shared_ptr<const piv::FieldSeries> field;
     if (!piv_file.empty()) {
       field = std::make_shared<const piv::FieldSeries>(piv::read_field(piv_file));
+      field->calibration.require_similarity(piv_file.string());
       if (!track->repetitions.empty())
         check_same_footage(piv_file.string(), field->footage, track_dir.string(),
                            track->repetitions.front().footage, quiet);

@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
       "  piv video.avi --stride 5 --average 3 --scale 0.39 --fps 50 -o out.h5 --plot out.png\n"
       "  piv frames/ --windows 128,64,64 --deform --mask mask.png --csv field.csv");
   gd::CalibrationOptions calib;
-  calib.add_to(app);
+  calib.add_to(app, true);
   gd::piv::PivJob job;
   job.settings = gd::piv::deformation_settings();
   std::string windows = "64,64,32,32", correlation = "linear", subpixel = "gaussian",
@@ -224,7 +224,8 @@ int main(int argc, char** argv) {
                "leave rejected vectors as failed (NaN) instead of interpolating them")
       ->group(g_filt);
   auto* g_where = "Masks";
-  app.add_option("--mask", job.mask_file, "mask image, frame-sized: non-zero pixels excluded")
+  app.add_option("--mask", job.mask_file,
+                 "mask image, frame-sized: non-zero pixels excluded (or MATPIV's polymask.mat)")
       ->group(g_where);
   app.add_option("--mask-polygon", job.mask_polygons,
                  "polygon 'x1,y1;x2,y2;...' [px] whose inside is excluded; repeatable")

@@ -1,10 +1,14 @@
 #include "core/calibration.hpp"
 
+#include <cmath>
 #include <fstream>
+#include <random>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
+#include "core/mat_file.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace {
@@ -132,6 +136,57 @@ TEST(Calibration, NonFiniteValuesAreRejected) {
       EXPECT_NE(e.where().find(c[1]), std::string::npos) << e.what();
       EXPECT_NE(e.reason().find("finite"), std::string::npos) << e.what();
     }
+  }
+}
+
+// MATPIV's worldco.mat (`comap`, 1-based pixels) as a world map, written here by its documented
+// layout at seeded random coefficients: our 0-based pixel (x, y) is MATPIV's (x + 1, y + 1).
+TEST(Calibration, MatpivWorldcoIsAWorldMapInMillimetres) {
+  TempDir tmp;
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<double> off(-30, 30), slope(0.05, 0.2), shear(-0.01, 0.01);
+  for (int trial = 0; trial < 4; ++trial) {
+    // Column-major 3×2: xw's constant, x and y coefficients, then yw's.
+    const std::vector<double> comap{off(rng), slope(rng), shear(rng),
+                                    off(rng), shear(rng), -slope(rng)};
+    {
+      gd::MatWriter w(tmp / "worldco.mat", gd::MatVersion::V5);
+      w.write("comap", comap, {3, 2});
+      w.commit();
+    }
+    const auto c = gd::Calibration::from_matpiv_worldco((tmp / "worldco.mat").string(), 10.0);
+    ASSERT_TRUE(c.world_map.has_value());
+    for (const cv::Point2d p : {cv::Point2d(0, 0), cv::Point2d(100, 7), cv::Point2d(13.5, 400)}) {
+      const double X = p.x + 1, Y = p.y + 1;  // MATPIV's pixel
+      const cv::Point2d w = c.to_mm(p);
+      EXPECT_NEAR(w.x, 10 * (comap[0] + comap[1] * X + comap[2] * Y), 1e-9);
+      EXPECT_NEAR(w.y, 10 * (comap[3] + comap[4] * X + comap[5] * Y), 1e-9);
+    }
+    // Velocities: the linear part only, times the frame rate.
+    gd::Calibration v = c;
+    v.fps = 25;
+    const cv::Point2d vel = v.velocity_mm_s({2, -1});
+    EXPECT_NEAR(vel.x, 25 * 10 * (2 * comap[1] - comap[2]), 1e-9);
+    EXPECT_NEAR(vel.y, 25 * 10 * (2 * comap[4] - comap[5]), 1e-9);
+    EXPECT_NEAR(c.mm_per_px, 10 * std::sqrt(std::abs(comap[1] * comap[5] - comap[2] * comap[4])),
+                1e-12);
+    // Outputs carry it (JSON) and readers get it back; other tools refuse it.
+    const auto back = gd::Calibration::from_json(c.to_json(), "test");
+    EXPECT_EQ(back.world_map, c.world_map);
+    EXPECT_THROW(back.require_similarity("field.h5"), gd::Error);
+    EXPECT_NO_THROW(gd::Calibration{}.require_similarity("field.h5"));
+  }
+  // Not a worldco.mat: named.
+  {
+    gd::MatWriter w(tmp / "other.mat", gd::MatVersion::V5);
+    w.write("comap", std::vector<double>(4, 1.0), {2, 2});
+    w.commit();
+  }
+  try {
+    (void)gd::Calibration::from_matpiv_worldco((tmp / "other.mat").string(), 10.0);
+    ADD_FAILURE() << "a 2×2 comap was accepted";
+  } catch (const gd::Error& e) {
+    EXPECT_NE(e.where().find("comap"), std::string::npos) << e.what();
   }
 }
 
