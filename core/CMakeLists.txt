@@ -17,7 +17,7 @@ add_library(gd_video_runtime INTERFACE)
 add_dependencies(gd_video_runtime gd_video)
 
 add_library(gd_core
-  bead_drawing.cpp calibration.cpp cli.cpp contact_sheet.cpp csv_reader.cpp csv_writer.cpp frame_sink.cpp mat_file.cpp
+  batch_outputs.cpp bead_drawing.cpp calibration.cpp cli.cpp contact_sheet.cpp csv_reader.cpp csv_writer.cpp frame_sink.cpp mat_file.cpp
   footage_fingerprint.cpp frame_source.cpp gnuplot.cpp h5_file.cpp image_file.cpp image_integrity.cpp image_list_source.cpp interrupt.cpp json_writer.cpp
   photron_header.cpp photron_source.cpp piv_grid.cpp png_codec.cpp progress.cpp provenance.cpp suggest.cpp synthetic_particles.cpp
   tiff_file.cpp tiff_stack_source.cpp video_backend.cpp ${GD_VERSION_CPP})

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -278,6 +279,53 @@ TEST(TrackCli, MemoryDoesNotGrowWithTheVideosLength) {
   // Keeping the 240 extra frames (80 kB each as 8-bit, 320 kB as float) would add 19-77 MB.
   std::cout << "peak RSS: 60 frames " << short_mb << " MB, 300 frames " << long_mb << " MB\n";
   EXPECT_LT(long_mb - short_mb, 5.0);
+}
+
+// Lab-files issue item 5: `--each` makes several inputs separate experiments, each tracked on
+// its own into OUT/<name>/; a broken input is named and does not stop the others (exit 1), and
+// two inputs that would share a folder are refused before any work.
+TEST(TrackCli, EachTracksSeparateExperimentsIntoTheirOwnFolders) {
+  gd::test::TempDir tmp;
+  fs::create_directories(tmp / "day1");
+  fs::create_directories(tmp / "day2");
+  std::vector<double> angles;
+  for (const auto& [name, alpha, seed] :
+       {std::tuple{"day1/a.avi", 50.0, 11u}, std::tuple{"day2/b.avi", 70.0, 12u}}) {
+    DropletClipParams p;
+    p.frames = 130;
+    p.alpha_asym_deg = alpha;
+    p.seed = seed;
+    gd::samples::write_clip(SyntheticDropletClip(p), (tmp / name).string());
+    angles.push_back(alpha);
+  }
+  std::ofstream(tmp / "c.avi") << "not a video\n";
+  const fs::path out = tmp / "out";
+  const std::string ins = (tmp / "day1/a.avi").string() + " " + (tmp / "day2/b.avi").string() +
+                          " " + (tmp / "c.avi").string();
+  const auto r = gd::test::run_command(track_cmd(ins + " --each --scale 0.39 -o " + out.string()));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("c.avi"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("1 of 3 inputs failed"), std::string::npos) << r.err;
+  // Each experiment fitted on its own: its own angle, not their average.
+  for (std::size_t k = 0; k < 2; ++k) {
+    const fs::path folder = out / (k == 0 ? "a" : "b");
+    ASSERT_TRUE(fs::exists(folder / "summary.json")) << folder;
+    const auto j = gd::read_json(folder / "summary.json");
+    EXPECT_NEAR(j["alpha_asym_deg"].get<double>(), angles[k], 6.0) << folder;
+  }
+  EXPECT_FALSE(fs::exists(out / "c"));
+  EXPECT_FALSE(gd::test::has_partials(tmp.path()));
+  EXPECT_NE(r.out.find((tmp / "day1/a.avi").string() + ": alpha_asym = "), std::string::npos)
+      << r.out;
+  // The same name twice: refused up front, naming both.
+  fs::copy_file(tmp / "day2/b.avi", tmp / "day1/b.avi");
+  const auto clash = gd::test::run_command(
+      track_cmd((tmp / "day1/b.avi").string() + " " + (tmp / "day2/b.avi").string() +
+                " --each --scale 0.39 -o " + (tmp / "out2").string()));
+  EXPECT_EQ(clash.exit_code, 2) << clash.err;
+  EXPECT_NE(clash.err.find("day1/b.avi"), std::string::npos) << clash.err;
+  EXPECT_NE(clash.err.find("day2/b.avi"), std::string::npos) << clash.err;
+  EXPECT_FALSE(fs::exists(tmp / "out2"));
 }
 
 }  // namespace

@@ -1,8 +1,11 @@
 // `track`: leading-edge tracker and splitting-angle fit (Metzger et al., II.A, Figs. 6-7, SM S1).
-// Each input is one repetition of an experiment; several are averaged on a common y_h grid.
+// Each input is one repetition of an experiment; several are averaged on a common y_h grid
+// (with --each: separate experiments, each into its own folder).
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 
+#include "core/batch_outputs.hpp"
 #include "core/calibration.hpp"
 #include "core/cli.hpp"
 #include "core/error.hpp"
@@ -23,12 +26,15 @@ int main(int argc, char** argv) {
       "track: leading edges of a sinking granular droplet and its daughters, the splitting "
       "angle alpha(y_h) = k1*exp(-k2*y_h) + alpha_asym, split events and edge velocities.\n"
       "Each INPUT is one repetition; several are averaged on a common y_h grid and the mean is "
-      "fitted.\nExit status: 0 done, 1 error (nothing written), 2 usage, 3 tracked and written "
-      "but alpha(y_h) could not be fitted (no alpha_asym)."};
+      "fitted; with --each every INPUT is a separate experiment with its own folder in OUT.\n"
+      "Exit status: 0 done, 1 error (nothing written; with --each: some input failed, the others "
+      "written), 2 usage, 3 tracked and written but alpha(y_h) could not be fitted (no "
+      "alpha_asym)."};
   gd::CommonOptions common;
   gd::add_common_options(app, common,
                          "track video.avi --scale 0.39 --fps 50 -o out/\n"
                          "  track run1.avi run2.avi run3.avi --scale 0.39 -o out/   (repetitions)\n"
+                         "  track day1.avi day2.avi --each -o out/   (out/day1/, out/day2/)\n"
                          "  track 'frames/%05d.png' --scale 0.39 --fps 50 -o out/ --overlay");
   gd::CalibrationOptions calib;
   calib.add_to(app);
@@ -50,6 +56,10 @@ int main(int argc, char** argv) {
                  "output folder (edges.csv, summary.json, alpha.png, "
                  "trajectories.png, masks.h5)")
       ->required();
+  bool each = false;
+  app.add_flag("--each", each,
+               "each input is a separate experiment: tracked on its own (its own calibration "
+               "sidecar), into OUT/<input's name>/; one failing input does not stop the others");
   auto* g = "Segmentation";
   app.add_option("--droplet-particle-mm", s.segmentation.droplet_particle_mm,
                  "droplet particle diameter [mm]")
@@ -229,9 +239,6 @@ int main(int argc, char** argv) {
           s.fit.y_max_mm = fit_range[1];
         }
         job.settings = s;
-        job.calibration = cal;
-        job.inputs = inputs;
-        job.output = output;
         job.roi_mask = roi_mask_file.empty() ? mask_file : roi_mask_file;
         job.roi_mask_excludes = roi_mask_file.empty() && !mask_file.empty();
         if (count > 0) ropt.last_frame = ropt.first_frame + count - 1;
@@ -240,51 +247,98 @@ int main(int argc, char** argv) {
         ropt.quiet = common.quiet;
         job.track = ropt;
         s.validate();
-        // A missing scale or frame rate is a usage error of this front end: name its flags.
-        if (!cal.has_scale())
-          throw gd::UsageError("--scale (mm per px) is required: particle sizes are in mm");
-        TrackJobResult result;
-        try {
-          result = run_track_job(job, prov);
-        } catch (const gd::Error& e) {
-          if (e.where() == kSettingFps)
-            throw gd::UsageError("--fps is required: " + inputs.front() + " carries no frame rate");
-          throw;
+        // One experiment: its inputs are repetitions, written to `out`.
+        const auto run_one = [&](const std::vector<std::string>& ins, const std::string& out,
+                                 const gd::Calibration& c) {
+          job.calibration = c;
+          job.inputs = ins;
+          job.output = out;
+          // A missing scale or frame rate is a usage error of this front end: name its flags.
+          if (!c.has_scale())
+            throw gd::UsageError("--scale (mm per px) is required: particle sizes are in mm");
+          TrackJobResult result;
+          try {
+            result = run_track_job(job, prov);
+          } catch (const gd::Error& e) {
+            if (e.where() == kSettingFps)
+              throw gd::UsageError("--fps is required: " + ins.front() + " carries no frame rate");
+            throw;
+          }
+          const TrackReport& report = result.report;
+          const FitResult& fit = report.fit;
+          const std::string tag = each ? ins.front() + ": " : "";
+          if (fit.converged) {
+            std::cout << tag << "alpha_asym = " << fit.alpha_asym_deg << " +- " << fit.alpha_asym_se
+                      << " deg, k1 = " << fit.k1_deg << " deg, k2 = " << fit.k2_per_mm
+                      << " /mm, R^2 = " << fit.r2 << "\n";
+          } else if (report.no_split && s.fit.require_split) {
+            std::cout << tag << "no split detected: no splitting angle fitted\n";
+          } else {
+            fit_failed = true;
+            fit_status = fit.status;
+            if (each)
+              std::cerr << "track: " << out << ": alpha(y_h) fit: " << fit.status
+                        << " (edges, plots and masks written; no alpha_asym)\n";
+          }
+          const VelocitySummary& v = report.velocities;
+          // A figure that cannot be computed says why, never a bare nan.
+          if (v.valid) {
+            std::cout << tag << "v_vert = " << v.v_vert_mm_s << " mm/s, v_hor = " << v.v_hor_mm_s
+                      << " mm/s, alpha from velocities = ";
+            if (std::isfinite(v.alpha_velocity_deg))
+              std::cout << v.alpha_velocity_deg << " deg\n";
+            else
+              std::cout << "none (" << v.status << ")\n";
+          } else {
+            std::cout << tag << "velocities: none ("
+                      << (v.status.empty() ? "no repetition gave them" : v.status) << ")\n";
+          }
+          std::cout << tag << "splits: ";
+          std::size_t n = 0;
+          for (const auto& r : report.repetitions) n += r.splits.size();
+          std::cout << n << "; results in " << out << "\n";
+        };
+        if (!each) {
+          run_one(inputs, output, cal);
+          return;
         }
-        const TrackReport& report = result.report;
-        const FitResult& fit = report.fit;
-        if (fit.converged) {
-          std::cout << "alpha_asym = " << fit.alpha_asym_deg << " +- " << fit.alpha_asym_se
-                    << " deg, k1 = " << fit.k1_deg << " deg, k2 = " << fit.k2_per_mm
-                    << " /mm, R^2 = " << fit.r2 << "\n";
-        } else if (report.no_split && s.fit.require_split) {
-          std::cout << "no split detected: no splitting angle fitted\n";
-        } else {
-          fit_failed = true;
-          fit_status = fit.status;
+        // Every input on its own, into OUT/<name>/; names that collide are refused up front.
+        const auto folders = gd::each_output_folders(inputs, output);
+        // OUT itself is made here when missing, and removed again if nothing lands in it.
+        std::error_code ec;
+        const bool made = std::filesystem::create_directories(output, ec);
+        if (ec) throw gd::Error(output, "cannot make the output folder: " + ec.message());
+        std::vector<std::string> failed;
+        for (std::size_t k = 0; k < inputs.size(); ++k) {
+          try {
+            run_one({inputs[k]}, folders[k], calib.resolve(inputs[k]));
+          } catch (const gd::UsageError&) {
+            throw;
+          } catch (const std::exception& e) {
+            std::cerr << "track: error: " << e.what() << "\n";
+            failed.push_back(inputs[k]);
+          }
         }
-        const VelocitySummary& v = report.velocities;
-        // A figure that cannot be computed says why, never a bare nan.
-        if (v.valid) {
-          std::cout << "v_vert = " << v.v_vert_mm_s << " mm/s, v_hor = " << v.v_hor_mm_s
-                    << " mm/s, alpha from velocities = ";
-          if (std::isfinite(v.alpha_velocity_deg))
-            std::cout << v.alpha_velocity_deg << " deg\n";
-          else
-            std::cout << "none (" << v.status << ")\n";
-        } else {
-          std::cout << "velocities: none ("
-                    << (v.status.empty() ? "no repetition gave them" : v.status) << ")\n";
+        if (!failed.empty()) {
+          if (made && std::filesystem::is_empty(output, ec)) std::filesystem::remove(output, ec);
+          std::string list;
+          for (const auto& f : failed) list += (list.empty() ? "" : ", ") + f;
+          throw gd::Error(
+              output, failed.size() == inputs.size()
+                          ? "all " + std::to_string(inputs.size()) + " inputs failed (" + list + ")"
+                          : std::to_string(failed.size()) + " of " + std::to_string(inputs.size()) +
+                                " inputs failed (" + list + "); the others are written");
         }
-        std::cout << "splits: ";
-        std::size_t n = 0;
-        for (const auto& r : report.repetitions) n += r.splits.size();
-        std::cout << n << "; results in " << output << "\n";
       },
       renamed);
   if (rc == gd::kExitOk && fit_failed) {
-    std::cerr << "track: error: " << output << ": alpha(y_h) fit: " << fit_status
-              << " (edges, plots and masks written; no alpha_asym)\n";
+    if (each)
+      std::cerr << "track: error: " << output
+                << ": alpha(y_h) could not be fitted for some inputs (named above; their edges, "
+                   "plots and masks are written)\n";
+    else
+      std::cerr << "track: error: " << output << ": alpha(y_h) fit: " << fit_status
+                << " (edges, plots and masks written; no alpha_asym)\n";
     return kExitNoFit;
   }
   return rc;
