@@ -194,14 +194,16 @@ Bodies find_bodies(const cv::Mat& white, const Components& coarse, const BodyPar
   cv::Mat white01, cover;
   cv::compare(white(box), 0, white01, cv::CMP_GT);
   white01.convertTo(white01, CV_32F, 1.0 / 255.0);
-  const double holes = hole_radius_px(white01, cl, p.droplet_px);
-  // A sparse texture's holes are closed (twice their radius, so that runs of two or three
-  // missing particles along a band close too, but never by more than 1.5 d: the closing also
-  // bridges a gap narrower than its diameter between detached lobes, a tracer in the gap
-  // halving it). A full packing is left as it is: its holes are the notches between touching
-  // particles, about d/3 as imaged (0.35 d on tests/tracking/band_clip.hpp's packings), while a
-  // single missing particle leaves a hole d/2 in radius.
-  if (const int r = static_cast<int>(std::lround(std::min(1.5 * p.droplet_px, 2.0 * holes)));
+  // Measured only when it can be used (--keep-sparse-texture leaves every texture as it is).
+  const double holes = p.close_sparse_texture ? hole_radius_px(white01, cl, p.droplet_px) : 0.0;
+  // A sparse texture's holes are closed with their own radius, never more than 1.5 d: the
+  // closing also bridges a gap narrower than its diameter between detached lobes. Twice the
+  // radius (which closed runs of missing particles along a band too) missed the split of the
+  // `split` preset's footage, whose full droplet shows bulk beads in front as 0.77 d holes
+  // (bench/RESULTS.md, "bed200_D30 again, to 3.6 s"). A full packing is left as it is: its holes
+  // are the notches between touching particles, about d/3 as imaged (0.35 d on
+  // tests/tracking/band_clip.hpp's packings), while a single missing particle leaves d/2.
+  if (const int r = static_cast<int>(std::lround(std::min(1.5 * p.droplet_px, holes)));
       p.close_sparse_texture && holes >= 0.45 * p.droplet_px && r >= 1)
     cv::morphologyEx(white01, white01, cv::MORPH_CLOSE,
                      cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1)));

@@ -146,6 +146,35 @@ cv::Mat BandClip::render(int f) const {
       }
     }
   }
+  // Occluders: black bulk beads in front, hiding what is behind them (drawn over, not maxed).
+  if (p_.occluder_fraction > 0) {
+    const double opitch = db * std::sqrt(3.0) / 2.0;
+    const auto occlude = [&](cv::Point2d q) {
+      cv::circle(acc,
+                 cv::Point(static_cast<int>(std::lround(q.x)), static_cast<int>(std::lround(q.y))),
+                 static_cast<int>(std::lround(db / 2.0)), cv::Scalar(a.background), cv::FILLED);
+    };
+    for (std::size_t k = 0; k < discs.size(); ++k) {
+      const Disc& disc = discs[k];
+      for (double y = disc.c.y - disc.r; y <= disc.c.y + disc.r; y += opitch) {
+        const long row = std::lround((y - disc.c.y) / opitch);
+        long col = 0;
+        for (double x = disc.c.x - disc.r + (row % 2 ? db / 2.0 : 0.0); x <= disc.c.x + disc.r;
+             x += db, ++col)
+          if (cv::norm(cv::Point2d(x, y) - disc.c) <= disc.r &&
+              site_kept(site_key(4, k, row, col), p_.occluder_fraction))
+            occlude({x, y});
+      }
+    }
+    if (b.area() > 0) {
+      // The band's occluders stay where they are along it as it thins (its own lattice).
+      long col = 0;
+      for (double x = b.x; x <= b.x + b.width; x += db, ++col)
+        for (int i = 0; i * opitch <= b.height; ++i)
+          if (site_kept(site_key(5, 0, i, col), p_.occluder_fraction))
+            occlude({x, b.y + db / 2.0 + i * opitch});
+    }
+  }
   if (p_.blur_px > 0) cv::GaussianBlur(acc, acc, cv::Size(0, 0), p_.blur_px);
   gd::SensorModel sensor{p_.noise_sigma, 0, p_.seed * 7919ULL};
   sensor.gradient = p_.gradient;

@@ -40,6 +40,10 @@ struct BandClipParams {
   double noise_sigma = 6.0;
   double blur_px = 0.0;
   double gradient = 0.0;
+  // Bulk beads in front of the droplet (a thick bed's front layer, as `sim render` films the
+  // split preset): the share of a bulk-sized lattice over the lobes and the band that holds a
+  // black bulk bead drawn over the droplet, moving with its lobe.
+  double occluder_fraction = 0.0;
   std::uint64_t seed = 1;
 };
 

@@ -27,6 +27,8 @@ struct SplitClass {
   double coverage = 1.0;
   int thinning_frames = 40;  // the band goes from 11 mm to nothing over this many frames
   double noise = 6.0, blur = 0.0, band_bulk = 0.0, gradient = 0.0, mm_per_px = 0.39;
+  double occluders = 0.0;  // share of bulk beads in front of the droplet
+  double gap_mm = 4.0;     // between the lobes' outlines at the start
   bool h264 = false;
   bool splits = true;  // false: the band stays 5 mm thick
 };
@@ -47,6 +49,7 @@ BandClipParams clip_params(const SplitClass& c, std::uint64_t seed) {
   p.band_bulk_fraction = c.band_bulk;
   p.gradient = c.gradient;
   p.mm_per_px = c.mm_per_px;
+  p.occluder_fraction = c.occluders;
   p.size = cv::Size(static_cast<int>(156.0 / c.mm_per_px), static_cast<int>(101.0 / c.mm_per_px));
   p.band_start_mm = c.splits ? 11.0 : 5.0;
   p.band_zero_frame = c.splits ? c.thinning_frames : 1000000;
@@ -55,7 +58,7 @@ BandClipParams clip_params(const SplitClass& c, std::uint64_t seed) {
   // "split" again.
   p.sink_mm_per_frame = 0.1;
   p.apart_mm_per_frame = 0.1 * std::tan(27.0 * M_PI / 180.0);
-  p.gap_mm = 4.0;
+  p.gap_mm = c.gap_mm;
   p.frames = (c.splits ? c.thinning_frames : 60) + 60;
   return p;
 }
@@ -143,6 +146,17 @@ std::vector<SplitClass> classes() {
     c.gradient = 0.5;
     c.h264 = true;
   });
+  // Bulk beads in front of a full droplet, as the split preset's footage shows (its call was
+  // missed there with the holes closed at twice their radius).
+  for (double occ : {0.15, 0.3}) {
+    SplitClass c;
+    c.coverage = 1.0;
+    c.thinning_frames = 100;
+    c.occluders = occ;
+    c.name = "coverage 1, thins over 100, " + std::to_string(static_cast<int>(100 * occ)) +
+             " % bulk in front";
+    out.push_back(c);
+  }
   for (double cov : {1.0, 0.6}) {
     SplitClass c;
     c.coverage = cov;
@@ -181,6 +195,12 @@ TEST(SplitClasses, SparseAndDegradedDropletsSplitOnceNearTheirDetachment) {
     c.gradient = 0.4;
   });
   add(305, 0.6, 0, [](SplitClass& c) { c.splits = false; });
+  add(306, 1.0, 100, [](SplitClass& c) { c.occluders = 0.3; });
+  add(307, 1.0, 100, [](SplitClass& c) {
+    c.occluders = 0.3;
+    c.gap_mm = 1.0;
+  });
+  add(308, 0.6, 100, [](SplitClass& c) { c.gap_mm = 1.0; });
   for (const auto& [c, seed] : cases) {
     const Score s = score(c, seed);
     std::cout << "seed " << seed << ": split error " << s.split_error << " frames, "
