@@ -14,6 +14,21 @@
 namespace gd::piv::test {
 namespace {
 
+// Pearson's correlation of two equally long series.
+double correlation(const std::vector<double>& a, const std::vector<double>& b) {
+  double ma = 0, mb = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) ma += a[k], mb += b[k];
+  ma /= static_cast<double>(a.size());
+  mb /= static_cast<double>(a.size());
+  double sab = 0, saa = 0, sbb = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    sab += (a[k] - ma) * (b[k] - mb);
+    saa += (a[k] - ma) * (a[k] - ma);
+    sbb += (b[k] - mb) * (b[k] - mb);
+  }
+  return sab / std::sqrt(saa * sbb);
+}
+
 cv::Mat read_grey(const std::filesystem::path& p) {
   auto src = open_frames(p.string());
   return src->next()->image;
@@ -78,17 +93,7 @@ TEST(PivRealData, MatpivDemo1AgreesWithMatpiv) {
       d2 += (f.u[k] - r[2]) * (f.u[k] - r[2]) + (f.v[k] - r[3]) * (f.v[k] - r[3]);
       ++n;
     }
-    double ma = 0, mb = 0;
-    for (std::size_t q = 0; q < ours.size(); ++q) ma += ours[q], mb += theirs[q];
-    ma /= ours.size();
-    mb /= ours.size();
-    double sab = 0, saa = 0, sbb = 0;
-    for (std::size_t q = 0; q < ours.size(); ++q) {
-      sab += (ours[q] - ma) * (theirs[q] - mb);
-      saa += (ours[q] - ma) * (ours[q] - ma);
-      sbb += (theirs[q] - mb) * (theirs[q] - mb);
-    }
-    const double corr = sab / std::sqrt(saa * sbb), rms = std::sqrt(d2 / n);
+    const double corr = correlation(ours, theirs), rms = std::sqrt(d2 / n);
     // SOURCE.md: the reference's Dt is nominal (a fit gave 0.0407 s, not 0.04 s), so a ~2 %
     // scale difference is expected; report the best-fit scale and the RMS left after it.
     double so = 0, st = 0;
@@ -156,17 +161,7 @@ TEST(PivRealData, MatpivDemo1InWorldUnitsThroughWorldcoAndPolymask) {
     d2 += (uc - ru.data[k]) * (uc - ru.data[k]) + (vc - rv.data[k]) * (vc - rv.data[k]);
     ++valid;
   }
-  double ma = 0, mb = 0;
-  for (std::size_t k = 0; k < a.size(); ++k) ma += a[k], mb += b[k];
-  ma /= static_cast<double>(a.size());
-  mb /= static_cast<double>(a.size());
-  double sab = 0, saa = 0, sbb = 0;
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    sab += (a[k] - ma) * (b[k] - mb);
-    saa += (a[k] - ma) * (a[k] - ma);
-    sbb += (b[k] - mb) * (b[k] - mb);
-  }
-  const double corr = sab / std::sqrt(saa * sbb), rms = std::sqrt(d2 / valid);
+  const double corr = correlation(a, b), rms = std::sqrt(d2 / valid);
   // The pixel test's bound (0.3 px) in cm/s through this map: 0.3 px × sqrt|det| × fps.
   const MatArray comap = MatReader(dir / "worldco.mat").read("comap");
   const double cm_per_px =

@@ -24,6 +24,20 @@ std::uint64_t site_key(std::uint64_t kind, std::uint64_t part, long row, long co
          static_cast<std::uint64_t>(col + 4096);
 }
 
+// The sites of a hexagonal lattice of this spacing over a disc's bounding box, row by row from the
+// top, every other row shifted by half a spacing: f(x, y, row, col).
+template <class F>
+void for_each_hex_site(cv::Point2d centre, double radius, double spacing, F&& f) {
+  const double pitch = spacing * std::sqrt(3.0) / 2.0;
+  for (double y = centre.y - radius; y <= centre.y + radius; y += pitch) {
+    const long row = std::lround((y - centre.y) / pitch);
+    long col = 0;
+    for (double x = centre.x - radius + (row % 2 ? spacing / 2.0 : 0.0); x <= centre.x + radius;
+         x += spacing, ++col)
+      f(x, y, row, col);
+  }
+}
+
 }  // namespace
 
 bool BandClip::site_kept(std::uint64_t site, double share) const {
@@ -115,17 +129,12 @@ cv::Mat BandClip::render(int f) const {
   // A site's particle is there or not for the whole clip (it moves with its lobe).
   for (std::size_t k = 0; k < discs.size(); ++k) {
     const Disc& disc = discs[k];
-    for (double y = disc.c.y - disc.r; y <= disc.c.y + disc.r; y += pitch) {
-      const long row = std::lround((y - disc.c.y) / pitch);
-      long col = 0;
-      for (double x = disc.c.x - disc.r + (row % 2 ? d / 2.0 : 0.0); x <= disc.c.x + disc.r;
-           x += d, ++col) {
-        const cv::Point2d q(x + small(rng), y + small(rng));
-        if (cv::norm(q - disc.c) <= disc.r - d / 2.0 &&
-            site_kept(site_key(1, k, row, col), p_.coverage))
-          gd::draw_bead_max(acc, q, d, a.droplet, a);
-      }
-    }
+    for_each_hex_site(disc.c, disc.r, d, [&](double x, double y, long row, long col) {
+      const cv::Point2d q(x + small(rng), y + small(rng));
+      if (cv::norm(q - disc.c) <= disc.r - d / 2.0 &&
+          site_kept(site_key(1, k, row, col), p_.coverage))
+        gd::draw_bead_max(acc, q, d, a.droplet, a);
+    });
   }
   // The band: rows of touching particles spread evenly so that the outer rows' outlines lie on
   // the band's edges.
@@ -156,15 +165,11 @@ cv::Mat BandClip::render(int f) const {
     };
     for (std::size_t k = 0; k < discs.size(); ++k) {
       const Disc& disc = discs[k];
-      for (double y = disc.c.y - disc.r; y <= disc.c.y + disc.r; y += opitch) {
-        const long row = std::lround((y - disc.c.y) / opitch);
-        long col = 0;
-        for (double x = disc.c.x - disc.r + (row % 2 ? db / 2.0 : 0.0); x <= disc.c.x + disc.r;
-             x += db, ++col)
-          if (cv::norm(cv::Point2d(x, y) - disc.c) <= disc.r &&
-              site_kept(site_key(4, k, row, col), p_.occluder_fraction))
-            occlude({x, y});
-      }
+      for_each_hex_site(disc.c, disc.r, db, [&](double x, double y, long row, long col) {
+        if (cv::norm(cv::Point2d(x, y) - disc.c) <= disc.r &&
+            site_kept(site_key(4, k, row, col), p_.occluder_fraction))
+          occlude({x, y});
+      });
     }
     if (b.area() > 0) {
       // The band's occluders stay where they are along it as it thins (its own lattice).
