@@ -14,11 +14,17 @@
 namespace gd::sim {
 
 class FixedSum {
-  // Adds v in quanta to acc; false (and nothing added) when v is out of range.
+  // Adds v in quanta to acc; false (and nothing added) when v or the sum is out of range (a
+  // signed overflow is checked, never let happen: it is undefined behaviour).
   static bool quanta(double v, double inv_quantum, std::int64_t& acc) {
     const double q = v * inv_quantum;
     if (!(std::abs(q) < 0x1p62)) return false;
-    acc += std::llrint(q);
+    return add_checked(acc, std::llrint(q));
+  }
+  static bool add_checked(std::int64_t& acc, std::int64_t t) {
+    std::int64_t r = 0;
+    if (__builtin_add_overflow(acc, t, &r)) return false;
+    acc = r;
     return true;
   }
 
@@ -56,7 +62,8 @@ class FixedSum {
   // does not depend on it).
   void merge(const Partial& p) {
     out_of_range_ = out_of_range_ || p.out_of_range_;
-    for (std::size_t k = 0; k < acc_.size(); ++k) acc_[k] += p.acc_[k];
+    for (std::size_t k = 0; k < acc_.size(); ++k)
+      if (!add_checked(acc_[k], p.acc_[k])) out_of_range_ = true;
   }
   // The totals over all ranks.
   std::vector<double> total(const Communicator& comm) {
