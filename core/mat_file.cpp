@@ -128,8 +128,10 @@ MatWriter::~MatWriter() {
 
 void MatWriter::fail(const std::string& what, int err) {
   mat_.reset();
+  // The reason first: without an errno it is diagnosed from the partial, which discard removes.
+  const std::string reason = write_failure_reason(path_.partial(), err, what);
   path_.discard();
-  throw Error(path_.final_path().string(), write_failure_reason(path_.partial(), err, what));
+  throw Error(path_.final_path().string(), reason);
 }
 
 void MatWriter::reserve(std::uintmax_t bytes, const std::string& what) {

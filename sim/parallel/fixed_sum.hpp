@@ -71,7 +71,7 @@ class FixedSum {
     comm.sum_in_place(acc_);
     std::vector<double> out(acc_.size());
     for (std::size_t k = 0; k < acc_.size(); ++k) {
-      // Beyond 2^62 in magnitude the int64 sum may have wrapped.
+      // Beyond 2^62 in magnitude the sum left the range its quantum was chosen for.
       if (acc_[k] > (std::int64_t{1} << 62) || acc_[k] < -(std::int64_t{1} << 62))
         throw std::range_error(what_ + ": a sum out of range");
       out[k] = static_cast<double>(acc_[k]) * quantum_;
