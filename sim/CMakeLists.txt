@@ -1,7 +1,7 @@
 # CFD-DEM simulator of the vibro-fluidized bed: the DEM core (dem/), the gas coupling
 # interface (gas/), scenarios and packings (scene/), snapshots and checkpoints (io/).
 add_library(gd_sim
-  dem/cell_verlet_search.cpp dem/dem_factory.cpp dem/contact_history.cpp dem/energy.cpp dem/hertz_mindlin.cpp
+  dem/cell_verlet_search.cpp dem/dem_factory.cpp dem/contact_history.cpp dem/energy.cpp dem/contact_traversal.cpp
   dem/integrator.cpp dem/materials.cpp dem/neighbor_list.cpp dem/simulation.cpp dem/system.cpp
   dem/decomposition.cpp dem/vibration.cpp dem/walls.cpp
   gas/drag_law.cpp gas/gas_factory.cpp gas/koch_hill_drag.cpp gas/schiller_naumann_drag.cpp
@@ -19,7 +19,7 @@ target_link_libraries(gd_sim PUBLIC gd_core PRIVATE MPI::MPI_CXX)
 add_library(gd_sim_sweep sweep/sweep_spec.cpp sweep/sweep_runner.cpp sweep/slurm_script.cpp)
 target_link_libraries(gd_sim_sweep PUBLIC gd_sim)
 # No FMA contraction: the serial and threaded force loops must round identically so results do
-# not depend on the thread count (sim/dem/hertz_mindlin.hpp).
+# not depend on the thread count (sim/dem/contact_traversal.hpp).
 target_compile_options(gd_sim PRIVATE -ffp-contract=off -fno-math-errno)
 
 # The camera (render/): synthetic footage of a run and its ground truth (docs/rendering.md). A

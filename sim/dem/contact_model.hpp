@@ -1,7 +1,8 @@
 #pragma once
 // The contact law F_c,i of eq. (1), as an interface: one call per step computes every
-// particle–particle and particle–wall contact force and torque. The implementation in use is
-// LIGGGHTS' `gran model hertz tangential history` (hertz_mindlin.hpp).
+// particle–particle and particle–wall contact force and torque. The implementations are
+// laws composed from LIGGGHTS' normal and tangential sub-models over one shared traversal
+// (contact_law.hpp, contact_traversal.hpp).
 #include <cstdint>
 #include <vector>
 
@@ -21,6 +22,11 @@ struct ContactStats {
   std::vector<double> wall_fn;             // F_n per wall slot [N]
 };
 
+// Elastic energy stored in the contacts [J] (diagnostics, energy.hpp).
+struct ElasticEnergy {
+  double normal = 0, tangential = 0;
+};
+
 class ContactModel {
  public:
   virtual ~ContactModel() = default;
@@ -29,6 +35,11 @@ class ContactModel {
   virtual void compute(System& s, NeighborList& nl, const WallSet& walls,
                        const Materials& materials, double dt, ContactStats* stats,
                        int threads = 1) = 0;
+  // The elastic energy of the touching contacts of a list built for `s`.
+  virtual ElasticEnergy elastic_energy(const System& s, const NeighborList& nl,
+                                       const WallSet& walls, const Materials& materials) const = 0;
+  // Memory the law holds beside the list (batches, per-thread scratch).
+  virtual std::size_t bytes() const = 0;
 };
 
 }  // namespace gd::sim

@@ -2,7 +2,7 @@
 
 #include "core/error.hpp"
 #include "sim/dem/cell_verlet_search.hpp"
-#include "sim/dem/hertz_mindlin.hpp"
+#include "sim/dem/contact_traversal.hpp"
 #include "sim/dem/simulation.hpp"
 
 namespace gd::sim {
@@ -14,8 +14,15 @@ std::string quoted_names(const std::vector<std::string>& names) {
 }
 
 const std::vector<std::string>& contact_model_names() {
-  // LIGGGHTS' `gran model hertz tangential history` (sim/dem/hertz_mindlin.hpp).
-  static const std::vector<std::string> names{"hertz_mindlin"};
+  // LIGGGHTS' normal models `hertz` and `hooke` (sim/dem/normal_hertz.hpp, normal_hooke.hpp);
+  // "hertz_mindlin" is hertz with tangential history, the name DEM users know it by.
+  static const std::vector<std::string> names{"hertz_mindlin", "hertz", "hooke"};
+  return names;
+}
+
+const std::vector<std::string>& tangential_model_names() {
+  // LIGGGHTS' tangential models (sim/dem/tangential_history.hpp, tangential_no_history.hpp).
+  static const std::vector<std::string> names{"history", "no_history"};
   return names;
 }
 
@@ -26,8 +33,26 @@ const std::vector<std::string>& neighbor_search_names() {
 }
 
 std::unique_ptr<ContactModel> make_contact_model(const DemSettings& s) {
-  if (s.contact_model == "hertz_mindlin")
-    return std::make_unique<HertzMindlinHistory>(s.history_reset == HistoryReset::Separation);
+  const bool reset = s.history_reset == HistoryReset::Separation;
+  const bool history = s.tangential_model == "history";
+  if (!history && s.tangential_model != "no_history")
+    throw Error("contact.tangential", "unknown tangential model \"" + s.tangential_model +
+                                          "\" (known: " + quoted_names(tangential_model_names()) +
+                                          ")");
+  if (s.contact_model == "hertz_mindlin" && !history)
+    throw Error("contact.tangential", "\"hertz_mindlin\" has tangential history; for \"" +
+                                          s.tangential_model + "\" use contact.model = \"hertz\"");
+  if (s.contact_model == "hertz_mindlin" || s.contact_model == "hertz") {
+    if (history) return std::make_unique<HertzMindlinHistory>(reset, s.law);
+    return std::make_unique<HertzNoHistory>(reset, s.law);
+  }
+  if (s.contact_model == "hooke") {
+    if (!(s.law.characteristic_velocity > 0))
+      throw Error("contact.characteristic_velocity",
+                  "contact.model = \"hooke\" needs a characteristic velocity > 0 [m/s]");
+    if (history) return std::make_unique<HookeHistory>(reset, s.law);
+    return std::make_unique<HookeNoHistory>(reset, s.law);
+  }
   throw Error("contact.model", "unknown contact law \"" + s.contact_model +
                                    "\" (known: " + quoted_names(contact_model_names()) + ")");
 }

@@ -1,7 +1,8 @@
 #pragma once
 // Picks the DEM modules a scenario names (ExaMiniMD-style module choice, like
 // sim/gas/gas_factory.hpp for the gas): the contact law (`contact.model`) and the neighbour
-// search (`neighbor.search`). Adding an implementation is one file and one line here.
+// search (`neighbor.search`); the law is a normal model (`contact.model`) with a tangential one
+// (`contact.tangential`). Adding an implementation is one file and one line here.
 #include <memory>
 #include <string>
 #include <vector>
@@ -15,6 +16,7 @@ struct DemSettings;
 
 // The names each factory knows, for validation and for messages.
 const std::vector<std::string>& contact_model_names();
+const std::vector<std::string>& tangential_model_names();
 const std::vector<std::string>& neighbor_search_names();
 // "a", "b" (for messages).
 std::string quoted_names(const std::vector<std::string>& names);

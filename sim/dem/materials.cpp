@@ -25,12 +25,6 @@ PairCoefficients pair_coefficients(const ParticleType& a, const ParticleType& b,
   c.restitution = e;
   c.beta = damping_beta(e);
   c.mu = mu;
-  c.kn_c = 4.0 / 3.0 * c.e_star;
-  c.kt_c = 8.0 * c.g_star;
-  // γ = −2√(5/6) β √(S m*), S_n = 2E*a, S_t = 8G*a; β ≤ 0 so γ ≥ 0.
-  const double bf = -2.0 * std::sqrt(5.0 / 6.0) * c.beta;
-  c.gn_c = bf * std::sqrt(2.0 * c.e_star);
-  c.gt_c = bf * std::sqrt(8.0 * c.g_star);
   return c;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
-// Particle types (TABLE I, simulation column) and the per-type-pair coefficients of the
-// Hertz–Mindlin law (docs/architecture.md, Simulator physics), precomputed once so the force loop
-// does a table lookup instead of recomputing E*, G* and β per contact.
+// Particle types (TABLE I, simulation column) and the per-type-pair material figures every
+// contact law starts from (E*, G*, β, e, μ; docs/architecture.md, Simulator physics), computed
+// once so the force loop does a table lookup; each law turns them into its own constants
+// (normal_hertz.hpp, normal_hooke.hpp).
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -28,12 +29,10 @@ struct PairOverride {
   std::optional<double> restitution, friction;
 };
 
-// Coefficients of one type pair. With a = √(R*δ) and s = √(a m*):
-//   k_n = kn_c a, k_t = kt_c a, γ_n = gn_c s, γ_t = gt_c s   (docs/architecture.md: S_n = 2E*a, S_t
-//   = 8G*a, k_n = 4/3 E*a, k_t = S_t, γ = −2√(5/6) β √(S m*))
+// One type pair: E* = 1/Σ(1−ν²)/E, G* = 1/Σ 2(2−ν)(1+ν)/E (LIGGGHTS' Yeff, Geff), β of e, and
+// the pair's e and μ after mixing and overrides.
 struct PairCoefficients {
-  double kn_c = 0, kt_c = 0, gn_c = 0, gt_c = 0, mu = 0;
-  double e_star = 0, g_star = 0, beta = 0, restitution = 0;
+  double e_star = 0, g_star = 0, beta = 0, restitution = 0, mu = 0;
 };
 
 class Materials {

@@ -8,7 +8,6 @@
 #include "sim/dem/cell_verlet_search.hpp"
 #include "sim/dem/decomposition.hpp"
 #include "sim/dem/dem_factory.hpp"
-#include "sim/dem/hertz_mindlin.hpp"
 #include "sim/dem/integrator.hpp"
 #include "sim/gas/no_gas.hpp"
 
@@ -342,7 +341,7 @@ std::size_t Simulation::bytes() const {
                   cap(sys_.inv_inertia) + cap(sys_.type) + cap(sys_.id) +
                   cap(sys_.drag_coefficient) + cap(sys_.fluid_velocity) + cap(sys_.explicit_force);
   b += nl_.bytes();
-  if (const auto* hm = dynamic_cast<const HertzMindlinHistory*>(contacts_.get())) b += hm->bytes();
+  b += contacts_->bytes();
   return b;
 }
 

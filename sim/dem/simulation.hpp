@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "sim/dem/contact_law.hpp"
 #include "sim/dem/contact_model.hpp"
 #include "sim/dem/materials.hpp"
 #include "sim/dem/neighbor_list.hpp"
@@ -41,8 +42,12 @@ struct DemSettings {
   Box box;                    // the container (what a gas grid covers)
   double skin = 0.34e-3;      // Verlet skin [m]
   HistoryReset history_reset = HistoryReset::Separation;
-  // The modules (sim/dem/dem_factory.hpp): scenario keys contact.model, neighbor.search.
+  // The modules (sim/dem/dem_factory.hpp): scenario keys contact.model, contact.tangential,
+  // neighbor.search; the laws' settings contact.characteristic_velocity and
+  // contact.tangential_damping.
   std::string contact_model = "hertz_mindlin";
+  std::string tangential_model = "history";
+  LawParameters law;
   std::string neighbor_search = "cell_verlet";
   // Threads are used only with at least this many particles each (smaller systems run faster
   // on one); results are the same either way.
@@ -130,6 +135,7 @@ class Simulation {
   // Replaces the particles (packing preparation); forgets the neighbor list.
   void reset_particles(System s, ContactHistory history = {});
   ContactHistory history() const { return nl_.export_history(sys_); }
+  const ContactModel& contact_model() const { return *contacts_; }
   std::size_t bytes() const;
   const PhaseTimes& phase_times() const { return times_; }
   void reset_phase_times() { times_ = {}; }

@@ -323,6 +323,24 @@ Scenario read(TomlReader& r, const std::string& name, std::string text) {
   if (!contains(contact_model_names(), sc.contact_model))
     r.fail("contact.model", "unknown contact law \"" + sc.contact_model +
                                 "\" (known: " + quoted_names(contact_model_names()) + ")");
+  sc.tangential_model = r.string("contact.tangential", sc.tangential_model);
+  if (!contains(tangential_model_names(), sc.tangential_model))
+    r.fail("contact.tangential", "unknown tangential model \"" + sc.tangential_model +
+                                     "\" (known: " + quoted_names(tangential_model_names()) + ")");
+  if (sc.contact_model == "hertz_mindlin" && sc.tangential_model != "history")
+    r.fail("contact.tangential", "\"hertz_mindlin\" has tangential history; for \"" +
+                                     sc.tangential_model + "\" use contact.model = \"hertz\"");
+  const std::optional<double> v_char = r.optional_number("contact.characteristic_velocity");
+  if (v_char && !(*v_char > 0)) r.fail("contact.characteristic_velocity", "must be > 0 [m/s]");
+  if (sc.contact_model == "hooke" && !v_char)
+    r.fail("contact.characteristic_velocity",
+           "contact.model = \"hooke\" needs it: the impact speed [m/s] its stiffness is set for");
+  if (v_char && sc.contact_model != "hooke")
+    r.fail("contact.characteristic_velocity", "only contact.model = \"hooke\" uses it");
+  sc.law.characteristic_velocity = v_char.value_or(0.0);
+  sc.law.tangential_damping = r.boolean("contact.tangential_damping", true);
+  if (!sc.law.tangential_damping && sc.contact_model != "hooke")
+    r.fail("contact.tangential_damping", "only contact.model = \"hooke\" can switch it off");
   sc.neighbor_search = r.string("neighbor.search", sc.neighbor_search);
   if (!contains(neighbor_search_names(), sc.neighbor_search))
     r.fail("neighbor.search", "unknown neighbour search \"" + sc.neighbor_search +
@@ -498,6 +516,8 @@ DemSettings Scenario::dem_settings() const {
   d.skin = skin;
   d.history_reset = history_reset;
   d.contact_model = contact_model;
+  d.tangential_model = tangential_model;
+  d.law = law;
   d.neighbor_search = neighbor_search;
   return d;
 }

@@ -94,6 +94,8 @@ struct Scenario {
   // contact.history_reset (docs/contact-history.md)
   HistoryReset history_reset = HistoryReset::Separation;
   std::string contact_model = "hertz_mindlin";  // contact.model (sim/dem/dem_factory.hpp)
+  std::string tangential_model = "history";     // contact.tangential
+  LawParameters law;  // contact.characteristic_velocity, contact.tangential_damping
   std::string neighbor_search = "cell_verlet";  // neighbor.search
   std::uint64_t seed = 1;
   std::string gas_model = "none";  // = gas.model

@@ -18,7 +18,8 @@ namespace {
 using test::bulk_type;
 
 // A granular gas in a closed box: e = 1, μ = 0, no gravity.
-Simulation elastic_gas(int nx, int ny, int nz, double speed) {
+Simulation elastic_gas(int nx, int ny, int nz, double speed,
+                       const DemSettings& settings = test::no_gravity()) {
   ParticleType t = bulk_type();
   t.restitution = 1.0;
   t.friction = 0.0;
@@ -36,14 +37,15 @@ Simulation elastic_gas(int nx, int ny, int nz, double speed) {
     sys.v.back() = {rng.uniform(-speed, speed), rng.uniform(-speed, speed),
                     rng.uniform(-speed, speed)};
   }
-  return Simulation(std::move(sys), test::materials({t}), WallSet::box(box, true),
-                    test::no_gravity());
+  return Simulation(std::move(sys), test::materials({t}), WallSet::box(box, true), settings);
 }
 
 double relative_energy_drift(Simulation& sim, long steps) {
   sim.setup();
   const auto total = [&] {
-    return energy(sim.system(), sim.neighbors(), sim.walls(), sim.materials(), {}).total();
+    return energy(sim.system(), sim.neighbors(), sim.walls(), sim.materials(), sim.contact_model(),
+                  {})
+        .total();
   };
   const double e0 = total();
   double worst = 0;
@@ -61,6 +63,18 @@ double relative_energy_drift(Simulation& sim, long steps) {
 TEST(Energy, ConservedWithoutDissipationLight) {
   Simulation sim = elastic_gas(5, 5, 3, 0.1);
   EXPECT_LT(relative_energy_drift(sim, 20000), 1e-4);
+}
+
+// The same gas with the linear spring (its elastic energy ½ k_n δ²), stiffness set for 0.1 m/s.
+// The spring's force has a kink at first touch (Hertz's rises as δ^(3/2)), so velocity Verlet
+// errs more per collision: over the same 0.2 s the drift is 3.9e-4 at dt = 1e-5 s and 1.2e-4 at
+// 5e-6 (second order); hence the smaller step.
+TEST(Energy, ConservedWithoutDissipationHooke) {
+  DemSettings d = test::no_gravity(2.5e-6);
+  d.contact_model = "hooke";
+  d.law.characteristic_velocity = 0.1;
+  Simulation sim = elastic_gas(5, 5, 3, 0.1, d);
+  EXPECT_LT(relative_energy_drift(sim, 80000), 1e-4);
 }
 
 TEST(Energy, SlowConservedWithoutDissipationOver1e5Steps) {
@@ -125,9 +139,16 @@ TEST(Vibration, EffectiveGravityInTheContainerFrame) {
 }
 
 // The serial and the threaded force loops sum in the same order: any thread count gives the
-// same bits.
-TEST(Threads, ResultsDoNotDependOnTheThreadCount) {
-  const auto final_state = [](int threads) {
+// same bits, for every law the traversal carries.
+struct LawName {
+  const char* model;
+  const char* tangential;
+};
+class Threads : public ::testing::TestWithParam<LawName> {};
+
+TEST_P(Threads, ResultsDoNotDependOnTheThreadCount) {
+  const LawName law = GetParam();
+  const auto final_state = [&](int threads) {
     omp_set_num_threads(threads);
     ParticleType t = bulk_type();
     Box box{0.02, 0.05, 0.006};
@@ -142,6 +163,9 @@ TEST(Threads, ResultsDoNotDependOnTheThreadCount) {
     DemSettings d;
     d.vibration = {1e-3, 10, 0};
     d.min_particles_per_thread = 1;  // use every thread even on this small system
+    d.contact_model = law.model;
+    d.tangential_model = law.tangential;
+    if (d.contact_model == "hooke") d.law.characteristic_velocity = 0.2;
     Simulation sim(std::move(s), test::materials({t}), WallSet::box(box, true), d);
     sim.run(1500);
     return sim.system();
@@ -153,6 +177,12 @@ TEST(Threads, ResultsDoNotDependOnTheThreadCount) {
   EXPECT_TRUE(a.x == b.x && a.v == b.v && a.omega == b.omega && a.id == b.id);
   EXPECT_TRUE(a.x == c.x && a.v == c.v && a.omega == c.omega);
 }
+
+INSTANTIATE_TEST_SUITE_P(
+    Laws, Threads,
+    ::testing::Values(LawName{"hertz_mindlin", "history"}, LawName{"hertz", "no_history"},
+                      LawName{"hooke", "history"}, LawName{"hooke", "no_history"}),
+    [](const auto& info) { return std::string(info.param.model) + "_" + info.param.tangential; });
 
 }  // namespace
 }  // namespace gd::sim

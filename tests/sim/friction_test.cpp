@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "sim/dem/cell_verlet_search.hpp"
-#include "sim/dem/hertz_mindlin.hpp"
+#include "sim/dem/contact_traversal.hpp"
 #include "sim/dem/simulation.hpp"
 #include "tests/sim/dem_fixtures.hpp"
 
@@ -31,10 +31,11 @@ TEST(Coulomb, SphereDraggedOnAWallSlidesOnceFtReachesMuFn) {
   search.build(s, walls, {}, nl);
   HertzMindlinHistory law;
   const PairCoefficients& c = m.pair(0, 0);
+  const NormalHertz::Coefficients h = NormalHertz::coefficients(c, {});
   const double a = std::sqrt(r * overlap);
-  const double fn = c.kn_c * a * overlap;  // v_n = 0
-  const double kt = c.kt_c * a;
-  const double gt = c.gt_c * std::sqrt(a * s.mass[0]);
+  const double fn = h.kn_c * a * overlap;  // v_n = 0
+  const double kt = h.kt_c * a;
+  const double gt = h.gt_c * std::sqrt(a * s.mass[0]);
   const double t_slip = c.mu * fn / (kt * u);  // spring alone reaches the cap
   bool sliding = false;
   long first_slide = -1;

@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "sim/dem/cell_verlet_search.hpp"
-#include "sim/dem/hertz_mindlin.hpp"
+#include "sim/dem/contact_traversal.hpp"
 #include "sim/dem/simulation.hpp"
 #include "sim/scene/lattice.hpp"
 #include "tests/sim/dem_fixtures.hpp"

@@ -285,18 +285,53 @@ TEST(Scenario, ModulesAreChosenByNameThroughTheFactories) {
   EXPECT_EQ(sc.dem_settings().neighbor_search, "cell_verlet");
   EXPECT_NE(gd::sim::make_contact_model(sc.dem_settings()), nullptr);
   EXPECT_NE(gd::sim::make_neighbor_search(sc.dem_settings()), nullptr);
-  const std::string c = error_of("[contact]\nmodel = \"hooke\"\n");
-  EXPECT_NE(
-      c.find("s.toml: contact.model: unknown contact law \"hooke\" (known: \"hertz_mindlin\")"),
-      std::string::npos)
+  const std::string c = error_of("[contact]\nmodel = \"walton_braun\"\n");
+  EXPECT_NE(c.find("s.toml: contact.model: unknown contact law \"walton_braun\" (known: "
+                   "\"hertz_mindlin\", \"hertz\", \"hooke\")"),
+            std::string::npos)
       << c;
   const std::string n = error_of("[neighbor]\nsearch = \"brute\"\n");
   EXPECT_NE(n.find("s.toml: neighbor.search: unknown neighbour search \"brute\""),
             std::string::npos)
       << n;
   gd::sim::DemSettings d;
-  d.contact_model = "hooke";
+  d.contact_model = "walton_braun";
   EXPECT_THROW(gd::sim::make_contact_model(d), gd::Error);
+}
+
+// The second law and the second tangential model are picked by name, with the settings only
+// they use refused elsewhere (issue 22 item 1).
+TEST(Scenario, HookeAndNoHistoryAreChosenWithTheirOwnSettings) {
+  const gd::sim::Scenario h = gd::sim::parse_scenario(
+      "[contact]\nmodel = \"hooke\"\ncharacteristic_velocity = 0.5\ntangential = \"no_history\"\n"
+      "tangential_damping = false\n",
+      "s.toml");
+  const gd::sim::DemSettings d = h.dem_settings();
+  EXPECT_EQ(d.contact_model, "hooke");
+  EXPECT_EQ(d.tangential_model, "no_history");
+  EXPECT_EQ(d.law.characteristic_velocity, 0.5);
+  EXPECT_FALSE(d.law.tangential_damping);
+  EXPECT_NE(gd::sim::make_contact_model(d), nullptr);
+  const auto fails = [](const std::string& toml, const std::string& message) {
+    const std::string e = error_of(toml);
+    EXPECT_NE(e.find(message), std::string::npos) << toml << " gave: " << e;
+  };
+  fails("[contact]\nmodel = \"hooke\"\n",
+        "s.toml: contact.characteristic_velocity: contact.model = \"hooke\" needs it");
+  fails("[contact]\nmodel = \"hooke\"\ncharacteristic_velocity = -1\n",
+        "s.toml: contact.characteristic_velocity: must be > 0");
+  fails("[contact]\ncharacteristic_velocity = 1\n",
+        "s.toml: contact.characteristic_velocity: only contact.model = \"hooke\" uses it");
+  fails("[contact]\ntangential_damping = false\n",
+        "s.toml: contact.tangential_damping: only contact.model = \"hooke\"");
+  fails("[contact]\ntangential = \"no_history\"\n",
+        "s.toml: contact.tangential: \"hertz_mindlin\" has tangential history");
+  fails("[contact]\nmodel = \"hertz\"\ntangential = \"rolling\"\n",
+        "s.toml: contact.tangential: unknown tangential model \"rolling\" (known: \"history\", "
+        "\"no_history\")");
+  gd::sim::DemSettings no_v;
+  no_v.contact_model = "hooke";
+  EXPECT_THROW(gd::sim::make_contact_model(no_v), gd::Error);
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-#include "sim/dem/hertz_mindlin.hpp"
+#include "sim/dem/contact_traversal.hpp"
 
 #include <omp.h>
 
@@ -49,61 +49,36 @@ inline double keep_if(double v, bool keep) {
   return std::bit_cast<double>(std::bit_cast<std::uint64_t>(v) & mask);
 }
 
-// The law of the header for lane l, given the contact's geometry.
-inline void law_lane(Batch& b, std::size_t l, const PairCoefficients& c, double dt, double nx,
-                     double ny, double nz, double delta, double r_star, double m_star, double cri,
-                     double crj, double wrx, double wry, double wrz) {
-  const double a = std::sqrt(r_star * delta);
-  const double kn = c.kn_c * a;
-  const double kt = c.kt_c * a;
-  const double sam = std::sqrt(a * m_star);
-  const double gn = c.gn_c * sam;
-  const double gt = c.gt_c * sam;
+// Law for lane l, given the contact's geometry: F_n from the normal sub-model, F_t from the
+// tangential one at the contact point's slip velocity v_t − (cr_i ω_i + cr_j ω_j) × n.
+template <class Law>
+inline void law_lane(Batch& b, std::size_t l, const typename Law::Coefficients& c, double dt,
+                     double nx, double ny, double nz, double delta, double r_star, double m_star,
+                     double cri, double crj, double wrx, double wry, double wrz) {
   const double vrx = b.vx[l], vry = b.vy[l], vrz = b.vz[l];
   const double vn = vrx * nx + vry * ny + vrz * nz;
-  const double fn = kn * delta - gn * vn;
+  const NormalTerms t = Law::Normal::terms(c.normal, delta, r_star, m_star, vn);
   const double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
-  // v_t at the contact point: vt − wr × n
-  const double vtrx = vtx - (wry * nz - wrz * ny);
-  const double vtry = vty - (wrz * nx - wrx * nz);
-  const double vtrz = vtz - (wrx * ny - wry * nx);
-  // ξ += v_t dt, then projected onto the tangent plane
-  double sx = b.hx[l] + vtrx * dt, sy = b.hy[l] + vtry * dt, sz = b.hz[l] + vtrz * dt;
-  const double sn = sx * nx + sy * ny + sz * nz;
-  sx -= sn * nx;
-  sy -= sn * ny;
-  sz -= sn * nz;
-  double ftx = -kt * sx, fty = -kt * sy, ftz = -kt * sz;
-  // Coulomb: the spring part is capped at μ|F_n| (then ξ = −F_t/k_t, no damping); below the
-  // cap the damping −γ_t v_t is added. Both computed, then selected (the ratio is only used
-  // where s2 > 0).
-  const double f_fric = c.mu * std::abs(fn);
-  const double s2 = sx * sx + sy * sy + sz * sz;
-  const bool slide = kt * kt * s2 > f_fric * f_fric;
-  const double ratio = f_fric / (kt * std::sqrt(s2));
-  const double fsx = ftx * ratio, fsy = fty * ratio, fsz = ftz * ratio;
-  ftx = slide ? fsx : ftx - gt * vtrx;
-  fty = slide ? fsy : fty - gt * vtry;
-  ftz = slide ? fsz : ftz - gt * vtrz;
-  b.hx[l] = slide ? -fsx / kt : sx;
-  b.hy[l] = slide ? -fsy / kt : sy;
-  b.hz[l] = slide ? -fsz / kt : sz;
-  b.fx[l] = fn * nx + ftx;
-  b.fy[l] = fn * ny + fty;
-  b.fz[l] = fn * nz + ftz;
+  const Vec3 vtr{vtx - (wry * nz - wrz * ny), vty - (wrz * nx - wrx * nz),
+                 vtz - (wrx * ny - wry * nx)};
+  const Vec3 ft = Law::Tangential::force(t, c.mu, dt, {nx, ny, nz}, vtr, b.hx[l], b.hy[l], b.hz[l]);
+  b.fx[l] = t.fn * nx + ft.x;
+  b.fy[l] = t.fn * ny + ft.y;
+  b.fz[l] = t.fn * nz + ft.z;
   // n × F_t; the torques are −cr_i (n × F_t) on i and −cr_j (n × F_t) on j
-  const double tx = ny * ftz - nz * fty, ty = nz * ftx - nx * ftz, tz = nx * fty - ny * ftx;
+  const double tx = ny * ft.z - nz * ft.y, ty = nz * ft.x - nx * ft.z, tz = nx * ft.y - ny * ft.x;
   b.tix[l] = cri * tx;
   b.tiy[l] = cri * ty;
   b.tiz[l] = cri * tz;
   b.tjx[l] = crj * tx;
   b.tjy[l] = crj * ty;
   b.tjz[l] = crj * tz;
-  b.fn[l] = fn;
+  b.fn[l] = t.fn;
 }
 
 // Pairs: the geometry from the two spheres (one division serves 1/r, R* and m*), then the law.
-inline void pair_law(Batch& b, std::size_t count, const PairCoefficients* table, double dt) {
+template <class Law>
+void pair_law(Batch& b, std::size_t count, const typename Law::Coefficients* table, double dt) {
 #pragma omp simd
   for (std::size_t l = 0; l < count; ++l) {
     const double ri = b.ri[l], rj = b.rj[l], mi = b.mi[l], mj = b.mj[l];
@@ -114,19 +89,20 @@ inline void pair_law(Batch& b, std::size_t count, const PairCoefficients* table,
     const double delta = radsum - r;
     const double cri = ri - 0.5 * delta;
     const double crj = rj - 0.5 * delta;
-    law_lane(b, l, table[b.pair[l]], dt, b.dx[l] * rinv, b.dy[l] * rinv, b.dz[l] * rinv, delta,
-             ri * rj * (r * msum * inv), mi * mj * (r * radsum * inv), cri, crj,
-             cri * b.wix[l] + crj * b.wjx[l], cri * b.wiy[l] + crj * b.wjy[l],
-             cri * b.wiz[l] + crj * b.wjz[l]);
+    law_lane<Law>(b, l, table[b.pair[l]], dt, b.dx[l] * rinv, b.dy[l] * rinv, b.dz[l] * rinv, delta,
+                  ri * rj * (r * msum * inv), mi * mj * (r * radsum * inv), cri, crj,
+                  cri * b.wix[l] + crj * b.wjx[l], cri * b.wiy[l] + crj * b.wjy[l],
+                  cri * b.wiz[l] + crj * b.wjz[l]);
   }
 }
 
 // Walls: the geometry is in the lanes already (R* = R_i, m* = m_i).
-inline void wall_law(Batch& b, std::size_t count, const PairCoefficients* table, double dt) {
+template <class Law>
+void wall_law(Batch& b, std::size_t count, const typename Law::Coefficients* table, double dt) {
 #pragma omp simd
   for (std::size_t l = 0; l < count; ++l)
-    law_lane(b, l, table[b.pair[l]], dt, b.nx[l], b.ny[l], b.nz[l], b.delta[l], b.rstar[l],
-             b.mstar[l], b.cri[l], 0.0, b.wrx[l], b.wry[l], b.wrz[l]);
+    law_lane<Law>(b, l, table[b.pair[l]], dt, b.nx[l], b.ny[l], b.nz[l], b.delta[l], b.rstar[l],
+                  b.mstar[l], b.cri[l], 0.0, b.wrx[l], b.wry[l], b.wrz[l]);
 }
 
 // Turns pair slots, visited in order, into batch lanes: each touching pair becomes a lane, and
@@ -137,7 +113,7 @@ inline void wall_law(Batch& b, std::size_t count, const PairCoefficients* table,
 // separated pair's history until the next neighbour-list rebuild ("rebuild": Simulation drops
 // it there); docs/contact-history.md says why ours is the default. add_given() takes a slot
 // computed elsewhere with its result index and whether it touched.
-template <class Flush>
+template <std::size_t kHistory, class Flush>
 class PairScanner {
  public:
   PairScanner(const System& s, NeighborList& nl, int ntypes, Batch& b, Flush& flush,
@@ -152,10 +128,12 @@ class PairScanner {
     const double rs = s_.radius[i] + s_.radius[j];
     const bool touch = d2 < rs * rs;
     nl_.touching[k] = touch;
-    // A pair apart gets its history reset (a select, not a branch).
-    const bool keep = touch || !reset_;
-    Vec3& h = nl_.history[k];
-    h = {keep_if(h.x, keep), keep_if(h.y, keep), keep_if(h.z, keep)};
+    if constexpr (kHistory > 0) {
+      // A pair apart gets its history reset (a select, not a branch).
+      const bool keep = touch || !reset_;
+      Vec3& h = nl_.history[k];
+      h = {keep_if(h.x, keep), keep_if(h.y, keep), keep_if(h.z, keep)};
+    }
     advance(touch);
   }
   void add_given(std::size_t k, std::int32_t pre, bool touch) {
@@ -197,7 +175,8 @@ class PairScanner {
       const auto i = static_cast<std::size_t>(nl_.owner[k]);
       const auto j = static_cast<std::size_t>(nl_.partner[k]);
       const Vec3 vi = s_.v[i], vj = s_.v[j];
-      const Vec3 wi = s_.omega[i], wj = s_.omega[j], h = nl_.history[k];
+      const Vec3 wi = s_.omega[i], wj = s_.omega[j];
+      const Vec3 h = kHistory > 0 ? nl_.history[k] : Vec3{};
       b_.vx[l] = vi.x - vj.x;
       b_.vy[l] = vi.y - vj.y;
       b_.vz[l] = vi.z - vj.z;
@@ -227,7 +206,7 @@ class PairScanner {
 };
 
 // The same for particle–wall slots (R* = R_i, m* = m_i, the wall at rest).
-template <class Flush>
+template <std::size_t kHistory, class Flush>
 class WallScanner {
  public:
   WallScanner(const System& s, NeighborList& nl, const WallSet& walls, int row, Batch& b,
@@ -247,8 +226,10 @@ class WallScanner {
     b_.cri[lane_] = ri - 0.5 * delta;
     b_.slot[lane_] = static_cast<std::int32_t>(k);
     const bool touch = dist < ri;
-    Vec3* const h = touch ? &scratch_ : &nl_.wall_history[k];
-    *h = {};
+    if constexpr (kHistory > 0) {
+      Vec3* const h = touch ? &scratch_ : &nl_.wall_history[k];
+      *h = {};
+    }
     lane_ += touch;
     if (lane_ == kBatch) flush();
   }
@@ -261,7 +242,8 @@ class WallScanner {
     for (std::size_t l = 0; l < lane_; ++l) {
       const auto k = static_cast<std::size_t>(b_.slot[l]);
       const auto i = static_cast<std::size_t>(nl_.wall_owner[k]);
-      const Vec3 v = s_.v[i], w = s_.omega[i], h = nl_.wall_history[k];
+      const Vec3 v = s_.v[i], w = s_.omega[i];
+      const Vec3 h = kHistory > 0 ? nl_.wall_history[k] : Vec3{};
       const double cr = b_.cri[l];
       b_.rstar[l] = s_.radius[i];
       b_.mstar[l] = s_.mass[i];
@@ -322,10 +304,10 @@ void prepare_stats(ContactStats* stats, const System& s, const NeighborList& nl)
 // loop over its own slots, taking the kept results for its outgoing cross pairs. Same terms in
 // the same order: the same bits for any T.
 // Phase 1 (several threads only): chunk th's pairs whose partner lies in a later chunk.
-void HertzMindlinHistory::cross_pairs(System& s, NeighborList& nl, const Materials& m, double dt,
-                                      std::size_t th, std::size_t nth) {
-  const int ntypes = m.count();
-  const PairCoefficients* table = m.table().data();
+template <class Law>
+void ContactTraversal<Law>::cross_pairs(System& s, NeighborList& nl, double dt, std::size_t th,
+                                        std::size_t nth, int ntypes) {
+  const Coefficients* table = table_.data();
   const Chunk chunk(s.size(), nl, th, nth);
   const std::size_t e = chunk.e, k0 = chunk.k0, k1 = chunk.k1;
   Batch& b = batches_[th];
@@ -340,7 +322,7 @@ void HertzMindlinHistory::cross_pairs(System& s, NeighborList& nl, const Materia
   res.assign(cross.size(), CrossResult{});
   {
     auto keep = [&](Batch& bb, std::size_t cnt) {
-      pair_law(bb, cnt, table, dt);
+      pair_law<Law>(bb, cnt, table, dt);
       for (std::size_t l = 0; l < cnt; ++l) {
         const auto k = static_cast<std::size_t>(bb.slot[l]);
         CrossResult& r = res[static_cast<std::size_t>(bb.pre[l])];
@@ -349,10 +331,11 @@ void HertzMindlinHistory::cross_pairs(System& s, NeighborList& nl, const Materia
         r.tj = {bb.tjx[l], bb.tjy[l], bb.tjz[l]};
         r.fn = bb.fn[l];
         r.touch = 1;
-        nl.history[k] = {bb.hx[l], bb.hy[l], bb.hz[l]};
+        if constexpr (Law::kHistorySlots > 0) nl.history[k] = {bb.hx[l], bb.hy[l], bb.hz[l]};
       }
     };
-    PairScanner<decltype(keep)> scan(s, nl, ntypes, b, keep, reset_on_separation_);
+    PairScanner<Law::kHistorySlots, decltype(keep)> scan(s, nl, ntypes, b, keep,
+                                                         reset_on_separation_);
     for (std::size_t c = 0; c < cross.size(); ++c)
       scan.add(static_cast<std::size_t>(cross[c]), static_cast<std::int32_t>(c));
     scan.finish();
@@ -360,12 +343,12 @@ void HertzMindlinHistory::cross_pairs(System& s, NeighborList& nl, const Materia
 }
 
 // Phase 2: chunk th's particles — incoming cross pairs, its own slots, its walls.
+template <class Law>
 template <bool kStats>
-void HertzMindlinHistory::chunk(System& s, NeighborList& nl, const WallSet& walls,
-                                const Materials& m, double dt, ContactStats* stats, std::size_t th,
-                                std::size_t nth) {
-  const int ntypes = m.count();
-  const PairCoefficients* table = m.table().data();
+void ContactTraversal<Law>::chunk(System& s, NeighborList& nl, const WallSet& walls, double dt,
+                                  ContactStats* stats, std::size_t th, std::size_t nth, int ntypes,
+                                  int wall_type) {
+  const Coefficients* table = table_.data();
   const Chunk chunk(s.size(), nl, th, nth);
   const std::size_t a = chunk.a, e = chunk.e, k0 = chunk.k0, k1 = chunk.k1;
   Batch& b = batches_[th];
@@ -406,7 +389,7 @@ void HertzMindlinHistory::chunk(System& s, NeighborList& nl, const WallSet& wall
   }
   {
     auto add = [&](Batch& bb, std::size_t cnt) {
-      pair_law(bb, cnt, table, dt);
+      pair_law<Law>(bb, cnt, table, dt);
       for (std::size_t l = 0; l < cnt; ++l) {
         const auto slot = static_cast<std::size_t>(bb.slot[l]);
         const auto i = static_cast<std::size_t>(nl.owner[slot]);
@@ -429,7 +412,7 @@ void HertzMindlinHistory::chunk(System& s, NeighborList& nl, const WallSet& wall
         s.f[j] -= f;
         s.torque[i] -= Vec3{bb.tix[l], bb.tiy[l], bb.tiz[l]};
         s.torque[j] -= Vec3{bb.tjx[l], bb.tjy[l], bb.tjz[l]};
-        nl.history[slot] = {bb.hx[l], bb.hy[l], bb.hz[l]};
+        if constexpr (Law::kHistorySlots > 0) nl.history[slot] = {bb.hx[l], bb.hy[l], bb.hz[l]};
         if constexpr (kStats) {
           stats->pair_fn[slot] = bb.fn[l];
           stats->pair_touch[slot] = 1;
@@ -440,7 +423,8 @@ void HertzMindlinHistory::chunk(System& s, NeighborList& nl, const WallSet& wall
         }
       }
     };
-    PairScanner<decltype(add)> scan(s, nl, ntypes, b, add, reset_on_separation_);
+    PairScanner<Law::kHistorySlots, decltype(add)> scan(s, nl, ntypes, b, add,
+                                                        reset_on_separation_);
     std::size_t k = k0;
     for (std::size_t ci = 0; ci < cross.size(); ++ci) {
       const auto c = static_cast<std::size_t>(cross[ci]);
@@ -454,70 +438,130 @@ void HertzMindlinHistory::chunk(System& s, NeighborList& nl, const WallSet& wall
   // Walls last, in slot order.
   {
     auto add = [&](Batch& bb, std::size_t cnt) {
-      wall_law(bb, cnt, table, dt);
+      wall_law<Law>(bb, cnt, table, dt);
       for (std::size_t l = 0; l < cnt; ++l) {
         const auto slot = static_cast<std::size_t>(bb.slot[l]);
         const auto i = static_cast<std::size_t>(nl.wall_owner[slot]);
         s.f[i] += Vec3{bb.fx[l], bb.fy[l], bb.fz[l]};
         s.torque[i] -= Vec3{bb.tix[l], bb.tiy[l], bb.tiz[l]};
-        nl.wall_history[slot] = {bb.hx[l], bb.hy[l], bb.hz[l]};
+        if constexpr (Law::kHistorySlots > 0)
+          nl.wall_history[slot] = {bb.hx[l], bb.hy[l], bb.hz[l]};
         if constexpr (kStats) {
           stats->wall_fn[slot] = bb.fn[l];
           stats->fn_sum[i] += std::abs(bb.fn[l]);
         }
       }
     };
-    WallScanner<decltype(add)> scan(s, nl, walls, m.wall_type() * ntypes, b, add);
+    WallScanner<Law::kHistorySlots, decltype(add)> scan(s, nl, walls, wall_type * ntypes, b, add);
     const auto w1 = static_cast<std::size_t>(nl.wall_offset[e]);
     for (auto k = static_cast<std::size_t>(nl.wall_offset[a]); k < w1; ++k) scan.add(k);
     scan.finish();
   }
 }
 
+template <class Law>
 template <bool kStats>
-void HertzMindlinHistory::compute_chunked(System& s, NeighborList& nl, const WallSet& walls,
-                                          const Materials& m, double dt, ContactStats* stats,
-                                          int threads) {
+void ContactTraversal<Law>::compute_chunked(System& s, NeighborList& nl, const WallSet& walls,
+                                            double dt, ContactStats* stats, int threads, int ntypes,
+                                            int wall_type) {
   while (batches_.size() < static_cast<std::size_t>(threads)) batches_.emplace_back();
   cross_slots_.resize(static_cast<std::size_t>(threads));
   cross_results_.resize(static_cast<std::size_t>(threads));
   if (threads == 1) {
     cross_slots_[0].clear();
     cross_results_[0].clear();
-    chunk<kStats>(s, nl, walls, m, dt, stats, 0, 1);
+    chunk<kStats>(s, nl, walls, dt, stats, 0, 1, ntypes, wall_type);
     return;
   }
 #pragma omp parallel num_threads(threads)
   {
     const auto nth = static_cast<std::size_t>(omp_get_num_threads());
     const auto th = static_cast<std::size_t>(omp_get_thread_num());
-    cross_pairs(s, nl, m, dt, th, nth);
+    cross_pairs(s, nl, dt, th, nth, ntypes);
 #pragma omp barrier
-    chunk<kStats>(s, nl, walls, m, dt, stats, th, nth);
+    chunk<kStats>(s, nl, walls, dt, stats, th, nth, ntypes, wall_type);
   }
 }
 
-void HertzMindlinHistory::compute(System& s, NeighborList& nl, const WallSet& walls,
-                                  const Materials& m, double dt, ContactStats* stats, int threads) {
+// The law's coefficients of every type pair, from the materials' (a few entries: cheaper to
+// redo each call than to track whether the materials changed).
+template <class Law>
+void ContactTraversal<Law>::fill_table(const Materials& m, std::vector<Coefficients>& table) const {
+  table.resize(m.table().size());
+  for (std::size_t k = 0; k < table.size(); ++k)
+    table[k] = Law::coefficients(m.table()[k], parameters_);
+}
+
+template <class Law>
+void ContactTraversal<Law>::compute(System& s, NeighborList& nl, const WallSet& walls,
+                                    const Materials& m, double dt, ContactStats* stats,
+                                    int threads) {
+  fill_table(m, table_);
   if (stats) prepare_stats(stats, s, nl);
   if (nl.touching.size() != nl.pair_count()) nl.touching.assign(nl.pair_count(), 0);
   threads = std::max(1, threads);
   if (stats)
-    compute_chunked<true>(s, nl, walls, m, dt, stats, threads);
+    compute_chunked<true>(s, nl, walls, dt, stats, threads, m.count(), m.wall_type());
   else
-    compute_chunked<false>(s, nl, walls, m, dt, stats, threads);
+    compute_chunked<false>(s, nl, walls, dt, stats, threads, m.count(), m.wall_type());
 }
 
-HertzMindlinHistory::HertzMindlinHistory(bool reset_on_separation)
-    : reset_on_separation_(reset_on_separation) {}
-HertzMindlinHistory::~HertzMindlinHistory() = default;
+// The work of the normal force from 0 to δ and the tangential spring's ½ k_t |ξ|², with k_t at
+// the current overlap; m* as in the force loop.
+template <class Law>
+ElasticEnergy ContactTraversal<Law>::elastic_energy(const System& s, const NeighborList& nl,
+                                                    const WallSet& walls,
+                                                    const Materials& m) const {
+  std::vector<Coefficients> table;
+  fill_table(m, table);
+  ElasticEnergy e;
+  const auto add = [&](const Coefficients& c, double delta, double r_star, double m_star, Vec3 xi) {
+    e.normal += Law::Normal::elastic_energy(c.normal, delta, r_star, m_star);
+    const NormalTerms t = Law::Normal::terms(c.normal, delta, r_star, m_star, 0.0);
+    e.tangential += Law::Tangential::elastic_energy(t.kt, xi);
+  };
+  const auto type_pair = [&](int a, int b) {
+    return table[static_cast<std::size_t>(a * m.count() + b)];
+  };
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    for (auto k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      const auto j = static_cast<std::size_t>(nl.partner[uk]);
+      const double rs = s.radius[i] + s.radius[j];
+      const double r = norm(s.x[i] - s.x[j]);
+      if (r >= rs) continue;
+      add(type_pair(s.type[i], s.type[j]), rs - r, s.radius[i] * s.radius[j] / rs,
+          s.mass[i] * s.mass[j] / (s.mass[i] + s.mass[j]), nl.history[uk]);
+    }
+    for (auto k = nl.wall_offset[i]; k < nl.wall_offset[i + 1]; ++k) {
+      const auto uk = static_cast<std::size_t>(k);
+      const double d = walls[static_cast<std::size_t>(nl.wall_index[uk])].distance(s.x[i]);
+      if (d >= s.radius[i]) continue;
+      add(type_pair(m.wall_type(), s.type[i]), s.radius[i] - d, s.radius[i], s.mass[i],
+          nl.wall_history[uk]);
+    }
+  }
+  return e;
+}
 
-std::size_t HertzMindlinHistory::bytes() const {
+template <class Law>
+ContactTraversal<Law>::ContactTraversal(bool reset_on_separation, LawParameters parameters)
+    : reset_on_separation_(reset_on_separation), parameters_(parameters) {}
+template <class Law>
+ContactTraversal<Law>::~ContactTraversal() = default;
+
+template <class Law>
+std::size_t ContactTraversal<Law>::bytes() const {
   const auto cap = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  std::size_t b = cap(batches_) + cap(cross_slots_) + cap(cross_results_);
+  std::size_t b = cap(batches_) + cap(cross_slots_) + cap(cross_results_) + cap(table_);
   for (const auto& v : cross_slots_) b += cap(v);
   for (const auto& v : cross_results_) b += cap(v);
   return b;
 }
+
+template class ContactTraversal<ContactLaw<NormalHertz, TangentialHistory>>;
+template class ContactTraversal<ContactLaw<NormalHertz, TangentialNoHistory>>;
+template class ContactTraversal<ContactLaw<NormalHooke, TangentialHistory>>;
+template class ContactTraversal<ContactLaw<NormalHooke, TangentialNoHistory>>;
 
 }  // namespace gd::sim
