@@ -16,30 +16,12 @@
 #include "core/io_error.hpp"
 #include "core/output_lock.hpp"
 #include "core/output_manifest.hpp"
-#include "core/output_set.hpp"
 
 namespace gd {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-// The tool named in a folder's marker, or empty when the folder carries none.
-std::string marker_tool(const fs::path& dir) {
-  std::ifstream f(dir / kOutputMarker);
-  std::string tool;
-  if (f) std::getline(f, tool);
-  return f ? (tool.empty() ? "granudrop" : tool) : std::string();
-}
-
-bool is_same_or_inside(const fs::path& inner, const fs::path& outer) {
-  auto o = outer.begin(), i = inner.begin();
-  for (; o != outer.end(); ++o, ++i) {
-    if (o->empty()) continue;  // trailing separator
-    if (i == inner.end() || *i != *o) return false;
-  }
-  return true;
-}
 
 // Partial names this module makes for `final_`: "name.partial-XXXXXX", "stem.partial-XXXXXX.ext"
 // and the fixed "name.partial" of earlier versions. Only these are ever removed as stale.
@@ -61,46 +43,7 @@ bool is_stale_partial_of(const fs::path& entry, const fs::path& final_path) {
 
 }  // namespace
 
-void check_output_target(const fs::path& target_in, AtomicPath::Kind kind,
-                         const std::string& tool) {
-  const fs::path target = without_trailing_separator(target_in);
-  const std::string where = target.string();
-  std::error_code ec;
-  if (const auto parent = target.parent_path(); !parent.empty() && !fs::is_directory(parent, ec))
-    throw Error(where, "output folder " + parent.string() + " does not exist");
-  const auto st = fs::symlink_status(target, ec);
-  if (kind == AtomicPath::Kind::Directory) {
-    const fs::path abs = normalised_path(target);
-    const fs::path cwd = normalised_path(fs::current_path(ec));
-    if (is_same_or_inside(cwd, abs))
-      throw Error(where,
-                  "refusing to use the current folder or a folder above it as an output folder");
-    if (const char* home = std::getenv("HOME"); home && *home && abs == normalised_path(home))
-      throw Error(where, "refusing to use the home folder as an output folder");
-    if (!fs::exists(st)) return;
-    if (!fs::is_directory(st))
-      throw Error(where, "exists and is not a folder; refusing to replace it with a folder");
-    if (fs::is_empty(target, ec)) return;
-    const std::string owner = marker_tool(target);
-    if (owner.empty())
-      throw Error(where,
-                  "folder exists and holds files that granudrop did not write; refusing to "
-                  "replace it (choose a new or empty folder)");
-    if (!tool.empty() && owner != tool && owner != "granudrop")
-      throw Error(where, "folder is an output of '" + owner + "', not of '" + tool +
-                             "'; refusing to replace it");
-    if (const auto foreign = foreign_entry(target))
-      throw Error(where, "folder holds " + *foreign +
-                             "; refusing to replace it (move that out, or choose a new folder)");
-    return;
-  }
-  if (!fs::exists(st)) return;
-  if (fs::is_directory(st)) throw Error(where, "is a folder; refusing to replace it with a file");
-  if (!fs::is_regular_file(st) && !fs::is_symlink(st))
-    throw Error(where, "exists and is not a regular file; refusing to replace it");
-}
-
-AtomicPath::AtomicPath(fs::path final_path, Kind kind, bool keep_extension, OutputSet* set)
+AtomicPath::AtomicPath(fs::path final_path, Kind kind, bool keep_extension, OutputCollector* set)
     : final_(std::move(final_path)), kind_(kind), set_(set) {
   if (final_.empty()) throw Error("output", "empty output path");
   if (final_.filename().empty()) final_ = final_.parent_path();  // "out/" -> "out"
@@ -172,13 +115,13 @@ void AtomicPath::commit() {
   if (committed_) return;
   std::error_code ec;
   if (!fs::exists(partial_, ec)) throw Error(final_.string(), "nothing was written");
-  OutputSet::Entry e{partial_, final_, kind_, std::shared_ptr<OutputLock>(std::move(lock_))};
+  PendingOutput e{partial_, final_, kind_, std::shared_ptr<OutputLock>(std::move(lock_))};
   if (set_) {
     set_->adopt(std::move(e));
   } else {
-    std::vector<OutputSet::Entry> one;
+    std::vector<PendingOutput> one;
     one.push_back(std::move(e));
-    OutputSet::commit_entries(one, {});
+    commit_outputs(one, {});
   }
   committed_ = true;
 }

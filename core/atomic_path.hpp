@@ -15,19 +15,21 @@
 #include <memory>
 #include <string>
 
+#include "core/output_commit.hpp"
+
 namespace gd {
 
-class OutputSet;
 class OutputLock;
 
 class AtomicPath {
  public:
-  enum class Kind { File, Directory };
+  using Kind = OutputKind;
   // `keep_extension`: the partial is `stem.partial-XXXXXX.ext` instead of `name.partial-XXXXXX`,
   // for writers that pick the container format from the extension (video, TIFF, PNG).
-  // `set`: commit() hands the finished partial to the set, which renames all its outputs at once.
+  // `set` (an OutputSet): commit() hands the finished partial to the set, which renames all its
+  // outputs at once.
   explicit AtomicPath(std::filesystem::path final_path, Kind kind = Kind::File,
-                      bool keep_extension = false, OutputSet* set = nullptr);
+                      bool keep_extension = false, OutputCollector* set = nullptr);
   AtomicPath(const AtomicPath&) = delete;
   AtomicPath& operator=(const AtomicPath&) = delete;
   AtomicPath(AtomicPath&& other) noexcept;
@@ -48,18 +50,10 @@ class AtomicPath {
   std::filesystem::path final_;
   std::filesystem::path partial_;
   Kind kind_;
-  OutputSet* set_ = nullptr;
+  OutputCollector* set_ = nullptr;
   std::unique_ptr<OutputLock> lock_;
   bool committed_ = false;
   bool active_ = true;
 };
-
-// The file that marks a folder as a granudrop output; it holds the tool's name.
-inline constexpr const char* kOutputMarker = ".granudrop-output";
-
-// Throws an Error naming `target` when it may not be written as an output of `tool` (see the
-// rules above); does nothing when it may.
-void check_output_target(const std::filesystem::path& target, AtomicPath::Kind kind,
-                         const std::string& tool);
 
 }  // namespace gd

@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "core/error.hpp"
 #include "core/provenance.hpp"
 
 namespace gd {
@@ -44,11 +45,5 @@ CLI::Validator finite_number();
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitRuntime = 1;
 inline constexpr int kExitUsage = 2;
-
-// A usage problem found after parsing (e.g. two options that conflict): exit 2.
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 }  // namespace gd

@@ -5,24 +5,9 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/output_set.hpp"
 
 namespace gd {
-
-std::string format_number(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[32];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
-}
-
-std::string format_fixed(double v, int digits) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << v;
-  return s.str();
-}
 
 CsvWriter::CsvWriter(const std::filesystem::path& path, const Provenance& p,
                      std::vector<std::string> columns)

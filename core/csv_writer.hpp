@@ -9,6 +9,7 @@
 
 #include "core/atomic_path.hpp"
 #include "core/checked_file.hpp"
+#include "core/number_text.hpp"
 #include "core/provenance.hpp"
 
 namespace gd {
@@ -27,10 +28,5 @@ class CsvWriter {
   CheckedFile out_;
   std::vector<std::string> columns_;
 };
-
-// Shortest text that reads back to the same double (integers without a decimal point, NaN as nan).
-std::string format_number(double v);
-// Fixed-point text with `digits` decimals ("3.14"), for messages and reports.
-std::string format_fixed(double v, int digits);
 
 }  // namespace gd

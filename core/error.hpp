@@ -23,4 +23,11 @@ class Error : public std::runtime_error {
   std::string reason_;
 };
 
+// A usage problem found after parsing (e.g. two options that conflict): the CLIs exit 2
+// (core/cli.hpp).
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace gd

@@ -1,6 +1,7 @@
 #pragma once
-// Writes footage: a PNG sequence (a folder), a multi-page TIFF, or a video container. Like
-// every output it is atomic: nothing appears under the final name before commit().
+// Writes footage: a PNG sequence (a folder), a multi-page TIFF, or a video container
+// (frame_sink_factory.hpp picks one; the video plugin implements the last). Like every output
+// it is atomic: nothing appears under the final name before commit().
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -31,10 +32,5 @@ class FrameSink {
   virtual void commit() = 0;
   virtual long written() const = 0;
 };
-
-// Chooses the kind from the path: no extension or a trailing '/' = PNG sequence folder
-// (frame_00000.png ...), .tif/.tiff = TIFF stack, anything else = video.
-std::unique_ptr<FrameSink> create_frame_sink(const std::filesystem::path& path,
-                                             const FrameSinkOptions& = {});
 
 }  // namespace gd

@@ -13,6 +13,7 @@
 #include "core/csv_writer.hpp"
 #include "core/error.hpp"
 #include "core/io_error.hpp"
+#include "core/output_set.hpp"
 
 namespace gd {
 

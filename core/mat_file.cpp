@@ -12,9 +12,9 @@
 #include <numeric>
 
 #include "core/checked_file.hpp"
-#include "core/cli.hpp"
 #include "core/error.hpp"
 #include "core/io_error.hpp"
+#include "core/output_set.hpp"
 
 namespace gd {
 

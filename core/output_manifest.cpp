@@ -5,7 +5,6 @@
 #include <sstream>
 #include <system_error>
 
-#include "core/atomic_path.hpp"
 #include "core/checked_file.hpp"
 #include "core/error.hpp"
 

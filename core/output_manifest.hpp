@@ -12,6 +12,9 @@
 
 namespace gd {
 
+// The file that marks a folder as a granudrop output; it holds the tool's name.
+inline constexpr const char* kOutputMarker = ".granudrop-output";
+
 // Rewrites the marker of `dir` (a finished partial folder) with its tool's name and the list of
 // everything now in it; errors name `display` (the output's final name).
 void write_output_manifest(const std::filesystem::path& dir, const std::string& display);

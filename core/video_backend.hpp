@@ -1,5 +1,5 @@
 #pragma once
-#include "core/video/video_plugin.hpp"
+#include "core/video_plugin_api.hpp"
 
 namespace gd {
 

@@ -9,7 +9,7 @@
 #include "core/cli.hpp"
 #include "core/csv_writer.hpp"
 #include "core/error.hpp"
-#include "core/frame_sink.hpp"
+#include "core/frame_sink_factory.hpp"
 #include "core/output_set.hpp"
 #include "core/progress.hpp"
 #include "core/synthetic_particles.hpp"

@@ -7,7 +7,7 @@
 #include <opencv2/core.hpp>
 
 #include "core/error.hpp"
-#include "core/frame_sink.hpp"
+#include "core/frame_sink_factory.hpp"
 #include "core/generated_source.hpp"
 
 namespace gd::samples {

@@ -9,7 +9,7 @@
 
 #include "core/csv_writer.hpp"
 #include "core/error.hpp"
-#include "core/frame_sink.hpp"
+#include "core/frame_sink_factory.hpp"
 #include "core/gnuplot.hpp"
 
 namespace gd::piv {

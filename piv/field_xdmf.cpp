@@ -10,6 +10,7 @@
 #include "core/checked_file.hpp"
 #include "core/csv_writer.hpp"
 #include "core/error.hpp"
+#include "core/output_set.hpp"
 #include "piv/field_names.hpp"
 
 namespace gd::piv {

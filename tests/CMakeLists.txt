@@ -20,6 +20,13 @@ function(gd_add_test_suite name)
                        PROPERTIES TIMEOUT 900 RUN_SERIAL ${serial})
 endfunction()
 
+# The include graph's shape (scripts/check-includes, docs/architecture.md): no loop between
+# components or folders, no module including one above it; and the check itself catches each.
+add_test(NAME Structure.IncludeGraphHasNoLoopAndNoArrowUp
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-includes ${PROJECT_SOURCE_DIR})
+add_test(NAME Structure.IncludeCheckCatchesEachRule
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-includes --self-test)
+
 foreach(module core sim piv tracking validate e2e)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})

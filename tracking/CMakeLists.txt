@@ -1,6 +1,6 @@
 # Leading-edge tracker and splitting-angle fit (docs/architecture.md, Tracker).
 add_library(gd_tracking
-  components.cpp droplet_bodies.cpp edge_velocity.cpp exp_fit.cpp fragment_tracker.cpp leading_edges.cpp
+  components.cpp droplet_bodies.cpp edge_velocity.cpp exp_fit.cpp fragment_tracker.cpp
   light_particles.cpp overlay.cpp repetition_average.cpp segmentation.cpp settings.cpp
   splitting_angle.cpp track_job.cpp track_outputs.cpp track_reader.cpp track_report.cpp
   tracker.cpp)

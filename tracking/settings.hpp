@@ -7,6 +7,7 @@
 #include <string>
 
 #include <nlohmann/json_fwd.hpp>
+#include "core/leading_edges.hpp"
 #include "core/table_one.hpp"
 
 namespace gd::tracking {
@@ -46,16 +47,19 @@ struct SegmentationSettings {
   // Opening/closing disc, in bulk particle diameters: the opening takes off what a tracer or two
   // touching the droplet add to its outline, which the leading edges would otherwise follow.
   double morphology_diameters = 2.0;
-  double min_area_mm2 = 25.0;  // components below this are not droplet (tracer clusters)
+  // Components below this are not droplet (tracer clusters).
+  double min_area_mm2 = LeadingEdgeDefaults::kMinAreaMm2;
   bool remove_tracers = true;  // erase isolated light particles before the box filter
   Lighting lighting = Lighting::Front;
 };
 
 struct EdgeSettings {
-  int slice_px = 5;             // SM S1: vertical slices 5 px wide
-  bool anchored_slices = true;  // slices start at the outermost droplet column (else: a fixed grid)
-  int inset_slices = 2;         // S1: edges taken this many slices inward from the outermost
-  double max_jump_mm = 5.0;     // an edge moving farther than this in one frame is not trusted
+  // SM S1, core/leading_edges.hpp: slice width, whether slices start at the outermost droplet
+  // column (else a fixed grid), edges taken this many slices inward from the outermost.
+  int slice_px = LeadingEdgeDefaults::kSlicePx;
+  bool anchored_slices = LeadingEdgeDefaults::kAnchored;
+  int inset_slices = LeadingEdgeDefaults::kInsetSlices;
+  double max_jump_mm = 5.0;  // an edge moving farther than this in one frame is not trusted
 };
 
 // Bands and splits at particle resolution (tracking/droplet_bodies.hpp), in droplet-particle

@@ -13,7 +13,7 @@
 #include "core/atomic_path.hpp"
 #include "core/error.hpp"
 #include "core/footage_fingerprint.hpp"
-#include "core/frame_sink.hpp"
+#include "core/frame_sink_factory.hpp"
 #include "core/frame_source.hpp"
 #include "core/image_file.hpp"
 #include "core/json_writer.hpp"

@@ -10,16 +10,11 @@
 
 #include <opencv2/core/types.hpp>
 
+#include "core/leading_edges.hpp"
+
 namespace gd::tracking {
 
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// A point of the bottom profile taken as a leading edge (SM S1), image px.
-struct EdgePoint {
-  cv::Point2d px{kNaN, kNaN};
-  int slice = -1;  // index (first column / slice width) of the slice it was taken from
-  bool valid() const { return slice >= 0; }
-};
 
 // Why a frame's edges are not used (the number is the `edge_flag` column of edges.csv).
 enum class EdgeFlag { Ok = 0, NoDroplet = 1, Jump = 2, Border = 3 };

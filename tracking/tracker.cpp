@@ -6,12 +6,12 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/leading_edges.hpp"
 #include "core/progress.hpp"
 #include "tracking/droplet_bodies.hpp"
 #include "tracking/edge_velocity.hpp"
 #include "tracking/exp_fit.hpp"
 #include "tracking/fragment_tracker.hpp"
-#include "tracking/leading_edges.hpp"
 #include "tracking/overlay.hpp"
 #include "tracking/segmentation.hpp"
 #include "tracking/splitting_angle.hpp"

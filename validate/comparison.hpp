@@ -2,47 +2,12 @@
 // Both sides on common axes and every metric between them (docs/validate.md, Metrics).
 #include <vector>
 
-#include "tracking/repetition_average.hpp"
-#include "tracking/track_types.hpp"
 #include "validate/alignment.hpp"
-#include "validate/metric.hpp"
-#include "validate/piv_snapshot.hpp"
+#include "validate/comparison_types.hpp"
 #include "validate/side.hpp"
 #include "validate/tolerances.hpp"
 
 namespace gd::validate {
-
-// One side resampled: the repetitions' mean ± std at the common times and on its y_h grid.
-struct SideCurves {
-  std::vector<AlignedRep> reps;
-  std::vector<double> lx, ly, rx, ry;  // mean edges at the common times [mm]
-  std::vector<double> lx_sd, ly_sd, rx_sd, ry_sd;
-  tracking::AlphaCurve alpha;  // mean ± std of α(y_h) over the repetitions
-  tracking::FitResult fit;     // α(y_h) fit of the side
-  double v_vert = 0, v_hor = 0, v_vert_sd = 0, v_hor_sd = 0;
-  bool velocities_valid = false;
-  double splits_per_rep = 0;        // within the common time range
-  std::vector<double> split_times;  // mean k-th split time over the repetitions
-  double t_begin = 0, t_end = 0;    // where every repetition has frames
-};
-
-struct MaskMatch {
-  double t = 0;  // aligned time
-  double iou = 0;
-  long sim_frame = 0, exp_frame = 0;  // of the first repetition of each side
-};
-
-struct Comparison {
-  std::vector<double> t;  // common times
-  SideCurves sim, exp;
-  std::vector<double> alpha_y;  // common y_h grid
-  std::vector<double> alpha_sim, alpha_exp;
-  std::vector<MaskMatch> masks;
-  // PIV near the droplet at the first matched time (for the report's maps).
-  PivSnapshot piv_sim, piv_exp;
-  VortexPair vortices_sim, vortices_exp;
-  std::vector<Metric> metrics;
-};
 
 // gd::Error when the sides share no time after alignment.
 Comparison compare_sides(const Side& simulation, const Side& experiment, const AlignSettings& align,

@@ -3,7 +3,7 @@
 // grid in mm from each side's spatial origin, compared by intersection over union.
 #include <vector>
 
-#include "validate/comparison.hpp"
+#include "validate/comparison_types.hpp"
 
 namespace gd::validate {
 

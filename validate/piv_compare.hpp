@@ -4,7 +4,7 @@
 // right vortex centres, and the peak speed on a circle around each.
 #include <vector>
 
-#include "validate/comparison.hpp"
+#include "validate/comparison_types.hpp"
 
 namespace gd::validate {
 

@@ -19,8 +19,8 @@
 
 #include "core/h5_file.hpp"
 #include "core/table_one.hpp"
-#include "sim/dem/simulation.hpp"
-#include "sim/io/state_io.hpp"
+#include "sim/coupled/simulation.hpp"
+#include "sim/dem/state_io.hpp"
 #include "sim/scene/lattice.hpp"
 #include "sim/scene/packing.hpp"
 #include "sim/scene/scenario.hpp"

@@ -13,7 +13,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "sim/dem/simulation.hpp"
+#include "sim/coupled/simulation.hpp"
 #include "sim/gas/vans_gas.hpp"
 #include "sim/scene/lattice.hpp"
 

@@ -16,7 +16,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "core/frame_sink.hpp"
+#include "core/frame_sink_factory.hpp"
 #include "sim/render/frame_renderer.hpp"
 #include "sim/render/ground_truth.hpp"
 

@@ -2,7 +2,7 @@
 // not decode itself (core/image_file.hpp).
 #include <opencv2/imgcodecs.hpp>
 
-#include "core/video/video_plugin.hpp"
+#include "core/video_plugin_api.hpp"
 
 namespace gd::video {
 

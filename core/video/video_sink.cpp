@@ -9,7 +9,8 @@
 #include "core/checked_file.hpp"
 #include "core/error.hpp"
 #include "core/io_error.hpp"
-#include "core/video/video_plugin.hpp"
+#include "core/output_set.hpp"
+#include "core/video_plugin_api.hpp"
 
 namespace gd::video {
 

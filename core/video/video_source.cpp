@@ -6,7 +6,7 @@
 
 #include "core/error.hpp"
 #include "core/frame_source.hpp"
-#include "core/video/video_plugin.hpp"
+#include "core/video_plugin_api.hpp"
 
 namespace gd {
 

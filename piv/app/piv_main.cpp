@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "core/calibration.hpp"
+#include "core/calibration_options.hpp"
 #include "core/cli.hpp"
 #include "core/csv_writer.hpp"
 #include "core/error.hpp"

@@ -3,7 +3,7 @@
 #include "core/error.hpp"
 #include "sim/dem/cell_verlet_search.hpp"
 #include "sim/dem/contact_traversal.hpp"
-#include "sim/dem/simulation.hpp"
+#include "sim/dem/dem_settings.hpp"
 
 namespace gd::sim {
 
@@ -57,8 +57,9 @@ std::unique_ptr<ContactModel> make_contact_model(const DemSettings& s) {
                                    "\" (known: " + quoted_names(contact_model_names()) + ")");
 }
 
-std::unique_ptr<NeighborSearch> make_neighbor_search(const DemSettings& s) {
-  if (s.neighbor_search == "cell_verlet") return std::make_unique<CellVerletSearch>(s.skin, s.box);
+std::unique_ptr<NeighborSearch> make_neighbor_search(const DemSettings& s, Communicator comm) {
+  if (s.neighbor_search == "cell_verlet")
+    return std::make_unique<CellVerletSearch>(s.skin, s.box, comm);
   throw Error("neighbor.search", "unknown neighbour search \"" + s.neighbor_search +
                                      "\" (known: " + quoted_names(neighbor_search_names()) + ")");
 }

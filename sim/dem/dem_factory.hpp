@@ -9,6 +9,7 @@
 
 #include "sim/dem/contact_model.hpp"
 #include "sim/dem/neighbor_search.hpp"
+#include "sim/parallel/communicator.hpp"
 
 namespace gd::sim {
 
@@ -23,6 +24,9 @@ std::string quoted_names(const std::vector<std::string>& names);
 
 // gd::Error naming the key for a name the factory does not know.
 std::unique_ptr<ContactModel> make_contact_model(const DemSettings& settings);
-std::unique_ptr<NeighborSearch> make_neighbor_search(const DemSettings& settings);
+// The search works on the ranks of `comm` (the serial world by default): Simulation calls it
+// again when it is given a communicator, so the scenario's choice is the one that runs.
+std::unique_ptr<NeighborSearch> make_neighbor_search(const DemSettings& settings,
+                                                     Communicator comm = {});
 
 }  // namespace gd::sim

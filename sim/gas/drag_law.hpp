@@ -2,7 +2,6 @@
 // Drag closures behind one small interface (one file per law): the drag on a particle is
 // F = V_p β (u_f − v_p) with u_f the interstitial gas velocity at the particle; β is what a law
 // gives. Model A convention (docs/gas-solver.md): the fluid sees exactly this force through Ksl.
-#include <memory>
 #include <string>
 
 namespace gd::sim {
@@ -22,8 +21,5 @@ class DragLaw {
   // β [kg m⁻³ s⁻¹] such that F = V_p β (u_f − v_p).
   virtual double beta(const DragInput& in) const = 0;
 };
-
-// "koch_hill" or "schiller_naumann"; anything else throws gd::Error naming the law.
-std::unique_ptr<DragLaw> make_drag_law(const std::string& name);
 
 }  // namespace gd::sim

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "sim/gas/drag_factory.hpp"
 #include "sim/parallel/fixed_sum.hpp"
 
 namespace gd::sim {

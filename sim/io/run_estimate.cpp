@@ -22,7 +22,7 @@
 #include "core/error.hpp"
 #include "core/h5_file.hpp"
 #include "core/version.hpp"
-#include "sim/dem/simulation.hpp"
+#include "sim/coupled/simulation.hpp"
 #include "sim/gas/gas_factory.hpp"
 #include "sim/gas/gas_grid.hpp"
 #include "sim/scene/packing.hpp"

@@ -12,9 +12,9 @@
 #include "core/error.hpp"
 #include "core/output_set.hpp"
 #include "core/progress.hpp"
+#include "sim/dem/state_io.hpp"
 #include "sim/gas/vans_gas.hpp"
 #include "sim/io/snapshot.hpp"
-#include "sim/io/state_io.hpp"
 
 namespace gd::sim {
 

@@ -27,7 +27,7 @@
 
 #include "core/h5_file.hpp"
 #include "core/provenance.hpp"
-#include "sim/dem/simulation.hpp"
+#include "sim/coupled/simulation.hpp"
 #include "sim/io/run_lock.hpp"
 #include "sim/io/snapshot.hpp"
 #include "sim/io/xdmf.hpp"

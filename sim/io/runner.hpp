@@ -6,7 +6,7 @@
 #include <functional>
 
 #include "core/provenance.hpp"
-#include "sim/dem/simulation.hpp"
+#include "sim/coupled/simulation.hpp"
 #include "sim/parallel/communicator.hpp"
 #include "sim/scene/scenario.hpp"
 

@@ -17,8 +17,8 @@
 #include <vector>
 
 #include "core/h5_file.hpp"
+#include "sim/coupled/simulation.hpp"
 #include "sim/dem/contact_model.hpp"
-#include "sim/dem/simulation.hpp"
 
 namespace gd::sim {
 

@@ -5,6 +5,7 @@
 #include "core/atomic_path.hpp"
 #include "core/checked_file.hpp"
 #include "core/error.hpp"
+#include "core/output_set.hpp"
 #include "sim/io/snapshot.hpp"
 
 namespace gd::sim {

@@ -8,6 +8,7 @@
 
 #include "core/calibration.hpp"
 #include "core/error.hpp"
+#include "core/frame_sink_factory.hpp"
 #include "core/output_set.hpp"
 #include "core/progress.hpp"
 #include "sim/render/run_timeline.hpp"

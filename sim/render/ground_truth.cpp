@@ -7,8 +7,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.hpp"
-#include "tracking/leading_edges.hpp"
-#include "tracking/settings.hpp"
+#include "core/leading_edges.hpp"
+#include "core/table_one.hpp"
 
 namespace gd::sim::render {
 
@@ -21,13 +21,12 @@ std::string truth_frame_group(long frame) {
 }
 
 TruthSettings TruthSettings::from_tools() {
-  const tracking::TrackerSettings t;
   TruthSettings s;
-  s.slice_px = t.edges.slice_px;
-  s.inset_slices = t.edges.inset_slices;
-  s.anchored_slices = t.edges.anchored_slices;
-  s.droplet_mm = t.segmentation.droplet_particle_mm;
-  s.min_area_mm2 = t.segmentation.min_area_mm2;
+  s.slice_px = LeadingEdgeDefaults::kSlicePx;
+  s.inset_slices = LeadingEdgeDefaults::kInsetSlices;
+  s.anchored_slices = LeadingEdgeDefaults::kAnchored;
+  s.droplet_mm = 1e3 * table_one::kExperimentDroplet.diameter_m;
+  s.min_area_mm2 = LeadingEdgeDefaults::kMinAreaMm2;
   return s;
 }
 
@@ -147,10 +146,9 @@ const FrameTruth& TruthBuilder::build(long frame, double t, double delta, const 
   for (int l = 1; l < n; ++l)
     if (stats.at<int>(l, cv::CC_STAT_AREA) >= min_px) keep.push_back(l);
   if (!keep.empty()) {
-    const auto prof = tracking::bottom_profile(lab, keep);
-    const auto e = tracking::leading_edges(
-        prof, s_.slice_px, s_.inset_slices,
-        s_.anchored_slices ? tracking::SliceGrid::Anchored : tracking::SliceGrid::Fixed);
+    const auto prof = bottom_profile(lab, keep);
+    const auto e = leading_edges(prof, s_.slice_px, s_.inset_slices,
+                                 s_.anchored_slices ? SliceGrid::Anchored : SliceGrid::Fixed);
     if (e.left.valid() && e.right.valid()) {
       f.edges[0] = e.left.px.x + roi.x;
       f.edges[1] = e.left.px.y + roi.y;

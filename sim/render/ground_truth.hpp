@@ -21,7 +21,7 @@
 //                                  droplet beads the camera sees (the front layer): where the
 //                                  picture parts, which can be long before the beads behind do
 //                                  (docs/rendering.md, "Split truth")
-// Leading edges follow the tracker's definition (SM S1, tracking/leading_edges.hpp): its slice
+// Leading edges follow the tracker's definition (SM S1, core/leading_edges.hpp): its slice
 // width, inset and slice grid, applied to the droplet region the beads seen form (the mask
 // closed over one droplet-bead diameter, components below the tracker's minimum area dropped).
 #include <array>
@@ -34,6 +34,7 @@
 #include <opencv2/core/mat.hpp>
 
 #include "core/h5_file.hpp"
+#include "core/leading_edges.hpp"
 #include "core/piv_grid.hpp"
 #include "sim/render/droplet_components.hpp"
 #include "sim/render/frame_renderer.hpp"
@@ -64,11 +65,12 @@ std::string truth_frame_group(long frame);
 struct TruthSettings {
   int window = 32;  // piv's final pass (64,64,32,32 at 50 % overlap by default)
   double overlap = 0.5;
-  int slice_px = 5;  // tracking's EdgeSettings defaults
-  int inset_slices = 2;
-  bool anchored_slices = true;
+  // The leading-edge rule's defaults, which the tracker uses too (core/leading_edges.hpp).
+  int slice_px = LeadingEdgeDefaults::kSlicePx;
+  int inset_slices = LeadingEdgeDefaults::kInsetSlices;
+  bool anchored_slices = LeadingEdgeDefaults::kAnchored;
   double droplet_mm = 1.1;
-  double min_area_mm2 = 25.0;
+  double min_area_mm2 = LeadingEdgeDefaults::kMinAreaMm2;
   ComponentSettings components;
   static TruthSettings from_tools();  // the defaults of piv and track themselves
 };

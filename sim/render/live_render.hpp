@@ -2,7 +2,7 @@
 // `sim run --render clip.avi`: the camera watching a running simulation, so no snapshot file is
 // needed. Each sample instant takes the positions of the first time step at or after it (the
 // DEM step, 1e-5 s by default, is far below any exposure sub-step).
-#include "sim/dem/simulation.hpp"
+#include "sim/coupled/simulation.hpp"
 #include "sim/render/clip_recorder.hpp"
 
 namespace gd::sim::render {

@@ -12,9 +12,9 @@
 #include "core/h5_file.hpp"
 #include "core/progress.hpp"
 #include "core/version.hpp"
-#include "sim/dem/simulation.hpp"
+#include "sim/coupled/simulation.hpp"
+#include "sim/dem/state_io.hpp"
 #include "sim/dem/uniform_grid.hpp"
-#include "sim/io/state_io.hpp"
 #include "sim/scene/lattice.hpp"
 
 namespace gd::sim {

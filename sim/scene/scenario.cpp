@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "sim/dem/dem_factory.hpp"
+#include "sim/gas/drag_factory.hpp"
 #include "sim/gas/gas_grid.hpp"
 #include "sim/scene/toml_reader.hpp"
 
@@ -235,8 +236,9 @@ void read_gas(TomlReader& r, Scenario& sc) {
   if (g.coupling_interval > 0 && g.coupling_interval % per_cfd != 0)
     r.fail("gas.coupling_interval",
            "must be a whole number of CFD steps (" + std::to_string(per_cfd) + " DEM steps)");
-  if (g.drag != "koch_hill" && g.drag != "schiller_naumann")
-    r.fail("gas.drag", "unknown drag law \"" + g.drag + "\" (koch_hill, schiller_naumann)");
+  if (!contains(drag_law_names(), g.drag))
+    r.fail("gas.drag",
+           "unknown drag law \"" + g.drag + "\" (known: " + quoted_names(drag_law_names()) + ")");
   if (g.void_fraction != "divided" && g.void_fraction != "centre")
     r.fail("gas.void_fraction", "unknown model \"" + g.void_fraction + "\" (divided, centre)");
   if (!(g.alpha_min > 0 && g.alpha_min < 1)) r.fail("gas.alpha_min", "must be in (0, 1)");

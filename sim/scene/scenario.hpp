@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "sim/coupled/simulation.hpp"
 #include "sim/dem/materials.hpp"
-#include "sim/dem/simulation.hpp"
 #include "sim/dem/walls.hpp"
 #include "sim/gas/gas_settings.hpp"
 

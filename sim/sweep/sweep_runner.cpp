@@ -34,6 +34,7 @@
 #include "core/io_error.hpp"
 #include "core/json_writer.hpp"
 #include "core/output_lock.hpp"
+#include "core/output_manifest.hpp"
 #include "core/output_set.hpp"
 #include "core/progress.hpp"
 

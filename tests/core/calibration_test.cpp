@@ -1,4 +1,5 @@
 #include "core/calibration.hpp"
+#include "core/calibration_options.hpp"
 
 #include <cmath>
 #include <fstream>

@@ -5,7 +5,7 @@
 #include <opencv2/core.hpp>
 
 #include "core/contact_sheet.hpp"
-#include "core/frame_sink.hpp"
+#include "core/frame_sink_factory.hpp"
 #include "core/image_file.hpp"
 #include "tests/support/test_support.hpp"
 

@@ -11,7 +11,7 @@
 
 #include "core/error.hpp"
 
-#include "core/frame_sink.hpp"
+#include "core/frame_sink_factory.hpp"
 #include "core/frame_source.hpp"
 #include "core/synthetic_particles.hpp"
 #include "tests/support/test_support.hpp"

@@ -13,7 +13,7 @@
 
 #include "core/csv_writer.hpp"
 #include "core/error.hpp"
-#include "core/frame_sink.hpp"
+#include "core/frame_sink_factory.hpp"
 #include "core/gnuplot.hpp"
 #include "core/h5_file.hpp"
 #include "core/json_writer.hpp"

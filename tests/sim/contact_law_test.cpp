@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "sim/dem/simulation.hpp"
+#include "sim/coupled/simulation.hpp"
 #include "tests/sim/dem_fixtures.hpp"
 
 namespace gd::sim {

@@ -7,9 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include "sim/coupled/simulation.hpp"
 #include "sim/dem/cell_verlet_search.hpp"
 #include "sim/dem/contact_traversal.hpp"
-#include "sim/dem/simulation.hpp"
 #include "tests/sim/dem_fixtures.hpp"
 
 namespace gd::sim {

@@ -3,8 +3,8 @@
 #include <vector>
 
 #include "core/table_one.hpp"
+#include "sim/coupled/simulation.hpp"
 #include "sim/dem/materials.hpp"
-#include "sim/dem/simulation.hpp"
 
 namespace gd::sim::test {
 

@@ -7,8 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "sim/coupled/simulation.hpp"
 #include "sim/dem/energy.hpp"
-#include "sim/dem/simulation.hpp"
 #include "sim/scene/lattice.hpp"
 #include "tests/sim/dem_fixtures.hpp"
 

@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "core/error.hpp"
+#include "sim/coupled/simulation.hpp"
 #include "sim/dem/dem_factory.hpp"
-#include "sim/dem/simulation.hpp"
 #include "sim/scene/scenario.hpp"
 #include "tests/support/test_support.hpp"
 
@@ -297,6 +297,13 @@ TEST(Scenario, ModulesAreChosenByNameThroughTheFactories) {
   gd::sim::DemSettings d;
   d.contact_model = "walton_braun";
   EXPECT_THROW(gd::sim::make_contact_model(d), gd::Error);
+  // The search is the factory's on any communicator too (Simulation::set_communicator asks it
+  // again), so a name it does not know never runs as the default.
+  gd::sim::DemSettings s;
+  s.neighbor_search = "brute";
+  EXPECT_THROW(gd::sim::make_neighbor_search(s, gd::sim::Communicator{}), gd::Error);
+  EXPECT_THROW(gd::sim::Simulation(gd::sim::System{}, gd::sim::Materials{}, gd::sim::WallSet{}, s),
+               gd::Error);
 }
 
 // The second law and the second tangential model are picked by name, with the settings only

@@ -9,7 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.hpp"
-#include "core/frame_sink.hpp"
+#include "core/frame_sink_factory.hpp"
 #include "tests/support/test_support.hpp"
 #include "tests/tracking/band_clip.hpp"
 #include "tracking/droplet_bodies.hpp"

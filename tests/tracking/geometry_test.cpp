@@ -6,15 +6,16 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.hpp"
+#include "core/leading_edges.hpp"
 #include "tests/support/test_support.hpp"
 #include "tracking/edge_velocity.hpp"
-#include "tracking/leading_edges.hpp"
 #include "tracking/repetition_average.hpp"
 #include "tracking/settings.hpp"
 #include "tracking/splitting_angle.hpp"
 
 namespace {
 
+using namespace gd;
 using namespace gd::tracking;
 
 cv::Mat labels_with(const std::vector<std::pair<cv::Rect, int>>& rects, cv::Size size = {100, 60}) {

@@ -10,7 +10,7 @@
 #include <iostream>
 #include <sstream>
 
-#include "core/frame_sink.hpp"
+#include "core/frame_sink_factory.hpp"
 #include "core/frame_source.hpp"
 #include "tests/support/test_support.hpp"
 #include "tests/tracking/band_clip.hpp"

@@ -7,12 +7,15 @@
 
 #include "core/batch_outputs.hpp"
 #include "core/calibration.hpp"
+#include "core/calibration_options.hpp"
 #include "core/cli.hpp"
 #include "core/error.hpp"
-#include "tracking/leading_edges.hpp"
+#include "core/leading_edges.hpp"
 #include "tracking/track_job.hpp"
 
 using namespace gd::tracking;
+using gd::slice_grid_from_string;
+using gd::SliceGrid;
 
 namespace {
 

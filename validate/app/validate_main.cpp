@@ -81,8 +81,9 @@ int main(int argc, char** argv) {
   exp.add(app, "experiment");
   app.add_option("-o,--output", job.output, "report folder")->required();
   app.add_option("--paper", job.paper_preset,
-                 "check the simulation case against the published facts of a preset (fig1, "
-                 "fig3, fig4-mu0.3, fig4-mu0, fig5a..fig5f, small-droplet; paper_bed = fig1)");
+                 "check the simulation case against the published facts of a preset, by its "
+                 "`sim presets` name (fig1, fig3, fig4_mu03, fig4_mu0, fig5a..fig5f, "
+                 "small-droplet; paper_bed = fig1)");
   app.add_option("--tolerances", tolerances,
                  "TOML file of metric tolerances (validate/default_tolerances.toml lists them)")
       ->check(CLI::ExistingFile);

@@ -1,11 +1,10 @@
-#include "sim/dem/simulation.hpp"
+#include "sim/coupled/simulation.hpp"
 
 #include <omp.h>
 
 #include <algorithm>
 #include <chrono>
 
-#include "sim/dem/cell_verlet_search.hpp"
 #include "sim/dem/decomposition.hpp"
 #include "sim/dem/dem_factory.hpp"
 #include "sim/dem/integrator.hpp"
@@ -87,7 +86,7 @@ void Simulation::rebuild() {
 
 void Simulation::set_communicator(Communicator comm) {
   comm_ = comm;
-  search_ = std::make_unique<CellVerletSearch>(settings_.skin, settings_.box, comm);
+  search_ = make_neighbor_search(settings_, comm);
   decomp_ = comm.parallel() ? std::make_unique<Decomposition>(comm, settings_.box) : nullptr;
   nl_ = {};
   ready_ = false;

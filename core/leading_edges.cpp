@@ -1,11 +1,11 @@
-#include "tracking/leading_edges.hpp"
+#include "core/leading_edges.hpp"
 
 #include <algorithm>
 #include <string>
 
 #include "core/error.hpp"
 
-namespace gd::tracking {
+namespace gd {
 
 const char* to_string(SliceGrid g) {
   return g == SliceGrid::Anchored ? "anchored" : "fixed";
@@ -89,4 +89,4 @@ EdgePair leading_edges(const BottomProfile& p, int w, int inset, SliceGrid grid)
   return out;
 }
 
-}  // namespace gd::tracking
+}  // namespace gd

@@ -1,9 +1,9 @@
 #pragma once
-// The codec plugin (gd_video.so): everything that needs OpenCV's videoio or imgcodecs, which
-// pull in FFmpeg, GDAL, GDCM and ~140 more shared libraries. Loading them costs 0.15–0.3 s at
-// every process start, so the tools load the plugin only when a video, or an image in a format
-// core does not decode itself (JPEG, say; core/image_file.hpp), is actually read or written
-// (core/video_backend.cpp).
+// The interface of the codec plugin (gd_video.so, built from core/video/): everything that needs
+// OpenCV's videoio or imgcodecs, which pull in FFmpeg, GDAL, GDCM and ~140 more shared libraries.
+// Loading them costs 0.15–0.3 s at every process start, so the tools load the plugin only when a
+// video, or an image in a format core does not decode itself (JPEG, say; core/image_file.hpp), is
+// actually read or written (core/video_backend.cpp).
 #include <filesystem>
 #include <memory>
 #include <string>

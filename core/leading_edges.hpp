@@ -9,13 +9,34 @@
 // outermost droplet pixel depends on where the grid happens to fall (±w/2); `anchored` starts
 // the slices at the outermost droplet column on each side, so the edge is always the same
 // distance inside the droplet and moves smoothly.
+//
+// The rule lives in core because both sides apply it: the tracker to footage (tracking/) and
+// the renderer's ground truth to a simulation (sim/render/ground_truth.hpp), so the truth is the
+// tracker's definition without the simulator depending on the analysis it is checked by.
+#include <limits>
+#include <string>
 #include <vector>
 
 #include <opencv2/core/mat.hpp>
+#include <opencv2/core/types.hpp>
 
-#include "tracking/track_types.hpp"
+namespace gd {
 
-namespace gd::tracking {
+// SM S1's parameters as the tools use them by default (tracking/settings.hpp takes them).
+struct LeadingEdgeDefaults {
+  static constexpr int kSlicePx = 5;         // vertical slices 5 px wide
+  static constexpr int kInsetSlices = 2;     // edges taken this many slices inward
+  static constexpr bool kAnchored = true;    // slices start at the outermost droplet column
+  static constexpr double kMinAreaMm2 = 25;  // smaller light components are tracer clusters
+};
+
+// A point of the bottom profile taken as a leading edge (SM S1), image px.
+struct EdgePoint {
+  cv::Point2d px{std::numeric_limits<double>::quiet_NaN(),
+                 std::numeric_limits<double>::quiet_NaN()};
+  int slice = -1;  // index (first column / slice width) of the slice it was taken from
+  bool valid() const { return slice >= 0; }
+};
 
 enum class SliceGrid { Anchored, Fixed };
 const char* to_string(SliceGrid g);
@@ -40,4 +61,4 @@ struct EdgePair {
 // lowest droplet row.
 EdgePair leading_edges(const BottomProfile& profile, int slice_px, int inset, SliceGrid grid);
 
-}  // namespace gd::tracking
+}  // namespace gd

@@ -1,15 +1,16 @@
 #pragma once
-// The DEM main loop: Newton's second law for every particle, eq. (1) of the paper,
+// The coupled simulation's main loop (DEM + gas): Newton's second law for every particle, eq. (1)
+// of the paper,
 //   m_i ẍ_i = F_c,i + F_fp,i + m_i g,
 // integrated by velocity Verlet (dt 1e-5 s), in the vibrating container's frame (g → g_eff(t),
-// sim/dem/vibration.hpp). Each part is a small interface: neighbor search, contact law, walls,
-// gas coupling.
+// sim/dem/vibration.hpp). Each part is a small interface: neighbor search, contact law, walls
+// (sim/dem/), gas coupling (sim/gas/); this floor sits above both.
 #include <array>
 #include <memory>
 #include <string>
 
-#include "sim/dem/contact_law.hpp"
 #include "sim/dem/contact_model.hpp"
+#include "sim/dem/dem_settings.hpp"
 #include "sim/dem/materials.hpp"
 #include "sim/dem/neighbor_list.hpp"
 #include "sim/dem/neighbor_search.hpp"
@@ -27,31 +28,6 @@ class Decomposition;
 struct PhaseTimes {
   double integrate = 0, neighbors = 0, gas = 0, contacts = 0, body = 0;
   double total() const { return integrate + neighbors + gas + contacts + body; }
-};
-
-// When a separated pair loses its tangential history (docs/contact-history.md).
-enum class HistoryReset {
-  Separation,  // at once (default)
-  Rebuild      // at the next neighbour-list rebuild, as LIGGGHTS
-};
-
-struct DemSettings {
-  double dt = 1e-5;           // [s]
-  Vec3 gravity{0, -9.81, 0};  // lab gravity [m/s²], y up
-  Vibration vibration;        // of the container
-  Box box;                    // the container (what a gas grid covers)
-  double skin = 0.34e-3;      // Verlet skin [m]
-  HistoryReset history_reset = HistoryReset::Separation;
-  // The modules (sim/dem/dem_factory.hpp): scenario keys contact.model, contact.tangential,
-  // neighbor.search; the laws' settings contact.characteristic_velocity and
-  // contact.tangential_damping.
-  std::string contact_model = "hertz_mindlin";
-  std::string tangential_model = "history";
-  LawParameters law;
-  std::string neighbor_search = "cell_verlet";
-  // Threads are used only with at least this many particles each (smaller systems run faster
-  // on one); results are the same either way.
-  long min_particles_per_thread = 2000;
 };
 
 // The whole state in id order on rank 0 (what snapshots, checkpoints and run.h5 store), made

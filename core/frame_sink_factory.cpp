@@ -1,4 +1,4 @@
-#include "core/frame_sink.hpp"
+#include "core/frame_sink_factory.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -10,6 +10,7 @@
 #include "core/checked_file.hpp"
 #include "core/error.hpp"
 #include "core/io_error.hpp"
+#include "core/output_set.hpp"
 #include "core/png_codec.hpp"
 #include "core/tiff_file.hpp"
 #include "core/video_backend.hpp"

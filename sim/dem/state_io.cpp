@@ -1,4 +1,4 @@
-#include "sim/io/state_io.hpp"
+#include "sim/dem/state_io.hpp"
 
 #include <numeric>
 
