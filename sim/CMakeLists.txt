@@ -6,7 +6,7 @@ add_library(gd_sim
   dem/decomposition.cpp dem/vibration.cpp dem/walls.cpp
   gas/drag_factory.cpp gas/gas_factory.cpp gas/koch_hill_drag.cpp gas/schiller_naumann_drag.cpp
   gas/gas_columns.cpp gas/multigrid_preconditioner.cpp gas/vans_gas.cpp gas/vans_solver.cpp gas/void_fraction.cpp
-  scene/lattice.cpp scene/packing.cpp scene/scenario.cpp scene/toml_reader.cpp
+  scene/lattice.cpp scene/packing.cpp scene/scenario.cpp scene/simulation_builder.cpp scene/toml_reader.cpp
   io/run_lock.cpp io/run_store.cpp io/runner.cpp io/snapshot.cpp dem/state_io.cpp
   io/stop_signal.cpp io/umf_sweep.cpp io/xdmf.cpp
   parallel/communicator.cpp)

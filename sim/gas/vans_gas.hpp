@@ -38,6 +38,8 @@ class VansGas : public GasCoupling {
   VansSolver& solver() { return solver_; }
   const GasGrid& grid() const { return solver_.grid(); }
   const GasSettings& settings() const { return gs_; }
+  const DragLaw& drag_law() const { return *drag_; }
+  const VoidFractionModel& void_fraction_model() const { return *vf_; }
   // Superficial inlet velocity U (the defluidization sweep steps it down).
   void set_inlet_velocity(double U);
   // Cell fields of the last coupling (ε^{n+1}, Ksl^{n+1}, Us^{n+1}).

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "core/error.hpp"
+#include "sim/dem/dem_factory.hpp"
 #include "sim/parallel/fixed_sum.hpp"
 
 namespace gd::sim {
@@ -191,10 +192,16 @@ void CentreVoidFraction::weights(const System& s, const GasGrid& g, ParticleCell
         static_cast<std::uint32_t>(g.cell_index(s.x[static_cast<std::size_t>(i)]));
 }
 
+const std::vector<std::string>& void_fraction_names() {
+  static const std::vector<std::string> names{"divided", "centre"};
+  return names;
+}
+
 std::unique_ptr<VoidFractionModel> make_void_fraction(const std::string& name) {
   if (name == "divided") return std::make_unique<DividedVoidFraction>();
   if (name == "centre" || name == "center") return std::make_unique<CentreVoidFraction>();
-  throw Error("gas.void_fraction", "unknown model \"" + name + "\" (divided, centre)");
+  throw Error("gas.void_fraction", "unknown model \"" + name +
+                                       "\" (known: " + quoted_names(void_fraction_names()) + ")");
 }
 
 VoidFractionResult void_fraction(const System& s, const GasGrid& g, const ParticleCells& pc,

@@ -45,6 +45,8 @@ class CentreVoidFraction : public VoidFractionModel {
   void weights(const System& s, const GasGrid& g, ParticleCells& out, int threads) const override;
 };
 
+// The names make_void_fraction knows ("center" is taken for "centre" too).
+const std::vector<std::string>& void_fraction_names();
 // "divided" or "centre"; anything else throws gd::Error at gas.void_fraction.
 std::unique_ptr<VoidFractionModel> make_void_fraction(const std::string& name);
 

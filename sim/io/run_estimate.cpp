@@ -23,9 +23,9 @@
 #include "core/h5_file.hpp"
 #include "core/version.hpp"
 #include "sim/coupled/simulation.hpp"
-#include "sim/gas/gas_factory.hpp"
 #include "sim/gas/gas_grid.hpp"
 #include "sim/scene/packing.hpp"
+#include "sim/scene/simulation_builder.hpp"
 
 namespace gd::sim {
 
@@ -139,8 +139,8 @@ double process_cpu_seconds() {
 // at a barrier spin, so an idle pass's CPU time per thread is its wall time). Best of two.
 Timing time_steps(const Scenario& sc, long steps) {
   Packing p = prepare_packing(sc, {{}, true});
-  Simulation sim(system_from_packing(std::move(p.particles), sc), sc.materials(), sc.walls(),
-                 sc.dem_settings(), make_gas(sc.gas, sc.box, sc.dt), std::move(p.history));
+  Simulation sim =
+      build_simulation(sc, system_from_packing(std::move(p.particles), sc), std::move(p.history));
   sim.setup();
   Timing t;
   t.particles = sim.system().size();

@@ -12,11 +12,11 @@
 
 #include "core/error.hpp"
 #include "core/progress.hpp"
-#include "sim/gas/gas_factory.hpp"
 #include "sim/io/run_store.hpp"
 #include "sim/io/snapshot.hpp"
 #include "sim/io/stop_signal.hpp"
 #include "sim/scene/packing.hpp"
+#include "sim/scene/simulation_builder.hpp"
 
 namespace gd::sim {
 
@@ -74,11 +74,6 @@ std::string broadcast(const Communicator& comm, const std::string& s) {
   std::vector<char> v(s.begin(), s.end());
   comm.broadcast(v);
   return to_string(v);
-}
-
-Simulation make_simulation(const Scenario& sc, System s, ContactHistory h) {
-  return Simulation(std::move(s), sc.materials(), sc.walls(), sc.dem_settings(),
-                    make_gas(sc.gas, sc.box, sc.dt), std::move(h));
 }
 
 // A failure after a checkpoint keeps it (RunStore::discard): the error says how to go on.
@@ -213,9 +208,8 @@ RunReport run_scenario(const Scenario& sc, const RunOptions& opt) {
       particles = system_from_packing(std::move(packing.particles), sc);
       history = std::move(packing.history);
     }
-    simulation.emplace(make_simulation(sc, std::move(particles), std::move(history)));
+    simulation.emplace(build_simulation(sc, std::move(particles), std::move(history), {{}, comm}));
     Simulation& sim = *simulation;
-    sim.set_communicator(comm);
     ContactStats st;
     sim.setup(&st);
     const GatheredState g = sim.gather(&st);
@@ -290,8 +284,7 @@ RunReport resume_run(const RunOptions& opt) {
   overrides = broadcast(comm, overrides);
   where = broadcast(comm, where);
   const Scenario sc = parse_scenario(scenario, where + " (scenario)", split_overrides(overrides));
-  Simulation sim = make_simulation(sc, System{}, {});
-  sim.set_communicator(comm);
+  Simulation sim = build_simulation(sc, System{}, {}, {{}, comm});
   RunStore::State st;
   std::vector<long> counts(4, 0);  // step, builds, snapshots, extending
   if (store) {

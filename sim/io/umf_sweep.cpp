@@ -12,6 +12,7 @@
 #include "core/progress.hpp"
 #include "sim/gas/vans_gas.hpp"
 #include "sim/scene/packing.hpp"
+#include "sim/scene/simulation_builder.hpp"
 
 namespace gd::sim {
 
@@ -106,11 +107,10 @@ UmfResult umf_sweep(const Scenario& sc_in, const UmfOptions& opt) {
   Scenario sc = sc_in;
   sc.vibration = {};  // TABLE I's Umf is the static bed's
   Packing packing = prepare_packing(sc, {opt.cache_dir, opt.quiet});
-  GasSettings gs = sc.gas;
-  gs.U = opt.u_max;
-  DemSettings ds = sc.dem_settings();
-  Simulation sim(system_from_packing(std::move(packing.particles), sc), sc.materials(), sc.walls(),
-                 ds, std::make_unique<VansGas>(gs, sc.box, sc.dt), std::move(packing.history));
+  sc.gas.model = "vans";  // the sweep is of the gas, whatever the scenario runs with
+  sc.gas.U = opt.u_max;
+  Simulation sim = build_simulation(sc, system_from_packing(std::move(packing.particles), sc),
+                                    std::move(packing.history));
   auto& gas = dynamic_cast<VansGas&>(sim.gas());
   UmfResult r;
   r.particles = sim.system().size();

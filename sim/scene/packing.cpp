@@ -16,6 +16,7 @@
 #include "sim/dem/state_io.hpp"
 #include "sim/dem/uniform_grid.hpp"
 #include "sim/scene/lattice.hpp"
+#include "sim/scene/simulation_builder.hpp"
 
 namespace gd::sim {
 
@@ -93,9 +94,11 @@ void remove(System& s, ContactHistory& h, const std::vector<char>& keep) {
 class Preparation {
  public:
   Preparation(const Scenario& sc, bool quiet)
-      : sc_(sc), quiet_(quiet), materials_(sc.materials()), rng_(sc.seed) {
-    settings_ = sc.dem_settings();
-    settings_.vibration = {};  // the packing is prepared at rest
+      : sc_(sc), rest_(sc), quiet_(quiet), materials_(sc.materials()), rng_(sc.seed) {
+    // The packing is prepared at rest, without the gas.
+    rest_.vibration = {};
+    rest_.gas.model = "none";
+    settings_ = rest_.dem_settings();
   }
 
   Packing run() {
@@ -287,7 +290,7 @@ class Preparation {
     WallSet walls = WallSet::box(sc_.box, false);
     const auto box_walls = static_cast<std::int32_t>(walls.size());
     for (const auto& w : extra) walls.add(w);
-    Simulation sim(std::move(s_), materials_, walls, settings_, nullptr, std::move(history_));
+    Simulation sim = build_simulation(rest_, std::move(s_), std::move(history_), {walls, {}});
     const long check = std::max(1L, std::lround(0.01 / settings_.dt));
     const long max_steps = std::lround(sc_.packing.max_settle_time / settings_.dt);
     const double v2 = sc_.packing.settle_speed * sc_.packing.settle_speed;
@@ -311,6 +314,7 @@ class Preparation {
   }
 
   const Scenario& sc_;
+  Scenario rest_;  // sc_ at rest and without gas: what the settling runs
   bool quiet_;
   Materials materials_;
   DemSettings settings_;

@@ -10,7 +10,9 @@
 #include "core/error.hpp"
 #include "sim/dem/dem_factory.hpp"
 #include "sim/gas/drag_factory.hpp"
+#include "sim/gas/gas_factory.hpp"
 #include "sim/gas/gas_grid.hpp"
+#include "sim/gas/void_fraction.hpp"
 #include "sim/scene/toml_reader.hpp"
 
 namespace gd::sim {
@@ -163,8 +165,9 @@ void read_gas(TomlReader& r, Scenario& sc) {
   GasSettings& g = sc.gas;
   g.model = r.string("gas.model", "none");
   sc.gas_model = g.model;
-  if (g.model != "none" && g.model != "vans")
-    r.fail("gas.model", "unknown gas model \"" + g.model + "\" (none, vans)");
+  if (!contains(gas_model_names(), g.model))
+    r.fail("gas.model", "unknown gas model \"" + g.model +
+                            "\" (known: " + quoted_names(gas_model_names()) + ")");
   g.density = r.number("gas.density", g.density);
   g.viscosity = r.number("gas.viscosity", g.viscosity);
   g.cell_size = r.number("gas.cell_size", g.cell_size);
@@ -239,8 +242,9 @@ void read_gas(TomlReader& r, Scenario& sc) {
   if (!contains(drag_law_names(), g.drag))
     r.fail("gas.drag",
            "unknown drag law \"" + g.drag + "\" (known: " + quoted_names(drag_law_names()) + ")");
-  if (g.void_fraction != "divided" && g.void_fraction != "centre")
-    r.fail("gas.void_fraction", "unknown model \"" + g.void_fraction + "\" (divided, centre)");
+  if (!contains(void_fraction_names(), g.void_fraction))
+    r.fail("gas.void_fraction", "unknown model \"" + g.void_fraction +
+                                    "\" (known: " + quoted_names(void_fraction_names()) + ")");
   if (!(g.alpha_min > 0 && g.alpha_min < 1)) r.fail("gas.alpha_min", "must be in (0, 1)");
   if (!(g.eps_clamp >= 0 && g.eps_clamp < 1)) r.fail("gas.eps_clamp", "must be in [0, 1)");
   if (!(g.tolerance > 0 && g.tolerance < 1)) r.fail("gas.tolerance", "must be in (0, 1)");

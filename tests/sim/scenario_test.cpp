@@ -5,8 +5,11 @@
 
 #include "core/error.hpp"
 #include "sim/coupled/simulation.hpp"
+#include "sim/dem/contact_traversal.hpp"
 #include "sim/dem/dem_factory.hpp"
+#include "sim/gas/vans_gas.hpp"
 #include "sim/scene/scenario.hpp"
+#include "sim/scene/simulation_builder.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace gd::sim {
@@ -339,6 +342,40 @@ TEST(Scenario, HookeAndNoHistoryAreChosenWithTheirOwnSettings) {
   gd::sim::DemSettings no_v;
   no_v.contact_model = "hooke";
   EXPECT_THROW(gd::sim::make_contact_model(no_v), gd::Error);
+}
+
+}  // namespace
+}  // namespace gd::sim
+
+namespace gd::sim {
+namespace {
+
+// The one builder (shape issue item 2) takes every module the scenario names: the contact law,
+// the gas with its drag law and void fraction, and walls given instead of the box.
+TEST(SimulationBuilder, TakesTheModulesTheScenarioNames) {
+  const Scenario sc = parse_scenario(
+      "[box]\nwidth = 0.02\nheight = 0.04\nthickness = 0.01\n[packing]\nheight = "
+      "0.02\n[droplet]\nenabled = false\n"
+      "[contact]\nmodel = \"hooke\"\ncharacteristic_velocity = 0.2\ntangential = \"no_history\"\n"
+      "[gas]\nmodel = \"vans\"\nU = 0.5\ncell_size = 0.005\ndrag = \"schiller_naumann\"\n"
+      "void_fraction = \"centre\"\n",
+      "s.toml");
+  System s;
+  s.add({0.01, 0.005, 0.005}, 0.85e-3, 2500, 0);
+  const Simulation sim = build_simulation(sc, s);
+  EXPECT_NE(dynamic_cast<const HookeNoHistory*>(&sim.contact_model()), nullptr);
+  const auto* gas = dynamic_cast<const VansGas*>(&sim.gas());
+  ASSERT_NE(gas, nullptr);
+  EXPECT_EQ(gas->drag_law().name(), "schiller_naumann");
+  EXPECT_EQ(gas->void_fraction_model().name(), "centre");
+  EXPECT_EQ(sim.walls().size(), sc.walls().size());
+  WallSet floor_only;
+  floor_only.add({{0, 1, 0}, 0.0, "floor"});
+  const Simulation open = build_simulation(sc, s, {}, {floor_only, {}});
+  EXPECT_EQ(open.walls().size(), 1u);
+  EXPECT_NE(dynamic_cast<const HertzMindlinHistory*>(
+                &build_simulation(parse_scenario("", "t.toml"), s).contact_model()),
+            nullptr);
 }
 
 }  // namespace
