@@ -194,11 +194,6 @@ void Simulation::reset_particles(System s, ContactHistory history) {
 
 namespace {
 
-struct PairEntry {
-  std::int32_t a, b;
-  Vec3 xi;
-};
-
 struct ContactEntry {
   std::int32_t a, b;
   double fn;
@@ -244,7 +239,7 @@ GatheredState Simulation::gather(const ContactStats* stats) const {
                         stats ? stats->coordination[i] : 0, stats ? stats->fn_sum[i] : 0.0});
   }
   // Each pair once: on the rank that owns its owner-side particle.
-  std::vector<PairEntry> pairs, walls;
+  std::vector<HistoryRecord> pairs, walls;
   std::vector<ContactEntry> contacts;
   const bool built = nl_.built_for(sys_);
   const Vec3 zero{};
@@ -270,7 +265,7 @@ GatheredState Simulation::gather(const ContactStats* stats) const {
   // gather (for 39k particles that was 40 MB of peak memory, bench/RESULTS.md).
   const auto collect = [&](auto& v) { return comm_.parallel() ? comm_.gather(v) : std::move(v); };
   std::vector<OwnedState> all = collect(mine);
-  std::vector<PairEntry> all_pairs = collect(pairs), all_walls = collect(walls);
+  std::vector<HistoryRecord> all_pairs = collect(pairs), all_walls = collect(walls);
   std::vector<ContactEntry> all_contacts = collect(contacts);
   GatheredState g = std::move(direct);
   if (!comm_.root()) return g;

@@ -10,6 +10,13 @@
 
 namespace gd::sim {
 
+// One entry as a flat record, for sending between ranks and gathering (a particle–wall entry
+// carries the wall's index in `b`).
+struct HistoryRecord {
+  std::int32_t a, b;
+  Vec3 xi;
+};
+
 struct ContactHistory {
   std::vector<std::int32_t> a, b;  // particle ids
   std::vector<Vec3> xi;

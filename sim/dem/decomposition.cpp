@@ -12,16 +12,6 @@ namespace gd::sim {
 
 namespace {
 
-struct PairEntry {
-  std::int32_t a, b;
-  Vec3 xi;
-};
-
-struct WallEntry {
-  std::int32_t particle, wall;
-  Vec3 xi;
-};
-
 struct Kinematics {
   Vec3 x, v, omega;
 };
@@ -173,15 +163,15 @@ void Decomposition::redistribute(System& s, ContactHistory& history, double r_ma
     migrated_ += distributed_ && d != me;
     out[static_cast<std::size_t>(d)].push_back(s.particle(i));
   }
-  std::vector<std::vector<PairEntry>> hp(nru);
+  std::vector<std::vector<HistoryRecord>> hp(nru);
   for (std::size_t e = 0; e < history.pair_count(); ++e) {
     const auto da = dest.find(history.a[e]), db = dest.find(history.b[e]);
-    const PairEntry pe{history.a[e], history.b[e], history.xi[e]};
+    const HistoryRecord pe{history.a[e], history.b[e], history.xi[e]};
     if (da != dest.end()) hp[static_cast<std::size_t>(da->second)].push_back(pe);
     if (db != dest.end() && (da == dest.end() || db->second != da->second))
       hp[static_cast<std::size_t>(db->second)].push_back(pe);
   }
-  std::vector<std::vector<WallEntry>> hw(nru);
+  std::vector<std::vector<HistoryRecord>> hw(nru);
   for (std::size_t e = 0; e < history.wall_count(); ++e)
     if (const auto d = dest.find(history.wall_particle[e]); d != dest.end())
       hw[static_cast<std::size_t>(d->second)].push_back(
@@ -203,8 +193,8 @@ void Decomposition::redistribute(System& s, ContactHistory& history, double r_ma
     }
   for (const auto& v : in_hw)
     for (const auto& e : v) {
-      history.wall_particle.push_back(e.particle);
-      history.wall_index.push_back(e.wall);
+      history.wall_particle.push_back(e.a);
+      history.wall_index.push_back(e.b);
       history.wall_xi.push_back(e.xi);
     }
 

@@ -151,8 +151,8 @@ CheckpointInfo read_checkpoint_header(const fs::path& p, const std::string& pref
 std::string describe_output(const fs::path& output) {
   try {
     const H5Reader r(output);
-    if (r.has("snapshots/time") && r.has(kParticleRadius))
-      return r.has("restart/state/x")
+    if (r.has(kSnapshotTimes) && r.has(kParticleRadius))
+      return r.has(kRestartPositions)
                  ? "this run is complete; there is nothing to resume (continue it to a later "
                    "time with --until T)"
                  : "this run is complete; there is nothing to resume (it has no /restart state "
@@ -330,7 +330,7 @@ bool RunStore::extendable(const fs::path& output) {
   if (!fs::is_regular_file(output, ec) || has_checkpoint(parts_dir(output))) return false;
   try {
     const H5Reader r(output);
-    return r.has("snapshots/time") && r.has("restart/state/x");
+    return r.has(kSnapshotTimes) && r.has(kRestartPositions);
   } catch (const std::exception&) {
     return false;
   }
@@ -359,7 +359,7 @@ RunStore RunStore::extend(const fs::path& output, const Provenance& prov, bool q
   try {
     const H5Reader in(output);
     s.info_ = read_checkpoint_header(output, "restart/");
-    const auto times = in.read<double>("snapshots/time");
+    const auto times = in.read<double>(kSnapshotTimes);
     const auto n = static_cast<long>(times.size());
     if (n != s.info_.snapshots)
       throw Error(output.string(), "its /restart state follows snapshot " +
@@ -500,8 +500,8 @@ Assembled assemble_segments(H5Writer& out, long n, const std::function<fs::path(
       progress.advance();
     }
   }
-  out.write("snapshots/time", a.times, "s");
-  out.write("snapshots/step", a.steps, "1");
+  out.write(kSnapshotTimes, a.times, "s");
+  out.write(kSnapshotSteps, a.steps, "1");
   return a;
 }
 

@@ -100,10 +100,10 @@ void write_snapshot(H5Writer& w, long index, const Simulation& sim, const Gather
 }
 
 RunReader::RunReader(const std::filesystem::path& path) : r_(path) {
-  if (!r_.has("snapshots/time"))
+  if (!r_.has(kSnapshotTimes))
     throw Error(path.string(), "not a granudrop run file (no /snapshots/time)");
-  time_ = r_.read<double>("snapshots/time");
-  const auto st = r_.read<std::int64_t>("snapshots/step");
+  time_ = r_.read<double>(kSnapshotTimes);
+  const auto st = r_.read<std::int64_t>(kSnapshotSteps);
   step_.assign(st.begin(), st.end());
   radius_ = r_.read<double>(kParticleRadius);
   type_ = r_.read<std::int32_t>(kParticleType);

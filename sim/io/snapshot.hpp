@@ -29,6 +29,10 @@ inline constexpr const char* kParticleType = "particles/type";
 inline constexpr const char* kTypeDiameter = "types/diameter";
 inline constexpr const char* kTypeDensity = "types/density";
 inline constexpr const char* kAttrTypeNames = "names";  // on particles/type: "bulk,droplet"
+// The run file's index of its snapshots (time [s] and step of each), and the state it ends in.
+inline constexpr const char* kSnapshotTimes = "snapshots/time";
+inline constexpr const char* kSnapshotSteps = "snapshots/step";
+inline constexpr const char* kRestartPositions = "restart/state/x";
 
 struct SnapshotOptions {
   bool contacts = false;

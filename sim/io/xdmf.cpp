@@ -39,9 +39,9 @@ void write_xdmf(const std::filesystem::path& path, const std::string& h5, std::s
     };
     attr("velocity", "Vector", N + " 3", "Float", prec, g + "/v");
     attr("angular_velocity", "Vector", N + " 3", "Float", prec, g + "/omega");
-    attr("radius", "Scalar", N, "Float", "8", "particles/radius");
-    attr("mass", "Scalar", N, "Float", "8", "particles/mass");
-    attr("type", "Scalar", N, "Int", "4", "particles/type");
+    attr("radius", "Scalar", N, "Float", "8", kParticleRadius);
+    attr("mass", "Scalar", N, "Float", "8", kParticleMass);
+    attr("type", "Scalar", N, "Int", "4", kParticleType);
     attr("coordination", "Scalar", N, "Int", "4", g + "/coordination");
     attr("normal_force", "Scalar", N, "Float", prec, g + "/fn");
     f << " </Grid>\n";

@@ -37,6 +37,7 @@
 #include "core/output_manifest.hpp"
 #include "core/output_set.hpp"
 #include "core/progress.hpp"
+#include "sim/io/snapshot.hpp"
 
 namespace gd::sim::sweep {
 
@@ -122,7 +123,7 @@ double checkpoint_time(const fs::path& ck, double dt) {
 bool complete_run_file(const fs::path& p) {
   try {
     const H5Reader r(p);
-    return r.has("snapshots/time");
+    return r.has(kSnapshotTimes);
   } catch (const std::exception&) {
     return false;
   }
