@@ -1,6 +1,7 @@
 #include "tests/tracking/zone_case.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -127,6 +128,13 @@ ZoneCase make_zone_case(const fs::path& dir, const ZoneCaseParams& p) {
   Calibration cal;
   cal.mm_per_px = p.mm_per_px;
   cal.fps = p.fps;
+  // The same scale as a world map: x_mm = s x, y_mm = s y (no origin shift, no rotation). Built
+  // field by field: GCC 12 warns falsely on copying the optional map of `cal`.
+  Calibration piv_cal;
+  piv_cal.mm_per_px = p.mm_per_px;
+  piv_cal.fps = p.fps;
+  if (p.world_map_piv)
+    piv_cal.world_map = std::array<double, 6>{0, p.mm_per_px, 0, 0, 0, p.mm_per_px};
   const double to_px = 1.0 / (p.mm_per_px * p.fps);  // mm/s -> px/frame
   const double thr = p.threshold_mm_s * to_px, bulk = 20.0 * to_px;
 
@@ -139,7 +147,7 @@ ZoneCase make_zone_case(const fs::path& dir, const ZoneCaseParams& p) {
   std::vector<piv::VectorField> fields;
   for (int k = 0; k < p.fields; ++k) {
     piv::VectorField f(xs, ys);
-    if (p.calibrated_piv) f.calibration = cal;
+    if (p.calibrated_piv) f.calibration = piv_cal;
     f.frame_a = p.piv_frame_offset + static_cast<long>(k) * p.stride;
     f.frame_b = f.frame_a + p.stride;
     f.frame_separation = p.stride;
@@ -171,7 +179,7 @@ ZoneCase make_zone_case(const fs::path& dir, const ZoneCaseParams& p) {
   piv_prov.tool = "piv";
   piv_prov.version = "test";
   piv_prov.command_line = "piv synthetic";
-  if (p.calibrated_piv) piv_prov.calibration = cal;
+  if (p.calibrated_piv) piv_prov.calibration = piv_cal;
   out.piv = dir / "field.h5";
   {
     piv::FieldH5Output h5(out.piv, piv_prov, fields.front(),

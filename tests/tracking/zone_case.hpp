@@ -20,6 +20,7 @@ struct ZoneCaseParams {
   double failed_fraction = 0.0;  // bulk vectors failed (NaN, flag 3)
   bool still_zone = true;        // false: the bulk flows right under the droplet
   bool calibrated_piv = true;    // false: the PIV file carries no calibration (px/frame only)
+  bool world_map_piv = false;    // the PIV's calibration is a world map (MATPIV's worldco.mat)
   double max_tilt_deg = 0.0;     // the chord tilts by up to this, drawn per seed
   long piv_frame_offset = 0;     // first source frame of the PIV fields (0: the track's first)
   // A concave cap: the underside's middle rises this far above the chord [px] (a parabola

@@ -96,4 +96,30 @@ TEST(ZoneCli, BadInputsAreOneLineErrorsWithNothingWritten) {
   }
 }
 
+// A field calibrated with a world map (MATPIV's worldco.mat: piv only) has no single scale,
+// origin and y direction, which zone and validate need: both refuse it, naming the file.
+TEST(ZoneCli, ZoneAndValidateRefuseAWorldMapField) {
+  gd::test::TempDir tmp;
+  ZoneCaseParams p;
+  p.seed = 73;
+  p.fields = 3;
+  p.world_map_piv = true;
+  const ZoneCase c = make_zone_case(tmp / "case", p);
+  const fs::path out = tmp / "out";
+  const std::string validate = gd::test::tool("validate").string() + " -q --simulation " +
+                               c.track.string() + " --simulation-piv " + c.piv.string() +
+                               " --experiment " + c.track.string() + " --experiment-piv " +
+                               c.piv.string() + " -o " + out.string();
+  for (const std::string& command : {zone_cmd(c, out), validate}) {
+    const auto r = gd::test::run_command(command);
+    EXPECT_EQ(r.exit_code, 1) << command << "\n" << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(c.piv.string() + ": calibrated with a world map"), std::string::npos)
+        << command << "\n"
+        << r.err;
+    EXPECT_FALSE(fs::exists(out)) << command;
+    EXPECT_FALSE(gd::test::has_partials(tmp.path())) << command;
+  }
+}
+
 }  // namespace
