@@ -40,7 +40,18 @@ Simulation::Simulation(System s, Materials materials, WallSet walls, DemSettings
       search_(make_neighbor_search(settings)),
       contacts_(make_contact_model(settings)),
       gas_(gas ? std::move(gas) : std::make_unique<NoGas>()),
-      pending_history_(std::move(history)) {}
+      pending_history_(std::move(history)) {
+  fit_fluid_terms();
+}
+
+// A run without gas holds no fluid terms (80 B per particle); the gathered state still carries
+// them, as zeros, so its files are the same either way.
+void Simulation::fit_fluid_terms() {
+  if (gas_->name() == "none")
+    sys_.drop_fluid_terms();
+  else
+    sys_.hold_fluid_terms();
+}
 
 Simulation::~Simulation() = default;
 Simulation::Simulation(Simulation&&) noexcept = default;
@@ -173,6 +184,7 @@ void Simulation::restore(System s, const std::vector<Vec3>& x_ref_by_id, Contact
     s.x[i] = x_ref_by_id[static_cast<std::size_t>(s.id[i])];
   }
   sys_ = comm_.root() ? std::move(s) : System{};
+  fit_fluid_terms();
   nl_ = {};
   pending_history_ = comm_.root() ? std::move(history) : ContactHistory{};
   rebuild();
@@ -187,6 +199,7 @@ void Simulation::restore(System s, const std::vector<Vec3>& x_ref_by_id, Contact
 
 void Simulation::reset_particles(System s, ContactHistory history) {
   sys_ = std::move(s);
+  fit_fluid_terms();
   nl_ = {};
   pending_history_ = std::move(history);
   ready_ = false;

@@ -118,6 +118,7 @@ class Simulation {
 
  private:
   void rebuild();
+  void fit_fluid_terms();
   int threads() const;
   void forces(double history_dt, ContactStats* stats);
 

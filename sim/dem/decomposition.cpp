@@ -180,7 +180,9 @@ void Decomposition::redistribute(System& s, ContactHistory& history, double r_ma
   const auto in = comm_.exchange(out);
   const auto in_hp = comm_.exchange(hp);
   const auto in_hw = comm_.exchange(hw);
+  const bool fluid_terms = s.fluid_terms;
   s = System{};
+  if (!fluid_terms) s.drop_fluid_terms();
   s.ghost_rank.clear();
   for (const auto& v : in)
     for (const auto& p : v) s.push(p);

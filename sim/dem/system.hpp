@@ -29,6 +29,9 @@ struct System {
   std::vector<double> drag_coefficient;
   std::vector<Vec3> fluid_velocity;
   std::vector<Vec3> explicit_force;
+  // false: f_fluid and the three frozen terms are not held (a run without gas; 80 B per
+  // particle saved). Every member keeps them empty then; particle() reads them as zero.
+  bool fluid_terms = true;
   // Domain decomposition (sim/dem/decomposition.hpp): for a ghost, a copy of a particle another
   // rank owns, that rank; -1 for a particle owned here. Empty: all owned (one rank).
   std::vector<std::int32_t> ghost_rank;
@@ -61,6 +64,9 @@ struct System {
   void unfreeze_all();
   // Re-derives mass, inverse mass and inertia from radius and the per-type density.
   void set_mass_from_density(std::size_t i, double density);
+  // Frees the fluid terms (fluid_terms = false), or holds them again, as zeros.
+  void drop_fluid_terms();
+  void hold_fluid_terms();
 };
 
 }  // namespace gd::sim

@@ -38,10 +38,10 @@ namespace {
 constexpr double kPouredSolidFraction = 0.53;
 
 // Bytes per item of the run's arrays (sim/dem, sim/gas): see docs/run-estimate.md for the sums.
-// System: x, v, omega, f, torque, f_fluid (6 × 24) + radius, mass, 1/m, 1/I (4 × 8) + type, id,
-// and the gas coupling's frozen drag coefficient, fluid velocity and explicit force (8 + 2 × 24,
-// held with or without gas).
-constexpr double kSystemBytes = 6 * 24 + 4 * 8 + 2 * 4 + 8 + 2 * 24;
+// System: x, v, omega, f, torque (5 × 24) + radius, mass, 1/m, 1/I (4 × 8) + type, id; its fluid
+// terms (f_fluid and the frozen drag coefficient, fluid velocity and explicit force) are held
+// only with the gas (kGasParticleBytes).
+constexpr double kSystemBytes = 5 * 24 + 4 * 8 + 2 * 4;
 // Neighbour list per particle (offset, x_ref, t_offset, wall offsets) and the cell search's
 // cell and order arrays, plus ContactStats (fn sum, coordination) and the permutation scratch of
 // a rebuild (one array at a time, 24 B).
@@ -63,9 +63,9 @@ constexpr double kWrittenSnapshotResidentFraction = 0.5;
 // (row-major CSR: 7 × 12 B) with its incomplete-Cholesky factor (about as large) and the CG
 // vectors (6 doubles).
 constexpr double kGasCellBytes = (3 + 1 + 3 + 12 + 1 + 10) * 8 + 2 * 7 * 12 + 6 * 8;
-// Gas per particle: divided void fraction (8 cells × (4 + 8) B + count); its frozen terms are
-// in the System.
-constexpr double kGasParticleBytes = 1 + 8 * 12;
+// Gas per particle: divided void fraction (8 cells × (4 + 8) B + count), and the System's fluid
+// terms (f_fluid, drag coefficient, fluid velocity, explicit force: 24 + 8 + 2 × 24).
+constexpr double kGasParticleBytes = 1 + 8 * 12 + 24 + 8 + 2 * 24;
 // The run file's /restart state (a checkpoint's content, in double precision): per particle x, v,
 // omega, f, torque, f_fluid, x_ref (7 × 24 B), radius, type and id; with the gas its frozen drag
 // coefficient, fluid velocity and explicit force, and per cell its 23 saved fields; per contact
