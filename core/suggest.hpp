@@ -11,6 +11,8 @@ std::size_t edit_distance(const std::string& a, const std::string& b);
 // counts as none), or empty.
 std::string closest_name(const std::string& word, const std::vector<std::string>& known,
                          std::size_t max_distance = 2);
+// The known names for a message: "a", "b" (every factory's "unknown ... (known: ...)").
+std::string quoted_names(const std::vector<std::string>& names);
 // " (did you mean 'x'?)" or empty.
 std::string did_you_mean(const std::string& word, const std::vector<std::string>& known);
 

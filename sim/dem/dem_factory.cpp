@@ -1,17 +1,12 @@
 #include "sim/dem/dem_factory.hpp"
 
 #include "core/error.hpp"
+#include "core/suggest.hpp"
 #include "sim/dem/cell_verlet_search.hpp"
 #include "sim/dem/contact_traversal.hpp"
 #include "sim/dem/dem_settings.hpp"
 
 namespace gd::sim {
-
-std::string quoted_names(const std::vector<std::string>& names) {
-  std::string s;
-  for (const auto& n : names) s += (s.empty() ? "\"" : ", \"") + n + "\"";
-  return s;
-}
 
 const std::vector<std::string>& contact_model_names() {
   // LIGGGHTS' normal models `hertz` and `hooke` (sim/dem/normal_hertz.hpp, normal_hooke.hpp);

@@ -19,8 +19,6 @@ struct DemSettings;
 const std::vector<std::string>& contact_model_names();
 const std::vector<std::string>& tangential_model_names();
 const std::vector<std::string>& neighbor_search_names();
-// "a", "b" (for messages).
-std::string quoted_names(const std::vector<std::string>& names);
 
 // gd::Error naming the key for a name the factory does not know.
 std::unique_ptr<ContactModel> make_contact_model(const DemSettings& settings);

@@ -1,7 +1,7 @@
 #include "sim/gas/drag_factory.hpp"
 
 #include "core/error.hpp"
-#include "sim/dem/dem_factory.hpp"
+#include "core/suggest.hpp"
 #include "sim/gas/koch_hill_drag.hpp"
 #include "sim/gas/schiller_naumann_drag.hpp"
 

@@ -1,7 +1,7 @@
 #include "sim/gas/gas_factory.hpp"
 
 #include "core/error.hpp"
-#include "sim/dem/dem_factory.hpp"
+#include "core/suggest.hpp"
 #include "sim/gas/no_gas.hpp"
 #include "sim/gas/vans_gas.hpp"
 

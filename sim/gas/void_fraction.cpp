@@ -9,7 +9,7 @@
 #include <stdexcept>
 
 #include "core/error.hpp"
-#include "sim/dem/dem_factory.hpp"
+#include "core/suggest.hpp"
 #include "sim/parallel/fixed_sum.hpp"
 
 namespace gd::sim {

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/suggest.hpp"
 #include "sim/dem/dem_factory.hpp"
 #include "sim/gas/drag_factory.hpp"
 #include "sim/gas/gas_factory.hpp"
