@@ -1,9 +1,11 @@
 #include "core/batch_outputs.hpp"
 
 #include <filesystem>
+#include <iostream>
 #include <map>
 
 #include "core/cli.hpp"
+#include "core/error.hpp"
 
 namespace gd {
 
@@ -39,6 +41,35 @@ std::vector<std::string> each_output_folders(const std::vector<std::string>& inp
     out.push_back(folder);
   }
   return out;
+}
+
+void run_each(const std::string& tool, const std::vector<std::string>& inputs,
+              const std::string& output,
+              const std::function<void(const std::string&, const std::string&)>& one) {
+  // Names that collide are refused before any work.
+  const auto folders = each_output_folders(inputs, output);
+  std::error_code ec;
+  const bool made = fs::create_directories(output, ec);
+  if (ec) throw Error(output, "cannot make the output folder: " + ec.message());
+  std::vector<std::string> failed;
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    try {
+      one(inputs[k], folders[k]);
+    } catch (const UsageError&) {
+      throw;
+    } catch (const std::exception& e) {
+      std::cerr << tool << ": error: " << e.what() << "\n";
+      failed.push_back(inputs[k]);
+    }
+  }
+  if (failed.empty()) return;
+  if (made && fs::is_empty(output, ec)) fs::remove(output, ec);
+  std::string list;
+  for (const auto& f : failed) list += (list.empty() ? "" : ", ") + f;
+  throw Error(output, failed.size() == inputs.size()
+                          ? "all " + std::to_string(inputs.size()) + " inputs failed (" + list + ")"
+                          : std::to_string(failed.size()) + " of " + std::to_string(inputs.size()) +
+                                " inputs failed (" + list + "); the others are written");
 }
 
 }  // namespace gd

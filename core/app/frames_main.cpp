@@ -10,6 +10,7 @@
 #include <opencv2/core.hpp>
 
 #include "core/atomic_path.hpp"
+#include "core/batch_outputs.hpp"
 #include "core/calibration.hpp"
 #include "core/calibration_options.hpp"
 #include "core/checked_file.hpp"
@@ -72,7 +73,8 @@ int main(int argc, char** argv) {
       app, common,
       "frames clip.avi --scale 0.39 --fps 50 -o stats.csv\n"
       "  frames frames/ --convert clip.avi   (PNG folder -> lossless FFV1 video)\n"
-      "  frames clip.avi --sheet look.png    (12 frames with their time stamps)");
+      "  frames clip.avi --sheet look.png    (12 frames with their time stamps)\n"
+      "  frames day1.avi day2.avi --each -o out/ --sheet look.png   (out/day1/look.png, ...)");
   gd::CalibrationOptions calib;
   calib.add_to(app);
   std::vector<std::string> inputs;
@@ -105,35 +107,41 @@ int main(int argc, char** argv) {
   app.add_option("--first", first, "first frame index")->check(gd::non_negative_number());
   app.add_option("--count", count, "number of frames (default: all)")->check(gd::positive_number());
   app.add_option("--stride", stride, "take every n-th frame")->check(gd::positive_number());
+  bool each = false;
+  app.add_flag("--each", each,
+               "each input is a separate footage, inspected on its own with its own calibration: "
+               "-o names a folder, and each input gets OUT/<name>/summary.json and frames.csv "
+               "and the --convert and --sheet files by their names");
 
-  return gd::run_cli("frames", app, argc, argv, [&] {
+  // One footage (or, with --each, one of several): its statistics, conversion and sheet.
+  auto inspect = [&](const std::vector<std::string>& ins, const std::vector<std::string>& outs,
+                     const std::string& conv, const std::string& sht, const gd::Calibration& cal,
+                     bool print_summary) {
     gd::Provenance prov = gd::Provenance::for_tool("frames", argc, argv);
-    prov.calibration = calib.resolve(inputs.empty() ? "" : inputs.front());
-    for (const auto& o : outputs)
+    prov.calibration = cal;
+    for (const auto& o : outs)
       if (const auto e = lower_ext(o); e != ".json" && e != ".csv" && e != ".h5" && e != ".hdf5")
         throw gd::Error(o, "unknown output format (use .json, .csv or .h5)");
     // Inputs and outputs are checked before any frame is read; all outputs land together.
     auto set = std::make_shared<gd::OutputSet>("frames");
     prov.outputs = set;
     std::error_code ec;
-    for (const auto& in : inputs)
+    for (const auto& in : ins)
       if (std::filesystem::exists(in, ec)) set->add_input(in);
-    for (const auto& o : outputs) set->declare(o, gd::AtomicPath::Kind::File);
-    const bool to_folder = !convert.empty() && (convert.back() == '/' ||
-                                                !std::filesystem::path(convert).has_extension());
-    const bool to_video = !convert.empty() && !to_folder && lower_ext(convert) != ".tif" &&
-                          lower_ext(convert) != ".tiff";
-    if (!sheet.empty() && lower_ext(sheet) != ".png")
-      throw gd::Error(sheet, "a contact sheet is a .png");
-    if (!sheet.empty()) set->declare(sheet, gd::AtomicPath::Kind::File);
-    if (!convert.empty())
-      set->declare(convert,
-                   to_folder ? gd::AtomicPath::Kind::Directory : gd::AtomicPath::Kind::File);
-    auto src = gd::open_frames(inputs, {prov.calibration.fps});
+    for (const auto& o : outs) set->declare(o, gd::AtomicPath::Kind::File);
+    const bool to_folder =
+        !conv.empty() && (conv.back() == '/' || !std::filesystem::path(conv).has_extension());
+    const bool to_video =
+        !conv.empty() && !to_folder && lower_ext(conv) != ".tif" && lower_ext(conv) != ".tiff";
+    if (!sht.empty() && lower_ext(sht) != ".png") throw gd::Error(sht, "a contact sheet is a .png");
+    if (!sht.empty()) set->declare(sht, gd::AtomicPath::Kind::File);
+    if (!conv.empty())
+      set->declare(conv, to_folder ? gd::AtomicPath::Kind::Directory : gd::AtomicPath::Kind::File);
+    auto src = gd::open_frames(ins, {prov.calibration.fps});
     if (!prov.calibration.has_fps() && src->fps() > 0) prov.calibration.fps = src->fps();
 
     std::unique_ptr<gd::FrameSink> sink;
-    if (!convert.empty()) {
+    if (!conv.empty()) {
       // A video needs a frame rate; inventing one would silently change every speed measured on it.
       if (to_video && !prov.calibration.has_fps())
         throw gd::UsageError("--fps: " + src->name() +
@@ -142,7 +150,7 @@ int main(int argc, char** argv) {
       so.fps = prov.calibration.has_fps() ? prov.calibration.fps : 50.0;
       so.codec = codec;
       so.outputs = set.get();
-      sink = gd::create_frame_sink(convert, so);
+      sink = gd::create_frame_sink(conv, so);
     }
 
     FrameStats s;
@@ -150,10 +158,10 @@ int main(int argc, char** argv) {
         src->size() < 0 ? -1 : std::max(0L, (src->size() - first + stride - 1) / stride);
     const long selected = count >= 0 && total >= 0 ? std::min(count, total) : total;
     gd::Progress progress("frames", selected, common.quiet);
-    // Without a frame count (a source that cannot tell) the sheet shows the first frames.
+    // Without a frame count (a source that cannot tell) the sht shows the first frames.
     const std::vector<long> picks =
-        sheet.empty() ? std::vector<long>{}
-                      : gd::sheet_picks(selected >= 0 ? selected : sheet_frames, sheet_frames);
+        sht.empty() ? std::vector<long>{}
+                    : gd::sheet_picks(selected >= 0 ? selected : sheet_frames, sheet_frames);
     std::vector<gd::SheetFrame> tiles;
     long taken = 0;
     while (auto f = src->next()) {
@@ -195,8 +203,8 @@ int main(int argc, char** argv) {
     if (prov.calibration.has_scale())
       summary["field_of_view_mm"] = {prov.calibration.length_mm(src->frame_size().width),
                                      prov.calibration.length_mm(src->frame_size().height)};
-    for (const auto& o : outputs) write_stats(o, s, summary, prov);
-    if (!sheet.empty()) {
+    for (const auto& o : outs) write_stats(o, s, summary, prov);
+    if (!sht.empty()) {
       std::ostringstream title;
       title << src->name() << "   " << src->frame_size().width << " x " << src->frame_size().height
             << " px, " << taken << " frames"
@@ -204,15 +212,46 @@ int main(int argc, char** argv) {
                     ? " at " + gd::format_number(prov.calibration.fps) + " fps"
                     : std::string(", no frame rate"));
       const cv::Mat pic = gd::render_contact_sheet(tiles, sheet_columns, sheet_width, title.str());
-      const std::vector<std::uint8_t> png = gd::encode_png(pic, sheet);
-      gd::AtomicPath out(sheet, gd::AtomicPath::Kind::File, false, set.get());
+      const std::vector<std::uint8_t> png = gd::encode_png(pic, sht);
+      gd::AtomicPath out(sht, gd::AtomicPath::Kind::File, false, set.get());
       gd::write_file_checked(
           out.partial(), std::string_view(reinterpret_cast<const char*>(png.data()), png.size()),
-          sheet);
+          sht);
       out.commit();
     }
     if (sink) sink->commit();
     set->commit();
-    if (outputs.empty()) std::cout << summary.dump(2) << "\n";
+    if (outs.empty() && print_summary) std::cout << summary.dump(2) << "\n";
+  };
+  return gd::run_cli("frames", app, argc, argv, [&] {
+    if (!each) {
+      inspect(inputs, outputs, convert, sheet, calib.resolve(inputs.empty() ? "" : inputs.front()),
+              true);
+      return;
+    }
+    // Separate experiments: -o names a folder with one folder per input, holding its
+    // summary.json and frames.csv and the --convert and --sheet files by their names.
+    if (outputs.size() != 1) throw gd::UsageError("--each: give one output folder with -o");
+    namespace fs = std::filesystem;
+    if (fs::path(outputs.front()).has_extension())
+      throw gd::UsageError("--each: -o names a folder, not a file: " + outputs.front());
+    auto inside = [](const std::string& dir, const std::string& file) {
+      return file.empty() ? file : (fs::path(dir) / fs::path(file).filename()).string();
+    };
+    gd::run_each(
+        "frames", inputs, outputs.front(), [&](const std::string& in, const std::string& f) {
+          std::error_code ec;
+          const bool made = fs::create_directories(f, ec);
+          if (ec) throw gd::Error(f, "cannot make the output folder: " + ec.message());
+          try {
+            inspect(
+                {in},
+                {(fs::path(f) / "summary.json").string(), (fs::path(f) / "frames.csv").string()},
+                inside(f, convert), inside(f, sheet), calib.resolve(in), false);
+          } catch (...) {
+            if (made && fs::is_empty(f, ec)) fs::remove(f, ec);
+            throw;
+          }
+        });
   });
 }

@@ -6,10 +6,12 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <sstream>
 
+#include "core/batch_outputs.hpp"
 #include "core/calibration.hpp"
 #include "core/calibration_options.hpp"
 #include "core/cli.hpp"
@@ -74,7 +76,9 @@ int main(int argc, char** argv) {
       app, common,
       "piv A.png B.png -o field.h5\n"
       "  piv video.avi --stride 5 --average 3 --scale 0.39 --fps 50 -o out.h5 --plot out.png\n"
-      "  piv frames/ --windows 128,64,64 --deform --mask mask.png --csv field.csv");
+      "  piv frames/ --windows 128,64,64 --deform --mask mask.png --csv field.csv\n"
+      "  piv day1.avi day2.avi --each -o out/ --plot speed.png   (out/day1/field.h5, "
+      "out/day1/speed.png, out/day2/...)");
   gd::CalibrationOptions calib;
   calib.add_to(app, true);
   gd::piv::PivJob job;
@@ -94,6 +98,12 @@ int main(int argc, char** argv) {
                  "(HDF5 inside, for variables over 2 GiB)")
       ->capture_default_str();
   app.add_option("--csv", csv, "also write the vectors as CSV");
+  bool each = false;
+  app.add_flag("--each", each,
+               "each input is a separate experiment (a video, image folder, pattern or stack), "
+               "analysed on its own with its own calibration: -o names a folder, and each input "
+               "gets OUT/<name>/field.h5 and the --csv, --plot and --overlay files by their "
+               "names");
   app.add_option("--plot", job.plot, "PNG: speed colour-coded with arrows over the frame");
   app.add_option("--plot-field", job.plot_field, "which output field the PNG shows (0 = first)")
       ->capture_default_str();
@@ -344,20 +354,58 @@ int main(int argc, char** argv) {
           job.preprocess.highpass_sigma = *highpass;
         }
         job.quiet = common.quiet;
-        job.calibration = calib.resolve(job.inputs.empty() ? "" : job.inputs.front());
         job.mat_version = gd::parse_mat_version(mat_version);
-        const auto sum = gd::piv::run_piv_job(job, gd::Provenance::for_tool("piv", argc, argv));
-        if (!sum.warning.empty()) std::cerr << sum.warning << "\n";
-        if (!common.quiet) {
+        const gd::Provenance prov = gd::Provenance::for_tool("piv", argc, argv);
+        auto run_one = [&](gd::piv::PivJob& j, const std::string& tag) {
+          const auto sum = gd::piv::run_piv_job(j, prov);
+          if (!sum.warning.empty()) std::cerr << tag << sum.warning << "\n";
+          if (common.quiet) return;
           const double n = static_cast<double>(sum.valid + sum.replaced + sum.masked + sum.failed +
                                                sum.no_signal);
-          std::cerr << "piv: " << sum.fields << " field(s) of " << sum.nx << "x" << sum.ny
+          std::cerr << "piv: " << tag << sum.fields << " field(s) of " << sum.nx << "x" << sum.ny
                     << " vectors from " << sum.pairs << " pair(s) in " << sum.seconds
                     << " s; valid " << 100.0 * sum.valid / n << " %, replaced "
                     << 100.0 * sum.replaced / n << " %, masked " << 100.0 * sum.masked / n
                     << " %, failed " << 100.0 * sum.failed / n << " %, no signal "
                     << 100.0 * sum.no_signal / n << " %\n";
+        };
+        if (!each) {
+          job.calibration = calib.resolve(job.inputs.empty() ? "" : job.inputs.front());
+          run_one(job, "");
+          return;
         }
+        // Separate experiments: the -o folder holds one folder per input.
+        if (job.outputs.size() != (csv.empty() ? 1u : 2u))
+          throw gd::UsageError("--each: give one output folder with -o");
+        const std::string folder = job.outputs.front();
+        namespace fs = std::filesystem;
+        for (const char* ext : {".h5", ".hdf5", ".csv", ".mat"})
+          if (fs::path(folder).extension() == ext)
+            throw gd::UsageError(
+                "--each: -o names a folder (each input gets its own field.h5 "
+                "in it), not a " +
+                std::string(ext) + " file: " + folder);
+        auto inside = [](const std::string& dir, const std::string& file) {
+          return file.empty() ? file : (fs::path(dir) / fs::path(file).filename()).string();
+        };
+        gd::run_each("piv", job.inputs, folder, [&](const std::string& in, const std::string& f) {
+          gd::piv::PivJob j = job;
+          j.inputs = {in};
+          j.outputs = {(fs::path(f) / "field.h5").string()};
+          if (!csv.empty()) j.outputs.push_back(inside(f, csv));
+          j.plot = inside(f, job.plot);
+          j.overlay = inside(f, job.overlay);
+          j.calibration = calib.resolve(in);
+          std::error_code ec;
+          const bool made = fs::create_directories(f, ec);
+          if (ec) throw gd::Error(f, "cannot make the output folder: " + ec.message());
+          try {
+            run_one(j, in + ": ");
+          } catch (...) {
+            if (made && fs::is_empty(f, ec)) fs::remove(f, ec);
+            throw;
+          }
+        });
       },
       renamed);
 }

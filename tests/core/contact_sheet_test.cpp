@@ -1,12 +1,14 @@
 // frames --sheet: which frames a contact sheet shows, that each tile is its frame, and bad
-// sheet names refused before any frame is read.
+// sheet names refused before any frame is read; frames --each: separate footage, one folder each.
 #include <fstream>
+#include <tuple>
 
 #include <opencv2/core.hpp>
 
 #include "core/contact_sheet.hpp"
 #include "core/frame_sink_factory.hpp"
 #include "core/image_file.hpp"
+#include "core/json_writer.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace {
@@ -64,6 +66,37 @@ TEST(ContactSheet, ASheetThatIsNoPngIsRefusedAndNothingIsWritten) {
   EXPECT_NE(r.err.find("s.jpg: a contact sheet is a .png"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(tmp / "s.jpg"));
   EXPECT_FALSE(fs::exists(tmp / "stats.csv"));
+}
+
+// Lab-files issue item 5: `frames --each` inspects several inputs as separate footage, each with
+// its own frame count and frame rate, into OUT/<name>/ (summary.json, frames.csv, the sheet); a
+// broken input is named, the others are written (exit 1).
+TEST(FramesCli, EachInspectsSeparateFootageIntoItsOwnFolder) {
+  gd::test::TempDir tmp;
+  const std::string synth = gd::test::tool("synthclip").string();
+  for (const auto& [name, frames, fps] : {std::tuple{"a.avi", 3, 25}, std::tuple{"b.avi", 5, 60}})
+    ASSERT_EQ(run_command(synth + " -q --frames " + std::to_string(frames) + " --fps " +
+                          std::to_string(fps) + " --size 64,48 -o " + (tmp / name).string())
+                  .exit_code,
+              0);
+  std::ofstream(tmp / "c.avi") << "not a video\n";
+  const auto r = run_command(gd::test::tool("frames").string() + " -q " + (tmp / "a.avi").string() +
+                             " " + (tmp / "b.avi").string() + " " + (tmp / "c.avi").string() +
+                             " --each -o " + (tmp / "out").string() + " --sheet look.png");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("1 of 3 inputs failed (" + (tmp / "c.avi").string()), std::string::npos)
+      << r.err;
+  for (const auto& [name, frames, fps] : {std::tuple{"a", 3, 25}, std::tuple{"b", 5, 60}}) {
+    const fs::path dir = tmp / "out" / name;
+    ASSERT_TRUE(fs::exists(dir / "summary.json")) << dir;
+    EXPECT_TRUE(fs::exists(dir / "frames.csv")) << dir;
+    EXPECT_TRUE(fs::exists(dir / "look.png")) << dir;
+    const auto j = gd::read_json(dir / "summary.json");
+    EXPECT_EQ(j["frames_read"].get<int>(), frames) << dir;
+    EXPECT_DOUBLE_EQ(j["calibration"]["fps"].get<double>(), fps) << dir;
+  }
+  EXPECT_FALSE(fs::exists(tmp / "out" / "c"));
+  EXPECT_FALSE(gd::test::has_partials(tmp.path()));
 }
 
 }  // namespace

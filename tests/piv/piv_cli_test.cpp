@@ -2,11 +2,13 @@
 // error contract (clear message, exit code, nothing left under an output's name).
 #include <cmath>
 #include <fstream>
+#include <tuple>
 
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/frame_source.hpp"
 #include "core/h5_file.hpp"
+#include "core/number_text.hpp"
 #include "tests/piv/csv_table.hpp"
 #include "tests/piv/piv_test_helpers.hpp"
 #include "tests/support/test_support.hpp"
@@ -112,6 +114,49 @@ TEST(PivCli, VideoWithStrideGapAndAverage) {
   EXPECT_NEAR(median(uu), 1.5, 0.02);
   EXPECT_NEAR(median(vv), 0.5, 0.02);
   EXPECT_NEAR(median(mm), 37.5, 0.5);
+}
+
+// Lab-files issue item 5: `--each` makes several videos separate experiments, each analysed on
+// its own into OUT/<name>/ with its own frame rate; a broken input is named and does not stop the
+// others (exit 1); a file name for the folder is refused before any work.
+TEST(PivCli, EachAnalysesSeparateExperimentsIntoTheirOwnFolders) {
+  TempDir d;
+  const std::vector<std::tuple<std::string, double, double>> clips = {{"a", 1.5, 25.0},
+                                                                      {"b", -0.75, 50.0}};
+  std::string ins;
+  for (const auto& [name, shift, fps] : clips) {
+    const auto clip = d / (name + ".avi");
+    const auto made = run_command(
+        gd::test::tool("synthclip").string() + " --field uniform --shift " + format_number(shift) +
+        ",0 --size 192,192 --frames 3 --fps " + format_number(fps) + " -q -o " + q(clip));
+    ASSERT_EQ(made.exit_code, 0) << made.err;
+    ins += q(clip) + " ";
+  }
+  std::ofstream(d / "c.avi") << "not a video\n";
+  const auto r = run_command(piv() + " " + ins + q(d / "c.avi") + " --each --scale 0.5 -q -o " +
+                             q(d / "out") + " --plot speed.png");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("c.avi"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("1 of 3 inputs failed"), std::string::npos) << r.err;
+  for (const auto& [name, shift, fps] : clips) {
+    const auto dir = d / "out" / name;
+    ASSERT_TRUE(std::filesystem::exists(dir / "field.h5")) << dir;
+    EXPECT_TRUE(std::filesystem::exists(dir / "speed.png")) << dir;
+    H5Reader h5(dir / "field.h5");
+    std::vector<double> mm;
+    const auto umm = h5.read<double>("u_mm_s");
+    const auto flag = h5.read<int>("flag");
+    for (std::size_t k = 0; k < umm.size(); ++k)
+      if (flag[k] == 0) mm.push_back(umm[k]);
+    // Its own shift at its own frame rate: px/frame · 0.5 mm/px · fps.
+    EXPECT_NEAR(median(mm), shift * 0.5 * fps, 0.02 * std::abs(shift * 0.5 * fps)) << name;
+  }
+  EXPECT_FALSE(std::filesystem::exists(d / "out" / "c"));
+  EXPECT_FALSE(gd::test::has_partials(d.path()));
+  const auto file = run_command(piv() + " " + ins + " --each --scale 0.5 -q -o " + q(d / "f.h5"));
+  EXPECT_EQ(file.exit_code, 2) << file.err;
+  EXPECT_NE(file.err.find("not a .h5 file"), std::string::npos) << file.err;
+  EXPECT_FALSE(std::filesystem::exists(d / "f.h5"));
 }
 
 // Issue 9, defect 9: a printf sequence with a missing file (frame 2 of 0..4) pairs frames 1

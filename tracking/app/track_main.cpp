@@ -305,33 +305,10 @@ int main(int argc, char** argv) {
           run_one(inputs, output, cal);
           return;
         }
-        // Every input on its own, into OUT/<name>/; names that collide are refused up front.
-        const auto folders = gd::each_output_folders(inputs, output);
-        // OUT itself is made here when missing, and removed again if nothing lands in it.
-        std::error_code ec;
-        const bool made = std::filesystem::create_directories(output, ec);
-        if (ec) throw gd::Error(output, "cannot make the output folder: " + ec.message());
-        std::vector<std::string> failed;
-        for (std::size_t k = 0; k < inputs.size(); ++k) {
-          try {
-            run_one({inputs[k]}, folders[k], calib.resolve(inputs[k]));
-          } catch (const gd::UsageError&) {
-            throw;
-          } catch (const std::exception& e) {
-            std::cerr << "track: error: " << e.what() << "\n";
-            failed.push_back(inputs[k]);
-          }
-        }
-        if (!failed.empty()) {
-          if (made && std::filesystem::is_empty(output, ec)) std::filesystem::remove(output, ec);
-          std::string list;
-          for (const auto& f : failed) list += (list.empty() ? "" : ", ") + f;
-          throw gd::Error(
-              output, failed.size() == inputs.size()
-                          ? "all " + std::to_string(inputs.size()) + " inputs failed (" + list + ")"
-                          : std::to_string(failed.size()) + " of " + std::to_string(inputs.size()) +
-                                " inputs failed (" + list + "); the others are written");
-        }
+        // Every input on its own, into OUT/<name>/, with its own calibration.
+        gd::run_each("track", inputs, output, [&](const std::string& in, const std::string& f) {
+          run_one({in}, f, calib.resolve(in));
+        });
       },
       renamed);
   if (rc == gd::kExitOk && fit_failed) {
