@@ -2,6 +2,8 @@
 // What a comparison of two sides holds (docs/validate.md, Metrics): each side's curves, the
 // matched masks and PIV maps, and the metrics; filled by compare_sides (comparison.hpp) with the
 // help of the mask and PIV comparisons, which read and add to it.
+#include <map>
+#include <string>
 #include <vector>
 
 #include "tracking/repetition_average.hpp"
@@ -34,6 +36,17 @@ struct MaskMatch {
   long sim_frame = 0, exp_frame = 0;  // of the first repetition of each side
 };
 
+// The spread of each metric between repetitions within each side (validate/null_spread.hpp).
+struct NullSpread {
+  struct Entry {
+    double rms = 0.0;  // RMS over the pairs of the metric's null value (1 − IoU for mask_iou)
+    int pairs = 0;
+  };
+  std::map<std::string, Entry> metrics;  // by metric id; absent: no pair gave a value
+  int pairs = 0;                         // pairs of repetitions compared
+  int dof = 0;  // degrees of freedom of the spread: repetitions less one, summed over the sides
+};
+
 struct Comparison {
   std::vector<double> t;  // common times
   SideCurves sim, exp;
@@ -44,6 +57,7 @@ struct Comparison {
   PivSnapshot piv_sim, piv_exp;
   VortexPair vortices_sim, vortices_exp;
   std::vector<Metric> metrics;
+  NullSpread null;  // the spread between repetitions within each side (judge_against_null)
 };
 
 }  // namespace gd::validate

@@ -2,6 +2,7 @@
 
 #include "core/atomic_path.hpp"
 #include "core/error.hpp"
+#include "validate/null_spread.hpp"
 #include "validate/report.hpp"
 
 namespace gd::validate {
@@ -41,6 +42,10 @@ ValidateResult run_validate_job(const ValidateJob& job, const Provenance& prov) 
   SideCurves curves;
   if (compare) {
     cmp = compare_sides(sim, exp, job.align, job.tolerances);
+    // Verdicts against the spread of repetitions of one scenario, not one fit's standard error.
+    cmp.null = null_from_repetitions(sim, exp, job.align, job.tolerances);
+    judge_against_null(cmp.metrics, cmp.null, job.tolerances, static_cast<int>(sim.reps.size()),
+                       static_cast<int>(exp.reps.size()));
     in.experiment = &exp;
     in.comparison = &cmp;
     res.metrics = cmp.metrics;

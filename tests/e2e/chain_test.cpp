@@ -31,7 +31,7 @@ const std::vector<Chain> kChains = {
      {"{bin}/synthclip -q --droplet split --frames 120 --seed 3 -o {out}/sim.avi",
       "{bin}/synthclip -q --droplet split --frames 120 --seed 4 -o {out}/exp.avi"},
      "--simulation {out}/sim.avi --simulation-scale 0.39 --experiment {out}/exp.avi "
-     "--experiment-scale 0.39 --paper fig1",
+     "--experiment-scale 0.39 --paper fig1 --tolerances {src}/tests/e2e/fixed_tolerances.toml",
      {{"mask_iou", "agree"},
       {"trajectory_rms", "agree"},
       {"alpha_rms", "agree"},
@@ -48,7 +48,7 @@ const std::vector<Chain> kChains = {
       "-o {out}/sim.avi",
       "{bin}/synthclip -q --droplet split --frames 120 --seed 4 -o {out}/exp.avi"},
      "--simulation {out}/sim.avi --simulation-scale 0.26 --experiment {out}/exp.avi "
-     "--experiment-scale 0.39 --no-piv",
+     "--experiment-scale 0.39 --no-piv --tolerances {src}/tests/e2e/fixed_tolerances.toml",
      {{"mask_iou", "agree"},
       {"trajectory_rms", "agree"},
       {"alpha_rms", "agree"},
@@ -62,7 +62,7 @@ const std::vector<Chain> kChains = {
      {"{bin}/synthclip -q --droplet split --frames 120 --seed 3 -o {out}/sim.avi",
       "{bin}/synthclip -q --droplet split --frames 120 --seed 4 --alpha-asym 50 -o {out}/exp.avi"},
      "--simulation {out}/sim.avi --simulation-scale 0.39 --experiment {out}/exp.avi "
-     "--experiment-scale 0.39 --no-piv",
+     "--experiment-scale 0.39 --no-piv --tolerances {src}/tests/e2e/fixed_tolerances.toml",
      {{"alpha_asym", "disagree"},
       {"alpha_rms", "disagree"},
       {"split_count", "agree"},

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <random>
 #include <regex>
 
 #include <unistd.h>
@@ -14,6 +15,7 @@
 #include "tests/support/test_support.hpp"
 #include "tests/validate/case_factory.hpp"
 #include "tracking/track_names.hpp"
+#include "validate/null_spread.hpp"
 #include "validate/paper_facts.hpp"
 #include "validate/tolerances.hpp"
 #include "validate/validate_job.hpp"
@@ -66,8 +68,15 @@ class ValidateCases : public ::testing::Test {
     gd::validate::test::copy_case(base(), to);
     return to;
   }
+  // These tests check each metric against a change of known size, at the fixed tolerances;
+  // the null's own tests (NullSpread) judge against the spread of repetitions.
+  static ValidateJob fixed_tolerances() {
+    ValidateJob job;
+    job.tolerances.null_factor = 0.0;
+    return job;
+  }
   ValidateResult validate(const fs::path& sim, const fs::path& exp, const std::string& report,
-                          ValidateJob job = {}) {
+                          ValidateJob job = fixed_tolerances()) {
     job.simulation.inputs = {sim.string()};
     job.experiment.inputs = {exp.string()};
     job.output = (dir_.path() / report).string();
@@ -191,6 +200,70 @@ TEST_F(ValidateCases, RepetitionsAreAveragedWithBands) {
   EXPECT_EQ(doc["sides"]["simulation"][2]["label"], "simulation 3");
 }
 
+// Draws of one scenario as repetitions: copies of the base whose edges lie offset by a random
+// amount per repetition (sd 1 mm in x and y), like repetitions of one bed. Two sides of three
+// draws each agree on every metric against the spread of their own repetitions, at three fresh
+// seeds nobody tuned on; the same sides with the experiment's repetitions 10 mm lower disagree
+// on the trajectories. (The tolerance: Student's t for 4 dof at 1 − 0.05/m for the m ≈ 10 metrics,
+// 5.6, × ≈ 2 mm × 0.58 ≈ 6.5 mm, with the draws' noise.)
+TEST_F(ValidateCases, DrawsOfOneScenarioAgreeAgainstTheirOwnSpreadAndAShiftDoesNot) {
+  for (std::uint32_t seed : {4101u, 4102u, 4103u}) {
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> offset(0.0, 1.0);
+    std::vector<std::pair<double, double>> shift;
+    for (int i = 0; i < 6; ++i) shift.emplace_back(offset(rng), offset(rng));
+    for (double drop : {0.0, 10.0}) {
+      ValidateJob job;
+      for (int i = 0; i < 6; ++i) {
+        const std::string name = "draw" + std::to_string(seed) + "_" + std::to_string(i) + "_" +
+                                 std::to_string(static_cast<int>(drop));
+        const fs::path c = copy(name);
+        const double dy = shift[i].second + (i >= 3 ? drop : 0.0);
+        gd::validate::test::shift_edges(c / "track", shift[i].first, dy);
+        (i < 3 ? job.simulation : job.experiment).inputs.push_back(c.string());
+      }
+      job.output = (dir_.path() / ("r_draws" + std::to_string(seed) + "_" +
+                                   std::to_string(static_cast<int>(drop))))
+                       .string();
+      job.quiet = true;
+      const auto r = run_validate_job(job, gd::Provenance{});
+      const auto m = by_id(r);
+      const auto& traj = m.at("trajectory_rms");
+      EXPECT_EQ(traj.detail["null"]["source"], "repetitions") << seed;
+      EXPECT_EQ(traj.detail["null"]["pairs"], 6) << seed;  // 3 + 3 within the sides
+      EXPECT_EQ(traj.detail["null"]["dof"], 4) << seed;    // 2 + 2
+      EXPECT_EQ(r.document["null"]["pairs"], 6);
+      if (drop == 0.0) {
+        for (const auto& x : r.metrics)
+          EXPECT_EQ(x.verdict, Verdict::Agree)
+              << seed << " " << x.id << " " << x.value << " tol " << x.tolerance << " " << x.test;
+      } else {
+        EXPECT_EQ(traj.verdict, Verdict::Disagree)
+            << seed << " " << traj.value << " tol " << traj.tolerance;
+      }
+    }
+  }
+}
+
+// One repetition per side: the shipped null (measured on seeds of the demo preset) sets the
+// tolerance of every metric it lists, and the report says so.
+TEST_F(ValidateCases, OneRepetitionPerSideIsJudgedAgainstTheShippedNull) {
+  const auto shipped = Tolerances::shipped_null();
+  ASSERT_FALSE(shipped.empty()) << "validate/default_tolerances.toml has no [null] table";
+  const auto r = validate(base(), base(), "r_default", ValidateJob{});
+  for (const auto& m : r.metrics) {
+    EXPECT_EQ(m.verdict, Verdict::Agree) << m.id;
+    auto it = shipped.find(m.id);
+    if (it == shipped.end() || m.verdict == Verdict::NotComparable) continue;
+    EXPECT_EQ(m.detail["null"]["source"], "default") << m.id;
+    EXPECT_DOUBLE_EQ(m.detail["null"]["rms"].get<double>(), it->second) << m.id;
+    EXPECT_DOUBLE_EQ(m.detail["null"]["scale"].get<double>(), 1.0) << m.id;
+  }
+  std::ifstream html(dir_.path() / "r_default" / "index.html");
+  const std::string text((std::istreambuf_iterator<char>(html)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("the spread is the shipped default"), std::string::npos);
+}
+
 TEST_F(ValidateCases, AnotherCalibrationGivesTheSameVerdictsAfterConversion) {
   // Matched: the shifted copy against the base. Mismatched: the same copy at 2× and 3× the
   // resolution (mm per px / 2, / 3), PIV and masks included.
@@ -229,7 +302,7 @@ TEST_F(ValidateCases, TimeOriginsAndAReTimedCase) {
   EXPECT_EQ(r.at("piv_rms").verdict, Verdict::NotComparable);
   EXPECT_NE(r.at("piv_rms").reason.find("no PIV on the simulation side"), std::string::npos);
   // First motion as the time origin: the base against itself still agrees everywhere.
-  ValidateJob job;
+  ValidateJob job = fixed_tolerances();
   job.align.time = TimeOrigin::Motion;
   const auto m = validate(base(), base(), "r_motion", job);
   for (const auto& x : m.metrics) EXPECT_EQ(x.verdict, Verdict::Agree) << x.id;
@@ -475,13 +548,21 @@ TEST(Tolerances, ShippedFileIsTheDefaultsAndUnknownKeysAreNamed) {
   const auto shipped =
       Tolerances::from_toml((gd::test::source_dir() / "validate/default_tolerances.toml").string());
   EXPECT_EQ(shipped.to_json(), Tolerances{}.to_json());
-  EXPECT_EQ(shipped.to_json().size(), Tolerances::keys().size());
+  EXPECT_EQ(shipped.to_json().size(), Tolerances::keys().size() + 1);  // and "null"
+  // The compiled-in null is the file's: a figure measured once lives in one place.
+  EXPECT_EQ(shipped.null_rms, Tolerances::shipped_null());
   gd::test::TempDir tmp;
   for (auto [text, message] : std::vector<std::pair<std::string, std::string>>{
            {"trajectory_rms_mm = 1.5\nmask_iou = 0.5\n", "did you mean 'mask_iou_min'"},
            {"[tolerances]\nvelocity_relativ = 0.2\n", "did you mean 'velocity_relative'"},
            {"split_time_s = -1\n", "split_time_s: must be a number"},
-           {"mask_iou_min = 2\n", "mask_iou_min: must be within 0..1"}}) {
+           {"mask_iou_min = 2\n", "mask_iou_min: must be within 0..1"},
+           {"[null]\ntrajectory_rm = 1\n",
+            "null.trajectory_rm: unknown metric (did you mean "
+            "'trajectory_rms'"},
+           {"[null]\nv_hor = -1\n", "null.v_hor: must be a number"},
+           {"null = 3\n", "null: must be a table"},
+           {"[null]\nrepetitions = 1.5\n", "null.repetitions: must be a whole number"}}) {
     std::ofstream(tmp / "t.toml") << text;
     try {
       (void)Tolerances::from_toml((tmp / "t.toml").string());
@@ -493,6 +574,95 @@ TEST(Tolerances, ShippedFileIsTheDefaultsAndUnknownKeysAreNamed) {
   std::ofstream(tmp / "ok.toml") << "trajectory_rms_mm = 1.5\n";
   EXPECT_DOUBLE_EQ(Tolerances::from_toml((tmp / "ok.toml").string()).trajectory_rms_mm, 1.5);
   EXPECT_DOUBLE_EQ(Tolerances::from_toml((tmp / "ok.toml").string()).alpha_rms_deg, 5.0);
+  // A [null] entry replaces the shipped one of its metric and leaves the others.
+  std::ofstream(tmp / "null.toml")
+      << "[tolerances]\nnull_factor = 3\n[null]\nv_hor = 0.25\nrepetitions = 5\n";
+  const auto n = Tolerances::from_toml((tmp / "null.toml").string());
+  EXPECT_DOUBLE_EQ(n.null_factor, 3.0);
+  EXPECT_DOUBLE_EQ(n.null_repetitions, 5.0);
+  EXPECT_DOUBLE_EQ(n.null_rms.at("v_hor"), 0.25);
+  for (const auto& [id, v] : Tolerances::shipped_null())
+    if (id != "v_hor") {
+      EXPECT_DOUBLE_EQ(n.null_rms.at(id), v) << id;
+    }
+}
+
+// Student's t against the tables (any statistics book): two-sided 95 %, 99 % and 99.9 % points
+// for odd and even degrees of freedom, and the normal limit.
+TEST(NullSpread, StudentsTMatchesTheTables) {
+  const std::vector<std::tuple<double, int, double>> table = {
+      {0.95, 1, 12.706}, {0.95, 2, 4.303},  {0.95, 4, 2.776},  {0.95, 7, 2.365},  {0.95, 30, 2.042},
+      {0.99, 3, 5.841},  {0.99, 10, 3.169}, {0.999, 5, 6.869}, {0.999, 20, 3.850}};
+  for (const auto& [p, dof, t] : table) {
+    EXPECT_NEAR(student_t_quantile(p, dof), t, 1e-3) << p << " " << dof;
+    EXPECT_NEAR(student_t_within(t, dof), p, 1e-4) << p << " " << dof;
+  }
+  EXPECT_NEAR(student_t_quantile(0.95, 2000), 1.960, 2e-3);
+  EXPECT_TRUE(std::isinf(student_t_quantile(0.95, 0)));
+}
+
+// judge_against_null on metrics of known values: the tolerance is Student's t for the null's
+// degrees of freedom × the spread × sqrt((1/n_sim + 1/n_exp)/2), floored where the metric has a
+// floor, from the repetitions before the defaults, at the two-sided level 0.05/m for the m metrics
+// judged; a metric without a null keeps its fixed verdict.
+TEST(NullSpread, ToleranceIsTheSpreadsIntervalScaledToTheRepetitions) {
+  auto metric = [](const std::string& id, double value, double fixed_tol) {
+    Metric m;
+    m.id = id;
+    m.value = value;
+    m.tolerance = fixed_tol;
+    m.decide(id == "mask_iou");
+    return m;
+  };
+  Tolerances tol;
+  tol.null_rms = {{"v_hor", 0.1}, {"alpha_rms", 3.0}};
+  tol.null_repetitions = 8;  // 7 degrees of freedom
+  NullSpread reps;
+  reps.metrics["trajectory_rms"] = {1.0, 3};
+  reps.metrics["mask_iou"] = {0.02, 3};
+  reps.metrics["v_hor"] = {0.3, 3};
+  reps.dof = 2;  // three repetitions on one side
+  std::vector<Metric> ms = {metric("trajectory_rms", 3.0, 2.0), metric("mask_iou", 0.80, 0.7),
+                            metric("v_hor", 0.4, 0.1), metric("alpha_rms", 10.0, 5.0),
+                            metric("vortex_centres", 12.0, 10.0)};
+  const double f = std::sqrt((1.0 / 3 + 1.0 / 1) / 2);
+  judge_against_null(ms, reps, tol, 3, 1);
+  // Four metrics have a null: each at the two-sided level 0.05 / 4.
+  const double t2 = student_t_quantile(1 - 0.05 / 4, 2), t7 = student_t_quantile(1 - 0.05 / 4, 7);
+  EXPECT_NEAR(t2, 8.860, 1e-3);  // the table's 98.75 % point for 2 dof
+  EXPECT_NEAR(ms[0].tolerance, t2 * 1.0 * f, 1e-12);
+  EXPECT_EQ(ms[0].verdict, Verdict::Agree);  // 3.0 ≤ 7.2: the fixed 2.0 would have said no
+  EXPECT_EQ(ms[0].detail["null"]["source"], "repetitions");
+  EXPECT_EQ(ms[0].detail["null"]["dof"], 2);
+  EXPECT_NEAR(ms[1].tolerance, 1.0 - t2 * 0.02 * f, 1e-12);
+  EXPECT_EQ(ms[1].verdict, Verdict::Disagree);  // 0.80 < 0.855: IoU is "at least"
+  // v_hor: the repetitions' 0.3 before the default 0.1, above the 0.5 mm/s floor.
+  EXPECT_NEAR(ms[2].tolerance, std::max(0.5, t2 * 0.3 * f), 1e-12);
+  EXPECT_EQ(ms[2].verdict, Verdict::Agree);
+  EXPECT_NEAR(ms[3].tolerance, t7 * 3.0 * f, 1e-12);  // the default, with its own 7 dof
+  EXPECT_EQ(ms[3].detail["null"]["source"], "default");
+  EXPECT_EQ(ms[3].verdict, Verdict::Disagree);
+  EXPECT_DOUBLE_EQ(ms[4].tolerance, 10.0);  // no null: fixed, verdict unchanged
+  EXPECT_EQ(ms[4].verdict, Verdict::Disagree);
+  EXPECT_FALSE(ms[4].detail.contains("null"));
+  // Floors: a spread of 0 (identical repetitions) still leaves v_hor its 0.5 mm/s.
+  std::vector<Metric> v = {metric("v_hor", 0.3, 0.1)};
+  NullSpread zero;
+  zero.metrics["v_hor"] = {0.0, 1};
+  zero.dof = 2;
+  judge_against_null(v, zero, tol, 2, 2);
+  EXPECT_DOUBLE_EQ(v[0].tolerance, 0.5);
+  EXPECT_EQ(v[0].verdict, Verdict::Agree);
+  // null_factor scales the interval; 0 keeps the fixed tolerances, untouched.
+  tol.null_factor = 0.5;
+  std::vector<Metric> half = {metric("trajectory_rms", 3.0, 2.0)};
+  judge_against_null(half, reps, tol, 3, 1);
+  EXPECT_NEAR(half[0].tolerance, 0.5 * student_t_quantile(0.95, 2) * f, 1e-12);  // one metric
+  tol.null_factor = 0;
+  std::vector<Metric> f0 = {metric("trajectory_rms", 3.0, 2.0)};
+  judge_against_null(f0, reps, tol, 3, 3);
+  EXPECT_DOUBLE_EQ(f0[0].tolerance, 2.0);
+  EXPECT_EQ(f0[0].verdict, Verdict::Disagree);
 }
 
 // The presets go by the same names as in `sim presets` (fig4_mu03) and by the paper's

@@ -154,7 +154,11 @@ int main(int argc, char** argv) {
       std::cout << m.id << ": " << to_string(m.verdict);
       if (std::isfinite(m.value))
         std::cout << " (" << m.value << (m.unit == "1" ? "" : " " + m.unit) << ", tolerance "
-                  << m.tolerance << ")";
+                  << m.tolerance
+                  << (m.detail.contains("null")
+                          ? " from the " + m.detail["null"]["source"].get<std::string>() + " spread"
+                          : std::string())
+                  << ")";
       if (m.verdict == Verdict::NotComparable) std::cout << ": " << m.reason;
       std::cout << "\n";
     }
