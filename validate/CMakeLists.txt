@@ -6,7 +6,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS default_tolerance
 configure_file(shipped_tolerances.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/shipped_tolerances.cpp @ONLY)
 add_library(gd_validate
   alignment.cpp comparison.cpp mask_compare.cpp metric.cpp null_spread.cpp paper_facts.cpp
-  piv_compare.cpp piv_snapshot.cpp report.cpp side.cpp tolerances.cpp validate_job.cpp
+  piv_compare.cpp piv_snapshot.cpp report.cpp side.cpp student_t.cpp tolerances.cpp validate_job.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/shipped_tolerances.cpp)
 target_link_libraries(gd_validate PUBLIC gd_core gd_piv gd_tracking)
 

@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numbers>
 
 #include "core/error.hpp"
 #include "core/number_text.hpp"
 #include "validate/comparison.hpp"
+#include "validate/student_t.hpp"
 
 namespace gd::validate {
 
@@ -29,39 +29,6 @@ double floor_of(const std::string& id, const Tolerances& tol) {
 }
 
 }  // namespace
-
-double student_t_within(double t, int dof) {
-  // Abramowitz & Stegun 26.7.3 (odd dof) and 26.7.4 (even dof): P(|T| ≤ t) as a finite sum in
-  // θ = atan(t / √dof), exact for whole degrees of freedom.
-  const double theta = std::atan(t / std::sqrt(static_cast<double>(dof)));
-  const double c2 = std::cos(theta) * std::cos(theta), s = std::sin(theta);
-  if (dof % 2 == 0) {
-    double term = 1.0, sum = 1.0;
-    for (int k = 2; k <= dof - 2; k += 2) {
-      term *= c2 * (k - 1) / k;
-      sum += term;
-    }
-    return s * sum;
-  }
-  if (dof == 1) return 2.0 * theta / std::numbers::pi;
-  double term = std::cos(theta), sum = term;
-  for (int k = 3; k <= dof - 2; k += 2) {
-    term *= c2 * (k - 1) / k;
-    sum += term;
-  }
-  return 2.0 / std::numbers::pi * (theta + s * sum);
-}
-
-double student_t_quantile(double coverage, int dof) {
-  if (dof < 1) return std::numeric_limits<double>::infinity();
-  double lo = 0.0, hi = 1.0;
-  while (student_t_within(hi, dof) < coverage) hi *= 2.0;
-  for (int i = 0; i < 200 && hi - lo > 1e-12 * hi; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (student_t_within(mid, dof) < coverage ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
 
 double null_value(const Metric& m) {
   if (m.verdict == Verdict::NotComparable || !std::isfinite(m.value))

@@ -12,14 +12,10 @@
 #include "validate/comparison_types.hpp"
 #include "validate/metric.hpp"
 #include "validate/side.hpp"
+#include "validate/student_t.hpp"
 #include "validate/tolerances.hpp"
 
 namespace gd::validate {
-
-// Student's t with `dof` degrees of freedom: P(|T| ≤ t), and the t at which it reaches
-// `coverage` (the two-sided interval; infinity for dof < 1).
-double student_t_within(double t, int dof);
-double student_t_quantile(double coverage, int dof);
 
 // A metric's value as its null measures it: 1 − IoU for mask_iou, the value otherwise; NaN when
 // the metric was not comparable.
