@@ -204,24 +204,24 @@ TEST_F(ValidateCases, RepetitionsAreAveragedWithBands) {
 // amount per repetition (sd 1 mm in x and y), like repetitions of one bed. Two sides of three
 // draws each agree on every metric against the spread of their own repetitions, at three fresh
 // seeds nobody tuned on; the same sides with the experiment's repetitions 10 mm lower disagree
-// on the trajectories. (The tolerance: Student's t for 4 dof at 1 − 0.05/m for the m ≈ 10 metrics,
-// 5.6, × ≈ 2 mm × 0.58 ≈ 6.5 mm, with the draws' noise.)
+// on the trajectories (at the first seed). (The tolerance: Student's t for 4 dof at 1 − 0.05/m for
+// the m ≈ 10 metrics, 5.6, × ≈ 2 mm × 0.58 ≈ 6.5 mm, with the draws' noise.)
 TEST_F(ValidateCases, DrawsOfOneScenarioAgreeAgainstTheirOwnSpreadAndAShiftDoesNot) {
   for (std::uint32_t seed : {4101u, 4102u, 4103u}) {
     std::mt19937 rng(seed);
     std::normal_distribution<double> offset(0.0, 1.0);
-    std::vector<std::pair<double, double>> shift;
-    for (int i = 0; i < 6; ++i) shift.emplace_back(offset(rng), offset(rng));
-    for (double drop : {0.0, 10.0}) {
-      ValidateJob job;
-      for (int i = 0; i < 6; ++i) {
-        const std::string name = "draw" + std::to_string(seed) + "_" + std::to_string(i) + "_" +
-                                 std::to_string(static_cast<int>(drop));
-        const fs::path c = copy(name);
-        const double dy = shift[i].second + (i >= 3 ? drop : 0.0);
-        gd::validate::test::shift_edges(c / "track", shift[i].first, dy);
-        (i < 3 ? job.simulation : job.experiment).inputs.push_back(c.string());
-      }
+    ValidateJob job;
+    std::vector<fs::path> cases;
+    for (int i = 0; i < 6; ++i) {
+      cases.push_back(copy("draw" + std::to_string(seed) + "_" + std::to_string(i)));
+      const double dx = offset(rng), dy = offset(rng);
+      gd::validate::test::shift_edges(cases.back() / "track", dx, dy);
+      (i < 3 ? job.simulation : job.experiment).inputs.push_back(cases.back().string());
+    }
+    // The shifted sides at the first seed only: each validate here costs seconds (CI's budget).
+    for (double drop : seed == 4101u ? std::vector<double>{0.0, 10.0} : std::vector<double>{0.0}) {
+      if (drop > 0)  // the experiment's repetitions moved down by `drop` on top of their draws
+        for (int i = 3; i < 6; ++i) gd::validate::test::shift_edges(cases[i] / "track", 0, drop);
       job.output = (dir_.path() / ("r_draws" + std::to_string(seed) + "_" +
                                    std::to_string(static_cast<int>(drop))))
                        .string();
