@@ -19,17 +19,22 @@ extern "C" void on_signal(int sig) {
 }  // namespace
 
 Interrupted::Interrupted(int signal)
-    : Error(signal == SIGTERM ? "SIGTERM" : "SIGINT",
+    : Error(signal == SIGTERM   ? "SIGTERM"
+            : signal == SIGUSR1 ? "SIGUSR1"
+                                : "SIGINT",
             "interrupted; nothing was written under the output names"),
       signal_(signal) {}
 
-void install_interrupt_handlers() {
+void install_interrupt_handlers(InterruptSignals which) {
   flag() = 0;
   struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);
+  const bool at_checkpoint = which == InterruptSignals::StopAtCheckpoint;
+  if (at_checkpoint) sa.sa_flags = SA_RESTART;
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  if (at_checkpoint) sigaction(SIGUSR1, &sa, nullptr);
 }
 
 int interrupt_signal() {

@@ -45,7 +45,7 @@ Progress::~Progress() {
 }
 
 void Progress::advance(long n) {
-  throw_if_interrupted();
+  if (throws_) throw_if_interrupted();
   done_ += n;
   if (quiet_) return;
   const auto now = Clock::now();

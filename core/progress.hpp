@@ -18,6 +18,9 @@ class Progress {
   Progress(const Progress&) = delete;
   Progress& operator=(const Progress&) = delete;
 
+  // advance() throws Interrupted once a signal arrived (core/interrupt.hpp), unless the caller
+  // polls interrupt_signal() itself and stops where it can (sim run checkpoints first).
+  void let_caller_handle_interrupts() { throws_ = false; }
   void advance(long n = 1);
   void finish();  // prints the final line once
 
@@ -26,7 +29,7 @@ class Progress {
   using Clock = std::chrono::steady_clock;
   std::string label_, unit_;
   long total_, done_ = 0;
-  bool quiet_, terminal_, finished_ = false;
+  bool quiet_, terminal_, finished_ = false, throws_ = true;
   int last_decile_ = 0;
   std::ostream& out_;
   Clock::time_point start_, last_draw_;

@@ -8,7 +8,7 @@ add_library(gd_sim
   gas/gas_columns.cpp gas/multigrid_preconditioner.cpp gas/vans_gas.cpp gas/vans_solver.cpp gas/void_fraction.cpp
   scene/lattice.cpp scene/packing.cpp scene/scenario.cpp scene/simulation_builder.cpp scene/toml_reader.cpp
   io/run_lock.cpp io/run_store.cpp io/runner.cpp io/snapshot.cpp dem/state_io.cpp
-  io/stop_signal.cpp io/umf_sweep.cpp io/xdmf.cpp
+  io/umf_sweep.cpp io/xdmf.cpp
   parallel/communicator.cpp)
 # gas.Umf = "measure" and its cache (docs/umf-cache.md); `sim check`'s run estimate.
 target_sources(gd_sim PRIVATE io/umf_cache.cpp io/run_estimate.cpp)

@@ -11,10 +11,10 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/interrupt.hpp"
 #include "core/progress.hpp"
 #include "sim/io/run_store.hpp"
 #include "sim/io/snapshot.hpp"
-#include "sim/io/stop_signal.hpp"
 #include "sim/scene/packing.hpp"
 #include "sim/scene/simulation_builder.hpp"
 
@@ -105,7 +105,8 @@ Error diverged(const std::range_error& e, const RunOptions& opt) {
 // The time loop. A failure (an exception) removes only what came after the last checkpoint.
 RunReport advance(const Scenario& sc, Simulation& sim, RunStore* store, long snapshots,
                   const RunOptions& opt) {
-  install_stop_handlers();
+  // One flag with the CLI's (core/interrupt.hpp); the loop reads it at the end of each step.
+  install_interrupt_handlers(InterruptSignals::StopAtCheckpoint);
   const SnapshotOptions so = snapshot_options(sc);
   const long every = sc.output.snapshot_every, ck = sc.output.checkpoint_every;
   const Communicator& comm = sim.communicator();
@@ -114,6 +115,7 @@ RunReport advance(const Scenario& sc, Simulation& sim, RunStore* store, long sna
   rep.particles = sim.global_size();
   try {
     Progress progress("sim", sc.steps - sim.step_count(), quiet, "steps");
+    progress.let_caller_handle_interrupts();
     const auto t0 = std::chrono::steady_clock::now();
     const double gas0 = sim.phase_times().gas;
     const long first = sim.step_count();
@@ -142,7 +144,7 @@ RunReport advance(const Scenario& sc, Simulation& sim, RunStore* store, long sna
       if (opt.on_step) opt.on_step(sim);
       progress.advance();
       // Every rank stops at the same step (mpirun forwards the signal to all of them).
-      int sig = stop_requested();
+      int sig = interrupt_signal();
       if (comm.parallel()) sig = static_cast<int>(comm.max(static_cast<double>(sig)));
       if (sig && next < sc.steps) {
         checkpoint(store, sim, snapshots);
