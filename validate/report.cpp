@@ -373,27 +373,30 @@ json write_report(const fs::path& dir, const ReportInput& in) {
       for (const auto& [id, e] : c->null.metrics) null[id] = {{"rms", e.rms}, {"pairs", e.pairs}};
       doc["null"] = {{"pairs", c->null.pairs}, {"metrics", null}};
       const std::size_t ns = in.simulation->reps.size(), ne = in.experiment->reps.size();
-      if (!(in.tolerances.null_factor > 0))
+      const Tolerances& tol = in.tolerances;
+      if (!(tol.null_factor > 0)) {
         h << "<p>Tolerances: the fixed ones below (null_factor = 0).</p>\n";
-      else
-        h << "<p>Tolerances: " << format_fixed(in.tolerances.null_factor, 1)
-          << " × the spread of each metric between two repetitions of one side, scaled by "
+      } else {
+        h << "<p>Tolerances: each metric's spread between two repetitions of one side, widened "
+             "to a 95 % interval shared by the metrics (Student's t for the repetitions the "
+             "spread was measured on, at 0.05 / the number of metrics) and scaled by "
              "√((1/n<sub>sim</sub> + 1/n<sub>exp</sub>)/2) for "
-          << ns << " and " << ne << " repetitions. ";
-      if (!(in.tolerances.null_factor > 0))
-        ;
-      else if (c->null.pairs > 0)
-        h << "The spread is measured here on " << c->null.pairs
-          << " pairs of repetitions within the sides. ";
-      else
-        h << "Neither side has two repetitions, so the spread is the shipped default, measured "
-             "on "
-          << format_number(in.tolerances.null_repetitions)
-          << " seeds of the demo preset (validate/default_tolerances.toml, [null]); give "
-             "several repetitions per side for a spread of this case's own. ";
-      if (in.tolerances.null_factor > 0)
+          << ns << " and " << ne << " repetitions"
+          << (tol.null_factor == 1.0 ? std::string()
+                                     : ", × " + format_number(tol.null_factor) + " (null_factor)")
+          << ". ";
+        if (c->null.pairs > 0)
+          h << "The spread is measured here, on " << c->null.pairs
+            << " pairs of repetitions within the sides. ";
+        else
+          h << "Neither side has two repetitions, so the spread is the shipped default, measured "
+               "on "
+            << format_number(tol.null_repetitions)
+            << " seeds of the demo preset (validate/default_tolerances.toml, [null]); give "
+               "several repetitions per side for a spread of this case's own. ";
         h << "The test column names each metric's source; a metric without one keeps its fixed "
              "tolerance.</p>\n";
+      }
     }
 
     // Side-by-side frames at up to four matched times (Fig. 1a).
