@@ -69,7 +69,9 @@ SideCurves side_curves(const Side& side, const AlignSettings& align) {
   } else {
     c.alpha = tracking::average_on_grid(series, align.y_step_mm);
   }
-  bool one_folder = true;
+  // The folder's own fit and velocities stand for the side only when the side is the whole
+  // folder: one repetition of a folder that holds several (a pair of the null) is its own.
+  bool one_folder = side.reps[0].track->repetitions.size() == side.reps.size();
   for (const auto& r : side.reps) one_folder = one_folder && r.track == side.reps[0].track;
   if (one_folder) {
     // The tracker's own fit of this folder (of the mean curve when it holds several repetitions).

@@ -14,6 +14,7 @@
 #include "core/json_writer.hpp"
 #include "tests/support/test_support.hpp"
 #include "tests/validate/case_factory.hpp"
+#include "tracking/track_job.hpp"
 #include "tracking/track_names.hpp"
 #include "validate/null_spread.hpp"
 #include "validate/paper_facts.hpp"
@@ -243,6 +244,42 @@ TEST_F(ValidateCases, DrawsOfOneScenarioAgreeAgainstTheirOwnSpreadAndAShiftDoesN
       }
     }
   }
+}
+
+// A side given as one track folder of several repetitions: each repetition of a pair of the null
+// is its own (its own velocities and α(y_h) fit), not the folder's headline figures, which are
+// the same for both and would make every spread 0. Three clips of one law sinking at 0.45, 0.5
+// and 0.55 mm per frame (v_vert 22.5 to 27.5 mm/s at 50 fps), tracked as one folder.
+TEST_F(ValidateCases, RepetitionsInOneFolderGiveTheirOwnSpread) {
+  gd::tracking::TrackJob tj;
+  for (int k = 0; k < 3; ++k) {
+    gd::samples::DropletClipParams p;
+    p.frames = 60;
+    p.split_frame = 40;
+    p.y_h_mm_per_frame = 0.45 + 0.05 * k;
+    p.seed = 51 + k;
+    const fs::path clip = dir_.path() / ("rep" + std::to_string(k) + ".avi");
+    gd::samples::write_clip(gd::samples::SyntheticDropletClip(p), clip.string());
+    tj.inputs.push_back(clip.string());
+  }
+  tj.output = (dir_.path() / "folder").string();
+  tj.calibration.mm_per_px = 0.39;
+  tj.track.quiet = true;
+  gd::Provenance prov;
+  prov.tool = "track";
+  (void)gd::tracking::run_track_job(tj, prov);
+  ValidateJob job;
+  job.simulation.inputs = {tj.output};
+  job.experiment.inputs = {base().string()};
+  job.output = (dir_.path() / "r_folder").string();
+  job.quiet = true;
+  const auto r = run_validate_job(job, gd::Provenance{});
+  EXPECT_EQ(r.document["null"]["pairs"], 3);
+  const auto v = by_id(r).at("v_vert");
+  ASSERT_TRUE(v.detail.contains("null")) << v.reason;
+  EXPECT_EQ(v.detail["null"]["source"], "repetitions");
+  // Pairs 2.5, 2.5 and 5 mm/s apart: RMS 3.5 mm/s, give or take the tracker's own noise.
+  EXPECT_NEAR(v.detail["null"]["rms"].get<double>(), 3.5, 1.0) << v.detail.dump();
 }
 
 // One repetition per side: the shipped null (measured on seeds of the demo preset) sets the
